@@ -1,0 +1,147 @@
+//! The driver of `rhino check`: runs the stages in order on bytes already
+//! read, collecting diagnostics, and stops before a stage whose input had
+//! errors. No file system here, so every path through it can be tested.
+
+use crate::diag::{Diagnostic, Severity, codes};
+use crate::lower::{self, ir};
+use crate::source::SourceMap;
+use crate::syntax::{ast, parse, token};
+use crate::{resolve, world};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Emit {
+    Tokens,
+    Ast,
+    Ir,
+    World,
+}
+
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub max_ops: usize,
+    /// Print this stage's output and stop after it.
+    pub emit: Option<Emit>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None }
+    }
+}
+
+pub enum WorldInput {
+    File { name: String, bytes: Vec<u8> },
+    /// No world file was found; `looked` says where.
+    Missing { looked: String },
+}
+
+pub struct Outcome {
+    pub map: SourceMap,
+    pub diags: Vec<Diagnostic>,
+    /// What goes to standard output: the emitted stage or the summary.
+    pub stdout: String,
+}
+
+impl Outcome {
+    pub fn errors(&self) -> usize {
+        self.diags.iter().filter(|d| d.is_error()).count()
+    }
+
+    /// 0 clean, 1 errors in the user's files, 2 a file that is missing.
+    pub fn exit_code(&self) -> i32 {
+        if self.diags.iter().any(|d| d.code == codes::NO_WORLD) {
+            2
+        } else if self.errors() > 0 {
+            1
+        } else {
+            0
+        }
+    }
+}
+
+pub fn check(program_name: &str, program: Vec<u8>, world: WorldInput, opts: &Options) -> Outcome {
+    let mut out = Outcome { map: SourceMap::new(), diags: Vec::new(), stdout: String::new() };
+    let parsed = front(program_name, program, world, opts, &mut out);
+    if let Some(summary) = parsed.filter(|_| opts.emit.is_none() && out.errors() == 0) {
+        out.stdout = summary;
+    }
+    // Position order, program before world: the order a reader fixes them.
+    out.diags.sort_by_key(|d| d.primary_span().map(|s| (s.file, s.start)));
+    out
+}
+
+/// Runs the stages; returns the summary line when all of them ran.
+fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, out: &mut Outcome) -> Option<String> {
+    let (file, bad) = out.map.add(program_name, bytes);
+    out.diags.extend(bad);
+    if !out.diags.is_empty() {
+        return None;
+    }
+    let text = out.map.get(file).text.clone();
+    let tokens = token::lex(file, &text);
+    if opts.emit == Some(Emit::Tokens) {
+        out.stdout = token::dump(&tokens, &text);
+        return None;
+    }
+    let (program, diags) = parse::parse(file, &tokens);
+    out.diags.extend(diags.0);
+    if opts.emit == Some(Emit::Ast) {
+        out.stdout = ast::dump(&program, |s| out.map.line_col(s.file, s.start as usize).0);
+        return None;
+    }
+    if out.errors() > 0 {
+        return None;
+    }
+    let (ir, diags) = lower::lower(&program, opts.max_ops);
+    out.diags.extend(diags.0);
+    let ir = ir?;
+    if opts.emit == Some(Emit::Ir) {
+        out.stdout = ir::dump(&ir, &out.map);
+        return None;
+    }
+    let world = match world {
+        WorldInput::File { name, bytes } => {
+            let (wfile, bad) = out.map.add(name, bytes);
+            if let Some(d) = bad {
+                out.diags.push(d);
+                return None;
+            }
+            let (w, diags) = world::load(&out.map, wfile);
+            out.diags.extend(diags.0);
+            Some(w?)
+        }
+        WorldInput::Missing { looked } => {
+            if let Some(first) = program.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_))) {
+                out.diags.push(
+                    Diagnostic::error(codes::NO_WORLD, format!("this program moves the arm, but it has no world file: looked for `{looked}`"))
+                        .with_label(first.span, "the first MOVE, whose frames need a world file")
+                        .with_help(format!("create `{looked}`, or name a world file with `--world FILE`")),
+                );
+                return None;
+            }
+            None
+        }
+    };
+    if opts.emit == Some(Emit::World) {
+        out.stdout = world.as_ref().map(world::dump).unwrap_or_default();
+        return None;
+    }
+    if let Some(world) = &world {
+        let (poses, diags) = resolve::resolve(&ir, world);
+        out.diags.extend(diags.0);
+        poses?;
+    }
+    let warnings = out.diags.iter().filter(|d| d.severity == Severity::Warning).count();
+    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    let mut summary = format!(
+        "checked {program_name}: {}, {}, {}",
+        plural(program.stmts.len(), "statement"),
+        plural(ir.motions(), "motion"),
+        plural(warnings, "warning"),
+    );
+    if let ir::End::Cycle { to, .. } = ir.end {
+        summary.push_str(&format!("; cycles forever from op {to}"));
+    }
+    summary.push('\n');
+    Some(summary)
+}

@@ -1,0 +1,150 @@
+//! The one diagnostic type of every stage. Stages build these; only
+//! [`crate::render`] turns them into text or JSON.
+
+use crate::span::Span;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    pub span: Span,
+    pub message: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    pub severity: Severity,
+    /// Stable code, listed in [`codes`]; never reused for another meaning.
+    pub code: &'static str,
+    /// Stands alone: readable without the labels.
+    pub message: String,
+    /// The first label is the primary one; a diagnostic without labels
+    /// concerns no place in particular (rare: a usage problem).
+    pub labels: Vec<Label>,
+    pub notes: Vec<String>,
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    pub fn error(code: &'static str, message: impl Into<String>) -> Self {
+        Self::new(Severity::Error, code, message)
+    }
+
+    pub fn warning(code: &'static str, message: impl Into<String>) -> Self {
+        Self::new(Severity::Warning, code, message)
+    }
+
+    fn new(severity: Severity, code: &'static str, message: impl Into<String>) -> Self {
+        Diagnostic {
+            severity,
+            code,
+            message: message.into(),
+            labels: Vec::new(),
+            notes: Vec::new(),
+            help: None,
+        }
+    }
+
+    /// Adds a label; the first one added is the primary label.
+    pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
+        self.labels.push(Label {
+            span,
+            message: message.into(),
+        });
+        self
+    }
+
+    pub fn with_note(mut self, note: impl Into<String>) -> Self {
+        self.notes.push(note.into());
+        self
+    }
+
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    pub fn with_help_opt(mut self, help: Option<String>) -> Self {
+        self.help = help.or(self.help);
+        self
+    }
+
+    pub fn primary_span(&self) -> Option<Span> {
+        self.labels.first().map(|l| l.span)
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+/// A stage's collected diagnostics.
+#[derive(Default, Debug)]
+pub struct Diagnostics(pub Vec<Diagnostic>);
+
+impl Diagnostics {
+    pub fn push(&mut self, d: Diagnostic) {
+        self.0.push(d);
+    }
+
+    pub fn has_errors(&self) -> bool {
+        self.0.iter().any(Diagnostic::is_error)
+    }
+
+    pub fn extend(&mut self, other: impl IntoIterator<Item = Diagnostic>) {
+        self.0.extend(other);
+    }
+}
+
+/// Every code, with the one-line meaning it keeps forever.
+/// E00xx input, E01xx syntax, E02xx control flow, E03xx world file,
+/// E04xx resolving poses, W... warnings.
+pub mod codes {
+    macro_rules! codes {
+        ($($name:ident = $code:literal : $what:literal;)*) => {
+            $(pub const $name: &str = $code;)*
+            /// (code, meaning) for every code, in order.
+            pub const ALL: &[(&str, &str)] = &[$(($code, $what)),*];
+        };
+    }
+
+    codes! {
+        NOT_UTF8 = "E0001": "a file is not UTF-8 text";
+        NO_WORLD = "E0002": "a program that moves has no world file";
+        UNEXPECTED_CHAR = "E0101": "a character that is not part of the language";
+        UNEXPECTED_TOKEN = "E0102": "a statement is not of the form the grammar allows";
+        NUMBER_RANGE = "E0103": "a number is too large";
+        NEGATIVE = "E0104": "a count or amount is negative";
+        LABEL_ALONE = "E0105": "a label labels no statement";
+        MIXED_NUMBERING = "E0201": "some statements are numbered and others are not";
+        NUMBER_ORDER = "E0202": "statement numbers do not strictly increase";
+        DUPLICATE_LABEL = "E0203": "a label is defined twice";
+        AGAIN_WITHOUT_REPEAT = "E0204": "AGAIN closes no REPEAT";
+        REPEAT_WITHOUT_AGAIN = "E0205": "REPEAT has no AGAIN";
+        UNKNOWN_LINE = "E0206": "JUMP to a statement number that does not exist";
+        UNKNOWN_LABEL = "E0207": "JUMP to a label that does not exist";
+        JUMP_INTO_LOOP = "E0208": "JUMP into a REPEAT body from outside it";
+        TOO_LONG = "E0209": "the unrolled program exceeds the operation limit";
+        EMPTY_CYCLE = "E0210": "an endless cycle that performs no action";
+        TOML_SYNTAX = "E0301": "the world file is not valid TOML";
+        UNKNOWN_KEY = "E0302": "a key the world file does not define";
+        TWO_FORMS = "E0303": "a frame is given in more than one form";
+        NO_FORM = "E0304": "a frame is given in no form";
+        BAD_VALUE = "E0305": "a world value has the wrong type or length";
+        NOT_ORTHONORMAL = "E0306": "n, o, a are not orthonormal";
+        LEFT_HANDED = "E0307": "n, o, a are not right-handed";
+        DEFINE_UNKNOWN = "E0308": "a define names an unknown frame";
+        DEFINE_CYCLE = "E0309": "defines refer to each other in a cycle";
+        DUPLICATE_FRAME = "E0310": "two frames have the same name (names ignore case)";
+        BAD_FRAME_NAME = "E0311": "a frame name is not a valid program name";
+        INCOMPLETE_FORM = "E0312": "a frame form is missing one of its keys";
+        UNKNOWN_FRAME = "E0401": "a MOVE names a frame the world file does not define";
+        MID_AMBIGUOUS = "E0402": "the halfway orientation of MID is not unique";
+        MISSING_END = "W0201": "the program runs off its end without END";
+        UNREACHABLE = "W0202": "statements that never run";
+    }
+}

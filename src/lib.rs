@@ -1,0 +1,13 @@
+//! `rhino`: an off-line programming toolchain for the RHINO XR-2 arm.
+//! The pipeline, stage by stage, is in ARCHITECTURE.md.
+
+pub mod check;
+pub mod diag;
+pub mod lower;
+pub mod render;
+pub mod resolve;
+pub mod source;
+pub mod span;
+pub mod suggest;
+pub mod syntax;
+pub mod world;

@@ -1,0 +1,107 @@
+//! The linear motion IR: the exact sequence of actions the program
+//! performs, loops and jumps already run. Every op keeps the span of the
+//! statement that produced it and which iteration of which loop it is.
+
+use std::sync::Arc;
+
+use crate::source::SourceMap;
+use crate::span::Span;
+use crate::syntax::ast::PoseExpr;
+
+/// Index of a statement in [`crate::syntax::ast::Program::stmts`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct StmtId(pub u32);
+
+/// Index of a pose in [`Ir::poses`]: one per MOVE statement, shared by
+/// every op that statement produces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PoseId(pub u32);
+
+/// One level of loop context: iteration `iteration` (1-based) of `count`
+/// of the REPEAT statement `repeat`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct LoopIter {
+    pub repeat: StmtId,
+    pub repeat_span: Span,
+    pub iteration: u32,
+    pub count: u32,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum OpKind {
+    Move(PoseId),
+    Open,
+    Close(u32),
+    Reset,
+}
+
+#[derive(Clone, Debug)]
+pub struct Op {
+    pub kind: OpKind,
+    pub stmt: StmtId,
+    pub span: Span,
+    /// Outermost loop first. Shared between the ops of one iteration.
+    pub loops: Arc<[LoopIter]>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum End {
+    /// END ran.
+    Stop { span: Span },
+    /// The last statement ran without an END (warned).
+    FellOff,
+    /// The program never ends: after the last op it goes on at op `to`
+    /// forever. `jump` is the JUMP that closes the cycle.
+    Cycle { to: usize, jump: Span },
+}
+
+#[derive(Clone, Debug)]
+pub struct Pose {
+    pub stmt: StmtId,
+    pub span: Span,
+    pub expr: PoseExpr,
+}
+
+#[derive(Clone, Debug)]
+pub struct Ir {
+    pub ops: Vec<Op>,
+    pub poses: Vec<Pose>,
+    pub end: End,
+}
+
+impl Ir {
+    pub fn pose(&self, id: PoseId) -> &Pose {
+        &self.poses[id.0 as usize]
+    }
+
+    pub fn motions(&self) -> usize {
+        self.ops.iter().filter(|op| matches!(op.kind, OpKind::Move(_))).count()
+    }
+}
+
+/// `--emit ir`: one op a line, then how the program ends.
+pub fn dump(ir: &Ir, map: &SourceMap) -> String {
+    let line = |span: Span| map.line_col(span.file, span.start as usize).0;
+    let mut s = String::new();
+    for (i, op) in ir.ops.iter().enumerate() {
+        let what = match &op.kind {
+            OpKind::Move(p) => format!("MOVE {}", ir.pose(*p).expr),
+            OpKind::Open => "OPEN".to_string(),
+            OpKind::Close(n) => format!("CLOSE {n}"),
+            OpKind::Reset => "RESET".to_string(),
+        };
+        let mut ctx = format!("line {}", line(op.span));
+        for l in op.loops.iter() {
+            ctx.push_str(&format!(", loop@{} {}/{}", line(l.repeat_span), l.iteration, l.count));
+        }
+        s.push_str(&format!("{i:>6}  {what:<28} ; {ctx}\n"));
+    }
+    match &ir.end {
+        End::Stop { span } => s.push_str(&format!("end: END at line {}\n", line(*span))),
+        End::FellOff => s.push_str("end: past the last statement\n"),
+        End::Cycle { to, jump } => {
+            s.push_str(&format!("cycle: repeat from op {to} forever (JUMP at line {})\n", line(*jump)))
+        }
+    }
+    s
+}

@@ -1,0 +1,63 @@
+//! AST to linear IR: check the program's structure, then run its control
+//! flow. Entry: [`lower`].
+
+pub mod ir;
+mod run;
+mod structure;
+
+use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::syntax::ast::{Program, StmtKind};
+use ir::{End, Ir};
+
+pub const DEFAULT_MAX_OPS: usize = 1_000_000;
+
+pub fn lower(program: &Program, max_ops: usize) -> (Option<Ir>, Diagnostics) {
+    let mut diags = Diagnostics::default();
+    let s = structure::analyse(program, &mut diags);
+    if diags.has_errors() {
+        return (None, diags);
+    }
+    let Some(run) = run::run(program, &s, max_ops, &mut diags) else {
+        return (None, diags);
+    };
+    if run.ir.end == End::FellOff {
+        let mut d = Diagnostic::warning(codes::MISSING_END, "the program runs past its last statement without reaching END");
+        if let Some(last) = program.stmts.last() {
+            d = d.with_label(last.span, "the program stops after this statement").with_help("add `END` as the last statement");
+        }
+        diags.push(d);
+    }
+    unreachable(program, &run.visited, &mut diags);
+    (Some(run.ir), diags)
+}
+
+/// One warning per run of consecutive statements that never ran. A last
+/// END is exempt: ending the file with END is good form even in a program
+/// that cycles forever.
+fn unreachable(program: &Program, visited: &[bool], diags: &mut Diagnostics) {
+    let n = program.stmts.len();
+    let exempt = |i: usize| i + 1 == n && program.stmts[i].kind == StmtKind::End;
+    let mut i = 0;
+    while i < n {
+        if visited[i] || exempt(i) {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < n && !visited[i] && !exempt(i) {
+            i += 1;
+        }
+        let (first, last) = (&program.stmts[start], &program.stmts[i - 1]);
+        let count = i - start;
+        let msg = if count == 1 {
+            format!("this {} statement never runs", first.kind.keyword())
+        } else {
+            format!("these {count} statements never run")
+        };
+        diags.push(
+            Diagnostic::warning(codes::UNREACHABLE, msg)
+                .with_label(first.span.to(last.span), "never reached by any path through the program")
+                .with_help("remove them, or label the first one and JUMP to it"),
+        );
+    }
+}

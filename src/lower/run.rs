@@ -1,0 +1,175 @@
+//! Runs the control flow of a structurally valid program, producing the
+//! linear IR. The program has no conditions, so its run is deterministic:
+//! a control state (statement, loop counters) seen twice at a JUMP means
+//! the program cycles forever from there, which is detected exactly, not
+//! guessed from a step cap.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use super::ir::{End, Ir, LoopIter, Op, OpKind, Pose, PoseId, StmtId};
+use super::structure::Structure;
+use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::syntax::ast::{Program, StmtKind};
+
+/// Control statements may run this many times the op limit before the run
+/// is stopped: loops that do nothing must still end in bounded time.
+const CONTROL_FACTOR: u64 = 16;
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+struct Frame {
+    repeat: usize,
+    iteration: u32,
+}
+
+pub struct Run {
+    pub ir: Ir,
+    /// Which statements ran at least once.
+    pub visited: Vec<bool>,
+}
+
+pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnostics) -> Option<Run> {
+    let stmts = &program.stmts;
+    let mut pose_of = vec![None; stmts.len()];
+    let mut poses = Vec::new();
+    for (i, stmt) in stmts.iter().enumerate() {
+        if let StmtKind::Move(expr) = &stmt.kind {
+            pose_of[i] = Some(PoseId(poses.len() as u32));
+            poses.push(Pose { stmt: StmtId(i as u32), span: stmt.span, expr: expr.clone() });
+        }
+    }
+    let count_of = |r: usize| match stmts[r].kind {
+        StmtKind::Repeat(c) => c.value,
+        _ => 0,
+    };
+    let mut ops: Vec<Op> = Vec::new();
+    let mut visited = vec![false; stmts.len()];
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut ctx: Option<Arc<[LoopIter]>> = None;
+    let mut seen: HashMap<(usize, Vec<Frame>), usize> = HashMap::new();
+    let mut ops_in = vec![0u64; stmts.len()];
+    let mut control: u64 = 0;
+    let control_limit = (max_ops as u64).saturating_mul(CONTROL_FACTOR).max(1 << 16);
+    let mut pc = 0;
+    let end = loop {
+        let Some(stmt) = stmts.get(pc) else { break End::FellOff };
+        visited[pc] = true;
+        let kind = match &stmt.kind {
+            StmtKind::Move(_) => Some(OpKind::Move(pose_of[pc].expect("every MOVE has a pose"))),
+            StmtKind::Open => Some(OpKind::Open),
+            StmtKind::Close(c) => Some(OpKind::Close(c.value)),
+            StmtKind::Reset => Some(OpKind::Reset),
+            _ => None,
+        };
+        if let Some(kind) = kind {
+            if ops.len() >= max_ops {
+                diags.push(too_long(program, &stack, &ops_in, max_ops, "operations", stmt.span));
+                return None;
+            }
+            let loops = ctx
+                .get_or_insert_with(|| {
+                    stack
+                        .iter()
+                        .map(|f| LoopIter {
+                            repeat: StmtId(f.repeat as u32),
+                            repeat_span: stmts[f.repeat].span,
+                            iteration: f.iteration,
+                            count: count_of(f.repeat),
+                        })
+                        .collect()
+                })
+                .clone();
+            for f in &stack {
+                ops_in[f.repeat] += 1;
+            }
+            ops.push(Op { kind, stmt: StmtId(pc as u32), span: stmt.span, loops });
+            pc += 1;
+            continue;
+        }
+        control += 1;
+        if control > control_limit {
+            diags.push(too_long(program, &stack, &ops_in, control_limit as usize, "control statements", stmt.span));
+            return None;
+        }
+        match &stmt.kind {
+            StmtKind::End => break End::Stop { span: stmt.span },
+            StmtKind::Repeat(c) => {
+                let again = s.partner[pc].expect("structure checked");
+                if c.value == 0 {
+                    pc = again + 1;
+                } else {
+                    stack.push(Frame { repeat: pc, iteration: 1 });
+                    ctx = None;
+                    pc += 1;
+                }
+            }
+            StmtKind::Again => {
+                let repeat = s.partner[pc].expect("structure checked");
+                let top = stack.last_mut().filter(|f| f.repeat == repeat).expect("a body is only entered through its REPEAT");
+                ctx = None;
+                if top.iteration < count_of(repeat) {
+                    top.iteration += 1;
+                    pc = repeat + 1;
+                } else {
+                    stack.pop();
+                    pc += 1;
+                }
+            }
+            StmtKind::Jump(_) => {
+                let t = s.target[pc].expect("structure checked");
+                while stack.last().is_some_and(|f| !s.body_contains(f.repeat, t)) {
+                    stack.pop();
+                    ctx = None;
+                }
+                match seen.get(&(t, stack.clone())) {
+                    Some(&k) if k == ops.len() => {
+                        diags.push(
+                            Diagnostic::error(codes::EMPTY_CYCLE, "this JUMP makes an endless cycle in which the arm never moves")
+                                .with_label(stmt.span, "jumps back here forever")
+                                .with_label(stmts[t].span, "and from here to the JUMP nothing moves the arm or gripper")
+                                .with_help("put a MOVE, OPEN, CLOSE or RESET in the cycle, or end it with END"),
+                        );
+                        return None;
+                    }
+                    Some(&k) => break End::Cycle { to: k, jump: stmt.span },
+                    None => {
+                        seen.insert((t, stack.clone()), ops.len());
+                    }
+                }
+                pc = t;
+            }
+            _ => unreachable!("actions handled above"),
+        }
+    };
+    Some(Run { ir: Ir { ops, poses, end }, visited })
+}
+
+fn too_long(
+    program: &Program,
+    stack: &[Frame],
+    ops_in: &[u64],
+    limit: usize,
+    what: &str,
+    at: crate::span::Span,
+) -> Diagnostic {
+    let mut d = Diagnostic::error(codes::TOO_LONG, format!("the program unrolls to more than {limit} {what}"))
+        .with_label(at, "the limit was reached here");
+    // The loops responsible: those open now, then those that produced most.
+    let mut blame: Vec<usize> = stack.iter().rev().map(|f| f.repeat).collect();
+    let mut others: Vec<usize> = (0..ops_in.len()).filter(|r| ops_in[*r] > 0 && !blame.contains(r)).collect();
+    others.sort_by_key(|r| std::cmp::Reverse(ops_in[*r]));
+    blame.extend(others);
+    for r in blame.into_iter().take(4) {
+        let count = match program.stmts[r].kind {
+            StmtKind::Repeat(c) => c.value,
+            _ => 0,
+        };
+        let open = stack.iter().find(|f| f.repeat == r);
+        let msg = match open {
+            Some(f) => format!("repeats {count} times; at iteration {} when the limit was reached", f.iteration),
+            None => format!("repeats {count} times; produced {} operations", ops_in[r]),
+        };
+        d = d.with_label(program.stmts[r].span, msg);
+    }
+    d.with_help(format!("lower the repeat counts, or raise the limit with `--max-ops` (now {limit})"))
+}

@@ -1,0 +1,193 @@
+//! The static shape of a program: statement numbers, labels, which AGAIN
+//! closes which REPEAT, and where every JUMP goes. All of it is checked
+//! here, so that running the program (in `run`) cannot go wrong.
+
+use std::collections::HashMap;
+
+use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::suggest::did_you_mean;
+use crate::syntax::ast::{Program, StmtKind, Target};
+
+pub struct Structure {
+    /// For a REPEAT, its AGAIN; for an AGAIN, its REPEAT.
+    pub partner: Vec<Option<usize>>,
+    /// For a JUMP, the statement it goes to.
+    pub target: Vec<Option<usize>>,
+    /// The REPEATs whose bodies contain each statement, outermost first.
+    /// A body runs from the statement after REPEAT to its AGAIN inclusive.
+    pub enclosing: Vec<Vec<usize>>,
+}
+
+impl Structure {
+    /// Does the body of the REPEAT at `repeat` contain statement `i`?
+    pub fn body_contains(&self, repeat: usize, i: usize) -> bool {
+        self.partner[repeat].is_some_and(|again| repeat < i && i <= again)
+    }
+}
+
+pub fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
+    let n = program.stmts.len();
+    let numbers = numbering(program, diags);
+    let labels = labels(program, diags);
+    let (partner, enclosing) = loops(program, diags);
+    let mut s = Structure {
+        partner,
+        target: vec![None; n],
+        enclosing,
+    };
+    for (i, stmt) in program.stmts.iter().enumerate() {
+        let StmtKind::Jump(target) = &stmt.kind else { continue };
+        let found = match target {
+            Target::Number(c) => numbers.iter().position(|&no| no == c.value).or_else(|| {
+                diags.push(unknown_line(program, &numbers, c.value, target));
+                None
+            }),
+            Target::Label(name) => labels.get(name.key.as_str()).copied().or_else(|| {
+                let help = did_you_mean(&name.text, labels.keys().copied())
+                    .unwrap_or_else(|| "put `NAME:` before the statement to jump to".to_string());
+                diags.push(
+                    Diagnostic::error(codes::UNKNOWN_LABEL, format!("JUMP to `{}`, but no statement has that label", name.text))
+                        .with_label(name.span, "no such label")
+                        .with_help(help),
+                );
+                None
+            }),
+        };
+        let Some(t) = found else { continue };
+        // Entering a body other than through its REPEAT would leave the
+        // loop's count undefined, so it is refused.
+        if let Some(&repeat) = s.enclosing[t].iter().find(|r| !s.enclosing[i].contains(r)) {
+            diags.push(
+                Diagnostic::error(codes::JUMP_INTO_LOOP, "JUMP into the body of a REPEAT from outside it")
+                    .with_label(target.span(), "this jumps into the loop")
+                    .with_label(program.stmts[repeat].span, "the loop starts here")
+                    .with_label(program.stmts[t].span, "the target is inside its body")
+                    .with_help("jump to the REPEAT statement itself to run the loop from its start"),
+            );
+        }
+        s.target[i] = Some(t);
+    }
+    s
+}
+
+/// Each statement's number: as written, or 1, 2, 3… when none is written.
+fn numbering(program: &Program, diags: &mut Diagnostics) -> Vec<u32> {
+    let stmts = &program.stmts;
+    let Some(first) = stmts.first() else { return Vec::new() };
+    let numbered = first.number.is_some();
+    let odd: Vec<_> = stmts.iter().filter(|s| s.number.is_some() != numbered).collect();
+    if let Some(o) = odd.first() {
+        let (msg, here, there) = if numbered {
+            ("this statement has no number, but the first one does", "no number", "numbered")
+        } else {
+            ("this statement is numbered, but the first one is not", "numbered", "not numbered")
+        };
+        let mut d = Diagnostic::error(codes::MIXED_NUMBERING, msg)
+            .with_label(o.number.map_or(o.span, |n| n.span), here)
+            .with_label(first.number.map_or(first.span, |n| n.span), format!("the first statement is {there}"))
+            .with_help("number every statement or none");
+        if odd.len() > 1 {
+            d = d.with_note(format!("{} statements in all are {here}", odd.len()));
+        }
+        diags.push(d);
+    }
+    let mut prev = None;
+    for s in stmts {
+        let Some(no) = s.number else { continue };
+        if let Some(p) = prev.filter(|p: &crate::syntax::ast::Count| no.value <= p.value) {
+            let msg = if no.value == p.value {
+                format!("statement number {} is used twice", no.value)
+            } else {
+                format!("statement number {} comes after {}: numbers must increase", no.value, p.value)
+            };
+            diags.push(
+                Diagnostic::error(codes::NUMBER_ORDER, msg)
+                    .with_label(no.span, "not greater than the number before it")
+                    .with_label(p.span, "the previous number")
+                    .with_help(format!("use a number greater than {}", p.value)),
+            );
+        }
+        prev = Some(no);
+    }
+    if numbered {
+        stmts.iter().map(|s| s.number.map_or(0, |n| n.value)).collect()
+    } else {
+        (1..=stmts.len() as u32).collect()
+    }
+}
+
+fn labels<'p>(program: &'p Program, diags: &mut Diagnostics) -> HashMap<&'p str, usize> {
+    let mut map: HashMap<&str, usize> = HashMap::new();
+    let mut first_span = HashMap::new();
+    for (i, s) in program.stmts.iter().enumerate() {
+        for l in &s.labels {
+            if let Some(prev) = first_span.get(l.key.as_str()) {
+                diags.push(
+                    Diagnostic::error(codes::DUPLICATE_LABEL, format!("label `{}` is defined twice", l.text))
+                        .with_label(l.span, "defined again here")
+                        .with_label(*prev, "first defined here")
+                        .with_help("labels ignore case: give each a different name"),
+                );
+            } else {
+                first_span.insert(l.key.as_str(), l.span);
+                map.insert(l.key.as_str(), i);
+            }
+        }
+    }
+    map
+}
+
+type Loops = (Vec<Option<usize>>, Vec<Vec<usize>>);
+
+fn loops(program: &Program, diags: &mut Diagnostics) -> Loops {
+    let n = program.stmts.len();
+    let mut partner = vec![None; n];
+    let mut enclosing = vec![Vec::new(); n];
+    let mut open: Vec<usize> = Vec::new();
+    for (i, s) in program.stmts.iter().enumerate() {
+        enclosing[i] = open.clone();
+        match s.kind {
+            StmtKind::Repeat(_) => open.push(i),
+            StmtKind::Again => match open.pop() {
+                Some(r) => {
+                    partner[r] = Some(i);
+                    partner[i] = Some(r);
+                }
+                None => diags.push(
+                    Diagnostic::error(codes::AGAIN_WITHOUT_REPEAT, "AGAIN without a REPEAT to close")
+                        .with_label(s.span, "no open REPEAT before this")
+                        .with_help("remove this AGAIN, or put `REPEAT n` before the statements to repeat"),
+                ),
+            },
+            _ => {}
+        }
+    }
+    for r in open {
+        diags.push(
+            Diagnostic::error(codes::REPEAT_WITHOUT_AGAIN, "REPEAT without a matching AGAIN")
+                .with_label(program.stmts[r].span, "this loop is never closed")
+                .with_help("put AGAIN after the last statement to repeat"),
+        );
+    }
+    // A statement inside an unclosed loop is in no body at all.
+    for e in &mut enclosing {
+        e.retain(|r| partner[*r].is_some());
+    }
+    (partner, enclosing)
+}
+
+fn unknown_line(program: &Program, numbers: &[u32], wanted: u32, target: &Target) -> Diagnostic {
+    let below = numbers.iter().filter(|&&n| n < wanted).max();
+    let above = numbers.iter().filter(|&&n| n > wanted).min();
+    let help = match (below, above) {
+        (Some(b), Some(a)) => format!("the nearest statements are numbered {b} and {a}"),
+        (Some(b), None) => format!("the last statement is numbered {b}"),
+        (None, Some(a)) => format!("the first statement is numbered {a}"),
+        (None, None) => "the program has no statements".to_string(),
+    };
+    let numbered = program.stmts.first().is_some_and(|s| s.number.is_some());
+    let what = if numbered { "numbered" } else { "number (counting from 1)" };
+    Diagnostic::error(codes::UNKNOWN_LINE, format!("JUMP to statement {wanted}, but no statement has that {what}"))
+        .with_label(target.span(), "no such statement")
+        .with_help(help)
+}

@@ -1,0 +1,126 @@
+//! The edge where diagnostics become text: ariadne for people, JSON lines
+//! for editors and CI. Nothing else in the crate formats a diagnostic.
+
+use std::io::{self, Write};
+
+use ariadne::{CharSet, Color, Config, IndexType, Label, Report, ReportKind};
+use serde_json::json;
+
+use crate::diag::{Diagnostic, Severity};
+use crate::source::{SourceMap, floor_char_boundary};
+use crate::span::Span;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Human { color: bool, ascii: bool },
+    Json,
+}
+
+pub fn render(out: &mut dyn Write, map: &SourceMap, diags: &[Diagnostic], format: Format) -> io::Result<()> {
+    for d in diags {
+        match format {
+            Format::Human { color, ascii } => human(out, map, d, color, ascii)?,
+            Format::Json => writeln!(out, "{}", to_json(map, d))?,
+        }
+    }
+    Ok(())
+}
+
+/// Clamps a span into its file and onto character boundaries, so that no
+/// span, however it was computed, can make the renderer panic.
+fn clamp(map: &SourceMap, span: Span) -> Span {
+    let text = &map.get(span.file).text;
+    let start = floor_char_boundary(text, (span.start as usize).min(text.len()));
+    let end = floor_char_boundary(text, (span.end as usize).min(text.len())).max(start);
+    Span::new(span.file, start..end)
+}
+
+fn human(out: &mut dyn Write, map: &SourceMap, d: &Diagnostic, color: bool, ascii: bool) -> io::Result<()> {
+    let (kind, tint) = match d.severity {
+        Severity::Error => (ReportKind::Error, Color::Red),
+        Severity::Warning => (ReportKind::Warning, Color::Yellow),
+    };
+    let Some(primary) = d.primary_span() else {
+        writeln!(out, "[{}] {}: {}", d.code, kind, d.message)?;
+        for note in &d.notes {
+            writeln!(out, "    Note: {note}")?;
+        }
+        if let Some(help) = &d.help {
+            writeln!(out, "    Help: {help}")?;
+        }
+        return Ok(());
+    };
+    let name = |s: Span| map.get(s.file).name.clone();
+    let primary = clamp(map, primary);
+    let config = Config::default()
+        .with_index_type(IndexType::Byte)
+        .with_color(color)
+        .with_char_set(if ascii { CharSet::Ascii } else { CharSet::Unicode });
+    let mut report = Report::build(kind, (name(primary), primary.range()))
+        .with_config(config)
+        .with_code(d.code)
+        .with_message(&d.message);
+    for (i, label) in d.labels.iter().enumerate() {
+        let span = clamp(map, label.span);
+        let mut l = Label::new((name(span), span.range()))
+            .with_message(&label.message)
+            .with_order(i as i32);
+        if i == 0 {
+            l = l.with_color(tint).with_priority(1);
+        } else {
+            l = l.with_color(Color::Blue);
+        }
+        report.add_label(l);
+    }
+    for note in &d.notes {
+        report.add_note(note);
+    }
+    if let Some(help) = &d.help {
+        report.add_help(help);
+    }
+    let cache = ariadne::sources(map.files().map(|(_, f)| (f.name.clone(), f.text.clone())));
+    let mut buf = Vec::new();
+    report.finish().write(cache, &mut buf)?;
+    // ariadne pads some lines with spaces; trailing blanks only make
+    // expected-output files fragile.
+    let text = String::from_utf8_lossy(&buf);
+    for line in text.lines() {
+        writeln!(out, "{}", line.trim_end())?;
+    }
+    Ok(())
+}
+
+fn location(map: &SourceMap, span: Span) -> serde_json::Value {
+    let span = clamp(map, span);
+    let (line, column) = map.line_col(span.file, span.start as usize);
+    json!({
+        "file": map.get(span.file).name,
+        "line": line,
+        "column": column,
+        "span": { "start": span.start, "end": span.end },
+    })
+}
+
+pub fn to_json(map: &SourceMap, d: &Diagnostic) -> serde_json::Value {
+    let mut v = json!({
+        "code": d.code,
+        "severity": match d.severity { Severity::Error => "error", Severity::Warning => "warning" },
+        "message": d.message,
+        "file": null, "line": null, "column": null, "span": null,
+        "labels": d.labels.iter().enumerate().map(|(i, l)| {
+            let mut loc = location(map, l.span);
+            loc["message"] = json!(l.message);
+            loc["primary"] = json!(i == 0);
+            loc
+        }).collect::<Vec<_>>(),
+        "notes": d.notes,
+        "help": d.help,
+    });
+    if let Some(span) = d.primary_span() {
+        let loc = location(map, span);
+        for key in ["file", "line", "column", "span"] {
+            v[key] = loc[key].clone();
+        }
+    }
+    v
+}

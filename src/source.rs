@@ -1,0 +1,84 @@
+//! The files of one run: read once, checked for UTF-8, addressed by [`FileId`].
+
+use crate::diag::{Diagnostic, codes};
+use crate::span::{FileId, Span};
+
+pub struct SourceFile {
+    /// The path as the user gave it: shown in diagnostics.
+    pub name: String,
+    /// The text. For a file that is not UTF-8, the valid prefix with the
+    /// rest replaced, so that diagnostics can still show where it broke.
+    pub text: String,
+}
+
+#[derive(Default)]
+pub struct SourceMap {
+    files: Vec<SourceFile>,
+}
+
+impl SourceMap {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a file from its bytes. Bytes that are not UTF-8 give an error
+    /// naming the byte offset of the first bad byte; the file is still added
+    /// (lossily) so the error can point into it.
+    pub fn add(&mut self, name: impl Into<String>, bytes: Vec<u8>) -> (FileId, Option<Diagnostic>) {
+        let id = FileId(self.files.len() as u32);
+        let name = name.into();
+        let (text, diag) = match String::from_utf8(bytes) {
+            Ok(text) => (text, None),
+            Err(err) => {
+                let at = err.utf8_error().valid_up_to();
+                let bad = err.as_bytes()[at];
+                let text = String::from_utf8_lossy(err.as_bytes()).into_owned();
+                let span = Span::new(id, at..at + char_len_at(&text, at));
+                let diag = Diagnostic::error(
+                    codes::NOT_UTF8,
+                    format!("`{name}` is not UTF-8: byte 0x{bad:02X} at offset {at} is not valid"),
+                )
+                .with_label(span, "the first invalid byte is here")
+                .with_help("save the file as UTF-8 text (plain ASCII is fine)");
+                (text, Some(diag))
+            }
+        };
+        self.files.push(SourceFile { name, text });
+        (id, diag)
+    }
+
+    pub fn get(&self, id: FileId) -> &SourceFile {
+        &self.files[id.0 as usize]
+    }
+
+    pub fn files(&self) -> impl Iterator<Item = (FileId, &SourceFile)> {
+        self.files.iter().enumerate().map(|(i, f)| (FileId(i as u32), f))
+    }
+
+    /// The text a span covers (empty if it falls outside the file).
+    pub fn slice(&self, span: Span) -> &str {
+        self.get(span.file).text.get(span.range()).unwrap_or("")
+    }
+
+    /// 1-based line and column (in characters) of a byte offset.
+    pub fn line_col(&self, file: FileId, offset: usize) -> (usize, usize) {
+        let text = &self.get(file).text;
+        let offset = floor_char_boundary(text, offset.min(text.len()));
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let col = before[line_start..].chars().count() + 1;
+        (line, col)
+    }
+}
+
+fn char_len_at(text: &str, at: usize) -> usize {
+    text.get(at..).and_then(|s| s.chars().next()).map_or(0, char::len_utf8)
+}
+
+pub fn floor_char_boundary(text: &str, mut at: usize) -> usize {
+    while at > 0 && !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    at
+}

@@ -1,0 +1,445 @@
+//! The world file: named homogeneous transforms (the paper's world mode),
+//! in TOML. Entry: [`load`]. Every problem is a diagnostic pointing into
+//! the file; all of them are collected in one pass.
+
+mod value;
+
+use std::collections::HashMap;
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::source::SourceMap;
+use crate::span::{FileId, Span};
+use crate::suggest::did_you_mean;
+use crate::syntax::token::is_keyword;
+use value::span;
+
+/// How far n, o, a may be from orthonormal: a hand-typed 0.7071 is fine,
+/// a wrong sign or a swapped component is not.
+pub const ORTHONORMAL_TOL: f64 = 1e-3;
+
+const TOP_KEYS: &[&str] = &["robot", "frames"];
+const FRAME_KEYS: &[&str] = &["position", "rpy", "n", "o", "a", "p", "translate", "identity", "define"];
+/// The forms a frame can take, each with its keys.
+const FORMS: &[(&str, &[&str])] = &[
+    ("position + rpy", &["position", "rpy"]),
+    ("n, o, a, p", &["n", "o", "a", "p"]),
+    ("translate", &["translate"]),
+    ("identity", &["identity"]),
+    ("define", &["define"]),
+];
+
+#[derive(Clone, Debug)]
+pub struct Frame {
+    /// As written in the file.
+    pub name: String,
+    /// Case-folded, for lookup.
+    pub key: String,
+    /// The name in the file (the table header).
+    pub span: Span,
+    pub transform: Isometry3<f64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct World {
+    pub file: FileId,
+    pub robot: Option<(String, Span)>,
+    /// In file order.
+    pub frames: Vec<Frame>,
+    index: HashMap<String, usize>,
+}
+
+impl World {
+    pub fn get(&self, key: &str) -> Option<&Frame> {
+        self.index.get(&key.to_ascii_lowercase()).map(|&i| &self.frames[i])
+    }
+
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.frames.iter().map(|f| f.name.as_str())
+    }
+}
+
+/// A frame before defines are resolved.
+enum Form {
+    Direct(Isometry3<f64>),
+    /// The names composed, each with its span, and the whole value's span.
+    Define(Vec<(String, Span)>, Span),
+}
+
+struct Pending {
+    name: String,
+    key: String,
+    span: Span,
+    form: Option<Form>,
+}
+
+pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
+    let mut diags = Diagnostics::default();
+    let text = &map.get(file).text;
+    let (root, errors) = DeTable::parse_recoverable(text);
+    if !errors.is_empty() {
+        for e in errors {
+            let at = e.span().unwrap_or(0..0);
+            diags.push(
+                Diagnostic::error(codes::TOML_SYNTAX, format!("the world file is not valid TOML: {}", e.message().trim()))
+                    .with_label(span(file, at), "here"),
+            );
+        }
+        return (None, diags);
+    }
+    let mut robot = None;
+    let mut pending = Vec::new();
+    for (k, v) in root.get_ref().iter() {
+        match k.get_ref().as_ref() {
+            "robot" => match value::string(file, v, "robot") {
+                Ok(s) => robot = Some((s.to_string(), span(file, v.span()))),
+                Err(d) => diags.push(d),
+            },
+            "frames" => match value::table(file, v, "frames") {
+                Ok(t) => pending = frames(file, t, &mut diags),
+                Err(d) => diags.push(d),
+            },
+            other => diags.push(unknown_key(file, k, other, TOP_KEYS, "top level")),
+        }
+    }
+    let frames = resolve_defines(pending, &mut diags);
+    if diags.has_errors() {
+        return (None, diags);
+    }
+    let index = frames.iter().enumerate().map(|(i, f)| (f.key.clone(), i)).collect();
+    (Some(World { file, robot, frames, index }), diags)
+}
+
+fn unknown_key(file: FileId, k: &Spanned<toml::de::DeString<'_>>, name: &str, allowed: &[&str], place: &str) -> Diagnostic {
+    let help = did_you_mean(name, allowed.iter().copied())
+        .unwrap_or_else(|| format!("the keys allowed here are {}", crate::syntax::parse::one_of(allowed.iter().map(|a| format!("`{a}`")).collect())));
+    Diagnostic::error(codes::UNKNOWN_KEY, format!("unknown key `{name}` at the {place} of the world file"))
+        .with_label(span(file, k.span()), "not a key of the world file here")
+        .with_help(help)
+}
+
+fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pending> {
+    let mut out: Vec<Pending> = Vec::new();
+    let mut seen: HashMap<String, Span> = HashMap::new();
+    for (k, v) in table.iter() {
+        let name = k.get_ref().to_string();
+        let name_span = span(file, k.span());
+        let key = name.to_ascii_lowercase();
+        let valid = !name.is_empty()
+            && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !valid || is_keyword(&name) {
+            let why = if valid { "it is a keyword of the task language" } else { "a name is letters, digits and `_`, starting with a letter or `_`" };
+            diags.push(
+                Diagnostic::error(codes::BAD_FRAME_NAME, format!("frame name `{name}` cannot be used in a program"))
+                    .with_label(name_span, why)
+                    .with_help("rename the frame"),
+            );
+            continue;
+        }
+        if let Some(first) = seen.get(&key) {
+            diags.push(
+                Diagnostic::error(codes::DUPLICATE_FRAME, format!("frame `{name}` is defined twice (names ignore case)"))
+                    .with_label(name_span, "defined again here")
+                    .with_label(*first, "first defined here")
+                    .with_help("remove one of them or rename it"),
+            );
+            continue;
+        }
+        seen.insert(key.clone(), name_span);
+        let form = match value::table(file, v, &format!("frames.{name}")) {
+            Ok(t) => form(file, &name, name_span, t, diags),
+            Err(d) => {
+                diags.push(d);
+                None
+            }
+        };
+        out.push(Pending { name, key, span: name_span, form });
+    }
+    out
+}
+
+fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut Diagnostics) -> Option<Form> {
+    let mut ok = true;
+    for (k, _) in t.iter() {
+        if !FRAME_KEYS.contains(&k.get_ref().as_ref()) {
+            diags.push(unknown_key(file, k, k.get_ref(), FRAME_KEYS, &format!("frame `{name}`")));
+            ok = false;
+        }
+    }
+    let get = |key: &str| t.iter().find(|(k, _)| k.get_ref() == key);
+    let present: Vec<(&str, &[&str])> =
+        FORMS.iter().copied().filter(|(_, keys)| keys.iter().any(|k| get(k).is_some())).collect();
+    match present.len() {
+        0 if ok => {
+            diags.push(
+                Diagnostic::error(codes::NO_FORM, format!("frame `{name}` has no transform"))
+                    .with_label(name_span, "this frame gives no form")
+                    .with_help("give one of: `position` + `rpy`, `n` `o` `a` `p`, `translate`, `identity = true`, `define`"),
+            );
+            return None;
+        }
+        0 => return None,
+        1 => {}
+        _ => {
+            let mut d = Diagnostic::error(
+                codes::TWO_FORMS,
+                format!("frame `{name}` is given in {} forms: {}", present.len(), present.iter().map(|p| p.0).collect::<Vec<_>>().join(" and ")),
+            )
+            .with_label(name_span, "a frame takes exactly one form");
+            for (form, keys) in &present {
+                let (k, _) = keys.iter().find_map(|k| get(k)).expect("present");
+                d = d.with_label(span(file, k.span()), format!("{form} here"));
+            }
+            diags.push(d.with_help("keep one form and remove the others"));
+            return None;
+        }
+    }
+    let (form_name, keys) = present[0];
+    let missing: Vec<&str> = keys.iter().copied().filter(|k| get(k).is_none()).collect();
+    if !missing.is_empty() {
+        let help = if form_name == "position + rpy" && missing == ["rpy"] {
+            "add `rpy = [0, 0, 0]`, or write `translate` for a pure translation".to_string()
+        } else {
+            format!("add {}", missing.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "))
+        };
+        diags.push(
+            Diagnostic::error(codes::INCOMPLETE_FORM, format!("frame `{name}` uses the {form_name} form but lacks {}", missing.join(", ")))
+                .with_label(name_span, format!("missing {}", missing.join(", ")))
+                .with_help(help),
+        );
+        return None;
+    }
+    let result = (|| -> Result<Form, Diagnostic> {
+        let v = |k: &str| get(k).expect("checked present").1;
+        Ok(match form_name {
+            "position + rpy" => {
+                let p = value::vec3(file, v("position"), "position", "[x, y, z] in mm")?;
+                let r = value::vec3(file, v("rpy"), "rpy", "[roll, pitch, yaw] in degrees")?;
+                let rot = Rotation3::from_euler_angles(r[0].to_radians(), r[1].to_radians(), r[2].to_radians());
+                Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot.into()))
+            }
+            "n, o, a, p" => {
+                let vecs: Vec<[f64; 3]> = ["n", "o", "a", "p"]
+                    .iter()
+                    .map(|k| value::vec3(file, v(k), k, "[x, y, z]"))
+                    .collect::<Result<_, _>>()?;
+                let spans: Vec<Span> = ["n", "o", "a"].iter().map(|k| span(file, v(k).span())).collect();
+                let rot = noa(name, name_span, &vecs, &spans)?;
+                let p = vecs[3];
+                Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot))
+            }
+            "translate" => {
+                let p = value::vec3(file, v("translate"), "translate", "[x, y, z] in mm")?;
+                Form::Direct(Isometry3::translation(p[0], p[1], p[2]))
+            }
+            "identity" => {
+                if !value::boolean(file, v("identity"), "identity")? {
+                    return Err(Diagnostic::error(codes::BAD_VALUE, "`identity = false` gives no transform")
+                        .with_label(span(file, v("identity").span()), "only `identity = true` is meaningful")
+                        .with_help("write `identity = true`, or give the frame another form"));
+                }
+                Form::Direct(Isometry3::identity())
+            }
+            _ => define(file, map_text_of(v("define")), v("define"))?,
+        })
+    })();
+    result.map_err(|d| diags.push(d)).ok()
+}
+
+fn map_text_of<'a>(v: &'a Spanned<DeValue<'_>>) -> Option<&'a str> {
+    match v.get_ref() {
+        DeValue::String(s) => Some(s),
+        _ => None,
+    }
+}
+
+fn define(file: FileId, text: Option<&str>, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
+    let whole = span(file, v.span());
+    let text = text.ok_or_else(|| {
+        Diagnostic::error(codes::BAD_VALUE, format!("`define` must be a string of frame names, found {}", value::kind(v.get_ref())))
+            .with_label(whole, "expected a string such as \"pin1 grasp\"")
+    })?;
+    // Names get their own spans when the string is written plainly in
+    // quotes, so an unknown name is underlined by itself.
+    let inner_start = whole.start as usize + 1;
+    let plain = whole.end as usize - whole.start as usize == text.len() + 2;
+    let mut names = Vec::new();
+    let mut offset = 0;
+    for word in text.split_whitespace() {
+        let at = text[offset..].find(word).map_or(0, |i| i + offset);
+        offset = at + word.len();
+        let s = if plain { Span::new(file, inner_start + at..inner_start + at + word.len()) } else { whole };
+        names.push((word.to_string(), s));
+    }
+    if names.is_empty() {
+        return Err(Diagnostic::error(codes::BAD_VALUE, "`define` names no frame")
+            .with_label(whole, "empty")
+            .with_help("write the frames to compose, left to right: define = \"table pin1\""));
+    }
+    Ok(Form::Define(names, whole))
+}
+
+/// Checks n, o, a and returns the nearest rotation.
+fn noa(name: &str, name_span: Span, v: &[[f64; 3]], spans: &[Span]) -> Result<UnitQuaternion<f64>, Diagnostic> {
+    let [n, o, a] = [0, 1, 2].map(|i| Vector3::from(v[i]));
+    let labels = ["n", "o", "a"];
+    let mut worst: (f64, String, Vec<usize>) = (0.0, String::new(), vec![]);
+    for (i, x) in [n, o, a].iter().enumerate() {
+        let dev = (x.norm() - 1.0).abs();
+        if dev > worst.0 {
+            worst = (dev, format!("|{}| = {:.4}, not 1", labels[i], x.norm()), vec![i]);
+        }
+    }
+    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+        let d = [n, o, a][i].dot(&[n, o, a][j]);
+        let angle = d.clamp(-1.0, 1.0).acos().to_degrees();
+        if d.abs() > worst.0 {
+            worst = (
+                d.abs(),
+                format!("{} · {} = {d:.4}, not 0: they are {angle:.2}° apart, not 90°", labels[i], labels[j]),
+                vec![i, j],
+            );
+        }
+    }
+    if worst.0 > ORTHONORMAL_TOL {
+        let mut d = Diagnostic::error(codes::NOT_ORTHONORMAL, format!("frame `{name}`: n, o, a are not orthonormal: {}", worst.1))
+            .with_label(name_span, "in this frame")
+            .with_note(format!("each must be a unit vector at right angles to the others (tolerance {ORTHONORMAL_TOL})"));
+        for i in worst.2 {
+            d = d.with_label(spans[i], format!("`{}` is here", labels[i]));
+        }
+        return Err(d);
+    }
+    let handed = n.cross(&o).dot(&a);
+    if handed < 0.0 {
+        return Err(Diagnostic::error(codes::LEFT_HANDED, format!("frame `{name}`: n, o, a are left-handed: n × o = -a"))
+            .with_label(spans[2], "`a` points the wrong way")
+            .with_label(name_span, "in this frame")
+            .with_help("negate `a`, or swap `n` and `o`"));
+    }
+    let m = Matrix3::from_columns(&[n, o, a]);
+    Ok(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_eps(&m, 1e-12, 100, Rotation3::identity())))
+}
+
+/// Resolves `define`s in any order, without recursion: repeated passes
+/// until nothing changes; whatever is left waits on a cycle.
+fn resolve_defines(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Frame> {
+    let index: HashMap<String, usize> = pending.iter().enumerate().map(|(i, p)| (p.key.clone(), i)).collect();
+    let mut done: Vec<Option<Isometry3<f64>>> = vec![None; pending.len()];
+    let mut broken = vec![false; pending.len()];
+    for (i, p) in pending.iter().enumerate() {
+        match &p.form {
+            Some(Form::Direct(t)) => done[i] = Some(*t),
+            None => broken[i] = true,
+            Some(Form::Define(names, _)) => {
+                for (n, s) in names {
+                    if !index.contains_key(&n.to_ascii_lowercase()) {
+                        let help = did_you_mean(n, pending.iter().map(|p| p.name.as_str()));
+                        diags.push(
+                            Diagnostic::error(codes::DEFINE_UNKNOWN, format!("frame `{}` is defined from `{n}`, which is not a frame", p.name))
+                                .with_label(*s, "no frame of this name")
+                                .with_label(p.span, "in this define")
+                                .with_help_opt(help),
+                        );
+                        broken[i] = true;
+                    }
+                }
+            }
+        }
+    }
+    let deps = |i: usize| -> Vec<usize> {
+        match &pending[i].form {
+            Some(Form::Define(names, _)) => names.iter().filter_map(|(n, _)| index.get(&n.to_ascii_lowercase()).copied()).collect(),
+            _ => Vec::new(),
+        }
+    };
+    loop {
+        let mut progress = false;
+        for i in 0..pending.len() {
+            if done[i].is_some() || broken[i] {
+                continue;
+            }
+            let ds = deps(i);
+            if ds.iter().any(|&d| broken[d]) {
+                broken[i] = true;
+                progress = true;
+            } else if ds.iter().all(|&d| done[d].is_some()) {
+                done[i] = Some(ds.iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("resolved")));
+                progress = true;
+            }
+        }
+        if !progress {
+            break;
+        }
+    }
+    // What is left lies on or behind a cycle: walk to it and report it once.
+    let mut reported = vec![false; pending.len()];
+    for start in 0..pending.len() {
+        if done[start].is_some() || broken[start] || reported[start] {
+            continue;
+        }
+        let mut path = vec![start];
+        let cycle = loop {
+            let cur = *path.last().expect("non-empty");
+            let next = deps(cur).into_iter().find(|&d| done[d].is_none()).expect("an unresolved define waits on one");
+            if let Some(pos) = path.iter().position(|&p| p == next) {
+                break path[pos..].to_vec();
+            }
+            path.push(next);
+        };
+        for &c in &path {
+            reported[c] = true;
+        }
+        if cycle.iter().any(|&c| broken[c]) {
+            continue;
+        }
+        for &c in &cycle {
+            broken[c] = true;
+        }
+        let names: Vec<&str> = cycle.iter().chain(cycle.first()).map(|&c| pending[c].name.as_str()).collect();
+        let mut d = Diagnostic::error(codes::DEFINE_CYCLE, format!("frames are defined in a cycle: {}", names.join(" -> ")));
+        for &c in &cycle {
+            if let Some(Form::Define(_, s)) = &pending[c].form {
+                d = d.with_label(*s, format!("`{}` is defined from this", pending[c].name));
+            }
+        }
+        diags.push(d.with_help("define one of these frames directly (position + rpy, n o a p, or translate)"));
+    }
+    pending
+        .into_iter()
+        .zip(done)
+        .filter_map(|(p, t)| t.map(|transform| Frame { name: p.name, key: p.key, span: p.span, transform }))
+        .collect()
+}
+
+/// `--emit world`: every frame as position and rotation rows.
+pub fn dump(world: &World) -> String {
+    let mut s = String::new();
+    if let Some((robot, _)) = &world.robot {
+        s.push_str(&format!("robot {robot}\n"));
+    }
+    for f in &world.frames {
+        s.push_str(&format!("frame {}\n{}", f.key, matrix_text(&f.transform)));
+    }
+    s
+}
+
+/// A transform as four rows of the homogeneous matrix, fixed precision,
+/// without negative zeros, so dumps are stable across platforms.
+pub fn matrix_text(t: &Isometry3<f64>) -> String {
+    let m = t.to_homogeneous();
+    let fmt = |x: f64| {
+        let r = format!("{x:.4}");
+        if r.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { "0.0000".to_string() } else { r }
+    };
+    let mut s = String::new();
+    for r in 0..4 {
+        let row: Vec<String> = (0..4).map(|c| format!("{:>10}", fmt(m[(r, c)]))).collect();
+        s.push_str(&format!("  {}\n", row.join(" ")));
+    }
+    s
+}
