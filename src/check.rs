@@ -30,9 +30,14 @@ impl Default for Options {
 }
 
 pub enum WorldInput {
-    File { name: String, bytes: Vec<u8> },
+    File {
+        name: String,
+        bytes: Vec<u8>,
+    },
     /// No world file was found; `looked` says where.
-    Missing { looked: String },
+    Missing {
+        looked: String,
+    },
 }
 
 pub struct Outcome {
@@ -113,9 +118,12 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         WorldInput::Missing { looked } => {
             if let Some(first) = program.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_))) {
                 out.diags.push(
-                    Diagnostic::error(codes::NO_WORLD, format!("this program moves the arm, but it has no world file: looked for `{looked}`"))
-                        .with_label(first.span, "the first MOVE, whose frames need a world file")
-                        .with_help(format!("create `{looked}`, or name a world file with `--world FILE`")),
+                    Diagnostic::error(
+                        codes::NO_WORLD,
+                        format!("this program moves the arm, but it has no world file: looked for `{looked}`"),
+                    )
+                    .with_label(first.span, "the first MOVE, whose frames need a world file")
+                    .with_help(format!("create `{looked}`, or name a world file with `--world FILE`")),
                 );
                 return None;
             }

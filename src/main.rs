@@ -99,9 +99,17 @@ fn run_check(
             Format::Human { color, ascii: !tty }
         }
     };
-    let mut stderr = std::io::stderr().lock();
-    let _ = render::render(&mut stderr, &outcome.map, &outcome.diags, format);
-    let _ = stderr.flush();
-    print!("{}", outcome.stdout);
+    // Human diagnostics go to standard error, beside the summary on
+    // standard output; JSON lines go to standard output, for tools to read,
+    // and the summary moves to standard error.
+    let (mut diag_out, mut text_out): (Box<dyn Write>, Box<dyn Write>) = match format {
+        Format::Json if emit.is_none() => (Box::new(std::io::stdout().lock()), Box::new(std::io::stderr().lock())),
+        _ => (Box::new(std::io::stderr().lock()), Box::new(std::io::stdout().lock())),
+    };
+    let _ = render::render(&mut diag_out, &outcome.map, &outcome.diags, format);
+    let _ = diag_out.flush();
+    drop(diag_out);
+    let _ = text_out.write_all(outcome.stdout.as_bytes());
+    let _ = text_out.flush();
     Ok(ExitCode::from(outcome.exit_code() as u8))
 }

@@ -52,19 +52,26 @@ fn human(out: &mut dyn Write, map: &SourceMap, d: &Diagnostic, color: bool, asci
     };
     let name = |s: Span| map.get(s.file).name.clone();
     let primary = clamp(map, primary);
-    let config = Config::default()
-        .with_index_type(IndexType::Byte)
-        .with_color(color)
-        .with_char_set(if ascii { CharSet::Ascii } else { CharSet::Unicode });
+    let config = Config::default().with_index_type(IndexType::Byte).with_color(color).with_char_set(if ascii {
+        CharSet::Ascii
+    } else {
+        CharSet::Unicode
+    });
     let mut report = Report::build(kind, (name(primary), primary.range()))
         .with_config(config)
         .with_code(d.code)
         .with_message(&d.message);
+    // ariadne starts a new snippet whenever a label's line goes backwards,
+    // so labels are ordered by place: the primary's file first, then by line.
+    let mut by_place: Vec<usize> = (0..d.labels.len()).collect();
+    by_place.sort_by_key(|&i| {
+        let s = d.labels[i].span;
+        (s.file != primary.file, s.file, s.start)
+    });
     for (i, label) in d.labels.iter().enumerate() {
         let span = clamp(map, label.span);
-        let mut l = Label::new((name(span), span.range()))
-            .with_message(&label.message)
-            .with_order(i as i32);
+        let order = by_place.iter().position(|&j| j == i).unwrap_or(i);
+        let mut l = Label::new((name(span), span.range())).with_message(&label.message).with_order(order as i32);
         if i == 0 {
             l = l.with_color(tint).with_priority(1);
         } else {

@@ -33,9 +33,12 @@ pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Isometry3<f64>>>, Diagnost
                     let mid = midpoint(&ta, &tb);
                     if mid.is_none() {
                         diags.push(
-                            Diagnostic::error(codes::MID_AMBIGUOUS, format!("`{} MID {}` has no single halfway orientation", a.text, b.text))
-                                .with_label(a.span.to(b.span), "the two orientations are 180° apart")
-                                .with_help("turn one of the frames slightly, or MOVE to an explicit frame in between"),
+                            Diagnostic::error(
+                                codes::MID_AMBIGUOUS,
+                                format!("`{} MID {}` has no single halfway orientation", a.text, b.text),
+                            )
+                            .with_label(a.span.to(b.span), "the two orientations are 180° apart")
+                            .with_help("turn one of the frames slightly, or MOVE to an explicit frame in between"),
                         );
                     }
                     mid
@@ -52,6 +55,10 @@ pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Isometry3<f64>>>, Diagnost
 /// are opposite and the halfway rotation is not unique.
 pub fn midpoint(a: &Isometry3<f64>, b: &Isometry3<f64>) -> Option<Isometry3<f64>> {
     let p = a.translation.vector.lerp(&b.translation.vector, 0.5);
+    // Opposite rotations (180° apart) have no unique halfway rotation.
+    if a.rotation.angle_to(&b.rotation) > std::f64::consts::PI - 1e-6 {
+        return None;
+    }
     let r = a.rotation.try_slerp(&b.rotation, 0.5, 1e-9)?;
     Some(Isometry3::from_parts(p.into(), r))
 }
@@ -61,7 +68,9 @@ fn unknown(n: &Name, world: &World) -> Diagnostic {
         .with_label(n.span, "no frame of this name");
     if let Some(c) = closest(&n.text, world.names()) {
         let f = world.get(c).expect("a world name");
-        d = d.with_label(f.span, format!("`{}` is defined here", f.name)).with_help(format!("did you mean `{}`?", f.name));
+        d = d
+            .with_label(f.span, format!("`{}` is defined here", f.name))
+            .with_help(format!("did you mean `{}`?", f.name));
     } else {
         d = d.with_help(format!("add `[frames.{}]` to the world file", n.key));
     }

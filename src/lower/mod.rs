@@ -21,9 +21,12 @@ pub fn lower(program: &Program, max_ops: usize) -> (Option<Ir>, Diagnostics) {
         return (None, diags);
     };
     if run.ir.end == End::FellOff {
-        let mut d = Diagnostic::warning(codes::MISSING_END, "the program runs past its last statement without reaching END");
+        let mut d =
+            Diagnostic::warning(codes::MISSING_END, "the program runs past its last statement without reaching END");
         if let Some(last) = program.stmts.last() {
-            d = d.with_label(last.span, "the program stops after this statement").with_help("add `END` as the last statement");
+            d = d
+                .with_label(last.span, "the program stops after this statement")
+                .with_help("add `END` as the last statement");
         }
         diags.push(d);
     }
@@ -57,7 +60,11 @@ fn unreachable(program: &Program, visited: &[bool], diags: &mut Diagnostics) {
         diags.push(
             Diagnostic::warning(codes::UNREACHABLE, msg)
                 .with_label(first.span.to(last.span), "never reached by any path through the program")
-                .with_help("remove them, or label the first one and JUMP to it"),
+                .with_help(if count == 1 {
+                    "remove it, or label it and JUMP to it"
+                } else {
+                    "remove them, or label the first one and JUMP to it"
+                }),
         );
     }
 }

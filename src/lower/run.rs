@@ -50,9 +50,35 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
     let mut ops_in = vec![0u64; stmts.len()];
     let mut control: u64 = 0;
     let control_limit = (max_ops as u64).saturating_mul(CONTROL_FACTOR).max(1 << 16);
+    let mut is_target = vec![false; stmts.len()];
+    for t in s.target.iter().flatten() {
+        is_target[*t] = true;
+    }
+    let mut last_jump = None;
     let mut pc = 0;
     let end = loop {
         let Some(stmt) = stmts.get(pc) else { break End::FellOff };
+        if is_target[pc] {
+            let jump = last_jump.unwrap_or(stmt.span);
+            match seen.get(&(pc, stack.clone())) {
+                Some(&k) if k == ops.len() => {
+                    let mut d = Diagnostic::error(
+                        codes::EMPTY_CYCLE,
+                        "this JUMP makes an endless cycle in which the arm never moves",
+                    )
+                    .with_label(jump, "jumps back forever");
+                    if stmt.span != jump {
+                        d = d.with_label(stmt.span, "and from here to the JUMP nothing moves the arm or gripper");
+                    }
+                    diags.push(d.with_help("put a MOVE, OPEN, CLOSE or RESET in the cycle, or end it with END"));
+                    return None;
+                }
+                Some(&k) => break End::Cycle { to: k, jump },
+                None => {
+                    seen.insert((pc, stack.clone()), ops.len());
+                }
+            }
+        }
         visited[pc] = true;
         let kind = match &stmt.kind {
             StmtKind::Move(_) => Some(OpKind::Move(pose_of[pc].expect("every MOVE has a pose"))),
@@ -63,7 +89,7 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
         };
         if let Some(kind) = kind {
             if ops.len() >= max_ops {
-                diags.push(too_long(program, &stack, &ops_in, max_ops, "operations", stmt.span));
+                diags.push(too_long(program, &stack, &ops_in, (max_ops, max_ops), "operations", stmt.span));
                 return None;
             }
             let loops = ctx
@@ -88,7 +114,14 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
         }
         control += 1;
         if control > control_limit {
-            diags.push(too_long(program, &stack, &ops_in, control_limit as usize, "control statements", stmt.span));
+            diags.push(too_long(
+                program,
+                &stack,
+                &ops_in,
+                (control_limit as usize, max_ops),
+                "control statements",
+                stmt.span,
+            ));
             return None;
         }
         match &stmt.kind {
@@ -105,7 +138,8 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
             }
             StmtKind::Again => {
                 let repeat = s.partner[pc].expect("structure checked");
-                let top = stack.last_mut().filter(|f| f.repeat == repeat).expect("a body is only entered through its REPEAT");
+                let top =
+                    stack.last_mut().filter(|f| f.repeat == repeat).expect("a body is only entered through its REPEAT");
                 ctx = None;
                 if top.iteration < count_of(repeat) {
                     top.iteration += 1;
@@ -121,21 +155,7 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
                     stack.pop();
                     ctx = None;
                 }
-                match seen.get(&(t, stack.clone())) {
-                    Some(&k) if k == ops.len() => {
-                        diags.push(
-                            Diagnostic::error(codes::EMPTY_CYCLE, "this JUMP makes an endless cycle in which the arm never moves")
-                                .with_label(stmt.span, "jumps back here forever")
-                                .with_label(stmts[t].span, "and from here to the JUMP nothing moves the arm or gripper")
-                                .with_help("put a MOVE, OPEN, CLOSE or RESET in the cycle, or end it with END"),
-                        );
-                        return None;
-                    }
-                    Some(&k) => break End::Cycle { to: k, jump: stmt.span },
-                    None => {
-                        seen.insert((t, stack.clone()), ops.len());
-                    }
-                }
+                last_jump = Some(stmt.span);
                 pc = t;
             }
             _ => unreachable!("actions handled above"),
@@ -148,7 +168,7 @@ fn too_long(
     program: &Program,
     stack: &[Frame],
     ops_in: &[u64],
-    limit: usize,
+    (limit, max_ops): (usize, usize),
     what: &str,
     at: crate::span::Span,
 ) -> Diagnostic {
@@ -171,5 +191,5 @@ fn too_long(
         };
         d = d.with_label(program.stmts[r].span, msg);
     }
-    d.with_help(format!("lower the repeat counts, or raise the limit with `--max-ops` (now {limit})"))
+    d.with_help(format!("lower the repeat counts, or raise the limit with `--max-ops` (now {max_ops})"))
 }

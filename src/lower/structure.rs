@@ -30,11 +30,7 @@ pub fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
     let numbers = numbering(program, diags);
     let labels = labels(program, diags);
     let (partner, enclosing) = loops(program, diags);
-    let mut s = Structure {
-        partner,
-        target: vec![None; n],
-        enclosing,
-    };
+    let mut s = Structure { partner, target: vec![None; n], enclosing };
     for (i, stmt) in program.stmts.iter().enumerate() {
         let StmtKind::Jump(target) = &stmt.kind else { continue };
         let found = match target {
@@ -46,9 +42,12 @@ pub fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
                 let help = did_you_mean(&name.text, labels.keys().copied())
                     .unwrap_or_else(|| "put `NAME:` before the statement to jump to".to_string());
                 diags.push(
-                    Diagnostic::error(codes::UNKNOWN_LABEL, format!("JUMP to `{}`, but no statement has that label", name.text))
-                        .with_label(name.span, "no such label")
-                        .with_help(help),
+                    Diagnostic::error(
+                        codes::UNKNOWN_LABEL,
+                        format!("JUMP to `{}`, but no statement has that label", name.text),
+                    )
+                    .with_label(name.span, "no such label")
+                    .with_help(help),
                 );
                 None
             }),
@@ -186,8 +185,10 @@ fn unknown_line(program: &Program, numbers: &[u32], wanted: u32, target: &Target
         (None, None) => "the program has no statements".to_string(),
     };
     let numbered = program.stmts.first().is_some_and(|s| s.number.is_some());
-    let what = if numbered { "numbered" } else { "number (counting from 1)" };
-    Diagnostic::error(codes::UNKNOWN_LINE, format!("JUMP to statement {wanted}, but no statement has that {what}"))
-        .with_label(target.span(), "no such statement")
-        .with_help(help)
+    let message = if numbered {
+        format!("JUMP to statement {wanted}, but no statement is numbered {wanted}")
+    } else {
+        format!("JUMP to statement {wanted}, but the program's statements are numbered 1 to {}", numbers.len())
+    };
+    Diagnostic::error(codes::UNKNOWN_LINE, message).with_label(target.span(), "no such statement").with_help(help)
 }

@@ -54,28 +54,22 @@ where
     let ident = select! { Token::Ident(s) => s }.map_with(|s, e| (s, e.span()));
     let frame = ident.labelled("a frame name");
 
-    let pose = frame
-        .then_ignore(just(Token::Mid))
-        .then(frame)
-        .map(|(a, b)| RawPose::Mid(a, b))
-        .or(frame.repeated().at_least(1).collect().map(RawPose::Compose));
+    let pose = frame.then_ignore(just(Token::Mid)).then(frame).map(|(a, b)| RawPose::Mid(a, b)).or(frame
+        .repeated()
+        .at_least(1)
+        .collect()
+        .map(RawPose::Compose));
 
     let stmt = choice((
         just(Token::Move).ignore_then(pose).map(RawKind::Move),
         just(Token::Open).to(RawKind::Open),
-        just(Token::Close)
-            .ignore_then(int.labelled("the closing amount (a number)"))
-            .map(RawKind::Close),
+        just(Token::Close).ignore_then(int.labelled("the closing amount (a number)")).map(RawKind::Close),
         just(Token::Jump)
             .ignore_then(
-                int.map(RawTarget::Number)
-                    .or(ident.map(RawTarget::Label))
-                    .labelled("a statement number or label"),
+                int.map(RawTarget::Number).or(ident.map(RawTarget::Label)).labelled("a statement number or label"),
             )
             .map(RawKind::Jump),
-        just(Token::Repeat)
-            .ignore_then(int.labelled("the repeat count (a number)"))
-            .map(RawKind::Repeat),
+        just(Token::Repeat).ignore_then(int.labelled("the repeat count (a number)")).map(RawKind::Repeat),
         just(Token::Again).to(RawKind::Again),
         just(Token::Reset).to(RawKind::Reset),
         just(Token::End).to(RawKind::End),
@@ -154,9 +148,8 @@ fn unknown_statement(line: &[(Token<'_>, Span)]) -> Option<Diagnostic> {
     if matches!(next.first(), Some((Token::Colon, _))) {
         return None;
     }
-    let help = did_you_mean(word, KEYWORDS.iter().copied()).unwrap_or_else(|| {
-        format!("a statement starts with one of {}", KEYWORDS[..8].join(", "))
-    });
+    let help = did_you_mean(word, KEYWORDS.iter().copied())
+        .unwrap_or_else(|| format!("a statement starts with one of {}", KEYWORDS[..8].join(", ")));
     Some(
         Diagnostic::error(codes::UNEXPECTED_TOKEN, format!("`{word}` is not a statement"))
             .with_label(*span, "expected a statement keyword here")
@@ -196,11 +189,7 @@ fn syntax_error(file: FileId, e: Rich<'_, Token<'_>, SimpleSpan>) -> Diagnostic 
         ),
         RichReason::Custom(msg) => (msg.to_string(), String::new()),
     };
-    let message = if found.is_empty() {
-        expected.clone()
-    } else {
-        format!("expected {expected}, found {found}")
-    };
+    let message = if found.is_empty() { expected.clone() } else { format!("expected {expected}, found {found}") };
     Diagnostic::error(codes::UNEXPECTED_TOKEN, message).with_label(span, format!("expected {expected} here"))
 }
 
@@ -240,11 +229,15 @@ fn build(file: FileId, raw: RawLine<'_>, program: &mut Program, pending: &mut Ve
         return;
     };
     let kind = match kind {
-        RawKind::Move(RawPose::Compose(names)) => StmtKind::Move(PoseExpr::Compose(names.into_iter().map(name).collect())),
+        RawKind::Move(RawPose::Compose(names)) => {
+            StmtKind::Move(PoseExpr::Compose(names.into_iter().map(name).collect()))
+        }
         RawKind::Move(RawPose::Mid(a, b)) => StmtKind::Move(PoseExpr::Mid(name(a), name(b))),
         RawKind::Open => StmtKind::Open,
         RawKind::Close(n) => StmtKind::Close(count(file, n, "the closing amount", diags)),
-        RawKind::Jump(RawTarget::Number(n)) => StmtKind::Jump(Target::Number(count(file, n, "a statement number", diags))),
+        RawKind::Jump(RawTarget::Number(n)) => {
+            StmtKind::Jump(Target::Number(count(file, n, "a statement number", diags)))
+        }
         RawKind::Jump(RawTarget::Label(l)) => StmtKind::Jump(Target::Label(name(l))),
         RawKind::Repeat(n) => StmtKind::Repeat(count(file, n, "the repeat count", diags)),
         RawKind::Again => StmtKind::Again,

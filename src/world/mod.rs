@@ -80,12 +80,17 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let text = &map.get(file).text;
     let (root, errors) = DeTable::parse_recoverable(text);
-    if !errors.is_empty() {
-        for e in errors {
+    // Only the first syntax error: TOML's recovery turns one missing `]`
+    // into a cascade of errors that are not really there.
+    if let Some(e) = errors.into_iter().min_by_key(|e| e.span().map_or(0, |s| s.start)) {
+        {
             let at = e.span().unwrap_or(0..0);
             diags.push(
-                Diagnostic::error(codes::TOML_SYNTAX, format!("the world file is not valid TOML: {}", e.message().trim()))
-                    .with_label(span(file, at), "here"),
+                Diagnostic::error(
+                    codes::TOML_SYNTAX,
+                    format!("the world file is not valid TOML: {}", e.message().trim()),
+                )
+                .with_label(span(file, at), "here"),
             );
         }
         return (None, diags);
@@ -102,7 +107,7 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
                 Ok(t) => pending = frames(file, t, &mut diags),
                 Err(d) => diags.push(d),
             },
-            other => diags.push(unknown_key(file, k, other, TOP_KEYS, "top level")),
+            other => diags.push(unknown_key(file, k, other, TOP_KEYS, "at the top level of the world file")),
         }
     }
     let frames = resolve_defines(pending, &mut diags);
@@ -113,10 +118,18 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
     (Some(World { file, robot, frames, index }), diags)
 }
 
-fn unknown_key(file: FileId, k: &Spanned<toml::de::DeString<'_>>, name: &str, allowed: &[&str], place: &str) -> Diagnostic {
-    let help = did_you_mean(name, allowed.iter().copied())
-        .unwrap_or_else(|| format!("the keys allowed here are {}", crate::syntax::parse::one_of(allowed.iter().map(|a| format!("`{a}`")).collect())));
-    Diagnostic::error(codes::UNKNOWN_KEY, format!("unknown key `{name}` at the {place} of the world file"))
+fn unknown_key(
+    file: FileId,
+    k: &Spanned<toml::de::DeString<'_>>,
+    name: &str,
+    allowed: &[&str],
+    place: &str,
+) -> Diagnostic {
+    let help = did_you_mean(name, allowed.iter().copied()).unwrap_or_else(|| {
+        let keys: Vec<String> = allowed.iter().map(|a| format!("`{a}`")).collect();
+        format!("the keys allowed here are {}", keys.join(", "))
+    });
+    Diagnostic::error(codes::UNKNOWN_KEY, format!("unknown key `{name}` {place}"))
         .with_label(span(file, k.span()), "not a key of the world file here")
         .with_help(help)
 }
@@ -132,7 +145,11 @@ fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pen
             && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
             && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !valid || is_keyword(&name) {
-            let why = if valid { "it is a keyword of the task language" } else { "a name is letters, digits and `_`, starting with a letter or `_`" };
+            let why = if valid {
+                "it is a keyword of the task language"
+            } else {
+                "a name is letters, digits and `_`, starting with a letter or `_`"
+            };
             diags.push(
                 Diagnostic::error(codes::BAD_FRAME_NAME, format!("frame name `{name}` cannot be used in a program"))
                     .with_label(name_span, why)
@@ -142,10 +159,13 @@ fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pen
         }
         if let Some(first) = seen.get(&key) {
             diags.push(
-                Diagnostic::error(codes::DUPLICATE_FRAME, format!("frame `{name}` is defined twice (names ignore case)"))
-                    .with_label(name_span, "defined again here")
-                    .with_label(*first, "first defined here")
-                    .with_help("remove one of them or rename it"),
+                Diagnostic::error(
+                    codes::DUPLICATE_FRAME,
+                    format!("frame `{name}` is defined twice (names ignore case)"),
+                )
+                .with_label(name_span, "defined again here")
+                .with_label(*first, "first defined here")
+                .with_help("remove one of them or rename it"),
             );
             continue;
         }
@@ -166,28 +186,37 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
     let mut ok = true;
     for (k, _) in t.iter() {
         if !FRAME_KEYS.contains(&k.get_ref().as_ref()) {
-            diags.push(unknown_key(file, k, k.get_ref(), FRAME_KEYS, &format!("frame `{name}`")));
+            diags.push(unknown_key(file, k, k.get_ref(), FRAME_KEYS, &format!("in frame `{name}`")));
             ok = false;
         }
+    }
+    if !ok {
+        // A misspelt key would only reappear as a missing one.
+        return None;
     }
     let get = |key: &str| t.iter().find(|(k, _)| k.get_ref() == key);
     let present: Vec<(&str, &[&str])> =
         FORMS.iter().copied().filter(|(_, keys)| keys.iter().any(|k| get(k).is_some())).collect();
     match present.len() {
-        0 if ok => {
+        0 => {
             diags.push(
                 Diagnostic::error(codes::NO_FORM, format!("frame `{name}` has no transform"))
                     .with_label(name_span, "this frame gives no form")
-                    .with_help("give one of: `position` + `rpy`, `n` `o` `a` `p`, `translate`, `identity = true`, `define`"),
+                    .with_help(
+                        "give one of: `position` + `rpy`, `n` `o` `a` `p`, `translate`, `identity = true`, `define`",
+                    ),
             );
             return None;
         }
-        0 => return None,
         1 => {}
         _ => {
             let mut d = Diagnostic::error(
                 codes::TWO_FORMS,
-                format!("frame `{name}` is given in {} forms: {}", present.len(), present.iter().map(|p| p.0).collect::<Vec<_>>().join(" and ")),
+                format!(
+                    "frame `{name}` is given in {} forms: {}",
+                    present.len(),
+                    present.iter().map(|p| p.0).collect::<Vec<_>>().join(" and ")
+                ),
             )
             .with_label(name_span, "a frame takes exactly one form");
             for (form, keys) in &present {
@@ -207,47 +236,55 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
             format!("add {}", missing.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "))
         };
         diags.push(
-            Diagnostic::error(codes::INCOMPLETE_FORM, format!("frame `{name}` uses the {form_name} form but lacks {}", missing.join(", ")))
-                .with_label(name_span, format!("missing {}", missing.join(", ")))
-                .with_help(help),
+            Diagnostic::error(
+                codes::INCOMPLETE_FORM,
+                format!("frame `{name}` uses the {form_name} form but lacks {}", missing.join(", ")),
+            )
+            .with_label(name_span, format!("missing {}", missing.join(", ")))
+            .with_help(help),
         );
         return None;
     }
-    let result = (|| -> Result<Form, Diagnostic> {
-        let v = |k: &str| get(k).expect("checked present").1;
-        Ok(match form_name {
-            "position + rpy" => {
-                let p = value::vec3(file, v("position"), "position", "[x, y, z] in mm")?;
-                let r = value::vec3(file, v("rpy"), "rpy", "[roll, pitch, yaw] in degrees")?;
+    let v = |k: &str| get(k).expect("checked present").1;
+    let vec3 = |k: &str, what: &str| value::vec3(file, v(k), k, what).map_err(|d| vec![d]);
+    let result: Result<Form, Vec<Diagnostic>> = match form_name {
+        "position + rpy" => both(vec3("position", "[x, y, z] in mm"), vec3("rpy", "[roll, pitch, yaw] in degrees"))
+            .map(|(p, r)| {
                 let rot = Rotation3::from_euler_angles(r[0].to_radians(), r[1].to_radians(), r[2].to_radians());
                 Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot.into()))
-            }
-            "n, o, a, p" => {
-                let vecs: Vec<[f64; 3]> = ["n", "o", "a", "p"]
-                    .iter()
-                    .map(|k| value::vec3(file, v(k), k, "[x, y, z]"))
-                    .collect::<Result<_, _>>()?;
+            }),
+        "n, o, a, p" => {
+            let (n, o, a, p) =
+                (vec3("n", "[x, y, z]"), vec3("o", "[x, y, z]"), vec3("a", "[x, y, z]"), vec3("p", "[x, y, z] in mm"));
+            both(both(n, o), both(a, p)).and_then(|((n, o), (a, p))| {
                 let spans: Vec<Span> = ["n", "o", "a"].iter().map(|k| span(file, v(k).span())).collect();
-                let rot = noa(name, name_span, &vecs, &spans)?;
-                let p = vecs[3];
-                Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot))
-            }
-            "translate" => {
-                let p = value::vec3(file, v("translate"), "translate", "[x, y, z] in mm")?;
-                Form::Direct(Isometry3::translation(p[0], p[1], p[2]))
-            }
-            "identity" => {
-                if !value::boolean(file, v("identity"), "identity")? {
-                    return Err(Diagnostic::error(codes::BAD_VALUE, "`identity = false` gives no transform")
-                        .with_label(span(file, v("identity").span()), "only `identity = true` is meaningful")
-                        .with_help("write `identity = true`, or give the frame another form"));
-                }
-                Form::Direct(Isometry3::identity())
-            }
-            _ => define(file, map_text_of(v("define")), v("define"))?,
-        })
-    })();
-    result.map_err(|d| diags.push(d)).ok()
+                let rot = noa(name, name_span, &[n, o, a], &spans).map_err(|d| vec![d])?;
+                Ok(Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot)))
+            })
+        }
+        "translate" => {
+            vec3("translate", "[x, y, z] in mm").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2])))
+        }
+        "identity" => match value::boolean(file, v("identity"), "identity") {
+            Ok(true) => Ok(Form::Direct(Isometry3::identity())),
+            Ok(false) => Err(vec![
+                Diagnostic::error(codes::BAD_VALUE, "`identity = false` gives no transform")
+                    .with_label(span(file, v("identity").span()), "only `identity = true` is meaningful")
+                    .with_help("write `identity = true`, or give the frame another form"),
+            ]),
+            Err(d) => Err(vec![d]),
+        },
+        _ => define(file, map_text_of(v("define")), v("define")).map_err(|d| vec![d]),
+    };
+    result.map_err(|ds| diags.extend(ds)).ok()
+}
+
+/// Both results, or every error of either.
+fn both<A, B>(a: Result<A, Vec<Diagnostic>>, b: Result<B, Vec<Diagnostic>>) -> Result<(A, B), Vec<Diagnostic>> {
+    match (a, b) {
+        (Ok(a), Ok(b)) => Ok((a, b)),
+        (a, b) => Err(a.err().into_iter().chain(b.err()).flatten().collect()),
+    }
 }
 
 fn map_text_of<'a>(v: &'a Spanned<DeValue<'_>>) -> Option<&'a str> {
@@ -260,8 +297,11 @@ fn map_text_of<'a>(v: &'a Spanned<DeValue<'_>>) -> Option<&'a str> {
 fn define(file: FileId, text: Option<&str>, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
     let whole = span(file, v.span());
     let text = text.ok_or_else(|| {
-        Diagnostic::error(codes::BAD_VALUE, format!("`define` must be a string of frame names, found {}", value::kind(v.get_ref())))
-            .with_label(whole, "expected a string such as \"pin1 grasp\"")
+        Diagnostic::error(
+            codes::BAD_VALUE,
+            format!("`define` must be a string of frame names, found {}", value::kind(v.get_ref())),
+        )
+        .with_label(whole, "expected a string such as \"pin1 grasp\"")
     })?;
     // Names get their own spans when the string is written plainly in
     // quotes, so an unknown name is underlined by itself.
@@ -306,9 +346,12 @@ fn noa(name: &str, name_span: Span, v: &[[f64; 3]], spans: &[Span]) -> Result<Un
         }
     }
     if worst.0 > ORTHONORMAL_TOL {
-        let mut d = Diagnostic::error(codes::NOT_ORTHONORMAL, format!("frame `{name}`: n, o, a are not orthonormal: {}", worst.1))
-            .with_label(name_span, "in this frame")
-            .with_note(format!("each must be a unit vector at right angles to the others (tolerance {ORTHONORMAL_TOL})"));
+        let mut d = Diagnostic::error(
+            codes::NOT_ORTHONORMAL,
+            format!("frame `{name}`: n, o, a are not orthonormal: {}", worst.1),
+        )
+        .with_label(name_span, "in this frame")
+        .with_note(format!("each must be a unit vector at right angles to the others (tolerance {ORTHONORMAL_TOL})"));
         for i in worst.2 {
             d = d.with_label(spans[i], format!("`{}` is here", labels[i]));
         }
@@ -316,10 +359,13 @@ fn noa(name: &str, name_span: Span, v: &[[f64; 3]], spans: &[Span]) -> Result<Un
     }
     let handed = n.cross(&o).dot(&a);
     if handed < 0.0 {
-        return Err(Diagnostic::error(codes::LEFT_HANDED, format!("frame `{name}`: n, o, a are left-handed: n × o = -a"))
-            .with_label(spans[2], "`a` points the wrong way")
-            .with_label(name_span, "in this frame")
-            .with_help("negate `a`, or swap `n` and `o`"));
+        return Err(Diagnostic::error(
+            codes::LEFT_HANDED,
+            format!("frame `{name}`: n, o, a are left-handed: n × o = -a"),
+        )
+        .with_label(spans[2], "`a` points the wrong way")
+        .with_label(name_span, "in this frame")
+        .with_help("negate `a`, or swap `n` and `o`"));
     }
     let m = Matrix3::from_columns(&[n, o, a]);
     Ok(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_eps(&m, 1e-12, 100, Rotation3::identity())))
@@ -340,10 +386,13 @@ fn resolve_defines(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Frame>
                     if !index.contains_key(&n.to_ascii_lowercase()) {
                         let help = did_you_mean(n, pending.iter().map(|p| p.name.as_str()));
                         diags.push(
-                            Diagnostic::error(codes::DEFINE_UNKNOWN, format!("frame `{}` is defined from `{n}`, which is not a frame", p.name))
-                                .with_label(*s, "no frame of this name")
-                                .with_label(p.span, "in this define")
-                                .with_help_opt(help),
+                            Diagnostic::error(
+                                codes::DEFINE_UNKNOWN,
+                                format!("frame `{}` is defined from `{n}`, which is not a frame", p.name),
+                            )
+                            .with_label(*s, "no frame of this name")
+                            .with_label(p.span, "in this define")
+                            .with_help_opt(help),
                         );
                         broken[i] = true;
                     }
@@ -353,7 +402,9 @@ fn resolve_defines(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Frame>
     }
     let deps = |i: usize| -> Vec<usize> {
         match &pending[i].form {
-            Some(Form::Define(names, _)) => names.iter().filter_map(|(n, _)| index.get(&n.to_ascii_lowercase()).copied()).collect(),
+            Some(Form::Define(names, _)) => {
+                names.iter().filter_map(|(n, _)| index.get(&n.to_ascii_lowercase()).copied()).collect()
+            }
             _ => Vec::new(),
         }
     };
@@ -401,7 +452,8 @@ fn resolve_defines(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Frame>
             broken[c] = true;
         }
         let names: Vec<&str> = cycle.iter().chain(cycle.first()).map(|&c| pending[c].name.as_str()).collect();
-        let mut d = Diagnostic::error(codes::DEFINE_CYCLE, format!("frames are defined in a cycle: {}", names.join(" -> ")));
+        let mut d =
+            Diagnostic::error(codes::DEFINE_CYCLE, format!("frames are defined in a cycle: {}", names.join(" -> ")));
         for &c in &cycle {
             if let Some(Form::Define(_, s)) = &pending[c].form {
                 d = d.with_label(*s, format!("`{}` is defined from this", pending[c].name));

@@ -7,7 +7,6 @@ use toml::de::{DeTable, DeValue};
 use crate::diag::{Diagnostic, codes};
 use crate::span::{FileId, Span};
 
-
 pub fn span(file: FileId, range: std::ops::Range<usize>) -> Span {
     Span::new(file, range)
 }
@@ -43,9 +42,7 @@ pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<f64, 
         DeValue::Float(f) => f.as_str().replace('_', "").parse::<f64>().ok(),
         _ => None,
     };
-    parsed
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| bad(file, v, key, "a finite number"))
+    parsed.filter(|x| x.is_finite()).ok_or_else(|| bad(file, v, key, "a finite number"))
 }
 
 pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Result<[f64; 3], Diagnostic> {

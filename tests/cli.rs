@@ -1,0 +1,88 @@
+//! The `rhino` command as a user runs it.
+
+use std::process::Command;
+
+fn rhino(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_papers_program_checks_clean_with_a_summary() {
+    let out = rhino(&["check", "examples/pins.rpl"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        "checked examples/pins.rpl: 17 statements, 12 motions, 0 warnings\n"
+    );
+}
+
+#[test]
+fn every_example_checks_clean() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/examples")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "rpl") {
+            n += 1;
+            let out = rhino(&["check", path.to_str().unwrap()]);
+            assert_eq!(out.status.code(), Some(0), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+            assert!(out.stderr.is_empty(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+        }
+    }
+    assert!(n >= 4, "expected the four shipped examples, found {n}");
+}
+
+#[test]
+fn the_paper_listing_is_kept_exactly() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/pins.rpl")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 17);
+    assert_eq!(lines[0], "1 MOVE PIN1 APPROACH");
+    assert_eq!(lines[2], "3 CLOSE 30");
+    assert_eq!(lines[16], "17 END");
+}
+
+#[test]
+fn json_diagnostics_are_one_object_per_line_on_stdout() {
+    let out = rhino(&[
+        "check",
+        "tests/ui/format_json.rpl",
+        "--world",
+        "examples/pins.world.toml",
+        "--message-format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let diags: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(diags.len(), 1, "parse errors stop the run before name resolution: {text}");
+    let d = &diags[0];
+    for key in ["code", "severity", "message", "file", "line", "column", "span", "labels", "help", "notes"] {
+        assert!(d.get(key).is_some(), "missing `{key}` in {d}");
+    }
+    assert_eq!(d["code"], "E0102");
+    assert_eq!(d["line"], 4);
+    assert_eq!(d["labels"][0]["primary"], true);
+}
+
+#[test]
+fn a_missing_program_or_world_is_an_io_error() {
+    let out = rhino(&["check", "examples/nope.rpl"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the program `examples/nope.rpl`"));
+    let out = rhino(&["check", "examples/pins.rpl", "--world", "examples/nope.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the world file"));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(rhino(&["check"]).status.code(), Some(2));
+    assert_eq!(rhino(&["check", "examples/pins.rpl", "--emit", "bogus"]).status.code(), Some(2));
+    assert_eq!(rhino(&["frobnicate"]).status.code(), Some(2));
+}

@@ -1,0 +1,40 @@
+//! Expected-output files shared by the snapshot tests: compare, or rewrite
+//! under `RHINO_BLESS=1`.
+
+use std::path::Path;
+
+pub fn blessing() -> bool {
+    std::env::var_os("RHINO_BLESS").is_some_and(|v| v != "0")
+}
+
+/// `None` when `actual` matches the file (or was blessed into it), else a
+/// readable report of the first differing lines.
+pub fn compare(expected_path: &Path, actual: &str) -> Option<String> {
+    if blessing() {
+        std::fs::write(expected_path, actual).unwrap();
+        return None;
+    }
+    let expected = std::fs::read_to_string(expected_path).unwrap_or_default();
+    if expected == actual {
+        return None;
+    }
+    let mut report = format!("--- {} (expected)\n+++ actual\n", expected_path.display());
+    let (e, a): (Vec<&str>, Vec<&str>) = (expected.lines().collect(), actual.lines().collect());
+    let mut shown = 0;
+    for i in 0..e.len().max(a.len()) {
+        let (el, al) = (e.get(i), a.get(i));
+        if el != al && shown < 12 {
+            shown += 1;
+            if let Some(l) = el {
+                report.push_str(&format!("{:>4} - {l}\n", i + 1));
+            }
+            if let Some(l) = al {
+                report.push_str(&format!("{:>4} + {l}\n", i + 1));
+            }
+        }
+    }
+    if expected.is_empty() {
+        report.push_str("(no expected file: run with RHINO_BLESS=1 to create it)\n");
+    }
+    Some(report)
+}

@@ -1,0 +1,52 @@
+//! The normative grammar and the lexer must name the same keywords.
+
+use std::collections::BTreeSet;
+
+use rhino::span::FileId;
+use rhino::syntax::token::{KEYWORDS, Token, lex};
+
+fn grammar_keywords() -> BTreeSet<String> {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/grammar/rpl.ebnf")).unwrap();
+    let mut out = BTreeSet::new();
+    for (i, piece) in text.split('"').enumerate() {
+        // Odd pieces are inside quotes; single letters are character classes.
+        if i % 2 == 1 && piece.len() >= 2 && piece.chars().all(|c| c.is_ascii_uppercase()) {
+            out.insert(piece.to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn grammar_and_lexer_name_the_same_keywords() {
+    let lexer: BTreeSet<String> = KEYWORDS.iter().map(|k| k.to_string()).collect();
+    let grammar = grammar_keywords();
+    let only_grammar: Vec<_> = grammar.difference(&lexer).collect();
+    let only_lexer: Vec<_> = lexer.difference(&grammar).collect();
+    assert!(
+        only_grammar.is_empty() && only_lexer.is_empty(),
+        "keywords only in grammar/rpl.ebnf: {only_grammar:?}; only in the lexer: {only_lexer:?}"
+    );
+}
+
+#[test]
+fn every_keyword_lexes_as_a_keyword_in_any_case() {
+    for k in KEYWORDS {
+        for spelling in [k.to_string(), k.to_ascii_lowercase(), format!("{}{}", &k[..1], k[1..].to_ascii_lowercase())] {
+            let tokens = lex(FileId(0), &spelling);
+            assert_eq!(tokens.len(), 1, "{spelling} lexes to {tokens:?}");
+            assert!(
+                !matches!(tokens[0].0, Token::Ident(_) | Token::Error),
+                "{spelling} lexes as {:?}, not as a keyword",
+                tokens[0].0
+            );
+        }
+    }
+}
+
+#[test]
+fn a_name_that_starts_with_a_keyword_is_a_name() {
+    let tokens = lex(FileId(0), "MOVEMENT ending");
+    assert!(matches!(tokens[0].0, Token::Ident("MOVEMENT")));
+    assert!(matches!(tokens[1].0, Token::Ident("ending")));
+}

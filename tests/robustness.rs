@@ -1,0 +1,89 @@
+//! Whatever the bytes, checking never panics and always ends.
+
+use proptest::prelude::*;
+use rhino::check::{Options, WorldInput, check};
+use rhino::render::{Format, render};
+
+const PINS_WORLD: &str = include_str!("../examples/pins.world.toml");
+
+fn run(program: Vec<u8>, world: WorldInput) {
+    let opts = Options { max_ops: 20_000, emit: None };
+    let outcome = check("fuzz.rpl", program, world, &opts);
+    for format in [Format::Human { color: false, ascii: true }, Format::Json] {
+        let mut sink = Vec::new();
+        render(&mut sink, &outcome.map, &outcome.diags, format).unwrap();
+    }
+    // Every diagnostic the user sees has a code and a message.
+    for d in &outcome.diags {
+        assert!(!d.message.is_empty() && d.code.len() == 5, "{d:?}");
+    }
+}
+
+fn soup() -> impl Strategy<Value = String> {
+    let word = prop::sample::select(vec![
+        "MOVE",
+        "move",
+        "OPEN",
+        "CLOSE",
+        "JUMP",
+        "REPEAT",
+        "AGAIN",
+        "RESET",
+        "END",
+        "MID",
+        "pin1",
+        "hole1",
+        "approach",
+        "grasp",
+        "nowhere",
+        "top",
+        "top:",
+        ":",
+        "0",
+        "1",
+        "2",
+        "3",
+        "17",
+        "-4",
+        "99999999999",
+        "\n",
+        "\n",
+        "\n",
+        "; note",
+        "@",
+        "é",
+        "\t",
+        "\r\n",
+    ]);
+    prop::collection::vec(word, 0..60).prop_map(|w| w.join(" "))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_program_bytes(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        run(bytes, WorldInput::File { name: "w.toml".into(), bytes: PINS_WORLD.as_bytes().to_vec() });
+    }
+
+    #[test]
+    fn arbitrary_world_bytes(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        run(b"MOVE pin1 approach\nEND\n".to_vec(), WorldInput::File { name: "w.toml".into(), bytes });
+    }
+
+    #[test]
+    fn token_soup(program in soup()) {
+        run(program.clone().into_bytes(), WorldInput::File { name: "w.toml".into(), bytes: PINS_WORLD.as_bytes().to_vec() });
+        run(program.into_bytes(), WorldInput::Missing { looked: "fuzz.world.toml".into() });
+    }
+
+    #[test]
+    fn world_soup(lines in prop::collection::vec(prop::sample::select(vec![
+        "[frames.a]", "[frames.b]", "[frames.A]", "[frames.move]", "position = [1, 2, 3]", "rpy = [180, 0, 0]",
+        "translate = [0, 0, 1]", "define = \"a b\"", "define = \"b a\"", "define = \"\"", "identity = true",
+        "identity = false", "n = [1, 0, 0]", "o = [0, 1, 0]", "a = [0, 0, 1]", "p = [0, 0, 0]", "robot = \"xr2\"",
+        "x = 1", "[frames]", "position = [1e400, 0, 0]", "[[frames.c]]",
+    ]), 0..20)) {
+        run(b"MOVE a b\nMOVE a MID b\nEND\n".to_vec(), WorldInput::File { name: "w.toml".into(), bytes: lines.join("\n").into_bytes() });
+    }
+}
