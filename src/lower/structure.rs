@@ -152,21 +152,28 @@ fn loops(program: &Program, diags: &mut Diagnostics) -> Loops {
                     partner[r] = Some(i);
                     partner[i] = Some(r);
                 }
-                None => diags.push(
-                    Diagnostic::error(codes::AGAIN_WITHOUT_REPEAT, "AGAIN without a REPEAT to close")
-                        .with_label(s.span, "no open REPEAT before this")
-                        .with_help("remove this AGAIN, or put `REPEAT n` before the statements to repeat"),
-                ),
+                None => {
+                    let mut d = Diagnostic::error(codes::AGAIN_WITHOUT_REPEAT, "AGAIN without a REPEAT to close")
+                        .with_label(s.span, "no open REPEAT before this");
+                    // The REPEAT the writer probably meant, closed earlier.
+                    if let Some(prev) = (0..i).rev().find(|&j| matches!(program.stmts[j].kind, StmtKind::Again)) {
+                        d = d.with_label(program.stmts[prev].span, "the last REPEAT was already closed here");
+                    }
+                    diags.push(d.with_help("remove this AGAIN, or put `REPEAT n` before the statements to repeat"));
+                }
             },
             _ => {}
         }
     }
     for r in open {
-        diags.push(
-            Diagnostic::error(codes::REPEAT_WITHOUT_AGAIN, "REPEAT without a matching AGAIN")
-                .with_label(program.stmts[r].span, "this loop is never closed")
-                .with_help("put AGAIN after the last statement to repeat"),
-        );
+        let mut d = Diagnostic::error(codes::REPEAT_WITHOUT_AGAIN, "REPEAT without a matching AGAIN")
+            .with_label(program.stmts[r].span, "this loop is never closed");
+        // An AGAIN after it belongs to a loop nested inside: say so, since
+        // that AGAIN is usually the one the writer meant for this loop.
+        if let Some(a) = (r + 1..n).rev().find(|&a| partner[a].is_some_and(|p| p > r)) {
+            d = d.with_label(program.stmts[a].span, "this AGAIN closes the REPEAT nested inside, not this one");
+        }
+        diags.push(d.with_help("put AGAIN after the last statement to repeat"));
     }
     // A statement inside an unclosed loop is in no body at all.
     for e in &mut enclosing {
