@@ -134,6 +134,17 @@ pub mod codes {
         INCOMPLETE_FORM = "E0312": "a frame form is missing one of its keys";
         UNKNOWN_FRAME = "E0401": "a MOVE names a frame the world file does not define";
         MID_AMBIGUOUS = "E0402": "the halfway orientation of MID is not unique";
+        PROFILE_SCHEMA = "E0501": "the robot profile is not valid TOML or has a wrong field";
+        PROFILE_JOINTS = "E0502": "the robot profile does not have five joints";
+        PROFILE_MOTOR = "E0503": "a motor letter is unknown, repeated or has no motor entry";
+        PROFILE_COUPLING = "E0504": "a coupling row does not have one entry per joint";
+        PROFILE_CHUNK = "E0505": "max_counts_per_command is not within 1..=95";
+        PROFILE_RANGE = "E0506": "a minimum is greater than its maximum";
+        PROFILE_POSITIVE = "E0507": "a rate or amount that must be positive is not";
+        PROFILE_CONTROLLER = "E0508": "controller settings the Mark III does not have";
+        UNKNOWN_ROBOT = "E0509": "the world file names a robot profile that does not exist";
+        PROFILE_REFERENCE = "E0510": "the reference position lies outside a limit";
+        PROFILE_SHAPE = "E0511": "the arm is not of the shape the closed-form IK solves";
         MISSING_END = "W0201": "the program runs off its end without END";
         UNREACHABLE = "W0202": "statements that never run";
     }

@@ -3,9 +3,11 @@
 
 pub mod check;
 pub mod diag;
+pub mod kin;
 pub mod lower;
 pub mod render;
 pub mod resolve;
+pub mod robot;
 pub mod source;
 pub mod span;
 pub mod suggest;

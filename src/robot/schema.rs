@@ -1,0 +1,76 @@
+//! The robot profile file as serde reads it: every field the user can get
+//! wrong keeps its span, for diagnostics into the profile.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileFile {
+    pub name: Spanned<String>,
+    pub joints: Spanned<Vec<Spanned<JointSpec>>>,
+    pub motors: Spanned<BTreeMap<String, Spanned<MotorSpec>>>,
+    pub tool: ToolSpec,
+    pub gripper: Spanned<GripperSpec>,
+    pub controller: Spanned<ControllerSpec>,
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    pub name: String,
+    pub motor: Spanned<String>,
+    pub d_mm: f64,
+    pub a_mm: f64,
+    pub alpha_deg: Spanned<f64>,
+    pub offset_deg: f64,
+    pub min_deg: Spanned<f64>,
+    pub max_deg: Spanned<f64>,
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSpec {
+    pub counts_per_deg: Spanned<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_counts: Option<Spanned<i64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_counts: Option<Spanned<i64>>,
+    pub coupling: Spanned<Vec<f64>>,
+}
+
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ToolSpec {
+    #[serde(default)]
+    pub translate: [f64; 3],
+    #[serde(default)]
+    pub rpy: [f64; 3],
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GripperSpec {
+    pub motor: Spanned<String>,
+    pub open_counts: Spanned<i64>,
+    pub max_close_counts: Spanned<i64>,
+}
+
+fn default_max_counts() -> Spanned<i64> {
+    Spanned::new(0..0, 50)
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    pub kind: Spanned<String>,
+    pub baud: Spanned<u32>,
+    pub data_bits: Spanned<u8>,
+    pub parity: Spanned<String>,
+    pub stop_bits: Spanned<u8>,
+    #[serde(default = "default_max_counts")]
+    pub max_counts_per_command: Spanned<i64>,
+    pub counts_per_second: Spanned<f64>,
+}
