@@ -6,7 +6,7 @@ use crate::diag::{Diagnostic, Severity, codes};
 use crate::lower::{self, ir};
 use crate::source::SourceMap;
 use crate::syntax::{ast, parse, token};
-use crate::{resolve, world};
+use crate::{kin, motion, resolve, robot, world};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Emit {
@@ -14,6 +14,7 @@ pub enum Emit {
     Ast,
     Ir,
     World,
+    Motion,
 }
 
 #[derive(Clone, Debug)]
@@ -21,11 +22,14 @@ pub struct Options {
     pub max_ops: usize,
     /// Print this stage's output and stop after it.
     pub emit: Option<Emit>,
+    /// A robot profile file given on the command line; else the world
+    /// file's `robot` names a built-in one; else the XR-2's.
+    pub robot: Option<(String, Vec<u8>)>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None }
+        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None, robot: None }
     }
 }
 
@@ -134,17 +138,31 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         out.stdout = world.as_ref().map(world::dump).unwrap_or_default();
         return None;
     }
-    if let Some(world) = &world {
-        let (poses, diags) = resolve::resolve(&ir, world);
-        out.diags.extend(diags.0);
-        poses?;
+    let poses = match &world {
+        Some(world) => {
+            let (poses, diags) = resolve::resolve(&ir, world);
+            out.diags.extend(diags.0);
+            poses?
+        }
+        None => Vec::new(),
+    };
+    let profile = load_profile(opts, world.as_ref(), out)?;
+    let arm = kin::Arm::new(&profile);
+    let (motion, diags) = motion::plan(&ir, &poses, world.as_ref(), &profile, &arm, &out.map);
+    out.diags.extend(diags.0);
+    let motion = motion?;
+    if opts.emit == Some(Emit::Motion) {
+        out.stdout = motion::dump::dump(&motion, &ir, &arm, &profile, &out.map);
+        return None;
     }
     let warnings = out.diags.iter().filter(|d| d.severity == Severity::Warning).count();
     let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
     let mut summary = format!(
-        "checked {program_name}: {}, {}, {}",
+        "checked {program_name}: {}, {}, {} for {}, {}",
         plural(program.stmts.len(), "statement"),
         plural(ir.motions(), "motion"),
+        plural(motion.samples(), "sample"),
+        profile.name,
         plural(warnings, "warning"),
     );
     if let ir::End::Cycle { to, .. } = ir.end {
@@ -152,4 +170,44 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
     }
     summary.push('\n');
     Some(summary)
+}
+
+/// The profile in force: `--robot FILE`, else the world's `robot`, else
+/// the built-in XR-2. `None` (with diagnostics) when it is not valid.
+fn load_profile(opts: &Options, world: Option<&world::World>, out: &mut Outcome) -> Option<robot::Profile> {
+    let wanted = world.and_then(|w| w.robot.clone());
+    let (name, bytes) = match (&opts.robot, &wanted) {
+        (Some((name, bytes)), _) => (name.clone(), bytes.clone()),
+        (None, Some((key, span))) => match robot::builtin(key) {
+            Some(text) => (format!("<built-in {key}>"), text.as_bytes().to_vec()),
+            None => {
+                let names: Vec<&str> = robot::builtin_names().collect();
+                out.diags.push(
+                    Diagnostic::error(codes::UNKNOWN_ROBOT, format!("the world file asks for robot `{key}`, which is not a built-in profile"))
+                        .with_label(*span, format!("built in: {}", names.join(", ")))
+                        .with_help("for a profile of your own, pass it with `--robot FILE`"),
+                );
+                return None;
+            }
+        },
+        (None, None) => ("<built-in xr2>".to_string(), robot::builtin("xr2").expect("built in").as_bytes().to_vec()),
+    };
+    let (file, bad) = out.map.add(name, bytes);
+    if let Some(d) = bad {
+        out.diags.push(d);
+        return None;
+    }
+    let (profile, diags) = robot::load(&out.map, file);
+    out.diags.extend(diags.0);
+    let profile = profile?;
+    if let (Some((key, span)), Some(_)) = (&wanted, &opts.robot) {
+        if !key.eq_ignore_ascii_case(&profile.name) {
+            out.diags.push(
+                Diagnostic::warning(codes::ROBOT_MISMATCH, format!("the world file is for robot `{key}`, but the profile in use is `{}`", profile.name))
+                    .with_label(*span, "the world file's robot")
+                    .with_note("`--robot` takes precedence over the world file"),
+            );
+        }
+    }
+    Some(profile)
 }

@@ -145,7 +145,17 @@ pub mod codes {
         UNKNOWN_ROBOT = "E0509": "the world file names a robot profile that does not exist";
         PROFILE_REFERENCE = "E0510": "the reference position lies outside a limit";
         PROFILE_SHAPE = "E0511": "the arm is not of the shape the closed-form IK solves";
+        OUT_OF_REACH = "E0601": "a MOVE's pose is beyond the arm's reach";
+        ORIENTATION = "E0602": "a MOVE's orientation is one the five-axis arm cannot take";
+        LINK_LIMIT = "E0603": "a MOVE needs a link angle outside the link's range";
+        MOTOR_LIMIT = "E0604": "a MOVE needs motor counts outside the motor's range";
+        BELOW_TABLE = "E0605": "a point of the arm goes below the table (z < 0)";
+        CLOSE_TOO_FAR = "E0606": "CLOSE beyond the gripper's largest close amount";
+        CYCLE_UNSETTLED = "E0607": "a cycling program's motion does not repeat";
         MISSING_END = "W0201": "the program runs off its end without END";
         UNREACHABLE = "W0202": "statements that never run";
+        ROBOT_MISMATCH = "W0501": "the world file names another robot than the profile in use";
+        SINGULAR = "W0601": "the wrist is on the base axis: the waist angle is kept";
+        CONFIG_CHANGE = "W0602": "the arm changes configuration between two moves";
     }
 }

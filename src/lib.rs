@@ -5,6 +5,7 @@ pub mod check;
 pub mod diag;
 pub mod kin;
 pub mod lower;
+pub mod motion;
 pub mod render;
 pub mod resolve;
 pub mod robot;

@@ -5,7 +5,7 @@
 
 mod ik;
 
-pub use ik::{IkError, Solution, Solutions};
+pub use ik::{IkError, ORIENTATION_TOL_DEG, Solution, Solutions, distance2};
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, UnitQuaternion, Vector3};
 

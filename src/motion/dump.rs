@@ -1,0 +1,52 @@
+//! `--emit motion`: per sample the link angles, the motor counts, the tip
+//! position and the source line, in a stable text form.
+
+use super::{Motion, SegmentKind, interp};
+use crate::kin::Arm;
+use crate::lower::ir::Ir;
+use crate::robot::Profile;
+use crate::source::SourceMap;
+
+pub fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &SourceMap) -> String {
+    let letters: Vec<char> = profile.joints.iter().map(|j| j.motor).chain(std::iter::once(profile.gripper.motor)).collect();
+    let mut s = String::new();
+    let names: Vec<&str> = profile.joints.iter().map(|j| j.name.as_str()).collect();
+    s.push_str(&format!("# sample line | link angles (deg): {} | counts {} | tip x y z (mm)\n", names.join(" "), letters.iter().collect::<String>()));
+    let mut n = 0;
+    for (i, seg) in motion.segments.iter().enumerate() {
+        if motion.cycle_from == Some(i) {
+            s.push_str("cycle: from here on, forever\n");
+        }
+        let op = &ir.ops[seg.op];
+        let line = map.line_col(op.span.file, op.span.start as usize).0;
+        let kind = match seg.kind {
+            SegmentKind::Move => "move",
+            SegmentKind::Gripper => "gripper",
+            SegmentKind::Reset => "reset",
+        };
+        s.push_str(&format!("# segment {i}: line {line}, {kind}: {}\n", map.slice(op.span)));
+        for (counts, f) in seg.samples.iter().zip(&seg.fractions) {
+            n += 1;
+            let q = interp::lerp(&seg.start_links, &seg.end_links, *f);
+            let tip = arm.points(&q).tcp;
+            let angles: Vec<String> = q.iter().map(|x| num(x.to_degrees(), 3, 9)).collect();
+            let c: Vec<String> = letters.iter().map(|l| format!("{l}{}", counts[super::letter_index(*l)])).collect();
+            s.push_str(&format!(
+                "{n:>7} {line:>4} |{} | {} |{}{}{}\n",
+                angles.join(""),
+                c.join(" "),
+                num(tip.x, 2, 9),
+                num(tip.y, 2, 9),
+                num(tip.z, 2, 9)
+            ));
+        }
+    }
+    s
+}
+
+/// Fixed precision without negative zeros.
+fn num(x: f64, prec: usize, width: usize) -> String {
+    let r = format!("{x:.prec$}");
+    let r = if r.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { r.trim_start_matches('-').to_string() } else { r };
+    format!("{r:>width$}")
+}
