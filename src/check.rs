@@ -183,9 +183,12 @@ fn load_profile(opts: &Options, world: Option<&world::World>, out: &mut Outcome)
             None => {
                 let names: Vec<&str> = robot::builtin_names().collect();
                 out.diags.push(
-                    Diagnostic::error(codes::UNKNOWN_ROBOT, format!("the world file asks for robot `{key}`, which is not a built-in profile"))
-                        .with_label(*span, format!("built in: {}", names.join(", ")))
-                        .with_help("for a profile of your own, pass it with `--robot FILE`"),
+                    Diagnostic::error(
+                        codes::UNKNOWN_ROBOT,
+                        format!("the world file asks for robot `{key}`, which is not a built-in profile"),
+                    )
+                    .with_label(*span, format!("built in: {}", names.join(", ")))
+                    .with_help("for a profile of your own, pass it with `--robot FILE`"),
                 );
                 return None;
             }
@@ -200,14 +203,17 @@ fn load_profile(opts: &Options, world: Option<&world::World>, out: &mut Outcome)
     let (profile, diags) = robot::load(&out.map, file);
     out.diags.extend(diags.0);
     let profile = profile?;
-    if let (Some((key, span)), Some(_)) = (&wanted, &opts.robot) {
-        if !key.eq_ignore_ascii_case(&profile.name) {
-            out.diags.push(
-                Diagnostic::warning(codes::ROBOT_MISMATCH, format!("the world file is for robot `{key}`, but the profile in use is `{}`", profile.name))
-                    .with_label(*span, "the world file's robot")
-                    .with_note("`--robot` takes precedence over the world file"),
-            );
-        }
+    if let (Some((key, span)), Some(_)) = (&wanted, &opts.robot)
+        && !key.eq_ignore_ascii_case(&profile.name)
+    {
+        out.diags.push(
+            Diagnostic::warning(
+                codes::ROBOT_MISMATCH,
+                format!("the world file is for robot `{key}`, but the profile in use is `{}`", profile.name),
+            )
+            .with_label(*span, "the world file's robot")
+            .with_note("`--robot` takes precedence over the world file"),
+        );
     }
     Some(profile)
 }

@@ -18,7 +18,7 @@ fn the_papers_program_checks_clean_with_a_summary() {
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(
         String::from_utf8_lossy(&out.stdout),
-        "checked examples/pins.rpl: 17 statements, 12 motions, 0 warnings\n"
+        "checked examples/pins.rpl: 17 statements, 12 motions, 59 samples for xr2, 0 warnings\n"
     );
 }
 

@@ -7,7 +7,7 @@ use rhino::render::{Format, render};
 const PINS_WORLD: &str = include_str!("../examples/pins.world.toml");
 
 fn run(program: Vec<u8>, world: WorldInput) {
-    let opts = Options { max_ops: 20_000, emit: None };
+    let opts = Options { max_ops: 20_000, ..Options::default() };
     let outcome = check("fuzz.rpl", program, world, &opts);
     for format in [Format::Human { color: false, ascii: true }, Format::Json] {
         let mut sink = Vec::new();

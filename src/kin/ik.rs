@@ -9,7 +9,7 @@
 
 use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 
-use super::{Arm, Links, wrap};
+use super::{Arm, Links, atan2, wrap};
 use crate::robot::JOINTS;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,34 +62,46 @@ impl Arm {
     /// Every solution for the tip pose `t`. `prev` is the previous joint
     /// state, used only when the waist angle is undefined.
     pub fn ik(&self, t: &Isometry3<f64>, prev: &Links) -> Result<Solutions, IkError> {
-        let flange = t * self.tool_inv;
+        let flange = if self.tool_is_identity { *t } else { t * self.tool_inv };
         let r = flange.rotation.to_rotation_matrix();
         let (n, a) = (r.matrix().column(0).into_owned(), r.matrix().column(2).into_owned());
         let p = flange.translation.vector - a * self.d[4];
-        let horizontal = p.x.hypot(p.y);
+        let horizontal = (p.x * p.x + p.y * p.y).sqrt();
         let singular = horizontal < SINGULAR_MM;
-        let theta1 = if singular { prev[0] + self.offset[0] } else { p.y.atan2(p.x) };
-
-        let (s1, c1) = theta1.sin_cos();
+        let (theta1, s1, c1) = if singular {
+            let theta1 = prev[0] + self.offset[0];
+            let (s1, c1) = theta1.sin_cos();
+            (theta1, s1, c1)
+        } else {
+            (atan2(p.y, p.x), p.y / horizontal, p.x / horizontal)
+        };
         let z1 = Vector3::new(-s1, c1, 0.0);
         // Out of the plane: the same for the flipped waist (z1 negated).
         let dev = a.dot(&z1);
-        let deviation_deg = dev.clamp(-1.0, 1.0).asin().to_degrees().abs();
-        if deviation_deg > ORIENTATION_TOL_DEG {
+        if dev.abs() > ORIENTATION_TOL_DEG.to_radians().sin() {
+            let deviation_deg = dev.clamp(-1.0, 1.0).asin().to_degrees().abs();
             return Err(IkError::Orientation { deviation_deg, nearest: nearest_in_plane(t, &a, &z1, dev) });
         }
         let a = (a - z1 * dev).normalize();
 
-        let mut out = Solutions { buf: [Solution { links: [0.0; JOINTS], elbow_up: false, flipped: false }; 4], len: 0, singular };
+        let mut out = Solutions {
+            buf: [Solution { links: [0.0; JOINTS], elbow_up: false, flipped: false }; 4],
+            len: 0,
+            singular,
+        };
         let (a2, a3) = (self.a[1], self.a[2]);
         let mut worst_reach = f64::INFINITY;
+        // Wrist pitch and roll of the flipped waist follow from the other's:
+        // x4 and y4 change sign, so φ' = −φ and θ5' = θ5 + π.
+        let x4 = a.cross(&z1);
+        // x1 = (c1, s1, 0) and y1 = (0, 0, -1): the first frame's axes.
+        let phi = atan2(-x4.z, x4.x * c1 + x4.y * s1);
+        let theta5 = atan2(n.dot(&a.cross(&x4)), n.dot(&x4));
         for flipped in [false, true] {
-            let sign = if flipped { -1.0 } else { 1.0 };
-            let (x1, z1) = (Vector3::new(c1, s1, 0.0) * sign, z1 * sign);
-            let x4 = a.cross(&z1);
-            let w = p - x4 * self.a[3];
+            let (sign, pi) = if flipped { (-1.0, std::f64::consts::PI) } else { (1.0, 0.0) };
+            let w = p - x4 * (self.a[3] * sign);
             // Planar coordinates in frame 1, whose y axis points down.
-            let (u, v) = (w.x * x1.x + w.y * x1.y, self.d[0] - w.z);
+            let (u, v) = (sign * (w.x * c1 + w.y * s1), self.d[0] - w.z);
             let dist2 = u * u + v * v;
             let cos3 = (dist2 - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
             if cos3.abs() > 1.0 + 1e-12 {
@@ -97,22 +109,16 @@ impl Arm {
                 worst_reach = worst_reach.min((dist - (a2 + a3)).max((a2 - a3).abs() - dist));
                 continue;
             }
-            let t3 = cos3.clamp(-1.0, 1.0).acos();
-            let phi = {
-                let y1 = Vector3::new(0.0, 0.0, -1.0);
-                x4.dot(&y1).atan2(x4.dot(&x1))
-            };
-            let y4 = a.cross(&x4);
-            let theta5 = n.dot(&y4).atan2(n.dot(&x4));
-            let base = v.atan2(u);
-            for theta3 in [t3, -t3] {
-                let (s3, c3) = theta3.sin_cos();
-                let theta2 = base - (a3 * s3).atan2(a2 + a3 * c3);
-                let theta4 = phi - theta2 - theta3;
-                let dh = [theta1 + if flipped { std::f64::consts::PI } else { 0.0 }, theta2, theta3, theta4, theta5];
+            let cos3 = cos3.clamp(-1.0, 1.0);
+            let t3 = cos3.acos();
+            let gamma = atan2(a3 * (1.0 - cos3 * cos3).sqrt(), a2 + a3 * cos3);
+            let base = atan2(v, u);
+            let (phi, theta5) = (sign * phi, theta5 + pi);
+            for (theta3, theta2) in [(t3, base - gamma), (-t3, base + gamma)] {
+                let dh = [theta1 + pi, theta2, theta3, phi - theta2 - theta3, theta5];
                 let links: Links = std::array::from_fn(|i| wrap(dh[i] - self.offset[i]));
                 // Elbow above the shoulder–wrist line, in the world's up
-                // sense: frame 1's y points down, so theta3 > 0 bends the elbow up.
+                // sense: frame 1's y points down, so theta3 > 0 bends it up.
                 out.push(Solution { links, elbow_up: (theta3 > 0.0) != flipped, flipped });
             }
         }
@@ -125,12 +131,17 @@ impl Arm {
     /// The solution within every limit nearest `prev` (least squared link
     /// distance), if any.
     pub fn nearest(&self, solutions: &Solutions, prev: &Links) -> Option<Solution> {
-        solutions
-            .as_slice()
-            .iter()
-            .filter(|s| self.link_violation(&s.links).is_none() && self.motor_violation(&s.links).is_none())
-            .min_by(|x, y| distance2(&x.links, prev).total_cmp(&distance2(&y.links, prev)))
-            .copied()
+        let mut best: Option<(f64, &Solution)> = None;
+        for s in solutions.as_slice() {
+            if !self.within_limits(&s.links) {
+                continue;
+            }
+            let d = distance2(&s.links, prev);
+            if best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, s));
+            }
+        }
+        best.map(|(_, s)| *s)
     }
 }
 

@@ -27,11 +27,15 @@ pub struct Arm {
     pub max: Links,
     tool: Isometry3<f64>,
     tool_inv: Isometry3<f64>,
+    tool_is_identity: bool,
     /// Counts of each joint's motor per radian of each link, coupling
     /// included: counts = counts_per_link · links.
     counts_per_link: [[f64; JOINTS]; JOINTS],
     pub min_counts: [Option<i64>; JOINTS],
     pub max_counts: [Option<i64>; JOINTS],
+    /// Motors whose count range the link ranges already keep them in
+    /// (true of every XR-2 motor): their check is skipped on the hot path.
+    implied: [bool; JOINTS],
 }
 
 /// The points of the arm that matter for collisions with the table.
@@ -51,16 +55,29 @@ impl Arm {
                 *c = k * m.counts_per_deg * (180.0 / std::f64::consts::PI);
             }
         }
+        let min: Links = rad(&|i| p.joints[i].min_deg);
+        let max: Links = rad(&|i| p.joints[i].max_deg);
+        // The extreme counts a motor reaches over the box of link ranges:
+        // its coupling is linear, so they are at the box's corners.
+        let implied = std::array::from_fn(|m| {
+            let row = &counts_per_link[m];
+            let lo: f64 = (0..JOINTS).map(|i| (row[i] * min[i]).min(row[i] * max[i])).sum();
+            let hi: f64 = (0..JOINTS).map(|i| (row[i] * min[i]).max(row[i] * max[i])).sum();
+            p.motors[m].min_counts.is_none_or(|c| lo.round() >= c as f64)
+                && p.motors[m].max_counts.is_none_or(|c| hi.round() <= c as f64)
+        });
         Arm {
+            implied,
             d: std::array::from_fn(|i| p.joints[i].d_mm),
             a: std::array::from_fn(|i| p.joints[i].a_mm),
             sin_alpha: std::array::from_fn(|i| p.joints[i].alpha_deg.to_radians().sin()),
             cos_alpha: std::array::from_fn(|i| p.joints[i].alpha_deg.to_radians().cos()),
             offset: rad(&|i| p.joints[i].offset_deg),
-            min: rad(&|i| p.joints[i].min_deg),
-            max: rad(&|i| p.joints[i].max_deg),
+            min,
+            max,
             tool: p.tool,
             tool_inv: p.tool.inverse(),
+            tool_is_identity: p.tool == Isometry3::identity(),
             counts_per_link,
             min_counts: std::array::from_fn(|i| p.motors[i].min_counts),
             max_counts: std::array::from_fn(|i| p.motors[i].max_counts),
@@ -68,31 +85,47 @@ impl Arm {
     }
 
     /// The frame of each DH link, chained: (rotation, origin) after link i.
-    fn chain(&self, q: &Links) -> [(Matrix3<f64>, Vector3<f64>); JOINTS] {
-        let mut r = Matrix3::identity();
-        let mut p = Vector3::zeros();
-        std::array::from_fn(|i| {
+    /// Written out on plain arrays: T(i) = Rz(θ) Tz(d) Tx(a) Rx(α) has a
+    /// fixed sparse form, and the arithmetic is most of what FK costs.
+    fn chain(&self, q: &Links) -> [([[f64; 3]; 3], [f64; 3]); JOINTS] {
+        let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let mut p = [0.0; 3];
+        let mut out = [(r, p); JOINTS];
+        for (i, slot) in out.iter_mut().enumerate() {
             let (s, c) = (q[i] + self.offset[i]).sin_cos();
             let (sa, ca) = (self.sin_alpha[i], self.cos_alpha[i]);
-            let ri = Matrix3::new(c, -s * ca, s * sa, s, c * ca, -c * sa, 0.0, sa, ca);
-            p += r * Vector3::new(self.a[i] * c, self.a[i] * s, self.d[i]);
-            r *= ri;
-            (r, p)
-        })
+            // Columns of Rz(θ)·Rx(α), and the link's own origin.
+            let cols = [[c, s, 0.0], [-s * ca, c * ca, sa], [s * sa, -c * sa, ca]];
+            let local = [self.a[i] * c, self.a[i] * s, self.d[i]];
+            for (k, pk) in p.iter_mut().enumerate() {
+                *pk += r[k][0] * local[0] + r[k][1] * local[1] + r[k][2] * local[2];
+            }
+            let mut next = [[0.0; 3]; 3];
+            for (row, next_row) in r.iter().zip(next.iter_mut()) {
+                for (j, col) in cols.iter().enumerate() {
+                    next_row[j] = row[0] * col[0] + row[1] * col[1] + row[2] * col[2];
+                }
+            }
+            r = next;
+            *slot = (r, p);
+        }
+        out
     }
 
     /// The gripper tip's pose at link angles `q`.
     pub fn fk(&self, q: &Links) -> Isometry3<f64> {
         let (r, p) = self.chain(q)[JOINTS - 1];
-        let flange = Isometry3::from_parts(p.into(), UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)));
-        flange * self.tool
+        let m = Matrix3::from_fn(|i, j| r[i][j]);
+        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+        Isometry3::from_parts(Vector3::from(p).into(), rotation) * self.tool
     }
 
     /// Elbow, wrist (pitch axis) and tip positions at link angles `q`.
     pub fn points(&self, q: &Links) -> ArmPoints {
         let c = self.chain(q);
         let (r, p) = c[JOINTS - 1];
-        let tcp = p + r * self.tool.translation.vector;
+        let t = self.tool.translation.vector;
+        let tcp: [f64; 3] = std::array::from_fn(|k| p[k] + r[k][0] * t.x + r[k][1] * t.y + r[k][2] * t.z);
         ArmPoints { elbow: c[1].1.into(), wrist: c[2].1.into(), tcp: tcp.into() }
     }
 
@@ -107,19 +140,74 @@ impl Arm {
         (0..JOINTS).find(|&i| q[i] < self.min[i] - EPS || q[i] > self.max[i] + EPS).map(|i| (i, q[i]))
     }
 
+    /// Within every link range and motor count range: what
+    /// [`Self::link_violation`] and [`Self::motor_violation`] say together,
+    /// without rounding counts that are clearly inside.
+    pub fn within_limits(&self, q: &Links) -> bool {
+        const EPS: f64 = 1e-9;
+        if (0..JOINTS).any(|i| q[i] < self.min[i] - EPS || q[i] > self.max[i] + EPS) {
+            return false;
+        }
+        (0..JOINTS).all(|i| {
+            if self.implied[i] {
+                return true;
+            }
+            let (lo, hi) = (self.min_counts[i], self.max_counts[i]);
+            let c: f64 = self.counts_per_link[i].iter().zip(q).map(|(k, x)| k * x).sum();
+            let clearly_in = lo.is_none_or(|lo| c > lo as f64 - 0.5) && hi.is_none_or(|hi| c < hi as f64 + 0.5);
+            clearly_in || {
+                let r = c.round() as i64;
+                lo.is_none_or(|lo| r >= lo) && hi.is_none_or(|hi| r <= hi)
+            }
+        })
+    }
+
     /// The first motor whose rounded counts leave its range, as (joint
     /// index, counts).
     pub fn motor_violation(&self, q: &Links) -> Option<(usize, i64)> {
         let counts = self.motor_counts(q);
-        (0..JOINTS).map(|i| (i, counts[i].round() as i64)).find(|&(i, c)| {
-            self.min_counts[i].is_some_and(|lo| c < lo) || self.max_counts[i].is_some_and(|hi| c > hi)
-        })
+        (0..JOINTS)
+            .map(|i| (i, counts[i].round() as i64))
+            .find(|&(i, c)| self.min_counts[i].is_some_and(|lo| c < lo) || self.max_counts[i].is_some_and(|hi| c > hi))
     }
 }
 
-/// Wraps an angle into (-π, π].
-pub fn wrap(x: f64) -> f64 {
+/// atan2 from one `atan` and the octant: as exact (to an ulp of π) and a
+/// third faster than `f64::atan2`, which the inverse kinematics calls seven
+/// times a solve.
+pub fn atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    if x == 0.0 && y == 0.0 {
+        return y.atan2(x);
+    }
+    if x.abs() >= y.abs() {
+        let a = (y / x).atan();
+        if x > 0.0 {
+            a
+        } else if y >= 0.0 {
+            a + PI
+        } else {
+            a - PI
+        }
+    } else {
+        let a = -(x / y).atan();
+        if y > 0.0 { a + FRAC_PI_2 } else { a - FRAC_PI_2 }
+    }
+}
+
+/// Wraps an angle into (-π, π]. Angles here are sums of a few angles
+/// within ±π, so subtracting turns beats a division (`rem_euclid`) on the
+/// inverse kinematics' hot path.
+pub fn wrap(mut x: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let y = (x + PI).rem_euclid(TAU) - PI;
-    if y <= -PI { y + TAU } else { y }
+    if !x.is_finite() {
+        return x;
+    }
+    while x > PI {
+        x -= TAU;
+    }
+    while x <= -PI {
+        x += TAU;
+    }
+    x
 }

@@ -8,10 +8,15 @@ use crate::robot::Profile;
 use crate::source::SourceMap;
 
 pub fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &SourceMap) -> String {
-    let letters: Vec<char> = profile.joints.iter().map(|j| j.motor).chain(std::iter::once(profile.gripper.motor)).collect();
+    let letters: Vec<char> =
+        profile.joints.iter().map(|j| j.motor).chain(std::iter::once(profile.gripper.motor)).collect();
     let mut s = String::new();
     let names: Vec<&str> = profile.joints.iter().map(|j| j.name.as_str()).collect();
-    s.push_str(&format!("# sample line | link angles (deg): {} | counts {} | tip x y z (mm)\n", names.join(" "), letters.iter().collect::<String>()));
+    s.push_str(&format!(
+        "# sample line | link angles (deg): {} | counts {} | tip x y z (mm)\n",
+        names.join(" "),
+        letters.iter().collect::<String>()
+    ));
     let mut n = 0;
     for (i, seg) in motion.segments.iter().enumerate() {
         if motion.cycle_from == Some(i) {
@@ -47,6 +52,10 @@ pub fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &Source
 /// Fixed precision without negative zeros.
 fn num(x: f64, prec: usize, width: usize) -> String {
     let r = format!("{x:.prec$}");
-    let r = if r.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { r.trim_start_matches('-').to_string() } else { r };
+    let r = if r.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        r.trim_start_matches('-').to_string()
+    } else {
+        r
+    };
     format!("{r:>width$}")
 }

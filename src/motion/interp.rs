@@ -24,7 +24,14 @@ pub struct ArmSample {
 /// Samples from `from` to `to` (links). `motors[i]` is the letter index of
 /// joint i's motor; `start` holds the counts now, which are the rounded
 /// counts of `from`. Empty when no motor's count changes.
-pub fn arm(arm: &Arm, motors: &[usize; JOINTS], from: &Links, to: &Links, start: &Counts, max_step: i64) -> Vec<ArmSample> {
+pub fn arm(
+    arm: &Arm,
+    motors: &[usize; JOINTS],
+    from: &Links,
+    to: &Links,
+    start: &Counts,
+    max_step: i64,
+) -> Vec<ArmSample> {
     let c0 = arm.motor_counts(from);
     let c1 = arm.motor_counts(to);
     let end: [i64; JOINTS] = std::array::from_fn(|i| c1[i].round() as i64);
@@ -52,7 +59,14 @@ pub fn arm(arm: &Arm, motors: &[usize; JOINTS], from: &Links, to: &Links, start:
     sample(motors, &c0, &c1, &end, start, enough)
 }
 
-fn sample(motors: &[usize; JOINTS], c0: &[f64; JOINTS], c1: &[f64; JOINTS], end: &[i64; JOINTS], start: &Counts, n: usize) -> Vec<ArmSample> {
+fn sample(
+    motors: &[usize; JOINTS],
+    c0: &[f64; JOINTS],
+    c1: &[f64; JOINTS],
+    end: &[i64; JOINTS],
+    start: &Counts,
+    n: usize,
+) -> Vec<ArmSample> {
     (1..=n)
         .map(|k| {
             let f = k as f64 / n as f64;

@@ -88,7 +88,14 @@ struct Planner<'a> {
 /// How many extra passes over a cycle may pass before its motion repeats.
 const CYCLE_PASSES: usize = 4;
 
-pub fn plan(ir: &Ir, poses: &[Isometry3<f64>], world: Option<&World>, profile: &Profile, arm: &Arm, map: &SourceMap) -> (Option<Motion>, Diagnostics) {
+pub fn plan(
+    ir: &Ir,
+    poses: &[Isometry3<f64>],
+    world: Option<&World>,
+    profile: &Profile,
+    arm: &Arm,
+    map: &SourceMap,
+) -> (Option<Motion>, Diagnostics) {
     let mut start = [0; LETTERS];
     let gripper = letter_index(profile.gripper.motor);
     start[gripper] = profile.gripper.open_counts;
@@ -129,9 +136,12 @@ pub fn plan(ir: &Ir, poses: &[Isometry3<f64>], world: Option<&World>, profile: &
             }
             if cycle_from.is_none() {
                 p.diags.push(
-                    Diagnostic::error(codes::CYCLE_UNSETTLED, "the cycle's motion does not repeat: each pass ends in another arm configuration")
-                        .with_label(jump, "the cycle closes here")
-                        .with_help("give the moves in the cycle poses with one arm configuration each"),
+                    Diagnostic::error(
+                        codes::CYCLE_UNSETTLED,
+                        "the cycle's motion does not repeat: each pass ends in another arm configuration",
+                    )
+                    .with_label(jump, "the cycle closes here")
+                    .with_help("give the moves in the cycle poses with one arm configuration each"),
                 );
             }
         }
@@ -144,7 +154,9 @@ pub fn plan(ir: &Ir, poses: &[Isometry3<f64>], world: Option<&World>, profile: &
     let mut diags = Diagnostics::default();
     for (_, (index, count)) in p.seen.iter() {
         if *count > 1 {
-            p.diags[*index].notes.push(format!("the same happens {} more time(s) at this statement; the first is shown", count - 1));
+            p.diags[*index]
+                .notes
+                .push(format!("the same happens {} more time(s) at this statement; the first is shown", count - 1));
         }
     }
     diags.extend(p.diags);
@@ -166,9 +178,15 @@ impl Planner<'_> {
             OpKind::Close(n) => {
                 let max = self.profile.gripper.max_close_counts;
                 if i64::from(*n) > max {
-                    let d = Diagnostic::error(codes::CLOSE_TOO_FAR, format!("CLOSE {n} is beyond the gripper's largest close amount, {max} counts"))
-                        .with_label(op.span, format!("at most CLOSE {max}"))
-                        .with_note(format!("the robot profile `{}` sets gripper.max_close_counts = {max}", self.profile.name));
+                    let d = Diagnostic::error(
+                        codes::CLOSE_TOO_FAR,
+                        format!("CLOSE {n} is beyond the gripper's largest close amount, {max} counts"),
+                    )
+                    .with_label(op.span, format!("at most CLOSE {max}"))
+                    .with_note(format!(
+                        "the robot profile `{}` sets gripper.max_close_counts = {max}",
+                        self.profile.name
+                    ));
                     self.report(op, d);
                     return state;
                 }
@@ -214,9 +232,15 @@ impl Planner<'_> {
                 .into_iter()
                 .find(|(_, p)| p.z < 0.0);
             if let Some((what, p)) = low {
-                let d = Diagnostic::error(codes::BELOW_TABLE, format!("the {what} goes {:.1} mm below the table during this move", -p.z))
-                    .with_label(op.span, format!("at sample {} of {}, the {what} is at z = {:.1} mm", k + 1, samples.len(), p.z))
-                    .with_note("the table is the plane z = 0 of the base frame");
+                let d = Diagnostic::error(
+                    codes::BELOW_TABLE,
+                    format!("the {what} goes {:.1} mm below the table during this move", -p.z),
+                )
+                .with_label(
+                    op.span,
+                    format!("at sample {} of {}, the {what} is at z = {:.1} mm", k + 1, samples.len(), p.z),
+                )
+                .with_note("the table is the plane z = 0 of the base frame");
                 let d = self.frame_labels(op, d);
                 self.report(op, d);
                 break;
@@ -237,9 +261,12 @@ impl Planner<'_> {
             Ok(s) => s,
             Err(e) => {
                 let d = match e {
-                    IkError::OutOfReach { by_mm } => Diagnostic::error(codes::OUT_OF_REACH, format!("this pose is {by_mm:.1} mm out of the arm's reach"))
-                        .with_label(op.span, "the wrist cannot get there")
-                        .with_note(format!("the pose's position is {}", fmt_p(target))),
+                    IkError::OutOfReach { by_mm } => Diagnostic::error(
+                        codes::OUT_OF_REACH,
+                        format!("this pose is {by_mm:.1} mm out of the arm's reach"),
+                    )
+                    .with_label(op.span, "the wrist cannot get there")
+                    .with_note(format!("the pose's position is {}", fmt_p(target))),
                     IkError::Orientation { deviation_deg, nearest } => {
                         let a = nearest.rotation * nalgebra::Vector3::z();
                         let (r, p, y) = nearest.rotation.euler_angles();
@@ -258,8 +285,11 @@ impl Planner<'_> {
             }
         };
         if sols.singular {
-            let d = Diagnostic::warning(codes::SINGULAR, "the wrist is on the base axis here: the waist angle is kept from the previous move")
-                .with_label(op.span, "any waist angle reaches this pose");
+            let d = Diagnostic::warning(
+                codes::SINGULAR,
+                "the wrist is on the base axis here: the waist angle is kept from the previous move",
+            )
+            .with_label(op.span, "any waist angle reaches this pose");
             self.report(op, d);
         }
         let Some(best) = self.arm.nearest(&sols, &state.links) else {
@@ -274,9 +304,22 @@ impl Planner<'_> {
                 _ if best.elbow_up => "the elbow flips up",
                 _ => "the elbow flips down",
             };
-            let d = Diagnostic::warning(codes::CONFIG_CHANGE, format!("the arm changes configuration on this move: {what}"))
-                .with_label(op.span, "no solution in the previous configuration is within the limits")
-                .with_help("check the path in the simulator: a flip sweeps the arm through a wide arc");
+            let stays = sols.as_slice().iter().any(|s| {
+                (s.elbow_up, s.flipped) == prev
+                    && self.arm.link_violation(&s.links).is_none()
+                    && self.arm.motor_violation(&s.links).is_none()
+            });
+            let why = if stays {
+                "the nearest solution is in another configuration"
+            } else {
+                "no solution in the previous configuration is within the limits"
+            };
+            let d = Diagnostic::warning(
+                codes::CONFIG_CHANGE,
+                format!("the arm changes configuration on this move: {what}"),
+            )
+            .with_label(op.span, why)
+            .with_help("check the path in the simulator: a flip sweeps the arm through a wide arc");
             self.report(op, d);
         }
         let seg = self.arm_segment(index, op, SegmentKind::Move, &state, &best.links);
@@ -298,21 +341,39 @@ impl Planner<'_> {
         let others = sols.as_slice().len() - 1;
         let d = if let Some((i, angle)) = self.arm.link_violation(&nearest.links) {
             let j = &self.profile.joints[i];
-            Diagnostic::error(codes::LINK_LIMIT, format!("this MOVE needs the {} link at {:.1}°, outside its range {} to {}°", j.name, angle.to_degrees(), j.min_deg, j.max_deg))
-                .with_label(op.span, format!("{} at {:.1}°", j.name, angle.to_degrees()))
+            Diagnostic::error(
+                codes::LINK_LIMIT,
+                format!(
+                    "this MOVE needs the {} link at {:.1}°, outside its range {} to {}°",
+                    j.name,
+                    angle.to_degrees(),
+                    j.min_deg,
+                    j.max_deg
+                ),
+            )
+            .with_label(op.span, format!("{} at {:.1}°", j.name, angle.to_degrees()))
         } else {
-            let (i, counts) = self.arm.motor_violation(&nearest.links).expect("a solution outside the limits breaks one");
+            let (i, counts) =
+                self.arm.motor_violation(&nearest.links).expect("a solution outside the limits breaks one");
             let m = &self.profile.motors[i];
-            let range = format!("{} to {}", m.min_counts.map_or("-inf".into(), |c| c.to_string()), m.max_counts.map_or("+inf".into(), |c| c.to_string()));
-            Diagnostic::error(codes::MOTOR_LIMIT, format!("this MOVE needs motor {} at {counts} counts, outside its range {range}", m.letter))
-                .with_label(op.span, format!("motor {} at {counts} counts", m.letter))
-                .with_note("the motor's angle combines several links (the profile's coupling)")
+            let range = format!(
+                "{} to {}",
+                m.min_counts.map_or("-inf".into(), |c| c.to_string()),
+                m.max_counts.map_or("+inf".into(), |c| c.to_string())
+            );
+            Diagnostic::error(
+                codes::MOTOR_LIMIT,
+                format!("this MOVE needs motor {} at {counts} counts, outside its range {range}", m.letter),
+            )
+            .with_label(op.span, format!("motor {} at {counts} counts", m.letter))
+            .with_note("the motor's angle combines several links (the profile's coupling)")
         };
-        let d = d.with_note(format!(
-            "link angles of that solution: {}",
-            fmt_links(&nearest.links, self.profile)
-        ));
-        let d = if others > 0 { d.with_note(format!("the arm's {others} other solution(s) for this pose break a limit too")) } else { d };
+        let d = d.with_note(format!("link angles of that solution: {}", fmt_links(&nearest.links, self.profile)));
+        let d = if others > 0 {
+            d.with_note(format!("the arm's {others} other solution(s) for this pose break a limit too"))
+        } else {
+            d
+        };
         self.frame_labels(op, d)
     }
 
@@ -354,6 +415,7 @@ fn fmt_p(t: &Isometry3<f64>) -> String {
 }
 
 pub fn fmt_links(q: &Links, profile: &Profile) -> String {
-    let parts: Vec<String> = q.iter().zip(&profile.joints).map(|(x, j)| format!("{} {:.1}°", j.name, x.to_degrees())).collect();
+    let parts: Vec<String> =
+        q.iter().zip(&profile.joints).map(|(x, j)| format!("{} {:.1}°", j.name, x.to_degrees())).collect();
     parts.join(", ")
 }

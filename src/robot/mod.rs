@@ -90,8 +90,11 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<Profile>, Diagnostics) {
     let spec: ProfileFile = match toml::from_str(text) {
         Ok(spec) => spec,
         Err(e) => {
-            let d = Diagnostic::error(codes::PROFILE_SCHEMA, format!("the robot profile is not valid: {}", e.message().trim()))
-                .with_label(Span::new(file, e.span().unwrap_or(0..0)), "here");
+            let d = Diagnostic::error(
+                codes::PROFILE_SCHEMA,
+                format!("the robot profile is not valid: {}", e.message().trim()),
+            )
+            .with_label(Span::new(file, e.span().unwrap_or(0..0)), "here");
             diags.push(d);
             return (None, diags);
         }
@@ -121,21 +124,26 @@ fn letter(file: FileId, s: &Spanned<String>, diags: &mut Diagnostics) -> Option<
     }
 }
 
-fn range(file: FileId, what: &str, min: (f64, Span), max: (f64, Span), diags: &mut Diagnostics) {
+fn range(what: &str, min: (f64, Span), max: (f64, Span), diags: &mut Diagnostics) {
     if min.0 > max.0 {
         diags.push(
-            Diagnostic::error(codes::PROFILE_RANGE, format!("{what}: the minimum {} is greater than the maximum {}", min.0, max.0))
-                .with_label(min.1, "minimum")
-                .with_label(max.1, "maximum")
-                .with_help("swap them"),
+            Diagnostic::error(
+                codes::PROFILE_RANGE,
+                format!("{what}: the minimum {} is greater than the maximum {}", min.0, max.0),
+            )
+            .with_label(min.1, "minimum")
+            .with_label(max.1, "maximum")
+            .with_help("swap them"),
         );
     } else if min.0 > 0.0 || max.0 < 0.0 {
-        let _ = file;
         diags.push(
-            Diagnostic::error(codes::PROFILE_REFERENCE, format!("{what}: the range {} to {} excludes 0, the reference position", min.0, max.0))
-                .with_label(min.1, "minimum")
-                .with_label(max.1, "maximum")
-                .with_note("every link angle and motor count is 0 at the reference position (RESET goes there)"),
+            Diagnostic::error(
+                codes::PROFILE_REFERENCE,
+                format!("{what}: the range {} to {} excludes 0, the reference position", min.0, max.0),
+            )
+            .with_label(min.1, "minimum")
+            .with_label(max.1, "maximum")
+            .with_note("every link angle and motor count is 0 at the reference position (RESET goes there)"),
         );
     }
 }
@@ -143,8 +151,11 @@ fn range(file: FileId, what: &str, min: (f64, Span), max: (f64, Span), diags: &m
 fn positive(file: FileId, what: &str, v: &Spanned<f64>, diags: &mut Diagnostics) {
     if !(v.get_ref().is_finite() && *v.get_ref() > 0.0) {
         diags.push(
-            Diagnostic::error(codes::PROFILE_POSITIVE, format!("{what} must be a positive number, found {}", v.get_ref()))
-                .with_label(span(file, v), "not positive"),
+            Diagnostic::error(
+                codes::PROFILE_POSITIVE,
+                format!("{what} must be a positive number, found {}", v.get_ref()),
+            )
+            .with_label(span(file, v), "not positive"),
         );
     }
 }
@@ -153,8 +164,14 @@ fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -> Option<Pr
     let joints_spec = spec.joints.get_ref();
     if joints_spec.len() != JOINTS {
         diags.push(
-            Diagnostic::error(codes::PROFILE_JOINTS, format!("the profile has {} joints; the XR-2 has {JOINTS}", joints_spec.len()))
-                .with_label(span(file, &spec.joints), "expected waist, shoulder, elbow, wrist pitch and wrist roll, in that order"),
+            Diagnostic::error(
+                codes::PROFILE_JOINTS,
+                format!("the profile has {} joints; the XR-2 has {JOINTS}", joints_spec.len()),
+            )
+            .with_label(
+                span(file, &spec.joints),
+                "expected waist, shoulder, elbow, wrist pitch and wrist roll, in that order",
+            ),
         );
         return None;
     }
@@ -165,17 +182,26 @@ fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -> Option<Pr
         let j = j.get_ref();
         let alpha = *j.alpha_deg.get_ref();
         let flat = |x: f64, must_be_zero: bool| !must_be_zero || x == 0.0;
-        let shape_ok = (alpha - ALPHA[i]).abs() < 1e-9
-            && flat(j.a_mm, i == 0 || i == 4)
-            && flat(j.d_mm, (1..=3).contains(&i));
+        let shape_ok =
+            (alpha - ALPHA[i]).abs() < 1e-9 && flat(j.a_mm, i == 0 || i == 4) && flat(j.d_mm, (1..=3).contains(&i));
         if !shape_ok {
             diags.push(
-                Diagnostic::error(codes::PROFILE_SHAPE, format!("joint {} (`{}`) is not of the XR-2's shape", i + 1, j.name))
-                    .with_label(span(file, &j.alpha_deg), format!("alpha_deg here must be {}", ALPHA[i]))
-                    .with_note("the closed-form IK solves arms with alpha = [-90, 0, 0, -90, 0], a1 = a5 = 0 and d2 = d3 = d4 = 0"),
+                Diagnostic::error(
+                    codes::PROFILE_SHAPE,
+                    format!("joint {} (`{}`) is not of the XR-2's shape", i + 1, j.name),
+                )
+                .with_label(span(file, &j.alpha_deg), format!("alpha_deg here must be {}", ALPHA[i]))
+                .with_note(
+                    "the closed-form IK solves arms with alpha = [-90, 0, 0, -90, 0], a1 = a5 = 0 and d2 = d3 = d4 = 0",
+                ),
             );
         }
-        range(file, &format!("joint `{}`", j.name), (*j.min_deg.get_ref(), span(file, &j.min_deg)), (*j.max_deg.get_ref(), span(file, &j.max_deg)), diags);
+        range(
+            &format!("joint `{}`", j.name),
+            (*j.min_deg.get_ref(), span(file, &j.min_deg)),
+            (*j.max_deg.get_ref(), span(file, &j.max_deg)),
+            diags,
+        );
         let Some(m) = letter(file, &j.motor, diags) else { continue };
         if let Some((_, first)) = used.iter().find(|(c, _)| *c == m) {
             diags.push(
@@ -197,9 +223,12 @@ fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -> Option<Pr
         });
         let Some((_, ms)) = spec.motors.get_ref().iter().find(|(k, _)| k.eq_ignore_ascii_case(&m.to_string())) else {
             diags.push(
-                Diagnostic::error(codes::PROFILE_MOTOR, format!("joint `{}` is driven by motor {m}, which has no `[motors.{m}]`", j.name))
-                    .with_label(span(file, &j.motor), "this motor")
-                    .with_help(format!("add `[motors.{m}]` with counts_per_deg and coupling")),
+                Diagnostic::error(
+                    codes::PROFILE_MOTOR,
+                    format!("joint `{}` is driven by motor {m}, which has no `[motors.{m}]`", j.name),
+                )
+                .with_label(span(file, &j.motor), "this motor")
+                .with_help(format!("add `[motors.{m}]` with counts_per_deg and coupling")),
             );
             continue;
         };
@@ -234,7 +263,10 @@ fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -> Option<Pr
     let controller = controller(file, spec.controller.get_ref(), diags);
     let tool = {
         let (t, r) = (spec.tool.translate, spec.tool.rpy.map(f64::to_radians));
-        Isometry3::from_parts(Translation3::new(t[0], t[1], t[2]), Rotation3::from_euler_angles(r[0], r[1], r[2]).into())
+        Isometry3::from_parts(
+            Translation3::new(t[0], t[1], t[2]),
+            Rotation3::from_euler_angles(r[0], r[1], r[2]).into(),
+        )
     };
     if diags.has_errors() {
         return None;
@@ -259,14 +291,22 @@ fn motor(file: FileId, letter: char, m: &schema::MotorSpec, diags: &mut Diagnost
     let before = diags.0.len();
     positive(file, &format!("motor {letter}'s counts_per_deg"), &m.counts_per_deg, diags);
     if let (Some(lo), Some(hi)) = (&m.min_counts, &m.max_counts) {
-        range(file, &format!("motor {letter}"), (*lo.get_ref() as f64, span(file, lo)), (*hi.get_ref() as f64, span(file, hi)), diags);
+        range(
+            &format!("motor {letter}"),
+            (*lo.get_ref() as f64, span(file, lo)),
+            (*hi.get_ref() as f64, span(file, hi)),
+            diags,
+        );
     }
     let row = m.coupling.get_ref();
     if row.len() != JOINTS || row.iter().any(|x| !x.is_finite()) {
         diags.push(
-            Diagnostic::error(codes::PROFILE_COUPLING, format!("motor {letter}'s coupling has {} entries; it needs one per joint ({JOINTS})", row.len()))
-                .with_label(span(file, &m.coupling), "the row of the map from link angles to this motor's angle")
-                .with_help("for a motor driven by its own joint only, write 1 in that joint's place and 0 elsewhere"),
+            Diagnostic::error(
+                codes::PROFILE_COUPLING,
+                format!("motor {letter}'s coupling has {} entries; it needs one per joint ({JOINTS})", row.len()),
+            )
+            .with_label(span(file, &m.coupling), "the row of the map from link angles to this motor's angle")
+            .with_help("for a motor driven by its own joint only, write 1 in that joint's place and 0 elsewhere"),
         );
     }
     if diags.0.len() > before {
@@ -289,16 +329,28 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
         diags.push(Diagnostic::error(codes::PROFILE_CONTROLLER, msg).with_label(s, label.to_string()));
     };
     if c.kind.get_ref() != "mark3" {
-        bad(span(file, &c.kind), format!("controller kind `{}` is not supported", c.kind.get_ref()), "only \"mark3\" is");
+        bad(
+            span(file, &c.kind),
+            format!("controller kind `{}` is not supported", c.kind.get_ref()),
+            "only \"mark3\" is",
+        );
     }
     if *c.baud.get_ref() == 0 {
         bad(span(file, &c.baud), "the baud rate must be positive".into(), "zero");
     }
     if !matches!(c.data_bits.get_ref(), 7 | 8) {
-        bad(span(file, &c.data_bits), format!("{} data bits: the Mark III uses 7 (8 is allowed)", c.data_bits.get_ref()), "7 or 8");
+        bad(
+            span(file, &c.data_bits),
+            format!("{} data bits: the Mark III uses 7 (8 is allowed)", c.data_bits.get_ref()),
+            "7 or 8",
+        );
     }
     if !matches!(c.parity.get_ref().as_str(), "none" | "even" | "odd") {
-        bad(span(file, &c.parity), format!("parity `{}` is not none, even or odd", c.parity.get_ref()), "none, even or odd");
+        bad(
+            span(file, &c.parity),
+            format!("parity `{}` is not none, even or odd", c.parity.get_ref()),
+            "none, even or odd",
+        );
     }
     if !matches!(c.stop_bits.get_ref(), 1 | 2) {
         bad(span(file, &c.stop_bits), format!("{} stop bits: there are 1 or 2", c.stop_bits.get_ref()), "1 or 2");
@@ -306,10 +358,15 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
     let chunk = *c.max_counts_per_command.get_ref();
     if !(1..=95).contains(&chunk) {
         diags.push(
-            Diagnostic::error(codes::PROFILE_CHUNK, format!("max_counts_per_command is {chunk}; it must be within 1..=95"))
-                .with_label(span(file, &c.max_counts_per_command), "out of range")
-                .with_note("the controller answers a query with one printable byte, remaining counts + 32: at most 95 counts")
-                .with_help("the drivers known to work use 5 to 50"),
+            Diagnostic::error(
+                codes::PROFILE_CHUNK,
+                format!("max_counts_per_command is {chunk}; it must be within 1..=95"),
+            )
+            .with_label(span(file, &c.max_counts_per_command), "out of range")
+            .with_note(
+                "the controller answers a query with one printable byte, remaining counts + 32: at most 95 counts",
+            )
+            .with_help("the drivers known to work use 5 to 50"),
         );
     }
     positive(file, "the controller's counts_per_second", &c.counts_per_second, diags);
