@@ -4,13 +4,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use rhino::kin::{Arm, Links};
 use rhino::robot;
-use rhino::source::SourceMap;
 use std::hint::black_box;
 
 fn arm() -> Arm {
-    let mut map = SourceMap::new();
-    let (file, _) = map.add("xr2.toml", robot::builtin("xr2").unwrap().as_bytes().to_vec());
-    Arm::new(&robot::load(&map, file).0.unwrap())
+    Arm::new(&robot::load_builtin("xr2").unwrap())
 }
 
 fn bench(c: &mut Criterion) {

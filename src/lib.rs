@@ -13,4 +13,5 @@ pub mod source;
 pub mod span;
 pub mod suggest;
 pub mod syntax;
+pub mod text;
 pub mod world;

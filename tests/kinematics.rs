@@ -4,14 +4,9 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use proptest::prelude::*;
 use rhino::kin::{Arm, IkError, Links};
 use rhino::robot;
-use rhino::source::SourceMap;
 
 fn xr2() -> Arm {
-    let mut map = SourceMap::new();
-    let (file, _) = map.add("xr2.toml", robot::builtin("xr2").unwrap().as_bytes().to_vec());
-    let (profile, diags) = robot::load(&map, file);
-    assert!(!diags.has_errors(), "{:?}", diags.0);
-    Arm::new(&profile.unwrap())
+    Arm::new(&robot::load_builtin("xr2").unwrap())
 }
 
 fn pose_close(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {

@@ -7,9 +7,7 @@ use rhino::robot::{self, Profile};
 use rhino::source::SourceMap;
 
 fn xr2() -> Profile {
-    let mut map = SourceMap::new();
-    let (file, _) = map.add("xr2.toml", robot::builtin("xr2").unwrap().as_bytes().to_vec());
-    robot::load(&map, file).0.unwrap()
+    robot::load_builtin("xr2").unwrap()
 }
 
 fn links() -> impl Strategy<Value = Links> {

@@ -22,6 +22,13 @@ pub fn builtin(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| n.eq_ignore_ascii_case(name)).map(|(_, t)| *t)
 }
 
+/// A built-in profile, loaded and checked (they are tested to be valid).
+pub fn load_builtin(name: &str) -> Option<Profile> {
+    let mut map = SourceMap::new();
+    let (file, _) = map.add(format!("<built-in {name}>"), builtin(name)?.as_bytes().to_vec());
+    load(&map, file).0
+}
+
 pub fn builtin_names() -> impl Iterator<Item = &'static str> {
     BUILTIN.iter().map(|(n, _)| *n)
 }

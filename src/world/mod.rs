@@ -484,10 +484,7 @@ pub fn dump(world: &World) -> String {
 /// without negative zeros, so dumps are stable across platforms.
 pub fn matrix_text(t: &Isometry3<f64>) -> String {
     let m = t.to_homogeneous();
-    let fmt = |x: f64| {
-        let r = format!("{x:.4}");
-        if r.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { "0.0000".to_string() } else { r }
-    };
+    let fmt = |x: f64| crate::text::fixed(x, 4);
     let mut s = String::new();
     for r in 0..4 {
         let row: Vec<String> = (0..4).map(|c| format!("{:>10}", fmt(m[(r, c)]))).collect();
