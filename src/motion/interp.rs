@@ -7,8 +7,8 @@
 use crate::kin::{Arm, Links};
 use crate::robot::JOINTS;
 
-/// Motors A..H; counts are indexed by letter.
-pub const LETTERS: usize = 8;
+/// Motors A..F; counts are indexed by letter.
+pub const LETTERS: usize = 6;
 pub type Counts = [i64; LETTERS];
 
 pub fn letter_index(c: char) -> usize {
@@ -59,6 +59,8 @@ pub fn arm(
     sample(motors, &c0, &c1, &end, start, enough)
 }
 
+/// The samples at n even fractions, less those at which no count changes
+/// (possible when a share is under one count): they would send nothing.
 fn sample(
     motors: &[usize; JOINTS],
     c0: &[f64; JOINTS],
@@ -67,6 +69,7 @@ fn sample(
     start: &Counts,
     n: usize,
 ) -> Vec<ArmSample> {
+    let mut prev = *start;
     (1..=n)
         .map(|k| {
             let f = k as f64 / n as f64;
@@ -75,6 +78,11 @@ fn sample(
                 counts[motors[i]] = if k == n { end[i] } else { (c0[i] + (c1[i] - c0[i]) * f).round() as i64 };
             }
             ArmSample { fraction: f, counts }
+        })
+        .filter(|s| {
+            let changed = s.counts != prev;
+            prev = s.counts;
+            changed
         })
         .collect()
 }

@@ -13,7 +13,9 @@ use crate::span::{FileId, Span};
 use schema::ProfileFile;
 
 pub const JOINTS: usize = 5;
-pub const MOTOR_LETTERS: &str = "ABCDEFGH";
+/// The Mark III's motors that drive the arm and gripper. G and H drive
+/// auxiliary axes (a slide base, a turntable) that no profile describes yet.
+pub const MOTOR_LETTERS: &str = "ABCDEF";
 
 /// The built-in profiles, by name.
 const BUILTIN: &[(&str, &str)] = &[("xr2", include_str!("xr2.toml"))];
@@ -124,7 +126,7 @@ fn letter(file: FileId, s: &Spanned<String>, diags: &mut Diagnostics) -> Option<
         _ => {
             diags.push(
                 Diagnostic::error(codes::PROFILE_MOTOR, format!("`{}` is not a Mark III motor letter", s.get_ref()))
-                    .with_label(span(file, s), "expected one letter, A to H"),
+                    .with_label(span(file, s), "expected one letter, A to F"),
             );
             None
         }
