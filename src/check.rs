@@ -6,7 +6,7 @@ use crate::diag::{Diagnostic, Severity, codes};
 use crate::lower::{self, ir};
 use crate::source::SourceMap;
 use crate::syntax::{ast, parse, token};
-use crate::{kin, motion, resolve, robot, world};
+use crate::{drive, kin, motion, resolve, robot, world};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Emit {
@@ -25,11 +25,13 @@ pub struct Options {
     /// A robot profile file given on the command line; else the world
     /// file's `robot` names a built-in one; else the XR-2's.
     pub robot: Option<(String, Vec<u8>)>,
+    /// Build the drive file when every check passes.
+    pub drive: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None, robot: None }
+        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None, robot: None, drive: false }
     }
 }
 
@@ -49,6 +51,8 @@ pub struct Outcome {
     pub diags: Vec<Diagnostic>,
     /// What goes to standard output: the emitted stage or the summary.
     pub stdout: String,
+    /// With [`Options::drive`], and no errors: the drive file.
+    pub drive: Option<drive::DriveFile>,
 }
 
 impl Outcome {
@@ -69,10 +73,12 @@ impl Outcome {
 }
 
 pub fn check(program_name: &str, program: Vec<u8>, world: WorldInput, opts: &Options) -> Outcome {
-    let mut out = Outcome { map: SourceMap::new(), diags: Vec::new(), stdout: String::new() };
+    let mut out = Outcome { map: SourceMap::new(), diags: Vec::new(), stdout: String::new(), drive: None };
     let parsed = front(program_name, program, world, opts, &mut out);
     if let Some(summary) = parsed.filter(|_| opts.emit.is_none() && out.errors() == 0) {
         out.stdout = summary;
+    } else {
+        out.drive = None;
     }
     // Position order, program before world: the order a reader fixes them.
     out.diags.sort_by_key(|d| d.primary_span().map(|s| (s.file, s.start)));
@@ -81,6 +87,7 @@ pub fn check(program_name: &str, program: Vec<u8>, world: WorldInput, opts: &Opt
 
 /// Runs the stages; returns the summary line when all of them ran.
 fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, out: &mut Outcome) -> Option<String> {
+    let program_bytes = bytes.clone();
     let (file, bad) = out.map.add(program_name, bytes);
     out.diags.extend(bad);
     if !out.diags.is_empty() {
@@ -108,8 +115,10 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         out.stdout = ir::dump(&ir, &out.map);
         return None;
     }
+    let mut world_bytes = None;
     let world = match world {
         WorldInput::File { name, bytes } => {
+            world_bytes = Some(bytes.clone());
             let (wfile, bad) = out.map.add(name, bytes);
             if let Some(d) = bad {
                 out.diags.push(d);
@@ -154,6 +163,10 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
     if opts.emit == Some(Emit::Motion) {
         out.stdout = motion::dump::dump(&motion, &ir, &arm, &profile, &out.map);
         return None;
+    }
+    if opts.drive {
+        let src = drive::build::Sources { program_name, program: &program_bytes, world: world_bytes.as_deref() };
+        out.drive = Some(drive::build::build(&src, &ir, &poses, &motion, &profile, &arm, &out.map));
     }
     let warnings = out.diags.iter().filter(|d| d.severity == Severity::Warning).count();
     let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });

@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod diag;
+pub mod drive;
 pub mod kin;
 pub mod lower;
 pub mod motion;

@@ -84,6 +84,15 @@ impl Arm {
         }
     }
 
+    /// The counts joint i's motor can reach at all: its count limits, and
+    /// within them what the link ranges allow. A safe outer bound.
+    pub fn count_range(&self, i: usize) -> (i64, i64) {
+        let (lo, hi) = box_counts(&self.counts_per_link[i], &self.min, &self.max);
+        let lo = self.min_counts[i].map_or(lo.floor() as i64, |c| c.max(lo.floor() as i64));
+        let hi = self.max_counts[i].map_or(hi.ceil() as i64, |c| c.min(hi.ceil() as i64));
+        (lo, hi)
+    }
+
     /// The frame of each DH link, chained: (rotation, origin) after link i.
     /// Written out on plain arrays: T(i) = Rz(θ) Tz(d) Tx(a) Rx(α) has a
     /// fixed sparse form, and the arithmetic is most of what FK costs.
@@ -170,6 +179,14 @@ impl Arm {
             .map(|i| (i, counts[i].round() as i64))
             .find(|&(i, c)| self.min_counts[i].is_some_and(|lo| c < lo) || self.max_counts[i].is_some_and(|hi| c > hi))
     }
+}
+
+/// The extreme counts a motor reaches over the box of link ranges: its
+/// coupling is linear, so they are at the box's corners.
+fn box_counts(row: &[f64; JOINTS], min: &Links, max: &Links) -> (f64, f64) {
+    let lo = (0..JOINTS).map(|i| (row[i] * min[i]).min(row[i] * max[i])).sum();
+    let hi = (0..JOINTS).map(|i| (row[i] * min[i]).max(row[i] * max[i])).sum();
+    (lo, hi)
 }
 
 /// atan2 from one `atan` and the octant: as exact (to an ulp of π) and a

@@ -3,12 +3,17 @@
 
 use std::path::Path;
 
+use rhino::check::{Options, WorldInput, check};
+use rhino::drive;
+
+#[allow(dead_code)]
 pub fn blessing() -> bool {
     std::env::var_os("RHINO_BLESS").is_some_and(|v| v != "0")
 }
 
 /// `None` when `actual` matches the file (or was blessed into it), else a
 /// readable report of the first differing lines.
+#[allow(dead_code)]
 pub fn compare(expected_path: &Path, actual: &str) -> Option<String> {
     if blessing() {
         std::fs::write(expected_path, actual).unwrap();
@@ -37,4 +42,17 @@ pub fn compare(expected_path: &Path, actual: &str) -> Option<String> {
         report.push_str("(no expected file: run with RHINO_BLESS=1 to create it)\n");
     }
     Some(report)
+}
+
+/// `examples/NAME.rpl` with its world, compiled to a drive file.
+#[allow(dead_code)]
+pub fn compile_example(name: &str) -> drive::DriveFile {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let program = std::fs::read(format!("{root}/examples/{name}.rpl")).unwrap();
+    let world = std::fs::read(format!("{root}/examples/{name}.world.toml")).unwrap();
+    let opts = Options { drive: true, ..Options::default() };
+    let world = WorldInput::File { name: format!("examples/{name}.world.toml"), bytes: world };
+    let outcome = check(&format!("examples/{name}.rpl"), program, world, &opts);
+    assert_eq!(outcome.errors(), 0, "{name}: {:?}", outcome.diags);
+    outcome.drive.unwrap()
 }

@@ -1,0 +1,56 @@
+//! `rhino compile`: every check, then the drive file, written atomically.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use rhino::{check, drive};
+
+use crate::Inputs;
+
+pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
+    let (bytes, world, mut opts) = super::load(inputs)?;
+    opts.drive = true;
+    let outcome = check::check(&inputs.program.display().to_string(), bytes, world, &opts);
+    let format = super::format(inputs.message_format);
+    let Some(file) = &outcome.drive else {
+        super::emit(&outcome, format, "", true);
+        return Ok(ExitCode::from(outcome.exit_code().max(1) as u8));
+    };
+    let out = output.unwrap_or_else(|| super::beside(&inputs.program, "rhd"));
+    if let Err(e) = write_atomically(&out, &drive::encode(file)) {
+        super::emit(&outcome, format, "", true);
+        eprintln!("error: cannot write the drive file `{}`: {e}", out.display());
+        return Err(super::io_failure());
+    }
+    let h = &file.header;
+    let summary = format!(
+        "compiled {} -> {}: {} segments, {} samples, estimated run time {:.1} s{}\n",
+        inputs.program.display(),
+        out.display(),
+        h.segment_count,
+        h.sample_count,
+        drive::estimate_seconds(file),
+        h.cycle_start.map_or(String::new(), |k| format!(" a pass, cycling from segment {k}")),
+    );
+    super::emit(&outcome, format, &summary, true);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes a temporary file beside `path`, flushes it to disk, then renames
+/// it over `path`: a reader sees the old file or the new one, never part.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}

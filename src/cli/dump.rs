@@ -1,0 +1,56 @@
+//! `rhino dump` and `rhino diff`: reading drive files back.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use rhino::drive::{self, DriveFile};
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum DumpFormat {
+    Text,
+    Json,
+}
+
+/// A drive file, fully verified, or the reason it is refused.
+fn open(path: &Path) -> Result<DriveFile, ExitCode> {
+    let bytes = super::read(path, "drive file")?;
+    drive::read(&bytes).map_err(|e| {
+        eprintln!("error: {} is refused: {e}", path.display());
+        ExitCode::from(1)
+    })
+}
+
+pub fn run(path: &Path, format: DumpFormat) -> Result<ExitCode, ExitCode> {
+    let file = open(path)?;
+    match format {
+        DumpFormat::Text => super::out(&drive::dump::text(&file)),
+        DumpFormat::Json => super::out(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&drive::json::json(&file)).expect("JSON values serialize")
+        )),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn diff(a: &Path, b: &Path) -> Result<ExitCode, ExitCode> {
+    // A file that cannot be compared is not "different": it is an error.
+    let fa = open(a).map_err(|_| super::io_failure())?;
+    let fb = open(b).map_err(|_| super::io_failure())?;
+    let names = (a.display().to_string(), b.display().to_string());
+    match drive::diff::diff(&fa, &fb, (&names.0, &names.1)) {
+        None => {
+            super::out(&format!(
+                "{} and {} send the same motor commands: {} segments, {} samples\n",
+                names.0,
+                names.1,
+                fa.segments.len(),
+                fa.header.sample_count
+            ));
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(report) => {
+            super::out(&report);
+            Ok(ExitCode::from(1))
+        }
+    }
+}

@@ -1,0 +1,113 @@
+//! Checked motion to a drive file. The only part of `drive` that knows the
+//! compiler's types; playback never calls it.
+
+use nalgebra::Isometry3;
+use sha2::{Digest, Sha256};
+
+use super::format::*;
+use crate::kin::Arm;
+use crate::lower::ir::{Ir, OpKind};
+use crate::motion::{self, Motion};
+use crate::robot::Profile;
+use crate::source::SourceMap;
+
+pub struct Sources<'a> {
+    pub program_name: &'a str,
+    pub program: &'a [u8],
+    pub world: Option<&'a [u8]>,
+}
+
+pub fn sha256(bytes: &[u8]) -> [u8; 32] {
+    Sha256::digest(bytes).into()
+}
+
+pub fn build(
+    src: &Sources<'_>,
+    ir: &Ir,
+    poses: &[Isometry3<f64>],
+    motion: &Motion,
+    profile: &Profile,
+    arm: &Arm,
+    map: &SourceMap,
+) -> DriveFile {
+    let c = &profile.controller;
+    let parity = match c.parity.as_str() {
+        "even" => Parity::Even,
+        "odd" => Parity::Odd,
+        _ => Parity::None,
+    };
+    let mut limits = [Limit { min: 0, max: 0 }; MOTORS];
+    for (i, j) in profile.joints.iter().enumerate() {
+        let (lo, hi) = arm.count_range(i);
+        limits[motion::letter_index(j.motor)] = Limit { min: lo as i32, max: hi as i32 };
+    }
+    let g = &profile.gripper;
+    let (open, closed) = (g.open_counts, g.open_counts + g.max_close_counts);
+    limits[motion::letter_index(g.motor)] = Limit { min: open.min(closed) as i32, max: open.max(closed) as i32 };
+
+    let mut prev = motion.start;
+    let segments: Vec<Segment> = motion
+        .segments
+        .iter()
+        .map(|seg| {
+            let op = &ir.ops[seg.op];
+            let steps = seg
+                .samples
+                .iter()
+                .map(|s| {
+                    let step = std::array::from_fn(|m| {
+                        i8::try_from(s[m] - prev[m]).expect("interpolation keeps steps within ±95")
+                    });
+                    prev = *s;
+                    step
+                })
+                .collect();
+            let target = match op.kind {
+                OpKind::Move(pid) => {
+                    let m = poses[pid.0 as usize].to_homogeneous();
+                    Some(std::array::from_fn(|k| m[(k / 4, k % 4)]))
+                }
+                _ => None,
+            };
+            Segment {
+                line: map.line_col(op.span.file, op.span.start as usize).0 as u32,
+                text: map.slice(op.span).to_string(),
+                kind: match seg.kind {
+                    motion::SegmentKind::Move => SegmentKind::Move,
+                    motion::SegmentKind::Gripper => SegmentKind::Gripper,
+                    motion::SegmentKind::Reset => SegmentKind::Reset,
+                },
+                end_links_deg: seg.end_links.map(f64::to_degrees),
+                end_counts: seg.end_counts().map(|c| c as i32),
+                target,
+                steps,
+            }
+        })
+        .collect();
+    let header = Header {
+        profile_name: profile.name.clone(),
+        profile_sha256: sha256(profile.canonical.as_bytes()),
+        profile_toml: profile.canonical.clone(),
+        controller: Controller {
+            kind: c.kind.clone(),
+            baud: c.baud,
+            data_bits: c.data_bits,
+            parity,
+            stop_bits: c.stop_bits,
+            max_counts_per_command: c.max_counts_per_command as u8,
+            counts_per_second: c.counts_per_second,
+        },
+        program_name: std::path::Path::new(src.program_name)
+            .file_name()
+            .map_or_else(|| src.program_name.to_string(), |n| n.to_string_lossy().into_owned()),
+        program_sha256: sha256(src.program),
+        world_sha256: src.world.map(sha256),
+        compiler_version: concat!("rhino ", env!("CARGO_PKG_VERSION")).to_string(),
+        limits,
+        start_counts: motion.start.map(|c| c as i32),
+        segment_count: segments.len() as u32,
+        sample_count: segments.iter().map(|s| s.steps.len() as u64).sum(),
+        cycle_start: motion.cycle_from.map(|c| c as u32),
+    };
+    DriveFile { header, segments }
+}

@@ -1,0 +1,67 @@
+//! `rhino dump --format text`: the header, then per segment its source
+//! line and statement, one line per sample with the Mark III commands it
+//! sends, and the segment's end counts. Golden files are this text.
+
+use super::format::*;
+use super::{command, estimate_seconds, hex};
+
+/// The order in which a sample's commands go to the controller: the waist
+/// first, the gripper last.
+pub const SEND_ORDER: [usize; MOTORS] = [5, 4, 3, 2, 1, 0];
+
+/// The commands of one sample, in sending order: `F+12 E-7 D+3`.
+pub fn sample_commands(steps: &[i8; MOTORS]) -> Vec<String> {
+    SEND_ORDER.iter().filter(|&&m| steps[m] != 0).map(|&m| command(LETTERS[m], steps[m])).collect()
+}
+
+pub fn counts_text(counts: &[i32; MOTORS]) -> String {
+    let parts: Vec<String> = (0..MOTORS).map(|m| format!("{}{}", LETTERS[m], counts[m])).collect();
+    parts.join(" ")
+}
+
+pub fn text(file: &DriveFile) -> String {
+    let h = &file.header;
+    let c = &h.controller;
+    let parity = match c.parity {
+        Parity::None => 'N',
+        Parity::Even => 'E',
+        Parity::Odd => 'O',
+    };
+    let limits: Vec<String> =
+        (0..MOTORS).map(|m| format!("{} {}..{}", LETTERS[m], h.limits[m].min, h.limits[m].max)).collect();
+    let mut s = format!("# rhino drive file, format {VERSION}\n");
+    s.push_str(&format!("# program    {} sha256 {}\n", h.program_name, hex(&h.program_sha256)));
+    s.push_str(&format!("# world      sha256 {}\n", h.world_sha256.map_or("(none)".to_string(), |w| hex(&w))));
+    s.push_str(&format!("# robot      {} sha256 {}\n", h.profile_name, hex(&h.profile_sha256)));
+    s.push_str(&format!(
+        "# controller {} {} {}{parity}{}, at most {} counts a command, motors {} counts/s\n",
+        c.kind, c.baud, c.data_bits, c.stop_bits, c.max_counts_per_command, c.counts_per_second
+    ));
+    s.push_str(&format!("# compiler   {}\n", h.compiler_version));
+    s.push_str(&format!("# limits     {}\n", limits.join(", ")));
+    s.push_str(&format!("# start      {}\n", counts_text(&h.start_counts)));
+    s.push_str(&format!(
+        "# {} segments, {} samples, estimated {:.1} s{}\n",
+        h.segment_count,
+        h.sample_count,
+        estimate_seconds(file),
+        h.cycle_start.map_or(String::new(), |k| format!(", cycling from segment {k}"))
+    ));
+    for (i, seg) in file.segments.iter().enumerate() {
+        if h.cycle_start == Some(i as u32) {
+            s.push_str("\n# cycle: from here to the end, repeated until stopped\n");
+        }
+        let kind = match seg.kind {
+            SegmentKind::Move => "move",
+            SegmentKind::Gripper => "gripper",
+            SegmentKind::Reset => "reset",
+        };
+        s.push_str(&format!("\n# segment {i}, line {}: {} ({kind})\n", seg.line, seg.text));
+        for steps in &seg.steps {
+            s.push_str(&sample_commands(steps).join(" "));
+            s.push('\n');
+        }
+        s.push_str(&format!("# end {}\n", counts_text(&seg.end_counts)));
+    }
+    s
+}

@@ -1,0 +1,75 @@
+//! Controller-drive files (`.rhd`): the checked motion, standalone,
+//! versioned and checksummed, to run the arm with no compiler present.
+//! [`encode`] writes one; [`read`] trusts one only after every check.
+//! The reader (`format`, `verify`) uses nothing of the compiler, so
+//! playback links no parser and no kinematics; `build` is the compiler's
+//! side.
+
+pub mod build;
+pub mod diff;
+pub mod dump;
+mod format;
+pub mod json;
+pub mod verify;
+
+pub use format::*;
+pub use verify::{ReadError, read};
+
+/// The bytes of a drive file: magic, version, body, CRC-32 of all before.
+pub fn encode(file: &DriveFile) -> Vec<u8> {
+    let mut out = Vec::with_capacity(64 + file.segments.iter().map(|s| 96 + s.steps.len() * MOTORS).sum::<usize>());
+    out.extend_from_slice(&MAGIC);
+    out.extend_from_slice(&VERSION.to_le_bytes());
+    let mut body = postcard::to_extend(&file.header, out).expect("postcard writes to a Vec");
+    for s in &file.segments {
+        body = postcard::to_extend(s, body).expect("postcard writes to a Vec");
+    }
+    let crc = crc32fast::hash(&body);
+    body.extend_from_slice(&crc.to_le_bytes());
+    body
+}
+
+/// The estimated run time, seconds: per sample, the longer of the motion
+/// (the largest step at the motors' speed) and the wire time of its bytes
+/// (each command, then one query and its one-byte reply per motor).
+pub fn estimate_seconds(file: &DriveFile) -> f64 {
+    let c = &file.header.controller;
+    let bits_per_char =
+        1.0 + f64::from(c.data_bits) + if c.parity == Parity::None { 0.0 } else { 1.0 } + f64::from(c.stop_bits);
+    let char_time = bits_per_char / f64::from(c.baud.max(1));
+    file.segments
+        .iter()
+        .flat_map(|s| s.steps.iter())
+        .map(|steps| {
+            let mut bytes = 0usize;
+            let mut largest = 0i32;
+            for &step in steps.iter().filter(|s| **s != 0) {
+                bytes += command_len(step) + QUERY_BYTES;
+                largest = largest.max(i32::from(step).abs());
+            }
+            (f64::from(largest) / c.counts_per_second).max(bytes as f64 * char_time)
+        })
+        .sum()
+}
+
+/// Bytes of a query (`X?`) and its reply (one byte).
+pub const QUERY_BYTES: usize = 3;
+
+/// Bytes of `X±n` and the carriage return.
+pub fn command_len(step: i8) -> usize {
+    let digits = match i32::from(step).abs() {
+        0..=9 => 1,
+        10..=99 => 2,
+        _ => 3,
+    };
+    3 + digits
+}
+
+/// The Mark III command for one motor's step: `F+12`.
+pub fn command(letter: char, step: i8) -> String {
+    format!("{letter}{step:+}")
+}
+
+pub fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}

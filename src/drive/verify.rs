@@ -1,0 +1,216 @@
+//! Reading a drive file, in the order the checks must go: magic, version,
+//! checksum, structure, then that the motion it describes is sound. A file
+//! is returned only when all of them pass: never partially trusted.
+
+use std::fmt;
+
+use super::format::*;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReadError {
+    TooShort { len: usize },
+    Magic { found: Vec<u8> },
+    Version { found: u16 },
+    Checksum { stored: u32, computed: u32 },
+    Malformed { offset: usize, what: String },
+    Counts { what: String },
+    Step { segment: usize, line: u32, sample: usize, motor: char, step: i32, max: u8 },
+    Limit { segment: usize, line: u32, sample: usize, motor: char, counts: i64, limit: Limit },
+    EndCounts { segment: usize, line: u32, motor: char, running: i64, stored: i32 },
+    Cycle { what: String },
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReadError::TooShort { len } => {
+                write!(f, "too short to be a drive file: {len} bytes (at least {} needed)", MIN_LEN)
+            }
+            ReadError::Magic { found } => {
+                write!(f, "not a rhino drive file: bytes 0..8 are {found:02x?}, not \"RHINODRV\"")
+            }
+            ReadError::Version { found } => write!(
+                f,
+                "drive file format version {found} at byte offset 8; this reader reads version {VERSION} only: compile the program again with this rhino"
+            ),
+            ReadError::Checksum { stored, computed } => write!(
+                f,
+                "checksum mismatch: the last 4 bytes say CRC-32 {stored:08x}, the contents give {computed:08x}: the file is damaged or truncated"
+            ),
+            ReadError::Malformed { offset, what } => write!(f, "malformed drive file at byte offset {offset}: {what}"),
+            ReadError::Counts { what } => write!(f, "inconsistent drive file: {what}"),
+            ReadError::Step { segment, line, sample, motor, step, max } => write!(
+                f,
+                "segment {segment} (line {line}), sample {sample}: motor {motor} steps {step:+} counts, beyond the ±{max} a command may carry"
+            ),
+            ReadError::Limit { segment, line, sample, motor, counts, limit } => write!(
+                f,
+                "segment {segment} (line {line}), sample {sample}: motor {motor} would reach {counts} counts, outside its limits {} to {}",
+                limit.min, limit.max
+            ),
+            ReadError::EndCounts { segment, line, motor, running, stored } => write!(
+                f,
+                "segment {segment} (line {line}): its samples bring motor {motor} to {running} counts, but the segment says it ends at {stored}"
+            ),
+            ReadError::Cycle { what } => write!(f, "inconsistent cycle: {what}"),
+        }
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+/// Magic, version and checksum.
+const MIN_LEN: usize = 8 + 2 + 4;
+
+pub fn read(bytes: &[u8]) -> Result<DriveFile, ReadError> {
+    if bytes.len() < MIN_LEN {
+        // A short file may still be announced by its magic: say which.
+        if bytes.len() >= 8 && bytes[..8] != MAGIC {
+            return Err(ReadError::Magic { found: bytes[..8].to_vec() });
+        }
+        return Err(ReadError::TooShort { len: bytes.len() });
+    }
+    if bytes[..8] != MAGIC {
+        return Err(ReadError::Magic { found: bytes[..8].to_vec() });
+    }
+    let version = u16::from_le_bytes([bytes[8], bytes[9]]);
+    if version != VERSION {
+        return Err(ReadError::Version { found: version });
+    }
+    let (content, trailer) = bytes.split_at(bytes.len() - 4);
+    let stored = u32::from_le_bytes(trailer.try_into().expect("4 bytes"));
+    let computed = crc32fast::hash(content);
+    if stored != computed {
+        return Err(ReadError::Checksum { stored, computed });
+    }
+    let file = decode(content)?;
+    check_motion(&file)?;
+    Ok(file)
+}
+
+/// Magic, version, checksum and structure, without the motion checks: for
+/// tests of the encoding, and for tools that inspect damaged files.
+pub fn decode_unchecked(bytes: &[u8]) -> Result<DriveFile, ReadError> {
+    if bytes.len() < MIN_LEN {
+        return Err(ReadError::TooShort { len: bytes.len() });
+    }
+    decode(&bytes[..bytes.len() - 4])
+}
+
+/// The body, one record at a time, so that an error can say where.
+fn decode(content: &[u8]) -> Result<DriveFile, ReadError> {
+    let start = 10;
+    let malformed = |rest: &[u8], what: String| ReadError::Malformed { offset: content.len() - rest.len(), what };
+    let rest = &content[start..];
+    let (header, mut rest): (Header, &[u8]) =
+        postcard::take_from_bytes(rest).map_err(|e| malformed(rest, format!("the header does not decode ({e})")))?;
+    let n = header.segment_count as usize;
+    // Every segment takes at least one byte per field: a count beyond the
+    // bytes left is false, and is refused before anything is allocated.
+    if n > rest.len() {
+        return Err(malformed(
+            rest,
+            format!("the header announces {n} segments, more than the {} bytes left could hold", rest.len()),
+        ));
+    }
+    let mut segments = Vec::with_capacity(n);
+    for i in 0..n {
+        let (s, r): (Segment, &[u8]) = postcard::take_from_bytes(rest)
+            .map_err(|e| malformed(rest, format!("segment {i} does not decode ({e})")))?;
+        segments.push(s);
+        rest = r;
+    }
+    if !rest.is_empty() {
+        return Err(malformed(rest, format!("{} bytes after the last segment", rest.len())));
+    }
+    Ok(DriveFile { header, segments })
+}
+
+fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
+    let h = &file.header;
+    let c = &h.controller;
+    if c.max_counts_per_command == 0 || c.max_counts_per_command > 95 {
+        return Err(ReadError::Counts {
+            what: format!("max_counts_per_command is {}; it must be within 1..=95", c.max_counts_per_command),
+        });
+    }
+    if !(c.counts_per_second.is_finite() && c.counts_per_second > 0.0) || c.baud == 0 {
+        return Err(ReadError::Counts { what: "the controller's speed or baud rate is not positive".into() });
+    }
+    if let Some(i) = (0..MOTORS).find(|&i| h.limits[i].min > h.limits[i].max) {
+        return Err(ReadError::Counts {
+            what: format!("motor {}'s limits {} to {} are empty", LETTERS[i], h.limits[i].min, h.limits[i].max),
+        });
+    }
+    let samples: u64 = file.segments.iter().map(|s| s.steps.len() as u64).sum();
+    if samples != h.sample_count {
+        return Err(ReadError::Counts {
+            what: format!("the header announces {} samples, the segments hold {samples}", h.sample_count),
+        });
+    }
+    let max = i32::from(c.max_counts_per_command);
+    let mut pos: [i64; MOTORS] = h.start_counts.map(i64::from);
+    let within = |pos: &[i64; MOTORS]| {
+        (0..MOTORS).find(|&m| pos[m] < i64::from(h.limits[m].min) || pos[m] > i64::from(h.limits[m].max))
+    };
+    if let Some(m) = within(&pos) {
+        return Err(ReadError::Counts {
+            what: format!("the start counts put motor {} at {}, outside its limits", LETTERS[m], pos[m]),
+        });
+    }
+    let mut at_cycle = None;
+    for (si, seg) in file.segments.iter().enumerate() {
+        if h.cycle_start == Some(si as u32) {
+            at_cycle = Some(pos);
+        }
+        if seg.steps.is_empty() {
+            return Err(ReadError::Counts { what: format!("segment {si} (line {}) has no samples", seg.line) });
+        }
+        for (k, steps) in seg.steps.iter().enumerate() {
+            for m in 0..MOTORS {
+                let step = i32::from(steps[m]);
+                if step.abs() > max {
+                    return Err(ReadError::Step {
+                        segment: si,
+                        line: seg.line,
+                        sample: k,
+                        motor: LETTERS[m],
+                        step,
+                        max: c.max_counts_per_command,
+                    });
+                }
+                pos[m] += i64::from(step);
+            }
+            if let Some(m) = within(&pos) {
+                return Err(ReadError::Limit {
+                    segment: si,
+                    line: seg.line,
+                    sample: k,
+                    motor: LETTERS[m],
+                    counts: pos[m],
+                    limit: h.limits[m],
+                });
+            }
+        }
+        if let Some(m) = (0..MOTORS).find(|&m| pos[m] != i64::from(seg.end_counts[m])) {
+            return Err(ReadError::EndCounts {
+                segment: si,
+                line: seg.line,
+                motor: LETTERS[m],
+                running: pos[m],
+                stored: seg.end_counts[m],
+            });
+        }
+    }
+    match (h.cycle_start, at_cycle) {
+        (None, _) => Ok(()),
+        (Some(k), None) => Err(ReadError::Cycle {
+            what: format!("the cycle starts at segment {k}, but there are {} segments", file.segments.len()),
+        }),
+        // Replaying the cycle must start where it began, or the arm drifts.
+        (Some(k), Some(start)) if start != pos => Err(ReadError::Cycle {
+            what: format!("the cycle from segment {k} ends at counts {pos:?}, not where it starts, {start:?}"),
+        }),
+        _ => Ok(()),
+    }
+}

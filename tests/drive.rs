@@ -1,0 +1,148 @@
+//! Drive files: the format's laws, and that nothing damaged is trusted.
+
+use proptest::prelude::*;
+use rhino::drive::{self, DriveFile, Limit, ReadError, Segment, SegmentKind};
+
+mod common;
+
+fn pins() -> DriveFile {
+    common::compile_example("pins")
+}
+
+#[test]
+fn a_compiled_file_reads_back_equal() {
+    let file = pins();
+    assert_eq!(drive::read(&drive::encode(&file)).unwrap(), file);
+}
+
+#[test]
+fn compiling_twice_gives_the_same_bytes() {
+    assert_eq!(drive::encode(&pins()), drive::encode(&pins()));
+}
+
+#[test]
+fn every_single_byte_flip_is_refused() {
+    let bytes = drive::encode(&pins());
+    for i in 0..bytes.len() {
+        for mask in [0x01u8, 0x80, 0xFF, 0x5A] {
+            let mut bad = bytes.clone();
+            bad[i] ^= mask;
+            assert!(drive::read(&bad).is_err(), "flipping byte {i} with {mask:#04x} was accepted");
+        }
+    }
+}
+
+#[test]
+fn every_truncation_is_refused() {
+    let bytes = drive::encode(&pins());
+    for len in 0..bytes.len() {
+        assert!(drive::read(&bytes[..len]).is_err(), "truncation to {len} bytes was accepted");
+    }
+}
+
+#[test]
+fn the_checks_name_what_is_wrong() {
+    let bytes = drive::encode(&pins());
+    let mut other = bytes.clone();
+    other[0] = b'X';
+    assert!(matches!(drive::read(&other), Err(ReadError::Magic { .. })));
+    let mut v2 = bytes.clone();
+    v2[8] = 2;
+    let e = drive::read(&v2).unwrap_err();
+    assert!(matches!(e, ReadError::Version { found: 2 }), "{e}");
+    assert!(e.to_string().contains("reads version 1 only"));
+    let mut damaged = bytes.clone();
+    damaged[100] ^= 1;
+    assert!(matches!(drive::read(&damaged), Err(ReadError::Checksum { .. })));
+}
+
+/// A file whose checksum is right but whose motion is not: made by hand,
+/// as a buggy or hostile writer would.
+#[test]
+fn a_valid_checksum_does_not_make_bad_motion_acceptable() {
+    let mut file = pins();
+    // Motor F's limits are -964..964: walk it past them in legal steps.
+    let f = 5;
+    let seg = &mut file.segments[0];
+    seg.steps = vec![[0, 0, 0, 0, 0, -50]; 20];
+    seg.end_counts[f] = -1000;
+    for other in 0..5 {
+        seg.end_counts[other] = file.header.start_counts[other];
+    }
+    file.header.sample_count = file.segments.iter().map(|s| s.steps.len() as u64).sum();
+    match drive::read(&drive::encode(&file)) {
+        Err(ReadError::Limit { segment: 0, motor: 'F', counts, limit: Limit { min: -964, .. }, .. }) => {
+            assert!(counts < -964)
+        }
+        other => panic!("{other:?}"),
+    }
+
+    let mut file = pins();
+    file.segments[1].steps[0][4] = 96; // past ±95, whatever the limits
+    assert!(matches!(
+        drive::read(&drive::encode(&file)),
+        Err(ReadError::Step { segment: 1, motor: 'E', step: 96, .. })
+    ));
+
+    let mut file = pins();
+    file.segments[2].end_counts[0] += 1;
+    assert!(matches!(drive::read(&drive::encode(&file)), Err(ReadError::EndCounts { segment: 2, motor: 'A', .. })));
+
+    let mut file = pins();
+    file.header.cycle_start = Some(3);
+    assert!(matches!(drive::read(&drive::encode(&file)), Err(ReadError::Cycle { .. })));
+}
+
+fn segment() -> impl Strategy<Value = Segment> {
+    (
+        any::<u32>(),
+        ".{0,20}",
+        prop::sample::select(vec![SegmentKind::Move, SegmentKind::Gripper, SegmentKind::Reset]),
+        prop::array::uniform5(-1e3..1e3f64),
+        prop::array::uniform6(any::<i32>()),
+        prop::option::of(prop::array::uniform16(-1e3..1e3f64)),
+        prop::collection::vec(prop::array::uniform6(-95i8..=95), 0..20),
+    )
+        .prop_map(|(line, text, kind, end_links_deg, end_counts, target, steps)| Segment {
+            line,
+            text,
+            kind,
+            end_links_deg,
+            end_counts,
+            target,
+            steps,
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    /// decode(encode(x)) = x, at the level of the bytes: any header and
+    /// segments survive; the motion checks are the next test's business.
+    #[test]
+    fn encode_then_decode_is_the_identity(
+        segments in prop::collection::vec(segment(), 0..6),
+        name in ".{0,30}",
+        cycle in prop::option::of(any::<u32>()),
+        counts_per_second in 1e-3..1e6f64,
+    ) {
+        let mut file = pins();
+        file.header.program_name = name;
+        file.header.cycle_start = cycle;
+        file.header.controller.counts_per_second = counts_per_second;
+        file.header.segment_count = segments.len() as u32;
+        file.segments = segments;
+        let bytes = drive::encode(&file);
+        prop_assert_eq!(drive::verify::decode_unchecked(&bytes).unwrap(), file);
+    }
+
+    #[test]
+    fn arbitrary_bytes_are_refused_without_panic(bytes in prop::collection::vec(any::<u8>(), 0..300), magic in any::<bool>()) {
+        let mut bytes = bytes;
+        if magic && bytes.len() >= 10 {
+            bytes[..8].copy_from_slice(b"RHINODRV");
+            bytes[8..10].copy_from_slice(&1u16.to_le_bytes());
+        }
+        let _ = drive::read(&bytes);
+    }
+}

@@ -1,0 +1,39 @@
+//! Golden files: `golden/NAME.txt` is `rhino dump` of each
+//! `examples/NAME.rpl` compiled with its world. A change in the generated
+//! motor commands fails here with a diff; `RHINO_BLESS=1 cargo test`
+//! rewrites the files after a change that is meant.
+
+mod common;
+
+use common::compile_example;
+use rhino::drive;
+
+#[test]
+fn every_example_matches_its_golden_dump() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut names: Vec<String> = std::fs::read_dir(format!("{root}/examples"))
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "rpl").then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 4);
+    let mut failures = Vec::new();
+    for name in &names {
+        let file = compile_example(name);
+        // What is written is what is read back: the golden text is of the
+        // verified file, not of the compiler's memory.
+        let file = drive::read(&drive::encode(&file)).unwrap();
+        let golden = std::path::PathBuf::from(format!("{root}/golden/{name}.txt"));
+        if let Some(f) = common::compare(&golden, &drive::dump::text(&file)) {
+            failures.push(f);
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "golden files differ (RHINO_BLESS=1 cargo test rewrites them):\n{}",
+        failures.join("\n")
+    );
+}
