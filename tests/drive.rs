@@ -146,3 +146,16 @@ proptest! {
         let _ = drive::read(&bytes);
     }
 }
+
+/// Two facts DRIVE_FORMAT.md states, so that a reader written from it works.
+#[test]
+fn the_documented_encoding_is_the_one_written() {
+    assert_eq!(crc32fast::hash(b"123456789"), 0xCBF4_3926);
+    let bytes = drive::encode(&pins());
+    assert_eq!(&bytes[..8], b"RHINODRV");
+    assert_eq!(&bytes[8..10], &[1, 0]);
+    // The header's first field, the profile name: varint length, then UTF-8.
+    assert_eq!(&bytes[10..14], &[3, b'x', b'r', b'2']);
+    let n = bytes.len();
+    assert_eq!(u32::from_le_bytes(bytes[n - 4..].try_into().unwrap()), crc32fast::hash(&bytes[..n - 4]));
+}

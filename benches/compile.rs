@@ -1,0 +1,37 @@
+//! Compile throughput: the paper's pins task inside `REPEAT 10000`, from
+//! source text to drive-file bytes. Throughput is in executed MOVE
+//! statements (12 a pass: 120,000).
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use rhino::check::{Options, WorldInput, check};
+use rhino::drive;
+
+const PASSES: usize = 10_000;
+
+/// The pins program's body (its lines without numbers and END) in a loop.
+pub fn big_program() -> String {
+    let pins = include_str!("../examples/pins.rpl");
+    let body: Vec<&str> =
+        pins.lines().filter_map(|l| l.split_once(' ').map(|(_, s)| s)).filter(|s| *s != "END").collect();
+    format!("REPEAT {PASSES}\n  {}\nAGAIN\nEND\n", body.join("\n  "))
+}
+
+fn bench(c: &mut Criterion) {
+    let program = big_program();
+    let world = include_bytes!("../examples/pins.world.toml");
+    let moves = program.lines().filter(|l| l.trim_start().starts_with("MOVE")).count() * PASSES;
+    let mut group = c.benchmark_group("compile");
+    group.sample_size(10).throughput(Throughput::Elements(moves as u64));
+    group.bench_function("pins_x10000", |b| {
+        b.iter(|| {
+            let opts = Options { drive: true, ..Options::default() };
+            let world = WorldInput::File { name: "pins.world.toml".into(), bytes: world.to_vec() };
+            let outcome = check("big.rpl", program.clone().into_bytes(), world, &opts);
+            drive::encode(outcome.drive.as_ref().expect("compiles"))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
