@@ -63,6 +63,9 @@ enum Command {
     },
     /// Compare the motor commands of two drive files (exit 1 if they differ).
     Diff { a: PathBuf, b: PathBuf },
+    /// Run a virtual Mark III controller on a pseudo-terminal (prints its path).
+    #[command(name = "virtual-mark3")]
+    VirtualMark3(cli::mark3::Mark3Args),
     /// Robot profiles.
     Robot {
         #[command(subcommand)]
@@ -87,6 +90,7 @@ fn main() -> ExitCode {
         Command::Dump { file, format } => cli::dump::run(&file, format),
         Command::Diff { a, b } => cli::dump::diff(&a, &b),
         Command::Robot { command: RobotCommand::Show { robot } } => cli::robot::show(robot),
+        Command::VirtualMark3(args) => cli::mark3::run(&args),
     };
     result.unwrap_or_else(|code| code)
 }

@@ -3,6 +3,7 @@
 pub mod check;
 pub mod compile;
 pub mod dump;
+pub mod mark3;
 pub mod robot;
 
 use std::io::{IsTerminal, Write};

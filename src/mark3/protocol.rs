@@ -1,0 +1,120 @@
+//! The Mark III's command syntax, one byte at a time. A malformed command
+//! is reported and dropped, and the byte that broke it starts afresh, as a
+//! controller reading a noisy line would.
+
+/// What a complete command asks for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Event {
+    Move { motor: usize, counts: i64 },
+    Query { motor: usize },
+    Limits,
+    Error(String),
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+enum State {
+    #[default]
+    Idle,
+    /// A motor letter was read.
+    Letter(usize),
+    /// A motor letter, a sign and digits so far.
+    Number { motor: usize, negative: bool, digits: String },
+}
+
+#[derive(Default)]
+pub struct Parser {
+    state: State,
+}
+
+fn motor(byte: u8) -> Option<usize> {
+    (b'A'..=b'H').contains(&byte).then(|| (byte - b'A') as usize)
+}
+
+impl Parser {
+    pub fn feed(&mut self, byte: u8) -> Vec<Event> {
+        let mut out = Vec::new();
+        self.step(byte, &mut out);
+        out
+    }
+
+    fn step(&mut self, byte: u8, out: &mut Vec<Event>) {
+        match std::mem::take(&mut self.state) {
+            State::Idle => match byte {
+                b'\r' | b'\n' | b' ' => {}
+                b'I' => out.push(Event::Limits),
+                b => match motor(b) {
+                    Some(m) => self.state = State::Letter(m),
+                    None => out.push(Event::Error(format!("unexpected byte 0x{b:02x}"))),
+                },
+            },
+            State::Letter(m) => match byte {
+                b'?' => out.push(Event::Query { motor: m }),
+                b'+' | b'-' => self.state = State::Number { motor: m, negative: byte == b'-', digits: String::new() },
+                _ => {
+                    out.push(Event::Error(format!(
+                        "motor letter {} followed by 0x{byte:02x}",
+                        (b'A' + m as u8) as char
+                    )));
+                    self.step(byte, out);
+                }
+            },
+            State::Number { motor, negative, mut digits } => match byte {
+                b'0'..=b'9' if digits.len() < 4 => {
+                    digits.push(byte as char);
+                    self.state = State::Number { motor, negative, digits };
+                }
+                b'\r' if !digits.is_empty() => {
+                    let n: i64 = digits.parse().expect("digits");
+                    out.push(Event::Move { motor, counts: if negative { -n } else { n } });
+                }
+                _ => {
+                    let sign = if negative { '-' } else { '+' };
+                    out.push(Event::Error(format!("unterminated move {}{sign}{digits}", (b'A' + motor as u8) as char)));
+                    self.step(byte, out);
+                }
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn all(bytes: &[u8]) -> Vec<Event> {
+        let mut p = Parser::default();
+        bytes.iter().flat_map(|b| p.feed(*b)).collect()
+    }
+
+    #[test]
+    fn moves_queries_and_limits() {
+        assert_eq!(
+            all(b"F-12\rE+40\rF?I"),
+            vec![
+                Event::Move { motor: 5, counts: -12 },
+                Event::Move { motor: 4, counts: 40 },
+                Event::Query { motor: 5 },
+                Event::Limits
+            ]
+        );
+    }
+
+    #[test]
+    fn a_lost_carriage_return_drops_the_move_and_keeps_what_follows() {
+        let e = all(b"F-12F?");
+        assert!(matches!(&e[0], Event::Error(m) if m.contains("unterminated")));
+        assert_eq!(e[1], Event::Query { motor: 5 });
+    }
+
+    #[test]
+    fn a_move_without_its_sign_is_refused_not_guessed() {
+        // A lost `-` must not turn `F-12` into `F+12`.
+        let e = all(b"F12\r");
+        assert!(e.iter().all(|e| !matches!(e, Event::Move { .. })), "{e:?}");
+    }
+
+    #[test]
+    fn out_of_byte_counts_parse_for_the_caller_to_refuse() {
+        assert_eq!(all(b"D+200\r"), vec![Event::Move { motor: 3, counts: 200 }]);
+    }
+}

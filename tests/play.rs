@@ -1,0 +1,337 @@
+//! `rhino-play` against the virtual Mark III on a pseudo-terminal.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use serialport::SerialPort;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+struct Vc {
+    child: Child,
+    stdin: Option<ChildStdin>,
+    out: BufReader<std::process::ChildStdout>,
+    port: String,
+    log: PathBuf,
+}
+
+impl Vc {
+    fn start(dir: &Path, name: &str, args: &[&str]) -> Vc {
+        let log = dir.join(format!("{name}.log"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
+            .arg("virtual-mark3")
+            .args(["--log", log.to_str().unwrap()])
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .unwrap();
+        let mut out = BufReader::new(child.stdout.take().unwrap());
+        let mut port = String::new();
+        out.read_line(&mut port).unwrap();
+        Vc { stdin: child.stdin.take(), child, out, port: port.trim().to_string(), log }
+    }
+
+    /// Ends the controller (end of its input) and returns its final counts
+    /// of motors A..F, as `A0 B-189 ...`.
+    fn finish(mut self) -> String {
+        drop(self.stdin.take());
+        let mut rest = String::new();
+        self.out.read_to_string(&mut rest).unwrap();
+        self.child.wait().unwrap();
+        let line =
+            rest.lines().find(|l| l.starts_with("final ")).unwrap_or_else(|| panic!("no final line in {rest:?}"));
+        line["final ".len()..].split(' ').take(6).collect::<Vec<_>>().join(" ")
+    }
+
+    fn moves(&self) -> Vec<String> {
+        std::fs::read_to_string(&self.log).unwrap().lines().filter(|l| !l.starts_with('#')).map(String::from).collect()
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rhino-play-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Compiles an example (with the fast test profile unless `profile` says).
+fn compile(dir: &Path, example: &str, profile: Option<&str>) -> PathBuf {
+    let out = dir.join(format!("{example}.rhd"));
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rhino"));
+    cmd.current_dir(ROOT).args(["compile", &format!("examples/{example}.rpl"), "-o", out.to_str().unwrap()]);
+    if let Some(p) = profile.or(Some("tests/play/fast.toml")).filter(|p| !p.is_empty()) {
+        cmd.args(["--robot", p]);
+    }
+    let o = cmd.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
+fn play(file: &Path, port: &str, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rhino-play"))
+        .arg(file)
+        .args(["--port", port, "--yes", "--quiet"])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// The commands `rhino dump` lists, in order, and the file's final counts.
+fn dumped(file: &Path) -> (Vec<String>, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(file).output().unwrap();
+    let dump = String::from_utf8(o.stdout).unwrap();
+    let commands = dump
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+        .flat_map(|l| l.split(' '))
+        .map(String::from)
+        .collect();
+    let last = dump.lines().rfind(|l| l.starts_with("# end ")).unwrap()["# end ".len()..].to_string();
+    (commands, last)
+}
+
+#[test]
+fn pins_plays_to_the_end_with_exact_counts_and_the_dumped_commands() {
+    let dir = scratch("pins");
+    let file = compile(&dir, "pins", None);
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
+    let o = play(&file, &vc.port, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (commands, last) = dumped(&file);
+    assert_eq!(vc.moves(), commands);
+    assert_eq!(vc.finish(), last);
+    assert!(!PathBuf::from(format!("{}.journal", file.display())).exists(), "a finished run leaves no journal");
+}
+
+#[test]
+fn a_stalled_motor_stops_playback_naming_it_and_its_line_and_nothing_follows() {
+    let dir = scratch("stall");
+    let file = compile(&dir, "pins", None);
+    // F (the waist) goes -12 a sample on line 1: it stalls in sample 4.
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--stall", "F:-50"]);
+    let t = Instant::now();
+    let o = play(&file, &vc.port, &[]);
+    assert!(t.elapsed() < Duration::from_secs(5), "the stall took {:?} to detect", t.elapsed());
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let msg = text(&o);
+    assert!(msg.contains("motor F stalled") && msg.contains("line 1: MOVE PIN1 APPROACH"), "{msg}");
+    assert!(msg.contains("sample 4 "), "{msg}");
+    // Nothing after the stalled sample: its commands are the last sent.
+    let (commands, _) = dumped(&file);
+    let moves = vc.moves();
+    assert_eq!(moves, commands[..moves.len()].to_vec());
+    assert_eq!(moves.len(), 5 * 4, "four commands a sample, samples 0..=4");
+    vc.finish();
+}
+
+#[test]
+fn garbled_replies_are_asked_again_and_the_run_stays_exact() {
+    let dir = scratch("garbage");
+    let file = compile(&dir, "pins", None);
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--garbage-every", "7"]);
+    let o = play(&file, &vc.port, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (commands, last) = dumped(&file);
+    assert_eq!(vc.moves(), commands);
+    assert_eq!(vc.finish(), last);
+}
+
+#[test]
+fn a_dropped_query_byte_is_recovered() {
+    let dir = scratch("drop-query");
+    let file = compile(&dir, "pins", None);
+    // Byte 1 is the probe `I`; 2..6 are `F-12` CR, 7 and 8 `F?`: drop the `?`.
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--drop-byte", "8"]);
+    let o = play(&file, &vc.port, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (commands, last) = dumped(&file);
+    assert_eq!(vc.moves(), commands);
+    assert_eq!(vc.finish(), last);
+}
+
+#[test]
+fn a_dropped_command_byte_is_caught_never_skipped_and_resume_finishes_exactly() {
+    let dir = scratch("drop-command");
+    let file = compile(&dir, "pins", None);
+    // Byte 6 is the carriage return of the first command, `F-12`.
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--drop-byte", "6"]);
+    let o = play(&file, &vc.port, &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("motor F did not start `F-12`"), "{}", text(&o));
+    assert!(vc.moves().is_empty(), "nothing was executed: {:?}", vc.moves());
+    let o = play(&file, &vc.port, &["--resume"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (commands, last) = dumped(&file);
+    assert_eq!(vc.moves(), commands);
+    assert_eq!(vc.finish(), last);
+}
+
+#[test]
+fn a_garbled_count_stops_playback_and_resume_waits_for_the_operator() {
+    let dir = scratch("garbled");
+    let file = compile(&dir, "pins", Some(""));
+    // Byte 5 is the `2` of `F-12`: the controller executes `F-1`.
+    let vc = Vc::start(&dir, "vc", &["--speed", "150", "--drop-byte", "5"]);
+    let o = play(&file, &vc.port, &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("garbled"), "{}", text(&o));
+    assert_eq!(vc.moves(), vec!["F-1"]);
+    let o = play(&file, &vc.port, &["--resume"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("whether motor F moved is not known"), "{}", text(&o));
+    vc.finish();
+}
+
+#[test]
+fn a_hang_up_leaves_a_journal_from_which_resume_finishes_exactly() {
+    let dir = scratch("hangup");
+    let file = compile(&dir, "pins", None);
+    let vc = Vc::start(&dir, "vc1", &["--speed", "3000", "--hangup-after", "300"]);
+    let o = play(&file, &vc.port, &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("to continue: rhino-play"), "{}", text(&o));
+    let first = vc.moves();
+    let at = vc.finish();
+    // The arm stayed where the line dropped: a controller that comes back
+    // finds the motors there.
+    let start: Vec<String> = at.split(' ').map(String::from).collect();
+    let vc2 = Vc::start(&dir, "vc2", &["--speed", "3000", "--start", &start.join(",")]);
+    let o = play(&file, &vc2.port, &["--resume"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (commands, last) = dumped(&file);
+    let mut all = first;
+    all.extend(vc2.moves());
+    assert_eq!(all, commands, "every command exactly once across the two runs");
+    assert_eq!(vc2.finish(), last);
+}
+
+#[test]
+fn ctrl_c_finishes_the_sample_in_flight_and_says_how_to_resume() {
+    let dir = scratch("ctrl-c");
+    let file = compile(&dir, "shuttle", None);
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
+    let child = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
+        .arg(&file)
+        .args(["--port", &vc.port, "--yes", "--quiet"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("stopped after sample") && out.contains(" samples done"), "{out}");
+    assert!(out.contains("to resume: rhino-play") && out.contains("--resume"), "{out}");
+    let o = play(&file, &vc.port, &["--resume"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (commands, last) = dumped(&file);
+    assert_eq!(vc.moves(), commands);
+    assert_eq!(vc.finish(), last);
+}
+
+#[test]
+fn a_cycling_program_plays_its_cycle_the_given_number_of_times() {
+    let dir = scratch("cycle");
+    let file = compile(&dir, "cell", None);
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
+    let o = play(&file, &vc.port, &["--cycles", "3"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (commands, last) = dumped(&file);
+    // Segments 0..8 once, then the cycle (segments 8..16) twice more.
+    let dump =
+        String::from_utf8(Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(&file).output().unwrap().stdout)
+            .unwrap();
+    let cycle_at = dump
+        .lines()
+        .take_while(|l| !l.starts_with("# cycle:"))
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+        .flat_map(|l| l.split(' '))
+        .count();
+    let mut expected = commands.clone();
+    for _ in 0..2 {
+        expected.extend_from_slice(&commands[cycle_at..]);
+    }
+    assert_eq!(vc.moves(), expected);
+    assert_eq!(vc.finish(), last);
+}
+
+#[test]
+fn damaged_or_unsafe_files_are_refused_before_the_port_is_opened() {
+    let dir = scratch("refuse");
+    let file = compile(&dir, "pins", None);
+    let mut bytes = std::fs::read(&file).unwrap();
+    bytes[300] ^= 4;
+    let bad = dir.join("bad.rhd");
+    std::fs::write(&bad, &bytes).unwrap();
+    let o = play(&bad, "/dev/no-such-port", &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("is refused: checksum mismatch") && !text(&o).contains("cannot open"), "{}", text(&o));
+
+    // A file with a valid checksum that leaves the limits.
+    let mut f = rhino::drive::read(&std::fs::read(&file).unwrap()).unwrap();
+    f.segments[0].steps = vec![[0, 0, 0, 0, 0, -50]; 20];
+    f.segments[0].end_counts = [0, 0, 0, 0, 0, -1000];
+    f.header.sample_count = f.segments.iter().map(|s| s.steps.len() as u64).sum();
+    let unsafe_file = dir.join("unsafe.rhd");
+    std::fs::write(&unsafe_file, rhino::drive::encode(&f)).unwrap();
+    let o = play(&unsafe_file, "/dev/no-such-port", &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("outside its limits") && !text(&o).contains("cannot open"), "{}", text(&o));
+}
+
+#[test]
+fn no_controller_on_the_port_is_a_clear_error() {
+    let dir = scratch("silent");
+    let file = compile(&dir, "pins", None);
+    // A pseudo-terminal with nothing answering on the other side.
+    let (_master, slave) = serialport::TTYPort::pair().unwrap();
+    let name = slave.name().unwrap();
+    let o = play(&file, &name, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        text(&o).contains(&format!("no reply on {name} at 9600 7E2: is the controller on and in host mode?")),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn dry_run_prints_the_command_stream_and_the_estimate() {
+    let dir = scratch("dry");
+    let file = compile(&dir, "pins", Some(""));
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg(&file).arg("--dry-run").output().unwrap();
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("F-12 E+40 D+48 B-21") && out.contains("# estimated time: 17.2 s a pass"), "{out}");
+}
+
+/// With the line rate enforced and the XR-2's motor speed, playback takes
+/// at most 1.2 times the lower bound (per sample, the longer of its motion
+/// and its bytes' wire time).
+#[test]
+fn playback_at_9600_baud_is_within_1_2_of_the_lower_bound() {
+    let dir = scratch("timing");
+    let file = compile(&dir, "pins", Some(""));
+    let vc = Vc::start(&dir, "vc", &["--speed", "150", "--line-rate", "9600"]);
+    let o = play(&file, &vc.port, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    // "completed: 59 samples in 18.3 s (lower bound 17.2 s); ..."
+    let num = |after: &str| -> f64 { out.split(after).nth(1).unwrap().split(' ').next().unwrap().parse().unwrap() };
+    let (took, bound) = (num(" samples in "), num("(lower bound "));
+    eprintln!("playback {took} s, lower bound {bound} s, ratio {:.3}", took / bound);
+    assert!(took <= 1.2 * bound, "{out}");
+    let (_, last) = dumped(&file);
+    assert_eq!(vc.finish(), last);
+}
