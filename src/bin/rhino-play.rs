@@ -113,7 +113,7 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let Some(port_name) = args.port.clone() else { return Err(usage("--port is needed to play (or --dry-run)")) };
-    let sha = drive::hex(&drive::build::sha256(&bytes));
+    let sha = drive::hex(&drive::sha256(&bytes));
     let journal_path = args.journal.clone().unwrap_or_else(|| PathBuf::from(format!("{}.journal", path.display())));
 
     // 2. Where to start: the journal says, on --resume.

@@ -1,24 +1,19 @@
 //! Checked motion to a drive file. The only part of `drive` that knows the
 //! compiler's types; playback never calls it.
 
-use nalgebra::Isometry3;
-use sha2::{Digest, Sha256};
-
 use super::format::*;
+use super::sha256;
 use crate::kin::Arm;
 use crate::lower::ir::{Ir, OpKind};
 use crate::motion::{self, Motion};
 use crate::robot::Profile;
 use crate::source::SourceMap;
+use nalgebra::Isometry3;
 
 pub struct Sources<'a> {
     pub program_name: &'a str,
     pub program: &'a [u8],
     pub world: Option<&'a [u8]>,
-}
-
-pub fn sha256(bytes: &[u8]) -> [u8; 32] {
-    Sha256::digest(bytes).into()
 }
 
 pub fn build(

@@ -70,6 +70,11 @@ pub fn command(letter: char, step: i8) -> String {
     format!("{letter}{step:+}")
 }
 
+pub fn sha256(bytes: &[u8]) -> [u8; 32] {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes).into()
+}
+
 pub fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
