@@ -9,6 +9,14 @@ use serialport::SerialPort;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
+/// One playback at a time: the timing test measures real time, and the
+/// others must not share the two cores with it.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 struct Vc {
     child: Child,
     stdin: Option<ChildStdin>,
@@ -101,6 +109,7 @@ fn dumped(file: &Path) -> (Vec<String>, String) {
 
 #[test]
 fn pins_plays_to_the_end_with_exact_counts_and_the_dumped_commands() {
+    let _serial = serial();
     let dir = scratch("pins");
     let file = compile(&dir, "pins", None);
     let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
@@ -114,6 +123,7 @@ fn pins_plays_to_the_end_with_exact_counts_and_the_dumped_commands() {
 
 #[test]
 fn a_stalled_motor_stops_playback_naming_it_and_its_line_and_nothing_follows() {
+    let _serial = serial();
     let dir = scratch("stall");
     let file = compile(&dir, "pins", None);
     // F (the waist) goes -12 a sample on line 1: it stalls in sample 4.
@@ -135,6 +145,7 @@ fn a_stalled_motor_stops_playback_naming_it_and_its_line_and_nothing_follows() {
 
 #[test]
 fn garbled_replies_are_asked_again_and_the_run_stays_exact() {
+    let _serial = serial();
     let dir = scratch("garbage");
     let file = compile(&dir, "pins", None);
     let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--garbage-every", "7"]);
@@ -147,6 +158,7 @@ fn garbled_replies_are_asked_again_and_the_run_stays_exact() {
 
 #[test]
 fn a_dropped_query_byte_is_recovered() {
+    let _serial = serial();
     let dir = scratch("drop-query");
     let file = compile(&dir, "pins", None);
     // Byte 1 is the probe `I`; 2..6 are `F-12` CR, 7 and 8 `F?`: drop the `?`.
@@ -160,6 +172,7 @@ fn a_dropped_query_byte_is_recovered() {
 
 #[test]
 fn a_dropped_command_byte_is_caught_never_skipped_and_resume_finishes_exactly() {
+    let _serial = serial();
     let dir = scratch("drop-command");
     let file = compile(&dir, "pins", None);
     // Byte 6 is the carriage return of the first command, `F-12`.
@@ -177,6 +190,7 @@ fn a_dropped_command_byte_is_caught_never_skipped_and_resume_finishes_exactly() 
 
 #[test]
 fn a_garbled_count_stops_playback_and_resume_waits_for_the_operator() {
+    let _serial = serial();
     let dir = scratch("garbled");
     let file = compile(&dir, "pins", Some(""));
     // Byte 5 is the `2` of `F-12`: the controller executes `F-1`.
@@ -193,6 +207,7 @@ fn a_garbled_count_stops_playback_and_resume_waits_for_the_operator() {
 
 #[test]
 fn a_hang_up_leaves_a_journal_from_which_resume_finishes_exactly() {
+    let _serial = serial();
     let dir = scratch("hangup");
     let file = compile(&dir, "pins", None);
     let vc = Vc::start(&dir, "vc1", &["--speed", "3000", "--hangup-after", "300"]);
@@ -216,6 +231,7 @@ fn a_hang_up_leaves_a_journal_from_which_resume_finishes_exactly() {
 
 #[test]
 fn ctrl_c_finishes_the_sample_in_flight_and_says_how_to_resume() {
+    let _serial = serial();
     let dir = scratch("ctrl-c");
     let file = compile(&dir, "shuttle", None);
     let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
@@ -242,6 +258,7 @@ fn ctrl_c_finishes_the_sample_in_flight_and_says_how_to_resume() {
 
 #[test]
 fn a_cycling_program_plays_its_cycle_the_given_number_of_times() {
+    let _serial = serial();
     let dir = scratch("cycle");
     let file = compile(&dir, "cell", None);
     let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
@@ -268,6 +285,7 @@ fn a_cycling_program_plays_its_cycle_the_given_number_of_times() {
 
 #[test]
 fn damaged_or_unsafe_files_are_refused_before_the_port_is_opened() {
+    let _serial = serial();
     let dir = scratch("refuse");
     let file = compile(&dir, "pins", None);
     let mut bytes = std::fs::read(&file).unwrap();
@@ -292,6 +310,7 @@ fn damaged_or_unsafe_files_are_refused_before_the_port_is_opened() {
 
 #[test]
 fn no_controller_on_the_port_is_a_clear_error() {
+    let _serial = serial();
     let dir = scratch("silent");
     let file = compile(&dir, "pins", None);
     // A pseudo-terminal with nothing answering on the other side.
@@ -308,6 +327,7 @@ fn no_controller_on_the_port_is_a_clear_error() {
 
 #[test]
 fn dry_run_prints_the_command_stream_and_the_estimate() {
+    let _serial = serial();
     let dir = scratch("dry");
     let file = compile(&dir, "pins", Some(""));
     let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg(&file).arg("--dry-run").output().unwrap();
@@ -321,6 +341,7 @@ fn dry_run_prints_the_command_stream_and_the_estimate() {
 /// and its bytes' wire time).
 #[test]
 fn playback_at_9600_baud_is_within_1_2_of_the_lower_bound() {
+    let _serial = serial();
     let dir = scratch("timing");
     let file = compile(&dir, "pins", Some(""));
     let vc = Vc::start(&dir, "vc", &["--speed", "150", "--line-rate", "9600"]);
@@ -334,4 +355,58 @@ fn playback_at_9600_baud_is_within_1_2_of_the_lower_bound() {
     assert!(took <= 1.2 * bound, "{out}");
     let (_, last) = dumped(&file);
     assert_eq!(vc.finish(), last);
+}
+
+#[test]
+fn a_file_for_another_controller_is_refused() {
+    let _serial = serial();
+    let dir = scratch("kind");
+    let file = compile(&dir, "pins", None);
+    let mut f = rhino::drive::read(&std::fs::read(&file).unwrap()).unwrap();
+    f.header.controller.kind = "mark4".into();
+    let other = dir.join("mark4.rhd");
+    std::fs::write(&other, rhino::drive::encode(&f)).unwrap();
+    let o = play(&other, "/dev/no-such-port", &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("compiled for a `mark4` controller"), "{}", text(&o));
+}
+
+#[test]
+fn listing_ports_works_without_a_file() {
+    let _serial = serial();
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg("--list-ports").output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "no file is a usage error");
+}
+
+/// The virtual controller as a host sees it, byte by byte.
+#[test]
+fn the_virtual_controller_speaks_the_protocol() {
+    let _serial = serial();
+    use std::io::Write;
+    let dir = scratch("protocol");
+    let vc = Vc::start(&dir, "vc", &["--speed", "1000"]);
+    let mut port = serialport::new(&vc.port, 9600).timeout(Duration::from_millis(500)).open().unwrap();
+    let mut ask = |bytes: &[u8]| -> u8 {
+        port.write_all(bytes).unwrap();
+        let mut b = [0u8; 1];
+        port.read_exact(&mut b).unwrap();
+        b[0]
+    };
+    // Every switch closed at the reference position.
+    assert_eq!(ask(b"I"), 32);
+    // A move, at once queried: all 40 counts still to go.
+    let r = ask(b"E+40\rE?");
+    assert!((38..=40).contains(&(r - 32)), "{r}");
+    std::thread::sleep(Duration::from_millis(100));
+    assert_eq!(ask(b"E?"), 32, "done after 40 ms at 1000 counts/s");
+    // The shoulder is off its switch now: bit 2 (motors C, D, E...).
+    assert_eq!(ask(b"I"), 32 + 0b100);
+    // A count that does not fit the signed byte is refused, not executed.
+    assert_eq!(ask(b"D+200\rD?"), 32);
+    let log = std::fs::read_to_string(&vc.log).unwrap();
+    assert!(log.contains("does not fit a signed byte"), "{log}");
+    drop(port);
+    assert_eq!(vc.finish(), "A0 B0 C0 D0 E40 F0");
 }
