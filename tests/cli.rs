@@ -1,15 +1,7 @@
 //! The `rhino` command as a user runs it.
 
-use std::process::Command;
-
-fn rhino(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rhino"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap()
-}
+mod common;
+use common::rhino;
 
 #[test]
 fn the_papers_program_checks_clean_with_a_summary() {

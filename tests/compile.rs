@@ -1,16 +1,9 @@
 //! `rhino compile`, `dump` and `diff` as a user runs them.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn rhino(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rhino"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap()
-}
+mod common;
+use common::rhino;
 
 /// A fresh folder with copies of the pins example in it.
 fn scratch(name: &str) -> PathBuf {

@@ -107,6 +107,17 @@ fn dumped(file: &Path) -> (Vec<String>, String) {
     (commands, last)
 }
 
+/// Asserts what a user relies on after a complete run: the controller
+/// executed exactly the dumped commands (`before` it, in an earlier run,
+/// the first ones) and its motors rest at the file's final counts.
+fn assert_exact(file: &Path, before: Vec<String>, vc: Vc) {
+    let (commands, last) = dumped(file);
+    let mut all = before;
+    all.extend(vc.moves());
+    assert_eq!(all, commands, "every command exactly once, in order");
+    assert_eq!(vc.finish(), last);
+}
+
 #[test]
 fn pins_plays_to_the_end_with_exact_counts_and_the_dumped_commands() {
     let _serial = serial();
@@ -115,9 +126,7 @@ fn pins_plays_to_the_end_with_exact_counts_and_the_dumped_commands() {
     let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
     let o = play(&file, &vc.port, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let (commands, last) = dumped(&file);
-    assert_eq!(vc.moves(), commands);
-    assert_eq!(vc.finish(), last);
+    assert_exact(&file, vec![], vc);
     assert!(!PathBuf::from(format!("{}.journal", file.display())).exists(), "a finished run leaves no journal");
 }
 
@@ -151,9 +160,7 @@ fn garbled_replies_are_asked_again_and_the_run_stays_exact() {
     let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--garbage-every", "7"]);
     let o = play(&file, &vc.port, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let (commands, last) = dumped(&file);
-    assert_eq!(vc.moves(), commands);
-    assert_eq!(vc.finish(), last);
+    assert_exact(&file, vec![], vc);
 }
 
 #[test]
@@ -165,9 +172,7 @@ fn a_dropped_query_byte_is_recovered() {
     let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--drop-byte", "8"]);
     let o = play(&file, &vc.port, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let (commands, last) = dumped(&file);
-    assert_eq!(vc.moves(), commands);
-    assert_eq!(vc.finish(), last);
+    assert_exact(&file, vec![], vc);
 }
 
 #[test]
@@ -183,9 +188,7 @@ fn a_dropped_command_byte_is_caught_never_skipped_and_resume_finishes_exactly() 
     assert!(vc.moves().is_empty(), "nothing was executed: {:?}", vc.moves());
     let o = play(&file, &vc.port, &["--resume"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let (commands, last) = dumped(&file);
-    assert_eq!(vc.moves(), commands);
-    assert_eq!(vc.finish(), last);
+    assert_exact(&file, vec![], vc);
 }
 
 #[test]
@@ -222,11 +225,7 @@ fn a_hang_up_leaves_a_journal_from_which_resume_finishes_exactly() {
     let vc2 = Vc::start(&dir, "vc2", &["--speed", "3000", "--start", &start.join(",")]);
     let o = play(&file, &vc2.port, &["--resume"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let (commands, last) = dumped(&file);
-    let mut all = first;
-    all.extend(vc2.moves());
-    assert_eq!(all, commands, "every command exactly once across the two runs");
-    assert_eq!(vc2.finish(), last);
+    assert_exact(&file, first, vc2);
 }
 
 #[test]
@@ -251,9 +250,7 @@ fn ctrl_c_finishes_the_sample_in_flight_and_says_how_to_resume() {
     assert!(out.contains("to resume: rhino-play") && out.contains("--resume"), "{out}");
     let o = play(&file, &vc.port, &["--resume"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let (commands, last) = dumped(&file);
-    assert_eq!(vc.moves(), commands);
-    assert_eq!(vc.finish(), last);
+    assert_exact(&file, vec![], vc);
 }
 
 #[test]

@@ -90,104 +90,117 @@ impl Wire {
 /// What happened, for the caller to print.
 pub struct Report {
     pub final_counts: [i64; MOTORS],
-    pub commands: Vec<String>,
+}
+
+/// The controller's state between bytes.
+struct Controller<'a> {
+    config: &'a Config,
+    motors: Vec<Motor>,
+    last: Instant,
+    tx: Wire,
+    received: u64,
+    replies: u64,
+    hung_up: bool,
+}
+
+impl Controller<'_> {
+    /// Moves every motor on by the time since the last tick.
+    fn tick(&mut self) {
+        let now = Instant::now();
+        let counts = self.config.speed * now.duration_since(self.last).as_secs_f64();
+        self.last = now;
+        for m in self.motors.iter_mut() {
+            m.advance(counts);
+        }
+    }
+
+    fn reply(&mut self, port: &mut dyn Port, byte: u8) {
+        self.tx.pass();
+        port.write_byte(byte);
+    }
+
+    fn event(&mut self, event: Event, port: &mut dyn Port, log: &mut dyn Write) {
+        match event {
+            Event::Move { motor, counts } if !(-128..=127).contains(&counts) => {
+                let _ =
+                    writeln!(log, "# protocol error: {}{counts:+} does not fit a signed byte; ignored", LETTERS[motor]);
+            }
+            Event::Move { motor, counts } => {
+                self.motors[motor].target += counts;
+                let _ = writeln!(log, "{}{counts:+}", LETTERS[motor]);
+            }
+            Event::Query { motor } => {
+                self.replies += 1;
+                let garbage = self.config.faults.garbage_every.is_some_and(|n| n > 0 && self.replies.is_multiple_of(n));
+                let byte = if garbage { 0x15 } else { 32 + self.motors[motor].remaining().min(95) as u8 };
+                self.reply(port, byte);
+                if self.config.faults.hangup_after.is_some_and(|n| self.received >= n) {
+                    let _ = writeln!(log, "# hung up after {} bytes", self.received);
+                    port.hang_up();
+                    self.hung_up = true;
+                }
+            }
+            Event::Limits => {
+                // Bit i is motor C+i's switch: set when it is not closed,
+                // and a switch is closed at the reference position.
+                let bits = (0..6).fold(0u8, |b, i| b | (u8::from(self.motors[2 + i].pos.round() as i64 != 0) << i));
+                self.reply(port, 32 + bits);
+            }
+            Event::Error(msg) => {
+                let _ = writeln!(log, "# protocol error: {msg}");
+            }
+        }
+    }
 }
 
 /// Serves the controller on `port` until `stop` is set. `log` gets each
 /// executed move command and each protocol error, one a line.
 pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log: &mut dyn Write) -> Report {
-    let mut motors: Vec<Motor> = (0..MOTORS)
-        .map(|i| Motor {
-            pos: config.start[i] as f64,
-            target: config.start[i],
-            stall_at: config.faults.stall.iter().find(|(m, _)| *m == i).map(|(_, c)| *c),
-        })
-        .collect();
+    let stall_at = |i: usize| config.faults.stall.iter().find(|(m, _)| *m == i).map(|(_, c)| *c);
     let char_time = config.line_rate.map(|baud| Duration::from_secs_f64(11.0 / f64::from(baud)));
-    let (mut rx, mut tx) = (Wire { char_time, free_at: Instant::now() }, Wire { char_time, free_at: Instant::now() });
+    let mut c = Controller {
+        config,
+        motors: (0..MOTORS)
+            .map(|i| Motor { pos: config.start[i] as f64, target: config.start[i], stall_at: stall_at(i) })
+            .collect(),
+        last: Instant::now(),
+        tx: Wire { char_time, free_at: Instant::now() },
+        received: 0,
+        replies: 0,
+        hung_up: false,
+    };
+    let mut rx = Wire { char_time, free_at: Instant::now() };
     let mut parser = Parser::default();
-    let mut received: u64 = 0;
-    let mut replies: u64 = 0;
-    let mut commands = Vec::new();
-    let mut hung_up = false;
-    let mut last = Instant::now();
     let mut buf = [0u8; 64];
     while !stop.load(Ordering::SeqCst) {
-        let n = if hung_up {
+        if c.hung_up {
             std::thread::sleep(Duration::from_millis(5));
-            0
-        } else {
-            port.read_some(&mut buf)
-        };
+            c.tick();
+            continue;
+        }
+        let n = port.read_some(&mut buf);
         for &byte in &buf[..n] {
-            received += 1;
+            c.received += 1;
             rx.pass();
-            if config.faults.drop_bytes.contains(&received) {
-                let _ = writeln!(log, "# dropped received byte {received} ({:?})", byte as char);
+            if config.faults.drop_bytes.contains(&c.received) {
+                let _ = writeln!(log, "# dropped received byte {} ({:?})", c.received, byte as char);
                 continue;
             }
-            let now = Instant::now();
-            let dt = now.duration_since(last).as_secs_f64();
-            last = now;
-            for m in motors.iter_mut() {
-                m.advance(config.speed * dt);
-            }
+            c.tick();
             for event in parser.feed(byte) {
-                match event {
-                    Event::Move { motor, counts } => {
-                        if !(-128..=127).contains(&counts) {
-                            let _ = writeln!(
-                                log,
-                                "# protocol error: {}{counts:+} does not fit a signed byte; ignored",
-                                LETTERS[motor]
-                            );
-                            continue;
-                        }
-                        motors[motor].target += counts;
-                        let c = format!("{}{counts:+}", LETTERS[motor]);
-                        let _ = writeln!(log, "{c}");
-                        commands.push(c);
-                    }
-                    Event::Query { motor } => {
-                        replies += 1;
-                        let garbage = config.faults.garbage_every.is_some_and(|n| n > 0 && replies.is_multiple_of(n));
-                        let reply = if garbage { 0x15 } else { 32 + motors[motor].remaining().min(95) as u8 };
-                        tx.pass();
-                        port.write_byte(reply);
-                        if config.faults.hangup_after.is_some_and(|n| received >= n) {
-                            let _ = writeln!(log, "# hung up after {received} bytes");
-                            port.hang_up();
-                            hung_up = true;
-                        }
-                    }
-                    Event::Limits => {
-                        // Bit i is motor C+i's switch: set when it is not closed,
-                        // and a switch is closed at the reference position.
-                        let bits = (0..6).fold(0u8, |b, i| b | (u8::from(motors[2 + i].pos.round() as i64 != 0) << i));
-                        tx.pass();
-                        port.write_byte(32 + bits);
-                    }
-                    Event::Error(msg) => {
-                        let _ = writeln!(log, "# protocol error: {msg}");
-                    }
-                }
+                c.event(event, port.as_mut(), log);
             }
-            if hung_up {
+            if c.hung_up {
                 break;
             }
         }
-        let now = Instant::now();
-        let dt = now.duration_since(last).as_secs_f64();
-        last = now;
-        for m in motors.iter_mut() {
-            m.advance(config.speed * dt);
-        }
+        c.tick();
     }
     // Moves under way finish: the counts are where the motors come to rest.
-    for m in motors.iter_mut() {
+    for m in c.motors.iter_mut() {
         m.advance(f64::INFINITY);
     }
-    Report { final_counts: std::array::from_fn(|i| motors[i].pos.round() as i64), commands }
+    Report { final_counts: std::array::from_fn(|i| c.motors[i].pos.round() as i64) }
 }
 
 /// The controller's side of the line.

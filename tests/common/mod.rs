@@ -56,3 +56,14 @@ pub fn compile_example(name: &str) -> drive::DriveFile {
     assert_eq!(outcome.errors(), 0, "{name}: {:?}", outcome.diags);
     outcome.drive.unwrap()
 }
+
+/// Runs the `rhino` binary in the package root, without colour.
+#[allow(dead_code)]
+pub fn rhino(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap()
+}
