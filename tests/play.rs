@@ -204,7 +204,7 @@ fn a_garbled_count_stops_playback_and_resume_waits_for_the_operator() {
     assert_eq!(vc.moves(), vec!["F-1"]);
     let o = play(&file, &vc.port, &["--resume"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(text(&o).contains("whether motor F moved is not known"), "{}", text(&o));
+    assert!(text(&o).contains("whether motor F moved, and by how much, is not known"), "{}", text(&o));
     vc.finish();
 }
 

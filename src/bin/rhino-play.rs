@@ -108,8 +108,9 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     let schedule = Schedule::new(&file);
     let total = schedule.total(args.cycles);
     if args.dry_run {
-        print!("{}", drive::dump::text(&file));
-        println!("# estimated time: {:.1} s a pass", drive::estimate_seconds(&file));
+        let text =
+            format!("{}# estimated time: {:.1} s a pass\n", drive::dump::text(&file), drive::estimate_seconds(&file));
+        let _ = std::io::stdout().lock().write_all(text.as_bytes());
         return Ok(ExitCode::SUCCESS);
     }
     let Some(port_name) = args.port.clone() else { return Err(usage("--port is needed to play (or --dry-run)")) };
@@ -117,52 +118,12 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     let journal_path = args.journal.clone().unwrap_or_else(|| PathBuf::from(format!("{}.journal", path.display())));
 
     // 2. Where to start: the journal says, on --resume.
-    let (from, confirmed, uncertain) = if args.resume {
-        let state = journal::load(&journal_path).map_err(refuse)?;
-        if state.file_sha256 != sha {
-            return Err(refuse(format!("the journal `{}` belongs to another drive file", journal_path.display())));
-        }
-        if let Some((l, s)) = state.uncertain
-            && !args.assume_sent
-            && !args.assume_not_sent
-        {
-            return Err(refuse(format!(
-                "the line failed just after `{}` of sample {} was sent, before the controller confirmed it: whether motor {l} moved is not known. \
-                 Look at the arm, then resume with --assume-sent or --assume-not-sent",
-                drive::command(l, s),
-                state.next
-            )));
-        }
-        (state.next, state.sent, state.uncertain)
-    } else {
-        if journal_path.exists() {
-            return Err(refuse(format!(
-                "a journal of an unfinished run exists at `{}`: the arm may not be at the start. Resume with --resume, or delete the journal once the arm is back at the reference position",
-                journal_path.display()
-            )));
-        }
-        (0, Vec::new(), None)
-    };
+    let (from, confirmed, uncertain) = resume_point(&args, &journal_path, &sha)?;
 
     // 3. The port, with the file's serial settings, and a probe.
     let c = &file.header.controller;
     let baud = args.baud.unwrap_or(c.baud);
-    let mut port = serialport::new(&port_name, baud)
-        .data_bits(if c.data_bits == 8 { serialport::DataBits::Eight } else { serialport::DataBits::Seven })
-        .parity(match c.parity {
-            Parity::None => serialport::Parity::None,
-            Parity::Even => serialport::Parity::Even,
-            Parity::Odd => serialport::Parity::Odd,
-        })
-        .stop_bits(if c.stop_bits == 1 { serialport::StopBits::One } else { serialport::StopBits::Two })
-        .flow_control(serialport::FlowControl::None)
-        .timeout(Duration::from_millis(500))
-        .open()
-        .map_err(|e| refuse(format!("cannot open {port_name}: {e}")))?;
-    let settings = settings_text(&file, baud);
-    probe(&mut port).map_err(|()| {
-        refuse(format!("no reply on {port_name} at {settings}: is the controller on and in host mode?"))
-    })?;
+    let mut port = open_port(&port_name, &file, baud)?;
 
     // 4. Show what will run; ask.
     let estimate = drive::estimate_seconds(&file);
@@ -296,6 +257,61 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
             Ok(ExitCode::from(1))
         }
     }
+}
+
+type Start = (u64, Vec<char>, Option<(char, i8)>);
+
+/// The first sample to play, the motors of it already confirmed, and a
+/// command of it whose fate the operator must decide.
+fn resume_point(args: &Args, journal_path: &std::path::Path, sha: &str) -> Result<Start, ExitCode> {
+    if !args.resume {
+        if journal_path.exists() {
+            return Err(refuse(format!(
+                "a journal of an unfinished run exists at `{}`: the arm may not be at the start. \
+                 Resume with --resume, or delete the journal once the arm is back at the reference position",
+                journal_path.display()
+            )));
+        }
+        return Ok((0, Vec::new(), None));
+    }
+    let state = journal::load(journal_path).map_err(refuse)?;
+    if state.file_sha256 != sha {
+        return Err(refuse(format!("the journal `{}` belongs to another drive file", journal_path.display())));
+    }
+    if let Some((l, s)) = state.uncertain
+        && !args.assume_sent
+        && !args.assume_not_sent
+    {
+        return Err(refuse(format!(
+            "`{}` of sample {} may not have reached the arm as sent: whether motor {l} moved, and by how much, is not known. \
+             Look at the arm: if it moved as commanded, resume with --assume-sent; if it did not move, with --assume-not-sent; \
+             otherwise bring it back to the reference position and start over",
+            drive::command(l, s),
+            state.next
+        )));
+    }
+    Ok((state.next, state.sent, state.uncertain))
+}
+
+/// The port with the file's serial settings, probed: a controller answers.
+fn open_port(name: &str, file: &DriveFile, baud: u32) -> Result<Box<dyn serialport::SerialPort>, ExitCode> {
+    let c = &file.header.controller;
+    let mut port = serialport::new(name, baud)
+        .data_bits(if c.data_bits == 8 { serialport::DataBits::Eight } else { serialport::DataBits::Seven })
+        .parity(match c.parity {
+            Parity::None => serialport::Parity::None,
+            Parity::Even => serialport::Parity::Even,
+            Parity::Odd => serialport::Parity::Odd,
+        })
+        .stop_bits(if c.stop_bits == 1 { serialport::StopBits::One } else { serialport::StopBits::Two })
+        .flow_control(serialport::FlowControl::None)
+        .timeout(Duration::from_millis(500))
+        .open()
+        .map_err(|e| refuse(format!("cannot open {name}: {e}")))?;
+    let settings = settings_text(file, baud);
+    probe(&mut port)
+        .map_err(|()| refuse(format!("no reply on {name} at {settings}: is the controller on and in host mode?")))?;
+    Ok(port)
 }
 
 /// `I` must answer with one byte of limit-switch bits (32..=95).
