@@ -87,7 +87,8 @@ pub fn check(program_name: &str, program: Vec<u8>, world: WorldInput, opts: &Opt
 
 /// Runs the stages; returns the summary line when all of them ran.
 fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, out: &mut Outcome) -> Option<String> {
-    let program_bytes = bytes.clone();
+    // Hashed now for the drive file's header, rather than kept as a copy.
+    let program_sha256 = drive::sha256(&bytes);
     let (file, bad) = out.map.add(program_name, bytes);
     out.diags.extend(bad);
     if !out.diags.is_empty() {
@@ -115,10 +116,10 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         out.stdout = ir::dump(&ir, &out.map);
         return None;
     }
-    let mut world_bytes = None;
+    let mut world_sha256 = None;
     let world = match world {
         WorldInput::File { name, bytes } => {
-            world_bytes = Some(bytes.clone());
+            world_sha256 = Some(drive::sha256(&bytes));
             let (wfile, bad) = out.map.add(name, bytes);
             if let Some(d) = bad {
                 out.diags.push(d);
@@ -165,7 +166,7 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         return None;
     }
     if opts.drive {
-        let src = drive::build::Sources { program_name, program: &program_bytes, world: world_bytes.as_deref() };
+        let src = drive::build::Sources { program_name, program_sha256, world_sha256 };
         out.drive = Some(drive::build::build(&src, &ir, &poses, &motion, &profile, &arm, &out.map));
     }
     let warnings = out.diags.iter().filter(|d| d.severity == Severity::Warning).count();

@@ -12,8 +12,8 @@ use nalgebra::Isometry3;
 
 pub struct Sources<'a> {
     pub program_name: &'a str,
-    pub program: &'a [u8],
-    pub world: Option<&'a [u8]>,
+    pub program_sha256: [u8; 32],
+    pub world_sha256: Option<[u8; 32]>,
 }
 
 pub fn build(
@@ -95,8 +95,8 @@ pub fn build(
         program_name: std::path::Path::new(src.program_name)
             .file_name()
             .map_or_else(|| src.program_name.to_string(), |n| n.to_string_lossy().into_owned()),
-        program_sha256: sha256(src.program),
-        world_sha256: src.world.map(sha256),
+        program_sha256: src.program_sha256,
+        world_sha256: src.world_sha256,
         compiler_version: concat!("rhino ", env!("CARGO_PKG_VERSION")).to_string(),
         limits,
         start_counts: motion.start.map(|c| c as i32),
