@@ -89,11 +89,7 @@ pub fn check(program_name: &str, program: Vec<u8>, world: WorldInput, opts: &Opt
 fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, out: &mut Outcome) -> Option<String> {
     // Hashed now for the drive file's header, rather than kept as a copy.
     let program_sha256 = drive::sha256(&bytes);
-    let (file, bad) = out.map.add(program_name, bytes);
-    out.diags.extend(bad);
-    if !out.diags.is_empty() {
-        return None;
-    }
+    let file = add_source(out, program_name.to_string(), bytes)?;
     let text = out.map.get(file).text.clone();
     let tokens = token::lex(file, &text);
     if opts.emit == Some(Emit::Tokens) {
@@ -120,11 +116,7 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
     let world = match world {
         WorldInput::File { name, bytes } => {
             world_sha256 = Some(drive::sha256(&bytes));
-            let (wfile, bad) = out.map.add(name, bytes);
-            if let Some(d) = bad {
-                out.diags.push(d);
-                return None;
-            }
+            let wfile = add_source(out, name, bytes)?;
             let (w, diags) = world::load(&out.map, wfile);
             out.diags.extend(diags.0);
             Some(w?)
@@ -186,6 +178,18 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
     Some(summary)
 }
 
+/// Adds a file to the run; `None` (with the diagnostic) if it is not UTF-8.
+fn add_source(out: &mut Outcome, name: String, bytes: Vec<u8>) -> Option<crate::span::FileId> {
+    let (file, bad) = out.map.add(name, bytes);
+    match bad {
+        Some(d) => {
+            out.diags.push(d);
+            None
+        }
+        None => Some(file),
+    }
+}
+
 /// The profile in force: `--robot FILE`, else the world's `robot`, else
 /// the built-in XR-2. `None` (with diagnostics) when it is not valid.
 fn load_profile(opts: &Options, world: Option<&world::World>, out: &mut Outcome) -> Option<robot::Profile> {
@@ -209,11 +213,7 @@ fn load_profile(opts: &Options, world: Option<&world::World>, out: &mut Outcome)
         },
         (None, None) => ("<built-in xr2>".to_string(), robot::builtin("xr2").expect("built in").as_bytes().to_vec()),
     };
-    let (file, bad) = out.map.add(name, bytes);
-    if let Some(d) = bad {
-        out.diags.push(d);
-        return None;
-    }
+    let file = add_source(out, name, bytes)?;
     let (profile, diags) = robot::load(&out.map, file);
     out.diags.extend(diags.0);
     let profile = profile?;

@@ -2,7 +2,9 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use proptest::prelude::*;
-use rhino::kin::{Arm, IkError, Links};
+use rhino::kin::{Arm, IkError};
+
+mod common;
 use rhino::robot;
 
 fn xr2() -> Arm {
@@ -84,17 +86,11 @@ fn a_far_point_is_out_of_reach_by_its_distance() {
     }
 }
 
-fn links_within_limits() -> impl Strategy<Value = Links> {
-    let d = f64::to_radians;
-    (-135.0..135.0f64, -45.0..135.0f64, -135.0..135.0f64, -135.0..135.0f64, -179.0..179.0f64)
-        .prop_map(move |(a, b, c, e, f)| [d(a), d(b), d(c), d(e), d(f)])
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
 
     #[test]
-    fn fk_ik_fk_is_the_identity_and_finds_the_original_angles(q in links_within_limits()) {
+    fn fk_ik_fk_is_the_identity_and_finds_the_original_angles(q in common::links_within_limits(179.0)) {
         let arm = xr2();
         let t = arm.fk(&q);
         let pw = arm.points(&q).wrist;

@@ -6,14 +6,10 @@ use rhino::motion::interp::{self, Counts, LETTERS, letter_index};
 use rhino::robot::{self, Profile};
 use rhino::source::SourceMap;
 
+mod common;
+
 fn xr2() -> Profile {
     robot::load_builtin("xr2").unwrap()
-}
-
-fn links() -> impl Strategy<Value = Links> {
-    let d = f64::to_radians;
-    (-135.0..135.0f64, -45.0..135.0f64, -135.0..135.0f64, -135.0..135.0f64, -180.0..180.0f64)
-        .prop_map(move |(a, b, c, e, f)| [d(a), d(b), d(c), d(e), d(f)])
 }
 
 proptest! {
@@ -21,7 +17,7 @@ proptest! {
 
     #[test]
     fn steps_stay_within_the_chunk_and_sum_exactly_to_every_target(
-        targets in prop::collection::vec(links(), 1..8),
+        targets in prop::collection::vec(common::links_within_limits(180.0), 1..8),
         max_step in prop::sample::select(vec![1i64, 5, 17, 50, 95]),
     ) {
         let profile = xr2();

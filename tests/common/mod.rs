@@ -67,3 +67,13 @@ pub fn rhino(args: &[&str]) -> std::process::Output {
         .output()
         .unwrap()
 }
+
+/// Link angles (radians) within the XR-2's link ranges; the wrist roll
+/// within ±`roll_deg`.
+#[allow(dead_code)]
+pub fn links_within_limits(roll_deg: f64) -> impl proptest::strategy::Strategy<Value = rhino::kin::Links> {
+    use proptest::strategy::Strategy;
+    let d = f64::to_radians;
+    (-135.0..135.0f64, -45.0..135.0f64, -135.0..135.0f64, -135.0..135.0f64, -roll_deg..roll_deg)
+        .prop_map(move |(a, b, c, e, f)| [d(a), d(b), d(c), d(e), d(f)])
+}
