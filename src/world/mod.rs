@@ -274,7 +274,7 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
             ]),
             Err(d) => Err(vec![d]),
         },
-        _ => define(file, map_text_of(v("define")), v("define")).map_err(|d| vec![d]),
+        _ => define(file, string_value(v("define")), v("define")).map_err(|d| vec![d]),
     };
     result.map_err(|ds| diags.extend(ds)).ok()
 }
@@ -287,7 +287,7 @@ fn both<A, B>(a: Result<A, Vec<Diagnostic>>, b: Result<B, Vec<Diagnostic>>) -> R
     }
 }
 
-fn map_text_of<'a>(v: &'a Spanned<DeValue<'_>>) -> Option<&'a str> {
+fn string_value<'a>(v: &'a Spanned<DeValue<'_>>) -> Option<&'a str> {
     match v.get_ref() {
         DeValue::String(s) => Some(s),
         _ => None,
