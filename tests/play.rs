@@ -407,3 +407,36 @@ fn the_virtual_controller_speaks_the_protocol() {
     drop(port);
     assert_eq!(vc.finish(), "A0 B0 C0 D0 E40 F0");
 }
+
+/// Without `--yes`, on a terminal, playback asks first; anything but `yes`
+/// starts nothing.
+#[test]
+fn on_a_terminal_playback_waits_for_a_typed_yes() {
+    use std::io::Write;
+    let _serial = serial();
+    let dir = scratch("confirm");
+    let file = compile(&dir, "pins", None);
+    let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
+    for (answer, code) in [("no\n", 1), ("yes\n", 0)] {
+        // A pseudo-terminal as standard input, as an operator's would be.
+        let (mut terminal, tty) = serialport::TTYPort::pair().unwrap();
+        let stdin = std::fs::OpenOptions::new().read(true).open(tty.name().unwrap()).unwrap();
+        let child = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
+            .arg(&file)
+            .args(["--port", &vc.port, "--quiet"])
+            .stdin(stdin)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(300));
+        terminal.write_all(answer.as_bytes()).unwrap();
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(code), "{answer:?}: {}", text(&o));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("Type `yes` to start"), "{}", text(&o));
+        if code == 1 {
+            assert!(vc.moves().is_empty(), "nothing may move before the operator says yes");
+        }
+    }
+    assert_exact(&file, vec![], vc);
+}
