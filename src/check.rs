@@ -198,15 +198,31 @@ fn load_profile(opts: &Options, world: Option<&world::World>, out: &mut Outcome)
         (Some((name, bytes)), _) => (name.clone(), bytes.clone()),
         (None, Some((key, span))) => match robot::builtin(key) {
             Some(text) => (format!("<built-in {key}>"), text.as_bytes().to_vec()),
+            // A profile file, relative to the world file that names it.
+            None if key.ends_with(".toml") => {
+                let world_name = &out.map.get(world.expect("a robot key comes from a world").file).name;
+                let path = std::path::Path::new(world_name).parent().unwrap_or(std::path::Path::new("")).join(key);
+                match std::fs::read(&path) {
+                    Ok(bytes) => (path.display().to_string(), bytes),
+                    Err(e) => {
+                        out.diags.push(
+                            Diagnostic::error(
+                                codes::UNKNOWN_ROBOT,
+                                format!("cannot read the robot profile `{key}` that the world file names: {e}"),
+                            )
+                            .with_label(*span, format!("looked for `{}`", path.display()))
+                            .with_help("a profile file is named relative to the world file"),
+                        );
+                        return None;
+                    }
+                }
+            }
             None => {
                 let names: Vec<&str> = robot::builtin_names().collect();
                 out.diags.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_ROBOT,
-                        format!("the world file asks for robot `{key}`, which is not a built-in profile"),
-                    )
-                    .with_label(*span, format!("built in: {}", names.join(", ")))
-                    .with_help("for a profile of your own, pass it with `--robot FILE`"),
+                    Diagnostic::error(codes::UNKNOWN_ROBOT, format!("the world file asks for robot `{key}`, which is not a built-in profile"))
+                        .with_label(*span, format!("built in: {}", names.join(", ")))
+                        .with_help("for a profile of your own, name its file (`robot = \"my_arm.toml\"`, beside the world file) or pass `--robot FILE`"),
                 );
                 return None;
             }

@@ -142,7 +142,7 @@ pub mod codes {
         PROFILE_RANGE = "E0506": "a minimum is greater than its maximum";
         PROFILE_POSITIVE = "E0507": "a rate or amount that must be positive is not";
         PROFILE_CONTROLLER = "E0508": "controller settings the Mark III does not have";
-        UNKNOWN_ROBOT = "E0509": "the world file names a robot profile that does not exist";
+        UNKNOWN_ROBOT = "E0509": "the world file names a robot profile that does not exist or cannot be read";
         PROFILE_REFERENCE = "E0510": "the reference position lies outside a limit";
         PROFILE_SHAPE = "E0511": "the arm is not of the shape the closed-form IK solves";
         OUT_OF_REACH = "E0601": "a MOVE's pose is beyond the arm's reach";
