@@ -87,3 +87,27 @@ proptest! {
         run(b"MOVE a b\nMOVE a MID b\nEND\n".to_vec(), WorldInput::File { name: "w.toml".into(), bytes: lines.join("\n").into_bytes() });
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// A damaged journal is an error message, never a panic.
+    #[test]
+    fn arbitrary_journals(lines in prop::collection::vec(prop::sample::select(vec![
+        "rhino-play journal 1", "file abc", "done 3", "done x", "sent 4 F-12", "sent 4 é", "sent 4", "uncertain 4 E+40",
+        "unsent 4 E+40", "sent 9 F-1", "garbage", "", "done 18446744073709551616",
+    ]), 0..12)) {
+        let path = std::env::temp_dir().join(format!("rhino-journal-fuzz-{}", std::process::id()));
+        std::fs::write(&path, lines.join("\n")).unwrap();
+        let _ = rhino::play::journal::load(&path);
+    }
+
+    /// The virtual controller's parser takes any bytes.
+    #[test]
+    fn arbitrary_controller_input(bytes in prop::collection::vec(any::<u8>(), 0..200)) {
+        let mut p = rhino::mark3::Parser::default();
+        for b in bytes {
+            let _ = p.feed(b);
+        }
+    }
+}
