@@ -60,8 +60,12 @@ impl Vc {
     }
 }
 
+fn scratch_dir(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("rhino-play-{name}-{}", std::process::id()))
+}
+
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rhino-play-{name}-{}", std::process::id()));
+    let dir = scratch_dir(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -121,13 +125,9 @@ fn assert_exact(file: &Path, before: Vec<String>, vc: Vc) {
 #[test]
 fn pins_plays_to_the_end_with_exact_counts_and_the_dumped_commands() {
     let _serial = serial();
-    let dir = scratch("pins");
-    let file = compile(&dir, "pins", None);
-    let vc = Vc::start(&dir, "vc", &["--speed", "3000"]);
-    let o = play(&file, &vc.port, &[]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    assert_exact(&file, vec![], vc);
-    assert!(!PathBuf::from(format!("{}.journal", file.display())).exists(), "a finished run leaves no journal");
+    completes_exactly_despite("pins", &[]);
+    let journal = scratch_dir("pins").join("pins.rhd.journal");
+    assert!(!journal.exists(), "a finished run leaves no journal");
 }
 
 #[test]
@@ -152,27 +152,28 @@ fn a_stalled_motor_stops_playback_naming_it_and_its_line_and_nothing_follows() {
     vc.finish();
 }
 
-#[test]
-fn garbled_replies_are_asked_again_and_the_run_stays_exact() {
-    let _serial = serial();
-    let dir = scratch("garbage");
+/// Plays the pins example on a fast controller with `faults`: it must
+/// complete, exactly.
+fn completes_exactly_despite(name: &str, faults: &[&str]) {
+    let dir = scratch(name);
     let file = compile(&dir, "pins", None);
-    let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--garbage-every", "7"]);
+    let vc = Vc::start(&dir, "vc", &[&["--speed", "3000"], faults].concat());
     let o = play(&file, &vc.port, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     assert_exact(&file, vec![], vc);
 }
 
 #[test]
+fn garbled_replies_are_asked_again_and_the_run_stays_exact() {
+    let _serial = serial();
+    completes_exactly_despite("garbage", &["--garbage-every", "7"]);
+}
+
+#[test]
 fn a_dropped_query_byte_is_recovered() {
     let _serial = serial();
-    let dir = scratch("drop-query");
-    let file = compile(&dir, "pins", None);
     // Byte 1 is the probe `I`; 2..6 are `F-12` CR, 7 and 8 `F?`: drop the `?`.
-    let vc = Vc::start(&dir, "vc", &["--speed", "3000", "--drop-byte", "8"]);
-    let o = play(&file, &vc.port, &[]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    assert_exact(&file, vec![], vc);
+    completes_exactly_despite("drop-query", &["--drop-byte", "8"]);
 }
 
 #[test]

@@ -55,10 +55,9 @@ pub enum End {
     Cycle { to: usize, jump: Span },
 }
 
+/// The pose a MOVE statement names; its ops carry the statement's span.
 #[derive(Clone, Debug)]
 pub struct Pose {
-    pub stmt: StmtId,
-    pub span: Span,
     pub expr: PoseExpr,
 }
 

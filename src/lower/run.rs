@@ -35,7 +35,7 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
     for (i, stmt) in stmts.iter().enumerate() {
         if let StmtKind::Move(expr) = &stmt.kind {
             pose_of[i] = Some(PoseId(poses.len() as u32));
-            poses.push(Pose { stmt: StmtId(i as u32), span: stmt.span, expr: expr.clone() });
+            poses.push(Pose { expr: expr.clone() });
         }
     }
     let count_of = |r: usize| match stmts[r].kind {
