@@ -17,10 +17,19 @@ pub enum Format {
 }
 
 pub fn render(out: &mut dyn Write, map: &SourceMap, diags: &[Diagnostic], format: Format) -> io::Result<()> {
-    for d in diags {
-        match format {
-            Format::Human { color, ascii } => human(out, map, d, color, ascii)?,
-            Format::Json => writeln!(out, "{}", to_json(map, d))?,
+    match format {
+        Format::Human { color, ascii } => {
+            // One cache of the sources for all reports, not a copy of every
+            // file for each.
+            let mut cache = ariadne::sources(map.files().map(|(_, f)| (f.name.clone(), f.text.clone())));
+            for d in diags {
+                human(out, map, &mut cache, d, color, ascii)?;
+            }
+        }
+        Format::Json => {
+            for d in diags {
+                writeln!(out, "{}", to_json(map, d))?;
+            }
         }
     }
     Ok(())
@@ -35,7 +44,14 @@ fn clamp(map: &SourceMap, span: Span) -> Span {
     Span::new(span.file, start..end)
 }
 
-fn human(out: &mut dyn Write, map: &SourceMap, d: &Diagnostic, color: bool, ascii: bool) -> io::Result<()> {
+fn human(
+    out: &mut dyn Write,
+    map: &SourceMap,
+    cache: &mut impl ariadne::Cache<String>,
+    d: &Diagnostic,
+    color: bool,
+    ascii: bool,
+) -> io::Result<()> {
     let (kind, tint) = match d.severity {
         Severity::Error => (ReportKind::Error, Color::Red),
         Severity::Warning => (ReportKind::Warning, Color::Yellow),
@@ -85,7 +101,6 @@ fn human(out: &mut dyn Write, map: &SourceMap, d: &Diagnostic, color: bool, asci
     if let Some(help) = &d.help {
         report.add_help(help);
     }
-    let cache = ariadne::sources(map.files().map(|(_, f)| (f.name.clone(), f.text.clone())));
     let mut buf = Vec::new();
     report.finish().write(cache, &mut buf)?;
     // ariadne pads some lines with spaces; trailing blanks only make
