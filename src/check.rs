@@ -159,7 +159,7 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
     }
     if opts.drive {
         let src = drive::build::Sources { program_name, program_sha256, world_sha256 };
-        out.drive = Some(drive::build::build(&src, &ir, &poses, &motion, &profile, &arm, &out.map));
+        out.drive = Some(drive::build::build(&src, &ir, &poses, &motion, &profile, &out.map));
     }
     let warnings = out.diags.iter().filter(|d| d.severity == Severity::Warning).count();
     let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });

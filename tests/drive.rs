@@ -46,11 +46,11 @@ fn the_checks_name_what_is_wrong() {
     let mut other = bytes.clone();
     other[0] = b'X';
     assert!(matches!(drive::read(&other), Err(ReadError::Magic { .. })));
-    let mut v2 = bytes.clone();
-    v2[8] = 2;
-    let e = drive::read(&v2).unwrap_err();
-    assert!(matches!(e, ReadError::Version { found: 2 }), "{e}");
-    assert!(e.to_string().contains("reads version 1 only"));
+    let mut v3 = bytes.clone();
+    v3[8] = 3;
+    let e = drive::read(&v3).unwrap_err();
+    assert!(matches!(e, ReadError::Version { found: 3 }), "{e}");
+    assert!(e.to_string().contains("reads version 2 only"));
     let mut damaged = bytes.clone();
     damaged[100] ^= 1;
     assert!(matches!(drive::read(&damaged), Err(ReadError::Checksum { .. })));
@@ -129,7 +129,7 @@ proptest! {
         let mut file = pins();
         file.header.program_name = name;
         file.header.cycle_start = cycle;
-        file.header.controller.counts_per_second = counts_per_second;
+        file.header.profile.controller.counts_per_second = counts_per_second;
         file.header.segment_count = segments.len() as u32;
         file.segments = segments;
         let bytes = drive::encode(&file);
@@ -141,7 +141,7 @@ proptest! {
         let mut bytes = bytes;
         if magic && bytes.len() >= 10 {
             bytes[..8].copy_from_slice(b"RHINODRV");
-            bytes[8..10].copy_from_slice(&1u16.to_le_bytes());
+            bytes[8..10].copy_from_slice(&drive::VERSION.to_le_bytes());
         }
         let _ = drive::read(&bytes);
     }
@@ -153,9 +153,48 @@ fn the_documented_encoding_is_the_one_written() {
     assert_eq!(crc32fast::hash(b"123456789"), 0xCBF4_3926);
     let bytes = drive::encode(&pins());
     assert_eq!(&bytes[..8], b"RHINODRV");
-    assert_eq!(&bytes[8..10], &[1, 0]);
+    assert_eq!(&bytes[8..10], &[2, 0]);
     // The header's first field, the profile name: varint length, then UTF-8.
     assert_eq!(&bytes[10..14], &[3, b'x', b'r', b'2']);
     let n = bytes.len();
     assert_eq!(u32::from_le_bytes(bytes[n - 4..].try_into().unwrap()), crc32fast::hash(&bytes[..n - 4]));
+}
+
+/// The limits a reader enforces are the embedded profile's: a count limit
+/// cannot widen what the link ranges allow, and a file that leaves them is
+/// refused whatever its checksum.
+#[test]
+fn the_limits_come_from_the_embedded_profile() {
+    let mut file = pins();
+    let before = file.limits();
+    let f = file.header.profile.motors.iter_mut().find(|m| m.motor.letter() == 'F').unwrap();
+    f.max_counts = Some(100_000);
+    f.min_counts = Some(-100_000);
+    // The waist's link range (±135°) still bounds it at ±964 counts.
+    assert_eq!(file.limits(), before);
+    let file = drive::read(&drive::encode(&file)).unwrap();
+    assert_eq!(file.limits()[5], Limit { min: -964, max: 964 });
+}
+
+/// Every number the player computes a time or a count from is range-checked
+/// when the file is read, so nothing downstream can overflow or divide by it.
+#[test]
+fn absurd_controller_numbers_are_refused_when_read() {
+    let cases: [(&str, fn(&mut DriveFile)); 5] = [
+        ("speed", |f| f.header.profile.controller.counts_per_second = 1e-300),
+        ("speed", |f| f.header.profile.controller.counts_per_second = f64::NAN),
+        ("baud", |f| f.header.profile.controller.baud = 0),
+        ("max_counts_per_command", |f| f.header.profile.controller.max_counts_per_command = 96),
+        ("counts_per_deg", |f| f.header.profile.motors[0].counts_per_deg = f64::INFINITY),
+    ];
+    for (what, damage) in cases {
+        let mut file = pins();
+        damage(&mut file);
+        match drive::read(&drive::encode(&file)) {
+            Err(e @ ReadError::Profile { .. }) => {
+                assert!(e.to_string().contains(what) || what == "speed", "{what}: {e}")
+            }
+            other => panic!("{what}: {other:?}"),
+        }
+    }
 }

@@ -360,13 +360,21 @@ fn a_file_for_another_controller_is_refused() {
     let _serial = serial();
     let dir = scratch("kind");
     let file = compile(&dir, "pins", None);
-    let mut f = rhino::drive::read(&std::fs::read(&file).unwrap()).unwrap();
-    f.header.controller.kind = "mark4".into();
+    // The controller kind is an enum in the file: give it a variant that
+    // this reader does not know, as a file for a later controller would.
+    let f = rhino::drive::read(&std::fs::read(&file).unwrap()).unwrap();
+    let mut bytes = std::fs::read(&file).unwrap();
+    let controller = postcard::to_allocvec(&f.header.profile.controller).unwrap();
+    let at = bytes.windows(controller.len()).position(|w| w == controller.as_slice()).unwrap();
+    bytes[at] = 1;
+    let n = bytes.len();
+    let crc = crc32fast::hash(&bytes[..n - 4]);
+    bytes[n - 4..].copy_from_slice(&crc.to_le_bytes());
     let other = dir.join("mark4.rhd");
-    std::fs::write(&other, rhino::drive::encode(&f)).unwrap();
+    std::fs::write(&other, &bytes).unwrap();
     let o = play(&other, "/dev/no-such-port", &[]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(text(&o).contains("compiled for a `mark4` controller"), "{}", text(&o));
+    assert!(text(&o).contains("is refused") && !text(&o).contains("cannot open"), "{}", text(&o));
 }
 
 #[test]

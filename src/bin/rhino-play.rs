@@ -74,7 +74,7 @@ fn main() -> ExitCode {
 }
 
 fn settings_text(file: &DriveFile, baud: u32) -> String {
-    let c = &file.header.controller;
+    let c = &file.header.profile.controller;
     let p = match c.parity {
         Parity::None => 'N',
         Parity::Even => 'E',
@@ -98,12 +98,8 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     // 1. Verify the whole file before anything else.
     let bytes = std::fs::read(&path).map_err(|e| refuse(format!("cannot read `{}`: {e}", path.display())))?;
     let file = drive::read(&bytes).map_err(|e| refuse(format!("{} is refused: {e}", path.display())))?;
-    if file.header.controller.kind != "mark3" {
-        return Err(refuse(format!(
-            "{} was compiled for a `{}` controller; this player drives a Mark III",
-            path.display(),
-            file.header.controller.kind
-        )));
+    match file.header.profile.controller.kind {
+        drive::ControllerKind::Mark3 => {}
     }
     let schedule = Schedule::new(&file);
     let total = schedule.total(args.cycles);
@@ -121,7 +117,7 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     let (from, confirmed, uncertain) = resume_point(&args, &journal_path, &sha)?;
 
     // 3. The port, with the file's serial settings, and a probe.
-    let c = &file.header.controller;
+    let c = &file.header.profile.controller;
     let baud = args.baud.unwrap_or(c.baud);
     let mut port = open_port(&port_name, &file, baud)?;
 
@@ -295,7 +291,7 @@ fn resume_point(args: &Args, journal_path: &std::path::Path, sha: &str) -> Resul
 
 /// The port with the file's serial settings, probed: a controller answers.
 fn open_port(name: &str, file: &DriveFile, baud: u32) -> Result<Box<dyn serialport::SerialPort>, ExitCode> {
-    let c = &file.header.controller;
+    let c = &file.header.profile.controller;
     let mut port = serialport::new(name, baud)
         .data_bits(if c.data_bits == 8 { serialport::DataBits::Eight } else { serialport::DataBits::Seven })
         .parity(match c.parity {

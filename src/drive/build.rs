@@ -2,8 +2,6 @@
 //! compiler's types; playback never calls it.
 
 use super::format::*;
-use super::sha256;
-use crate::kin::Arm;
 use crate::lower::ir::{Ir, OpKind};
 use crate::motion::{self, Motion};
 use crate::robot::Profile;
@@ -22,24 +20,8 @@ pub fn build(
     poses: &[Isometry3<f64>],
     motion: &Motion,
     profile: &Profile,
-    arm: &Arm,
     map: &SourceMap,
 ) -> DriveFile {
-    let c = &profile.controller;
-    let parity = match c.parity.as_str() {
-        "even" => Parity::Even,
-        "odd" => Parity::Odd,
-        _ => Parity::None,
-    };
-    let mut limits = [Limit { min: 0, max: 0 }; MOTORS];
-    for (i, j) in profile.joints.iter().enumerate() {
-        let (lo, hi) = arm.count_range(i);
-        limits[motion::letter_index(j.motor)] = Limit { min: lo as i32, max: hi as i32 };
-    }
-    let g = &profile.gripper;
-    let (open, closed) = (g.open_counts, g.open_counts + g.max_close_counts);
-    limits[motion::letter_index(g.motor)] = Limit { min: open.min(closed) as i32, max: open.max(closed) as i32 };
-
     let mut prev = motion.start;
     let segments: Vec<Segment> = motion
         .segments
@@ -80,25 +62,13 @@ pub fn build(
         })
         .collect();
     let header = Header {
-        profile_name: profile.name.clone(),
-        profile_sha256: sha256(profile.canonical.as_bytes()),
-        profile_toml: profile.canonical.clone(),
-        controller: Controller {
-            kind: c.kind.clone(),
-            baud: c.baud,
-            data_bits: c.data_bits,
-            parity,
-            stop_bits: c.stop_bits,
-            max_counts_per_command: c.max_counts_per_command as u8,
-            counts_per_second: c.counts_per_second,
-        },
+        profile: profile.to_drive(),
         program_name: std::path::Path::new(src.program_name)
             .file_name()
             .map_or_else(|| src.program_name.to_string(), |n| n.to_string_lossy().into_owned()),
         program_sha256: src.program_sha256,
         world_sha256: src.world_sha256,
         compiler_version: concat!("rhino ", env!("CARGO_PKG_VERSION")).to_string(),
-        limits,
         start_counts: motion.start.map(|c| c as i32),
         segment_count: segments.len() as u32,
         sample_count: segments.iter().map(|s| s.steps.len() as u64).sum(),

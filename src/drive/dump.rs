@@ -3,7 +3,7 @@
 //! sends, and the segment's end counts. Golden files are this text.
 
 use super::format::*;
-use super::{command, estimate_seconds, hex};
+use super::{command, estimate_seconds, hex, profile_sha256};
 
 /// The order in which a sample's commands go to the controller: the waist
 /// first, the gripper last.
@@ -21,24 +21,30 @@ pub fn counts_text(counts: &[i32; MOTORS]) -> String {
 
 pub fn text(file: &DriveFile) -> String {
     let h = &file.header;
-    let c = &h.controller;
-    let parity = match c.parity {
-        Parity::None => 'N',
-        Parity::Even => 'E',
-        Parity::Odd => 'O',
-    };
+    let c = &h.profile.controller;
+    let parity = c.parity.letter();
     let limits: Vec<String> =
-        (0..MOTORS).map(|m| format!("{} {}..{}", LETTERS[m], h.limits[m].min, h.limits[m].max)).collect();
+        file.limits().iter().zip(LETTERS).map(|(l, m)| format!("{m} {}..{}", l.min, l.max)).collect();
+    let switches: Vec<String> =
+        h.profile.motors.iter().filter_map(|m| Some(format!("{}{:+}", m.motor, m.switch_counts?))).collect();
     let mut s = format!("# rhino drive file, format {VERSION}\n");
     s.push_str(&format!("# program    {} sha256 {}\n", h.program_name, hex(&h.program_sha256)));
     s.push_str(&format!("# world      sha256 {}\n", h.world_sha256.map_or("(none)".to_string(), |w| hex(&w))));
-    s.push_str(&format!("# robot      {} sha256 {}\n", h.profile_name, hex(&h.profile_sha256)));
+    s.push_str(&format!("# robot      {} sha256 {}\n", h.profile.name, hex(&profile_sha256(&h.profile))));
     s.push_str(&format!(
         "# controller {} {} {}{parity}{}, at most {} counts a command, motors {} counts/s\n",
-        c.kind, c.baud, c.data_bits, c.stop_bits, c.max_counts_per_command, c.counts_per_second
+        c.kind.name(),
+        c.baud,
+        c.data_bits,
+        c.stop_bits,
+        c.max_counts_per_command,
+        c.counts_per_second
     ));
     s.push_str(&format!("# compiler   {}\n", h.compiler_version));
     s.push_str(&format!("# limits     {}\n", limits.join(", ")));
+    if !switches.is_empty() {
+        s.push_str(&format!("# switches   {}\n", switches.join(" ")));
+    }
     s.push_str(&format!("# start      {}\n", counts_text(&h.start_counts)));
     s.push_str(&format!(
         "# {} segments, {} samples, estimated {:.1} s{}\n",

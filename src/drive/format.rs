@@ -3,54 +3,29 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::motor::{MOTORS, Motor};
+pub use super::profile::{
+    BAUD, COUNTS_PER_SECOND, Controller, ControllerKind, Gripper, JOINTS, Joint, JointMotor, Limit, Parity, Profile,
+    Tool,
+};
+
 /// The first eight bytes of every drive file.
 pub const MAGIC: [u8; 8] = *b"RHINODRV";
 /// The format version this code writes and reads.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 /// Motors A..F, in this order wherever a per-motor array appears.
-pub const MOTORS: usize = 6;
 pub const LETTERS: [char; MOTORS] = ['A', 'B', 'C', 'D', 'E', 'F'];
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Parity {
-    None,
-    Even,
-    Odd,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Controller {
-    pub kind: String,
-    pub baud: u32,
-    pub data_bits: u8,
-    pub parity: Parity,
-    pub stop_bits: u8,
-    pub max_counts_per_command: u8,
-    /// Motor speed, for time estimates.
-    pub counts_per_second: f64,
-}
-
-/// A motor's allowed absolute counts, inclusive.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Limit {
-    pub min: i32,
-    pub max: i32,
-}
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Header {
-    pub profile_name: String,
-    /// SHA-256 of `profile_toml`.
-    pub profile_sha256: [u8; 32],
-    /// The robot profile, canonical form: the file describes its arm.
-    pub profile_toml: String,
-    pub controller: Controller,
+    /// The robot the file was compiled for: its limits are derived from
+    /// this, never stored beside it.
+    pub profile: Profile,
     /// The program's file name, without its folder.
     pub program_name: String,
     pub program_sha256: [u8; 32],
     pub world_sha256: Option<[u8; 32]>,
     pub compiler_version: String,
-    pub limits: [Limit; MOTORS],
     /// Counts at the start: the reference position, gripper open.
     pub start_counts: [i32; MOTORS],
     pub segment_count: u32,
@@ -74,7 +49,7 @@ pub struct Segment {
     pub text: String,
     pub kind: SegmentKind,
     /// Link angles at the end, degrees, in the profile's joint order.
-    pub end_links_deg: [f64; 5],
+    pub end_links_deg: [f64; JOINTS],
     pub end_counts: [i32; MOTORS],
     /// For a MOVE: the requested pose, 4×4 row-major, mm.
     pub target: Option<[f64; 16]>,
@@ -86,4 +61,16 @@ pub struct Segment {
 pub struct DriveFile {
     pub header: Header,
     pub segments: Vec<Segment>,
+}
+
+impl DriveFile {
+    /// The counts each motor may reach, from the embedded profile.
+    pub fn limits(&self) -> [Limit; MOTORS] {
+        self.header.profile.limits()
+    }
+
+    /// The counts after the last segment (the start, for an empty file).
+    pub fn end_counts(&self) -> [i32; MOTORS] {
+        self.segments.last().map_or(self.header.start_counts, |s| s.end_counts)
+    }
 }

@@ -7,7 +7,6 @@ use super::format::*;
 use super::hex;
 use crate::kin::Arm;
 use crate::robot;
-use crate::source::SourceMap;
 
 fn rows(m: &[f64; 16]) -> Value {
     json!((0..4).map(|r| m[r * 4..r * 4 + 4].to_vec()).collect::<Vec<_>>())
@@ -16,19 +15,17 @@ fn rows(m: &[f64; 16]) -> Value {
 pub fn json(file: &DriveFile) -> Value {
     let h = &file.header;
     // The profile the file was compiled for, as it carries it.
-    let mut map = SourceMap::new();
-    let (pf, _) = map.add("<drive file profile>", h.profile_toml.as_bytes().to_vec());
-    let arm = robot::load(&map, pf).0.map(|p| Arm::new(&p));
+    let arm = Arm::new(&robot::Profile::from_drive(&h.profile));
     let segments: Vec<Value> = file
         .segments
         .iter()
         .map(|s| {
             let counts: serde_json::Map<String, Value> =
                 (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!(s.end_counts[m]))).collect();
-            let tcp = arm.as_ref().map(|arm| {
+            let tcp = {
                 let m = arm.fk(&s.end_links_deg.map(f64::to_radians)).to_homogeneous();
                 rows(&std::array::from_fn(|k| m[(k / 4, k % 4)]))
-            });
+            };
             json!({
                 "line": s.line,
                 "text": s.text,
@@ -41,23 +38,17 @@ pub fn json(file: &DriveFile) -> Value {
             })
         })
         .collect();
-    let c = &h.controller;
+    let limits = file.limits();
     json!({
         "format_version": VERSION,
         "header": {
-            "profile_name": h.profile_name,
-            "profile_sha256": hex(&h.profile_sha256),
-            "profile_toml": h.profile_toml,
-            "controller": {
-                "kind": c.kind, "baud": c.baud, "data_bits": c.data_bits,
-                "parity": format!("{:?}", c.parity).to_lowercase(), "stop_bits": c.stop_bits,
-                "max_counts_per_command": c.max_counts_per_command, "counts_per_second": c.counts_per_second,
-            },
+            "profile": h.profile,
+            "profile_sha256": hex(&super::profile_sha256(&h.profile)),
             "program_name": h.program_name,
             "program_sha256": hex(&h.program_sha256),
             "world_sha256": h.world_sha256.map(|w| hex(&w)),
             "compiler_version": h.compiler_version,
-            "limits": (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!({"min": h.limits[m].min, "max": h.limits[m].max}))).collect::<serde_json::Map<_, _>>(),
+            "limits": (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!({"min": limits[m].min, "max": limits[m].max}))).collect::<serde_json::Map<_, _>>(),
             "start_counts": (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!(h.start_counts[m]))).collect::<serde_json::Map<_, _>>(),
             "segment_count": h.segment_count,
             "sample_count": h.sample_count,

@@ -10,6 +10,8 @@ pub mod diff;
 pub mod dump;
 mod format;
 pub mod json;
+mod motor;
+mod profile;
 pub mod verify;
 
 pub use format::*;
@@ -33,10 +35,8 @@ pub fn encode(file: &DriveFile) -> Vec<u8> {
 /// (the largest step at the motors' speed) and the wire time of its bytes
 /// (each command, then one query and its one-byte reply per motor).
 pub fn estimate_seconds(file: &DriveFile) -> f64 {
-    let c = &file.header.controller;
-    let bits_per_char =
-        1.0 + f64::from(c.data_bits) + if c.parity == Parity::None { 0.0 } else { 1.0 } + f64::from(c.stop_bits);
-    let char_time = bits_per_char / f64::from(c.baud.max(1));
+    let c = &file.header.profile.controller;
+    let char_time = c.char_seconds(c.baud);
     file.segments
         .iter()
         .flat_map(|s| s.steps.iter())
@@ -73,6 +73,11 @@ pub fn command(letter: char, step: i8) -> String {
 pub fn sha256(bytes: &[u8]) -> [u8; 32] {
     use sha2::{Digest, Sha256};
     Sha256::digest(bytes).into()
+}
+
+/// SHA-256 of a profile's encoding in the file: its identity.
+pub fn profile_sha256(profile: &Profile) -> [u8; 32] {
+    sha256(&postcard::to_allocvec(profile).expect("postcard writes to a Vec"))
 }
 
 pub fn hex(bytes: &[u8]) -> String {

@@ -8,16 +8,56 @@ use super::format::*;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum ReadError {
-    TooShort { len: usize },
-    Magic { found: Vec<u8> },
-    Version { found: u16 },
-    Checksum { stored: u32, computed: u32 },
-    Malformed { offset: usize, what: String },
-    Counts { what: String },
-    Step { segment: usize, line: u32, sample: usize, motor: char, step: i32, max: u8 },
-    Limit { segment: usize, line: u32, sample: usize, motor: char, counts: i64, limit: Limit },
-    EndCounts { segment: usize, line: u32, motor: char, running: i64, stored: i32 },
-    Cycle { what: String },
+    TooShort {
+        len: usize,
+    },
+    Magic {
+        found: Vec<u8>,
+    },
+    Version {
+        found: u16,
+    },
+    Checksum {
+        stored: u32,
+        computed: u32,
+    },
+    Malformed {
+        offset: usize,
+        what: String,
+    },
+    Counts {
+        what: String,
+    },
+    /// The embedded robot profile has a number no arm can have.
+    Profile {
+        what: String,
+    },
+    Step {
+        segment: usize,
+        line: u32,
+        sample: usize,
+        motor: char,
+        step: i32,
+        max: u8,
+    },
+    Limit {
+        segment: usize,
+        line: u32,
+        sample: usize,
+        motor: char,
+        counts: i64,
+        limit: Limit,
+    },
+    EndCounts {
+        segment: usize,
+        line: u32,
+        motor: char,
+        running: i64,
+        stored: i32,
+    },
+    Cycle {
+        what: String,
+    },
 }
 
 impl fmt::Display for ReadError {
@@ -39,6 +79,7 @@ impl fmt::Display for ReadError {
             ),
             ReadError::Malformed { offset, what } => write!(f, "malformed drive file at byte offset {offset}: {what}"),
             ReadError::Counts { what } => write!(f, "inconsistent drive file: {what}"),
+            ReadError::Profile { what } => write!(f, "the drive file's robot profile is not sound: {what}"),
             ReadError::Step { segment, line, sample, motor, step, max } => write!(
                 f,
                 "segment {segment} (line {line}), sample {sample}: motor {motor} steps {step:+} counts, beyond the ±{max} a command may carry"
@@ -128,20 +169,9 @@ fn decode(content: &[u8]) -> Result<DriveFile, ReadError> {
 
 fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
     let h = &file.header;
-    let c = &h.controller;
-    if c.max_counts_per_command == 0 || c.max_counts_per_command > 95 {
-        return Err(ReadError::Counts {
-            what: format!("max_counts_per_command is {}; it must be within 1..=95", c.max_counts_per_command),
-        });
-    }
-    if !(c.counts_per_second.is_finite() && c.counts_per_second > 0.0) || c.baud == 0 {
-        return Err(ReadError::Counts { what: "the controller's speed or baud rate is not positive".into() });
-    }
-    if let Some(i) = (0..MOTORS).find(|&i| h.limits[i].min > h.limits[i].max) {
-        return Err(ReadError::Counts {
-            what: format!("motor {}'s limits {} to {} are empty", LETTERS[i], h.limits[i].min, h.limits[i].max),
-        });
-    }
+    h.profile.check().map_err(|what| ReadError::Profile { what })?;
+    let c = &h.profile.controller;
+    let limits = h.profile.limits();
     let samples: u64 = file.segments.iter().map(|s| s.steps.len() as u64).sum();
     if samples != h.sample_count {
         return Err(ReadError::Counts {
@@ -151,7 +181,7 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
     let max = i32::from(c.max_counts_per_command);
     let mut pos: [i64; MOTORS] = h.start_counts.map(i64::from);
     let within = |pos: &[i64; MOTORS]| {
-        (0..MOTORS).find(|&m| pos[m] < i64::from(h.limits[m].min) || pos[m] > i64::from(h.limits[m].max))
+        (0..MOTORS).find(|&m| pos[m] < i64::from(limits[m].min) || pos[m] > i64::from(limits[m].max))
     };
     if let Some(m) = within(&pos) {
         return Err(ReadError::Counts {
@@ -188,7 +218,7 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
                     sample: k,
                     motor: LETTERS[m],
                     counts: pos[m],
-                    limit: h.limits[m],
+                    limit: limits[m],
                 });
             }
         }

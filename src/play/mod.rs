@@ -197,7 +197,7 @@ impl Player<'_> {
     /// Plays sample `g`. `confirmed` lists motors whose command was
     /// confirmed before a restart: they are waited for, not sent again.
     fn sample(&mut self, g: u64, steps: &[i8; MOTORS], confirmed: &[char]) -> Result<(), Failure> {
-        let speed = self.file.header.controller.counts_per_second;
+        let speed = self.file.header.profile.controller.counts_per_second;
         let mut moving: Vec<(usize, Instant)> = Vec::new();
         for &m in SEND_ORDER.iter().filter(|&&m| steps[m] != 0) {
             let (letter, step) = (LETTERS[m], steps[m]);
@@ -288,7 +288,7 @@ impl Player<'_> {
         total: Option<u64>,
         confirmed: &[char],
     ) -> Result<Outcome, Failure> {
-        let limits = self.file.header.limits;
+        let limits = self.file.limits();
         let mut pos = position_after(self.file, schedule, from);
         let mut g = from;
         while total.is_none_or(|t| g < t) {

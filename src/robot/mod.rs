@@ -2,12 +2,14 @@
 //! TOML. The XR-2's is built in. Entry: [`load`]; [`builtin`] names the
 //! built-in ones.
 
+mod convert;
 mod schema;
 
-use nalgebra::{Isometry3, Rotation3, Translation3};
+use nalgebra::Isometry3;
 use toml::Spanned;
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::drive::{self, ControllerKind, Parity};
 use crate::source::SourceMap;
 use crate::span::{FileId, Span};
 use schema::ProfileFile;
@@ -55,6 +57,8 @@ pub struct Motor {
     pub max_counts: Option<i64>,
     /// Motor angle = coupling · link angles (degrees).
     pub coupling: [f64; JOINTS],
+    /// Where its limit switch closes, counts from the reference position.
+    pub switch_counts: Option<i64>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -66,10 +70,10 @@ pub struct Gripper {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Controller {
-    pub kind: String,
+    pub kind: ControllerKind,
     pub baud: u32,
     pub data_bits: u8,
-    pub parity: String,
+    pub parity: Parity,
     pub stop_bits: u8,
     pub max_counts_per_command: i64,
     pub counts_per_second: f64,
@@ -83,6 +87,8 @@ pub struct Profile {
     pub joints: Vec<Joint>,
     pub motors: Vec<Motor>,
     pub tool: Isometry3<f64>,
+    /// The tool as the profile gives it (`tool` is made from it).
+    pub tool_spec: drive::Tool,
     pub gripper: Gripper,
     pub controller: Controller,
     /// The profile re-serialized: the same for files that differ only in
@@ -270,30 +276,34 @@ fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -> Option<Pr
         );
     }
     let controller = controller(file, spec.controller.get_ref(), diags);
-    let tool = {
-        let (t, r) = (spec.tool.translate, spec.tool.rpy.map(f64::to_radians));
-        Isometry3::from_parts(
-            Translation3::new(t[0], t[1], t[2]),
-            Rotation3::from_euler_angles(r[0], r[1], r[2]).into(),
-        )
-    };
+    let tool_spec = drive::Tool { translate_mm: spec.tool.translate, rpy_deg: spec.tool.rpy };
     if diags.has_errors() {
         return None;
     }
-    let canonical = toml::to_string(spec).unwrap_or_default();
-    Some(Profile {
+    let mut profile = Profile {
         name: spec.name.get_ref().clone(),
         joints,
         motors,
-        tool,
+        tool: convert::tool(&tool_spec),
+        tool_spec,
         gripper: Gripper {
             motor: gripper_motor?,
             open_counts: *g.open_counts.get_ref(),
             max_close_counts: *g.max_close_counts.get_ref(),
         },
         controller: controller?,
-        canonical,
-    })
+        canonical: String::new(),
+    };
+    // What a drive file's reader will refuse, the compiler refuses first.
+    if let Err(what) = profile.to_drive().check() {
+        diags.push(
+            Diagnostic::error(codes::PROFILE_RANGE, format!("the robot profile is not sound: {what}"))
+                .with_label(span(file, &spec.name), "in this profile"),
+        );
+        return None;
+    }
+    profile.canonical = convert::canonical(&profile);
+    Some(profile)
 }
 
 fn motor(file: FileId, letter: char, m: &schema::MotorSpec, diags: &mut Diagnostics) -> Option<Motor> {
@@ -306,6 +316,28 @@ fn motor(file: FileId, letter: char, m: &schema::MotorSpec, diags: &mut Diagnost
             (*hi.get_ref() as f64, span(file, hi)),
             diags,
         );
+    }
+    if let Some(sw) = &m.switch_counts {
+        let counts = *sw.get_ref();
+        let in_range = m.min_counts.as_ref().is_none_or(|lo| counts >= *lo.get_ref())
+            && m.max_counts.as_ref().is_none_or(|hi| counts <= *hi.get_ref());
+        let reported = drive::Motor::from_letter(letter).and_then(|m| m.switch_bit()).is_some();
+        let problem = if !reported {
+            Some(format!("the Mark III reports no limit switch for motor {letter}: only C to H have one"))
+        } else if counts == 0 || !in_range {
+            Some(format!(
+                "motor {letter}'s switch at {counts} counts must be off the reference position and within its count limits"
+            ))
+        } else {
+            None
+        };
+        if let Some(msg) = problem {
+            diags.push(
+                Diagnostic::error(codes::PROFILE_RANGE, msg)
+                    .with_label(span(file, sw), "this switch position")
+                    .with_help("remove `switch_counts`, or give the count at which the switch closes"),
+            );
+        }
     }
     let row = m.coupling.get_ref();
     if row.len() != JOINTS || row.iter().any(|x| !x.is_finite()) {
@@ -329,6 +361,7 @@ fn motor(file: FileId, letter: char, m: &schema::MotorSpec, diags: &mut Diagnost
         min_counts: m.min_counts.as_ref().map(|s| *s.get_ref()),
         max_counts: m.max_counts.as_ref().map(|s| *s.get_ref()),
         coupling,
+        switch_counts: m.switch_counts.as_ref().map(|s| *s.get_ref()),
     })
 }
 
@@ -337,15 +370,20 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
     let mut bad = |s: Span, msg: String, label: &str| {
         diags.push(Diagnostic::error(codes::PROFILE_CONTROLLER, msg).with_label(s, label.to_string()));
     };
-    if c.kind.get_ref() != "mark3" {
+    let kind = match c.kind.get_ref().as_str() {
+        "mark3" => Some(ControllerKind::Mark3),
+        other => {
+            bad(span(file, &c.kind), format!("controller kind `{other}` is not supported"), "only \"mark3\" is");
+            None
+        }
+    };
+    let baud = *c.baud.get_ref();
+    if !drive::BAUD.contains(&baud) {
         bad(
-            span(file, &c.kind),
-            format!("controller kind `{}` is not supported", c.kind.get_ref()),
-            "only \"mark3\" is",
+            span(file, &c.baud),
+            format!("the baud rate {baud} is outside {}..={}", drive::BAUD.start(), drive::BAUD.end()),
+            "not a serial line's rate",
         );
-    }
-    if *c.baud.get_ref() == 0 {
-        bad(span(file, &c.baud), "the baud rate must be positive".into(), "zero");
     }
     if !matches!(c.data_bits.get_ref(), 7 | 8) {
         bad(
@@ -354,13 +392,15 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
             "7 or 8",
         );
     }
-    if !matches!(c.parity.get_ref().as_str(), "none" | "even" | "odd") {
-        bad(
-            span(file, &c.parity),
-            format!("parity `{}` is not none, even or odd", c.parity.get_ref()),
-            "none, even or odd",
-        );
-    }
+    let parity = match c.parity.get_ref().as_str() {
+        "none" => Some(Parity::None),
+        "even" => Some(Parity::Even),
+        "odd" => Some(Parity::Odd),
+        other => {
+            bad(span(file, &c.parity), format!("parity `{other}` is not none, even or odd"), "none, even or odd");
+            None
+        }
+    };
     if !matches!(c.stop_bits.get_ref(), 1 | 2) {
         bad(span(file, &c.stop_bits), format!("{} stop bits: there are 1 or 2", c.stop_bits.get_ref()), "1 or 2");
     }
@@ -378,15 +418,29 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
             .with_help("the drivers known to work use 5 to 50"),
         );
     }
-    positive(file, "the controller's counts_per_second", &c.counts_per_second, diags);
+    let speed = *c.counts_per_second.get_ref();
+    if !drive::COUNTS_PER_SECOND.contains(&speed) {
+        diags.push(
+            Diagnostic::error(
+                codes::PROFILE_POSITIVE,
+                format!(
+                    "the controller's counts_per_second is {speed}; it must be within {}..={}",
+                    drive::COUNTS_PER_SECOND.start(),
+                    drive::COUNTS_PER_SECOND.end()
+                ),
+            )
+            .with_label(span(file, &c.counts_per_second), "out of range")
+            .with_note("the player times every move and detects stalls from this speed"),
+        );
+    }
     if diags.0.len() > before {
         return None;
     }
     Some(Controller {
-        kind: c.kind.get_ref().clone(),
-        baud: *c.baud.get_ref(),
+        kind: kind?,
+        baud,
         data_bits: *c.data_bits.get_ref(),
-        parity: c.parity.get_ref().clone(),
+        parity: parity?,
         stop_bits: *c.stop_bits.get_ref(),
         max_counts_per_command: chunk,
         counts_per_second: *c.counts_per_second.get_ref(),

@@ -39,6 +39,10 @@ pub struct MotorSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_counts: Option<Spanned<i64>>,
     pub coupling: Spanned<Vec<f64>>,
+    /// Counts from the reference position at which the motor's limit
+    /// switch closes (closed from there on, away from the reference).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub switch_counts: Option<Spanned<i64>>,
 }
 
 #[derive(Debug, Default, Deserialize, Serialize)]

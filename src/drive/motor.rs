@@ -1,0 +1,89 @@
+//! A Mark III motor port, A to H. The drive file's per-motor arrays hold
+//! motors A..F (the arm and its gripper), in letter order.
+
+use serde::{Deserialize, Serialize};
+
+/// One of the controller's motor ports: A = 0 … H = 7.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(try_from = "u8", into = "u8")]
+pub struct Motor(u8);
+
+/// Motors A..F: the ones a drive file commands.
+pub const MOTORS: usize = 6;
+
+impl Motor {
+    /// Every port of the controller, A to H.
+    pub const ALL: [Motor; 8] = [Motor(0), Motor(1), Motor(2), Motor(3), Motor(4), Motor(5), Motor(6), Motor(7)];
+
+    pub fn from_letter(c: char) -> Option<Motor> {
+        let c = c.to_ascii_uppercase();
+        ('A'..='H').contains(&c).then(|| Motor(c as u8 - b'A'))
+    }
+
+    pub fn from_index(i: usize) -> Option<Motor> {
+        (i < 8).then_some(Motor(i as u8))
+    }
+
+    pub fn letter(self) -> char {
+        (b'A' + self.0) as char
+    }
+
+    pub fn index(self) -> usize {
+        usize::from(self.0)
+    }
+
+    /// The motors a drive file commands, A..F, in index order.
+    pub fn driven() -> impl Iterator<Item = Motor> {
+        Motor::ALL.into_iter().take(MOTORS)
+    }
+
+    /// Its bit in the Mark III's `I` (limit switch) reply: C is bit 0, D
+    /// bit 1, … H bit 5; A and B have none.
+    pub fn switch_bit(self) -> Option<u8> {
+        self.0.checked_sub(2).map(|b| 1 << b)
+    }
+}
+
+impl std::fmt::Display for Motor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.letter())
+    }
+}
+
+impl TryFrom<u8> for Motor {
+    type Error = String;
+
+    fn try_from(i: u8) -> Result<Motor, String> {
+        Motor::from_index(usize::from(i))
+            .ok_or_else(|| format!("motor index {i} is not a Mark III motor (0..=7, A..H)"))
+    }
+}
+
+impl From<Motor> for u8 {
+    fn from(m: Motor) -> u8 {
+        m.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn letters_and_indices_agree() {
+        for (i, m) in Motor::ALL.iter().enumerate() {
+            assert_eq!(m.index(), i);
+            assert_eq!(Motor::from_letter(m.letter()), Some(*m));
+            assert_eq!(Motor::from_letter(m.letter().to_ascii_lowercase()), Some(*m));
+        }
+        assert_eq!(Motor::from_letter('I'), None);
+        assert_eq!(Motor::from_index(8), None);
+    }
+
+    #[test]
+    fn switch_bits_follow_the_protocol_notes() {
+        let bit = |c| Motor::from_letter(c).unwrap().switch_bit();
+        assert_eq!((bit('A'), bit('B')), (None, None));
+        assert_eq!((bit('C'), bit('D'), bit('E'), bit('F'), bit('H')), (Some(1), Some(2), Some(4), Some(8), Some(32)));
+    }
+}
