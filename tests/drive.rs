@@ -180,7 +180,8 @@ fn the_limits_come_from_the_embedded_profile() {
 /// when the file is read, so nothing downstream can overflow or divide by it.
 #[test]
 fn absurd_controller_numbers_are_refused_when_read() {
-    let cases: [(&str, fn(&mut DriveFile)); 5] = [
+    type Damage = fn(&mut DriveFile);
+    let cases: [(&str, Damage); 5] = [
         ("speed", |f| f.header.profile.controller.counts_per_second = 1e-300),
         ("speed", |f| f.header.profile.controller.counts_per_second = f64::NAN),
         ("baud", |f| f.header.profile.controller.baud = 0),
