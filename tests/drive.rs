@@ -193,7 +193,7 @@ fn absurd_controller_numbers_are_refused_when_read() {
         damage(&mut file);
         match drive::read(&drive::encode(&file)) {
             Err(e @ ReadError::Profile { .. }) => {
-                assert!(e.to_string().contains(what) || what == "speed", "{what}: {e}")
+                assert!(e.to_string().contains(what), "{what}: {e}")
             }
             other => panic!("{what}: {other:?}"),
         }
