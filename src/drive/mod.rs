@@ -36,20 +36,29 @@ pub fn encode(file: &DriveFile) -> Vec<u8> {
 /// (each command, then one query and its one-byte reply per motor).
 pub fn estimate_seconds(file: &DriveFile) -> f64 {
     let c = &file.header.profile.controller;
-    let char_time = c.char_seconds(c.baud);
-    file.segments
-        .iter()
-        .flat_map(|s| s.steps.iter())
-        .map(|steps| {
-            let mut bytes = 0usize;
-            let mut largest = 0i32;
-            for &step in steps.iter().filter(|s| **s != 0) {
-                bytes += command_len(step) + QUERY_BYTES;
-                largest = largest.max(i32::from(step).abs());
-            }
-            (f64::from(largest) / c.counts_per_second).max(bytes as f64 * char_time)
-        })
-        .sum()
+    file.segments.iter().flat_map(|s| s.steps.iter()).map(|steps| sample_seconds(steps, c, c.baud)).sum()
+}
+
+/// One sample's share of [`estimate_seconds`], at `baud`.
+pub fn sample_seconds(steps: &[i8; MOTORS], c: &Controller, baud: u32) -> f64 {
+    let mut bytes = 0usize;
+    let mut largest = 0i32;
+    for &step in steps.iter().filter(|s| **s != 0) {
+        bytes += command_len(step) + QUERY_BYTES;
+        largest = largest.max(i32::from(step).abs());
+    }
+    (f64::from(largest) / c.counts_per_second).max(bytes as f64 * c.char_seconds(baud))
+}
+
+/// A duration for people: `17.2 s`, `2 min 56 s`, `49 h 2 min`.
+pub fn duration_text(seconds: f64) -> String {
+    let s = if seconds.is_finite() { seconds.max(0.0) } else { 0.0 };
+    if s < 59.95 {
+        return format!("{s:.1} s");
+    }
+    let whole = s.round() as u64;
+    let (h, m, sec) = (whole / 3600, whole / 60 % 60, whole % 60);
+    if h > 0 { format!("{h} h {m} min") } else { format!("{m} min {sec} s") }
 }
 
 /// Bytes of a query (`X?`) and its reply (one byte).

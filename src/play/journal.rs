@@ -1,122 +1,339 @@
-//! The playback journal: an append-only text file, each line flushed to
-//! disk before playback goes on, so that a crash or power loss of the host
-//! loses at most the sample in flight, and says what of it was confirmed.
+//! The playback journal: a write-ahead log. Each line is written whole (one
+//! `write`) with a CRC-32 of its text and flushed to disk *before* the
+//! action it announces: an `intent` before a command's bytes go to the
+//! port, its `sent` (or `unsent`) once the controller's reply settles it,
+//! `done` once every motor of the sample reports 0.
 //!
 //! ```text
-//! rhino-play journal 1
-//! file <sha256 of the drive file>
-//! sent 17 F-12        the controller confirmed this command of sample 17
-//! done 17             sample 17 finished: every motor reported 0
-//! uncertain 18 E+40   sent, but the line failed before it was confirmed
+//! rhino-play journal 2 #…
+//! file 5c0f…e1 #…                  SHA-256 of the drive file
+//! path examples/pins.rhd #…        where it was, for messages
+//! cycles 3 #…                      passes through the cycle (or `forever`)
+//! base A0 B0 C0 D0 E0 F0 #…        the arm's counts when the run began
+//! intent 17 F-12 #…                about to send this command of sample 17
+//! sent 17 F-12 #…                  the controller executed it as sent
+//! unsent 17 F-12 #…                it executed nothing: to be sent again
+//! uncertain 17 F-12 #…             its reply did not settle it (a note)
+//! done 17 #…                       sample 17 finished
+//! end #…                           the run completed
 //! ```
 //!
-//! Sample numbers count from 0 across the whole run, cycles included.
+//! An `intent` with no `sent` or `unsent` after it is a command that may
+//! or may not have reached the arm. Since nothing is done before its line
+//! is on disk, a last line that is cut short or fails its CRC announced
+//! nothing that happened, and is dropped; a damaged line before the last
+//! is a damaged journal, refused.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+
+use super::plan::{Counts, Plan};
+use super::state::{counts_text, parse_counts};
+use crate::drive::{LETTERS, MOTORS, Motor, command};
+
+const MAGIC: &str = "rhino-play journal 2";
+/// A journal longer than this is not one the player wrote.
+const MAX_BYTES: u64 = 256 << 20;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Header {
+    pub file_sha256: String,
+    pub drive_path: String,
+    /// Passes through a cycling file's cycle; `None`: until stopped.
+    pub cycles: Option<u64>,
+    pub base: Counts,
+}
+
+/// One record after the header.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Record {
+    Intent { sample: u64, motor: Motor, step: i8 },
+    Sent { sample: u64, motor: Motor, step: i8 },
+    Unsent { sample: u64, motor: Motor, step: i8 },
+    Uncertain { sample: u64, motor: Motor, step: i8 },
+    Done { sample: u64 },
+    End,
+}
+
+impl Record {
+    fn text(&self) -> String {
+        let cmd = |m: &Motor, s: &i8| command(m.letter(), *s);
+        match self {
+            Record::Intent { sample, motor, step } => format!("intent {sample} {}", cmd(motor, step)),
+            Record::Sent { sample, motor, step } => format!("sent {sample} {}", cmd(motor, step)),
+            Record::Unsent { sample, motor, step } => format!("unsent {sample} {}", cmd(motor, step)),
+            Record::Uncertain { sample, motor, step } => format!("uncertain {sample} {}", cmd(motor, step)),
+            Record::Done { sample } => format!("done {sample}"),
+            Record::End => "end".into(),
+        }
+    }
+}
+
+fn sealed(text: &str) -> String {
+    format!("{text} #{:08x}\n", crc32fast::hash(text.as_bytes()))
+}
+
+/// The text of a line whose CRC holds.
+fn unseal(line: &str) -> Option<&str> {
+    let (text, crc) = line.rsplit_once(" #")?;
+    (crc.len() == 8 && u32::from_str_radix(crc, 16).ok()? == crc32fast::hash(text.as_bytes())).then_some(text)
+}
 
 pub struct Journal {
     file: File,
     pub path: PathBuf,
 }
 
-/// Where a journal says the run stopped.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct State {
-    pub file_sha256: String,
-    /// The next sample to play.
-    pub next: u64,
-    /// Motors of sample `next` whose commands were confirmed.
-    pub sent: Vec<char>,
-    /// A command of sample `next` that may or may not have reached the arm.
-    pub uncertain: Option<(char, i8)>,
-}
-
 impl Journal {
-    /// Starts a fresh journal for a run of the file with this hash.
-    pub fn create(path: &Path, file_sha256: &str) -> io::Result<Journal> {
+    /// Starts a fresh journal, durably (its directory entry too).
+    pub fn create(path: &Path, header: &Header) -> io::Result<Journal> {
         let mut file = OpenOptions::new().write(true).create(true).truncate(true).open(path)?;
-        writeln!(file, "rhino-play journal 1\nfile {file_sha256}")?;
-        file.sync_data()?;
+        let cycles = header.cycles.map_or("forever".to_string(), |n| n.to_string());
+        let text = [
+            sealed(MAGIC),
+            sealed(&format!("file {}", header.file_sha256)),
+            sealed(&format!("path {}", header.drive_path)),
+            sealed(&format!("cycles {cycles}")),
+            sealed(&format!("base {}", counts_text(&header.base))),
+        ]
+        .concat();
+        file.write_all(text.as_bytes())?;
+        file.sync_all()?;
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            File::open(dir)?.sync_all()?;
+        }
         Ok(Journal { file, path: path.to_path_buf() })
     }
 
-    /// Continues an existing journal.
-    pub fn append(path: &Path) -> io::Result<Journal> {
-        Ok(Journal { file: OpenOptions::new().append(true).open(path)?, path: path.to_path_buf() })
+    /// Continues a journal after its last whole line (`valid_len`, from
+    /// [`load`]), dropping a cut-short last line.
+    pub fn append(path: &Path, valid_len: u64) -> io::Result<Journal> {
+        let file = OpenOptions::new().write(true).open(path)?;
+        file.set_len(valid_len)?;
+        file.sync_all()?;
+        let mut file = OpenOptions::new().append(true).open(path)?;
+        file.flush()?;
+        Ok(Journal { file, path: path.to_path_buf() })
     }
 
-    fn line(&mut self, text: String) -> io::Result<()> {
-        writeln!(self.file, "{text}")?;
+    /// Writes one record whole and waits until it is on disk.
+    pub fn record(&mut self, r: Record) -> io::Result<()> {
+        let line = sealed(&r.text());
+        let n = self.file.write(line.as_bytes())?;
+        if n != line.len() {
+            return Err(io::Error::new(io::ErrorKind::WriteZero, format!("only {n} of {} bytes written", line.len())));
+        }
         self.file.sync_data()
-    }
-
-    pub fn sent(&mut self, sample: u64, letter: char, step: i8) -> io::Result<()> {
-        self.line(format!("sent {sample} {letter}{step:+}"))
-    }
-
-    pub fn done(&mut self, sample: u64) -> io::Result<()> {
-        self.line(format!("done {sample}"))
-    }
-
-    pub fn uncertain(&mut self, sample: u64, letter: char, step: i8) -> io::Result<()> {
-        self.line(format!("uncertain {sample} {letter}{step:+}"))
-    }
-
-    /// An operator's word on an uncertain command, recorded before resuming.
-    pub fn resolve(&mut self, sample: u64, letter: char, step: i8, arrived: bool) -> io::Result<()> {
-        if arrived { self.sent(sample, letter, step) } else { self.line(format!("unsent {sample} {letter}{step:+}")) }
     }
 }
 
-/// Reads a journal; an error names the line that does not parse.
-pub fn load(path: &Path) -> Result<State, String> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| format!("cannot read the journal `{}`: {e}", path.display()))?;
-    let mut lines = text.lines().enumerate();
-    if lines.next().map(|(_, l)| l) != Some("rhino-play journal 1") {
-        return Err(format!("`{}` is not a rhino-play journal (version 1)", path.display()));
+/// A journal as read: its header and records, not yet checked against the
+/// drive file.
+#[derive(Debug)]
+pub struct Loaded {
+    pub header: Header,
+    pub records: Vec<(usize, Record)>,
+    /// Bytes up to the end of the last whole line.
+    pub valid_len: u64,
+    /// The last line was cut short or damaged, and dropped.
+    pub torn_tail: bool,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum JournalError {
+    #[error("cannot read the journal `{path}`: {error}")]
+    Read { path: PathBuf, error: io::Error },
+    #[error("`{path}` is not a rhino-play journal (version 2)")]
+    NotAJournal { path: PathBuf },
+    #[error("the journal `{path}` is damaged at line {line}: `{text}`")]
+    Damaged { path: PathBuf, line: usize, text: String },
+    #[error("the journal `{path}` belongs to another drive file")]
+    OtherFile { path: PathBuf },
+    #[error("the journal `{path}` line {line}: {what}")]
+    Inconsistent { path: PathBuf, line: usize, what: String },
+}
+
+/// Reads a journal; every line but a cut-short last one must be whole.
+pub fn load(path: &Path) -> Result<Loaded, JournalError> {
+    let read_err = |error| JournalError::Read { path: path.to_path_buf(), error };
+    let meta = std::fs::metadata(path).map_err(read_err)?;
+    if !meta.is_file() || meta.len() > MAX_BYTES {
+        return Err(JournalError::NotAJournal { path: path.to_path_buf() });
     }
-    let mut state = State::default();
-    let bad = |n: usize, l: &str| format!("journal `{}` line {}: cannot read `{l}`", path.display(), n + 1);
-    for (n, line) in lines {
-        let mut words = line.split_whitespace();
-        let (kind, arg) = (words.next().unwrap_or(""), words.next().unwrap_or(""));
-        let command = |w: Option<&str>| -> Option<(char, i8)> {
-            let w = w?;
-            let letter = w.chars().next()?;
-            Some((letter, w[letter.len_utf8()..].parse().ok()?))
+    let bytes = std::fs::read(path).map_err(read_err)?;
+    let damaged = |line: usize, text: &str| JournalError::Damaged {
+        path: path.to_path_buf(),
+        line,
+        text: text.chars().take(80).collect(),
+    };
+    let mut texts = Vec::new();
+    let mut valid_len = 0u64;
+    let mut torn_tail = false;
+    let mut rest = &bytes[..];
+    while !rest.is_empty() {
+        let (line, next, whole) = match rest.iter().position(|&b| b == b'\n') {
+            Some(i) => (&rest[..i], &rest[i + 1..], true),
+            None => (rest, &rest[rest.len()..], false),
         };
-        match kind {
-            "file" => state.file_sha256 = arg.to_string(),
-            "done" => {
-                let k: u64 = arg.parse().map_err(|_| bad(n, line))?;
-                state = State { file_sha256: std::mem::take(&mut state.file_sha256), next: k + 1, ..State::default() };
+        let text = std::str::from_utf8(line).ok().filter(|_| whole).and_then(unseal);
+        match text {
+            Some(t) => {
+                texts.push(t.to_string());
+                valid_len += line.len() as u64 + 1;
             }
-            "sent" | "uncertain" | "unsent" => {
-                let k: u64 = arg.parse().map_err(|_| bad(n, line))?;
-                let (letter, step) = command(words.next()).ok_or_else(|| bad(n, line))?;
-                if k != state.next {
-                    return Err(format!(
-                        "journal `{}` line {}: sample {k} follows sample {} done",
-                        path.display(),
-                        n + 1,
-                        state.next
-                    ));
+            // Written last and not whole: nothing it announced was done.
+            None if next.is_empty() => torn_tail = true,
+            None => return Err(damaged(texts.len() + 1, &String::from_utf8_lossy(line))),
+        }
+        rest = next;
+    }
+    let not_a_journal = || JournalError::NotAJournal { path: path.to_path_buf() };
+    if texts.len() < 5 || texts[0] != MAGIC {
+        return Err(not_a_journal());
+    }
+    let field = |i: usize, key: &str| texts[i].strip_prefix(key).ok_or_else(|| damaged(i + 1, &texts[i]));
+    let file_sha256 = field(1, "file ")?.to_string();
+    let drive_path = field(2, "path ")?.to_string();
+    let cycles = match field(3, "cycles ")? {
+        "forever" => None,
+        n => Some(n.parse().map_err(|_| damaged(4, &texts[3]))?),
+    };
+    let words: Vec<&str> = field(4, "base ")?.split(' ').collect();
+    let base = parse_counts(&words).ok_or_else(|| damaged(5, &texts[4]))?;
+    let mut records = Vec::new();
+    for (i, t) in texts.iter().enumerate().skip(5) {
+        records.push((i + 1, parse_record(t).ok_or_else(|| damaged(i + 1, t))?));
+    }
+    Ok(Loaded { header: Header { file_sha256, drive_path, cycles, base }, records, valid_len, torn_tail })
+}
+
+fn parse_record(t: &str) -> Option<Record> {
+    let words: Vec<&str> = t.split(' ').collect();
+    let cmd = |w: &str| -> Option<(Motor, i8)> {
+        let mut chars = w.chars();
+        let motor = Motor::from_letter(chars.next()?).filter(|m| m.index() < MOTORS)?;
+        let rest = chars.as_str();
+        // Always signed, as written: `F-12`, `E+40`.
+        (rest.starts_with('+') || rest.starts_with('-')).then_some(())?;
+        Some((motor, rest.parse().ok()?))
+    };
+    let sample = |w: &str| -> Option<u64> { w.bytes().all(|b| b.is_ascii_digit()).then(|| w.parse().ok())? };
+    Some(match words.as_slice() {
+        [kind, k, c] => {
+            let (sample, (motor, step)) = (sample(k)?, cmd(c)?);
+            match *kind {
+                "intent" => Record::Intent { sample, motor, step },
+                "sent" => Record::Sent { sample, motor, step },
+                "unsent" => Record::Unsent { sample, motor, step },
+                "uncertain" => Record::Uncertain { sample, motor, step },
+                _ => return None,
+            }
+        }
+        ["done", k] => Record::Done { sample: sample(k)? },
+        ["end"] => Record::End,
+        _ => return None,
+    })
+}
+
+/// Where a journal says the run stands.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Standing {
+    /// The first sample not done.
+    pub next: u64,
+    /// Motors of sample `next` whose commands were executed as sent.
+    pub sent: Vec<Motor>,
+    /// A command of sample `next` announced and not settled: it may or may
+    /// not have reached the arm.
+    pub pending: Option<(Motor, i8)>,
+    /// The run completed.
+    pub ended: bool,
+}
+
+impl Standing {
+    /// The arm's counts once the motors sent come to rest, and if no
+    /// command is pending.
+    pub fn counts(&self, plan: &Plan) -> Counts {
+        let mut pos = plan.position_after(self.next);
+        if !self.sent.is_empty() {
+            let steps = plan.steps(self.next);
+            for m in &self.sent {
+                pos[m.index()] += i64::from(steps[m.index()]);
+            }
+        }
+        pos
+    }
+}
+
+/// Checks every record against the run it belongs to: samples in order,
+/// each command the one the plan holds, each settled once, no sample done
+/// before all its commands were executed, nothing past the run's end.
+pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, JournalError> {
+    let mut st = Standing { next: 0, sent: Vec::new(), pending: None, ended: false };
+    let total = plan.total();
+    for &(line, r) in &loaded.records {
+        let bad = |what: String| JournalError::Inconsistent { path: path.to_path_buf(), line, what };
+        if st.ended {
+            return Err(bad("a record after the run's end".into()));
+        }
+        if total.is_some_and(|t| st.next >= t) && r != Record::End {
+            return Err(bad(format!("a record past the run's last sample ({})", st.next.saturating_sub(1))));
+        }
+        // Every record but `end` is of a sample within the run (checked above).
+        let planned = if total.is_none_or(|t| st.next < t) { plan.steps(st.next) } else { [0; MOTORS] };
+        let check = |sample: u64, motor: Motor, step: i8| -> Result<(), JournalError> {
+            if sample != st.next {
+                return Err(bad(format!("sample {sample} where sample {} is the next not done", st.next)));
+            }
+            let want = planned[motor.index()];
+            if want != step || step == 0 {
+                let expect = if want == 0 { "no command".to_string() } else { format!("`{}`", command(motor.letter(), want)) };
+                return Err(bad(format!("`{}`, but sample {sample} has {expect} for motor {motor}", command(motor.letter(), step))));
+            }
+            Ok(())
+        };
+        match r {
+            Record::Intent { sample, motor, step } => {
+                check(sample, motor, step)?;
+                if st.pending.is_some() || st.sent.contains(&motor) {
+                    return Err(bad(format!("a second command for motor {motor} in sample {sample}")));
                 }
-                match kind {
-                    "sent" => {
-                        state.sent.push(letter);
-                        state.uncertain = state.uncertain.filter(|(l, _)| *l != letter);
-                    }
-                    "unsent" => state.uncertain = state.uncertain.filter(|(l, _)| *l != letter),
-                    _ => state.uncertain = Some((letter, step)),
+                st.pending = Some((motor, step));
+            }
+            Record::Sent { sample, motor, step } | Record::Unsent { sample, motor, step } => {
+                check(sample, motor, step)?;
+                if st.pending != Some((motor, step)) {
+                    return Err(bad(format!("`{}` settled but never announced", command(motor.letter(), step))));
+                }
+                st.pending = None;
+                if matches!(r, Record::Sent { .. }) {
+                    st.sent.push(motor);
                 }
             }
-            "" => {}
-            _ => return Err(bad(n, line)),
+            Record::Uncertain { sample, motor, step } => {
+                check(sample, motor, step)?;
+                if st.pending != Some((motor, step)) {
+                    return Err(bad(format!("`{}` uncertain but never announced", command(motor.letter(), step))));
+                }
+            }
+            Record::Done { sample } => {
+                if sample != st.next {
+                    return Err(bad(format!("sample {sample} done where sample {} is the next", st.next)));
+                }
+                let missing: Vec<char> =
+                    (0..MOTORS).filter(|&m| planned[m] != 0 && !st.sent.iter().any(|s| s.index() == m)).map(|m| LETTERS[m]).collect();
+                if st.pending.is_some() || !missing.is_empty() {
+                    return Err(bad(format!("sample {sample} done before motors {missing:?} were sent")));
+                }
+                st = Standing { next: sample + 1, sent: Vec::new(), pending: None, ended: false };
+            }
+            Record::End => {
+                if total != Some(st.next) {
+                    return Err(bad("the run's end before its last sample".into()));
+                }
+                st.ended = true;
+            }
         }
     }
-    Ok(state)
+    Ok(st)
 }

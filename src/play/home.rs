@@ -1,0 +1,120 @@
+//! Homing: each motor with a limit switch the Mark III reports (C..F on
+//! the XR-2) is driven toward its switch in small steps, reading `I` after
+//! each, until the switch closes; then back one count at a time until it
+//! opens. There the motor is one count short of the switch's position, as
+//! the profile gives it (`switch_counts`): its counts are known exactly.
+//!
+//! The edge, not a count of steps, fixes the position: every step is of at
+//! most 9 counts (one digit, so a byte lost on the line can only make it
+//! execute nothing, never another amount), and a lost step only costs one
+//! more. The gripper (A) and the wrist roll (B) have no switch the
+//! controller reports: the operator sets them at the reference position.
+
+use super::host::{Host, HostError};
+use super::plan::Counts;
+use crate::drive::{Limit, MOTORS, Motor, Profile};
+
+/// The largest homing step: one digit.
+const COARSE: i8 = 9;
+
+#[derive(Debug, thiserror::Error)]
+pub enum HomeError {
+    #[error("the robot profile gives no switch position (`switch_counts`) for motor {}: --home cannot find {}",
+        .0.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", "), if .0.len() == 1 { "it" } else { "them" })]
+    NoSwitch(Vec<Motor>),
+    #[error("motor {motor}'s switch did not {what} within {travelled} counts of travel: check the switch and its position in the profile")]
+    Switch { motor: Motor, what: &'static str, travelled: u32 },
+    #[error("motor {motor} did not finish a homing step in time: it is stalled or blocked")]
+    Stall { motor: Motor },
+    #[error("the line to the controller failed while homing motor {motor}: {error}")]
+    Line { motor: Motor, error: String },
+}
+
+/// The motors that home by their switch, in the order they are homed.
+pub fn switched(profile: &Profile) -> Vec<(Motor, i32)> {
+    let mut v: Vec<(Motor, i32)> = profile.motors.iter().filter_map(|m| Some((m.motor, m.switch_counts?))).collect();
+    v.sort_by_key(|(m, _)| m.index());
+    v
+}
+
+/// Motors C..F of the profile that have no switch position.
+pub fn unswitched(profile: &Profile) -> Vec<Motor> {
+    let mut v: Vec<Motor> =
+        profile.motors.iter().filter(|m| m.motor.switch_bit().is_some() && m.switch_counts.is_none()).map(|m| m.motor).collect();
+    v.sort();
+    v
+}
+
+fn closed(host: &mut Host, m: Motor) -> Result<bool, HostError> {
+    let bit = m.switch_bit().expect("only motors with a switch bit are homed");
+    Ok(host.switches()? & bit == 0)
+}
+
+/// One step of `m`, waited for until the motor reports 0. What the
+/// controller executed of it does not matter here: the switch says where
+/// the motor is.
+fn step(host: &mut Host, m: Motor, counts: i8) -> Result<(), HostError> {
+    host.settle()?;
+    let sent = host.command(m, counts)?;
+    let deadline = sent.at + host.timing.deadline(counts.unsigned_abs());
+    let mut again = true;
+    while host.remaining(m, again)? > 0 {
+        again = true;
+        if std::time::Instant::now() > deadline {
+            return Err(HostError::NoReply { queries: 0 });
+        }
+    }
+    Ok(())
+}
+
+/// Homes every switched motor; returns the arm's counts, with A open and
+/// B at 0 as the operator set them.
+pub fn home(host: &mut Host, profile: &Profile, limits: &[Limit; MOTORS]) -> Result<Counts, HomeError> {
+    let missing = unswitched(profile);
+    if !missing.is_empty() {
+        return Err(HomeError::NoSwitch(missing));
+    }
+    let mut counts = [0i64; MOTORS];
+    counts[profile.gripper.motor.index()] = i64::from(profile.gripper.open_counts);
+    for (m, s) in switched(profile) {
+        let fail = |e: HostError| match e {
+            HostError::NoReply { queries: 0 } => HomeError::Stall { motor: m },
+            e => HomeError::Line { motor: m, error: e.to_string() },
+        };
+        let toward = if s < 0 { -COARSE } else { COARSE };
+        let l = limits[m.index()];
+        // A bound on the travel: the motor's whole range, twice over.
+        let most = 2 * (i64::from(l.max) - i64::from(l.min)).unsigned_abs() as u32 + 2 * COARSE as u32;
+        let mut travelled = 0u32;
+        host.log.info(format_args!("homing motor {m}: its switch closes at {s} counts"));
+        // Past the switch already: back off until it opens.
+        while closed(host, m).map_err(fail)? {
+            step(host, m, -toward).map_err(fail)?;
+            travelled += COARSE as u32;
+            if travelled > most {
+                return Err(HomeError::Switch { motor: m, what: "open", travelled });
+            }
+        }
+        travelled = 0;
+        while !closed(host, m).map_err(fail)? {
+            step(host, m, toward).map_err(fail)?;
+            travelled += COARSE as u32;
+            if travelled > most {
+                return Err(HomeError::Switch { motor: m, what: "close", travelled });
+            }
+        }
+        // Within one step past the edge: back to it one count at a time.
+        let back = -toward.signum();
+        travelled = 0;
+        while closed(host, m).map_err(fail)? {
+            step(host, m, back).map_err(fail)?;
+            travelled += 1;
+            if travelled > 4 * COARSE as u32 {
+                return Err(HomeError::Switch { motor: m, what: "open again", travelled });
+            }
+        }
+        counts[m.index()] = i64::from(s) + i64::from(back);
+        host.log.info(format_args!("  motor {m} is at {} counts", counts[m.index()]));
+    }
+    Ok(counts)
+}

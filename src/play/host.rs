@@ -1,0 +1,151 @@
+//! The Mark III as the host drives it: a command with its confirming
+//! query, a motor's remaining count, the limit switches. Every reply goes
+//! through [`Line`], so that it is the answer to the question asked.
+
+use std::time::{Duration, Instant};
+
+use super::line::{Line, LineError, Reply};
+use super::log::Log;
+use super::verdict::{Verdict, judge};
+use crate::drive::{Controller, Motor, command};
+
+/// How many times a query is asked again after a garbled or missing reply.
+pub const QUERY_RETRIES: u32 = 5;
+
+/// The player's checks assume no motor runs faster than this many times
+/// the profile's `counts_per_second` (and none slower than its inverse).
+pub const SPEED_MARGIN: f64 = 2.0;
+
+#[derive(Clone, Copy, Debug)]
+pub struct Timing {
+    /// One character on the line.
+    pub char_time: Duration,
+    /// How long to wait for a reply before asking again.
+    pub reply_timeout: Duration,
+    /// The motors' speed (the profile's), counts a second.
+    pub counts_per_second: f64,
+}
+
+impl Timing {
+    pub fn new(c: &Controller, baud: u32, reply_timeout: Option<Duration>) -> Timing {
+        let char_time = Duration::from_secs_f64(c.char_seconds(baud));
+        Timing {
+            char_time,
+            // A reply takes its command's and its own bytes on the wire, and
+            // the controller a moment; much later it is late.
+            reply_timeout: reply_timeout.unwrap_or(char_time * 12 + Duration::from_millis(30)),
+            counts_per_second: c.counts_per_second,
+        }
+    }
+
+    /// The longest a motor may take for `counts`: at the slowest speed
+    /// assumed, and half a second for the line.
+    pub fn deadline(&self, counts: u8) -> Duration {
+        Duration::from_secs_f64(f64::from(counts) * SPEED_MARGIN / self.counts_per_second) + Duration::from_millis(500)
+    }
+}
+
+/// What went wrong on the line, for the caller to classify.
+#[derive(Debug)]
+pub enum HostError {
+    Line(LineError),
+    /// No valid reply to this many queries of the motor (or of `I`).
+    NoReply { queries: u32 },
+}
+
+impl From<LineError> for HostError {
+    fn from(e: LineError) -> Self {
+        HostError::Line(e)
+    }
+}
+
+/// What the first reply after a command said of it.
+#[derive(Debug)]
+pub struct Sent {
+    pub verdict: Verdict,
+    pub remaining: u8,
+    /// When the reply came: a deadline for the move counts from here.
+    pub at: Instant,
+}
+
+pub struct Host<'a> {
+    pub line: Line<'a>,
+    pub timing: Timing,
+    pub log: Log,
+}
+
+impl Host<'_> {
+    /// Asks `query` until a valid reply comes; the first ask is a new
+    /// question (owed replies are waited out first) unless `again`.
+    fn ask_until_answered(&mut self, query: &[u8], mut again: bool) -> Result<u8, HostError> {
+        for _ in 0..=QUERY_RETRIES {
+            match self.line.ask(query, again, self.timing.reply_timeout, &mut self.log)? {
+                Reply::Value(v) => return Ok(v),
+                other => self.log.info(format_args!("  {} -> {other:?}; asking again", String::from_utf8_lossy(query))),
+            }
+            again = true;
+        }
+        Err(HostError::NoReply { queries: QUERY_RETRIES + 1 })
+    }
+
+    /// Motor `m`'s remaining count. `again`: the previous question was
+    /// this motor's, with no command since.
+    pub fn remaining(&mut self, m: Motor, again: bool) -> Result<u8, HostError> {
+        let r = self.ask_until_answered(&[m.letter() as u8, b'?'], again)?;
+        self.log.detail(format_args!("  {m}? -> {r}"));
+        Ok(r)
+    }
+
+    /// The limit-switch byte's bits (bit set: that switch is not closed).
+    pub fn switches(&mut self) -> Result<u8, HostError> {
+        let bits = self.ask_until_answered(b"I", false)?;
+        self.log.detail(format_args!("  I -> {bits:06b}"));
+        Ok(bits)
+    }
+
+    /// Waits out every reply still owed: before a command, so that its
+    /// confirmation is its own.
+    pub fn settle(&mut self) -> Result<(), HostError> {
+        Ok(self.line.settle(&mut self.log)?)
+    }
+
+    /// Sends `step` to motor `m` (which must be idle) with a query of it in
+    /// the same write, and judges the first valid reply. Call
+    /// [`Host::settle`] first, then announce the command, then this.
+    pub fn command(&mut self, m: Motor, step: i8) -> Result<Sent, HostError> {
+        let cmd = command(m.letter(), step);
+        self.log.info(format_args!("  {cmd}"));
+        let sent_at = Instant::now();
+        let bytes = format!("{cmd}\r{}?", m.letter());
+        // Owed replies were waited out before the command was announced.
+        let mut reply = self.line.ask(bytes.as_bytes(), true, self.timing.reply_timeout, &mut self.log)?;
+        let mut asked = 1;
+        let remaining = loop {
+            match reply {
+                Reply::Value(v) => break v,
+                _ if asked > QUERY_RETRIES => return Err(HostError::NoReply { queries: asked }),
+                // The same question: whichever reply comes, it is of this
+                // motor after this command.
+                _ => reply = self.line.ask(&[m.letter() as u8, b'?'], true, self.timing.reply_timeout, &mut self.log)?,
+            }
+            asked += 1;
+        };
+        let at = Instant::now();
+        // The motor moved, at most, from the write to the reply, at the
+        // fastest speed assumed: no wire time is subtracted, so this holds
+        // on a line of any speed.
+        let moved = (at - sent_at).as_secs_f64() * self.timing.counts_per_second * SPEED_MARGIN;
+        let verdict = judge(step.unsigned_abs(), remaining, moved.ceil() as u32);
+        self.log.info(format_args!("  {m}? -> {remaining}: {verdict:?}"));
+        Ok(Sent { verdict, remaining, at })
+    }
+}
+
+impl std::fmt::Display for HostError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HostError::Line(e) => write!(f, "{e}"),
+            HostError::NoReply { queries } => write!(f, "no valid reply to {queries} queries"),
+        }
+    }
+}

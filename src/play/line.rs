@@ -1,0 +1,188 @@
+//! Replies matched to questions. A Mark III reply is one bare byte: it
+//! says nothing of the query it answers. So every query is counted, and a
+//! reply that did not come in time is owed until it comes or can no longer
+//! come: a new *question* (a query whose answer would mean something else,
+//! such as another motor's count, or the same motor's after a new command)
+//! is asked only once nothing is owed. Asking the same question again is
+//! safe while replies are owed: whichever reply comes answers it.
+//!
+//! Two assumptions, stated in the README: a reply comes within the reply
+//! limit of its query or never, and the line loses or garbles bytes but
+//! does not invent them.
+
+use std::io;
+use std::time::{Duration, Instant};
+
+use super::link::{Link, SendError};
+use super::log::Log;
+
+pub struct Line<'a> {
+    link: &'a mut dyn Link,
+    /// The longest a reply may take; later than this, it never comes.
+    limit: Duration,
+    /// Queries sent whose reply has not come.
+    owed: u32,
+    last_query: Instant,
+}
+
+/// What one query brought back.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reply {
+    /// A printable byte: the value it carries (byte − 32).
+    Value(u8),
+    /// A byte no reply can be: the answer, garbled on the line.
+    Garbled(u8),
+    /// Nothing within the wait.
+    Silent,
+}
+
+impl<'a> Line<'a> {
+    /// A line on which replies to earlier queries, from an earlier process,
+    /// may still be under way: the first question waits them out.
+    pub fn new(link: &'a mut dyn Link, limit: Duration) -> Self {
+        Line { link, limit, owed: 1, last_query: Instant::now() }
+    }
+
+    /// Sends `bytes` (ending in one query) and waits up to `wait` for a
+    /// reply. With `again`, this asks the question of the previous call
+    /// once more, and a late reply to that one answers this one too;
+    /// otherwise every owed reply is waited out first.
+    pub fn ask(&mut self, bytes: &[u8], again: bool, wait: Duration, log: &mut Log) -> Result<Reply, LineError> {
+        if !again {
+            self.settle(log)?;
+        }
+        self.link.send(bytes).map_err(LineError::Send)?;
+        self.owed += 1;
+        self.last_query = Instant::now();
+        self.take(wait)
+    }
+
+    /// Waits up to `wait` for one more reply to what has been asked.
+    pub fn take(&mut self, wait: Duration) -> Result<Reply, LineError> {
+        match self.link.recv(wait).map_err(LineError::Recv)? {
+            None => Ok(Reply::Silent),
+            Some(b) => {
+                self.owed = self.owed.saturating_sub(1);
+                Ok(if (32..=127).contains(&b) { Reply::Value(b - 32) } else { Reply::Garbled(b) })
+            }
+        }
+    }
+
+    /// Waits until no reply is owed: each owed one has come (and is
+    /// dropped), or the limit since the last query has passed.
+    pub fn settle(&mut self, log: &mut Log) -> Result<(), LineError> {
+        while self.owed > 0 {
+            let left = (self.last_query + self.limit).saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                break;
+            }
+            match self.link.recv(left).map_err(LineError::Recv)? {
+                Some(b) => {
+                    self.owed -= 1;
+                    log.detail(format_args!("  late reply 0x{b:02x} dropped"));
+                }
+                None => break,
+            }
+        }
+        self.owed = 0;
+        // A byte that arrived unasked cannot answer anything.
+        self.link.discard_input();
+        Ok(())
+    }
+
+    /// Sends bytes that ask nothing (a move command on its own).
+    pub fn send(&mut self, bytes: &[u8]) -> Result<(), LineError> {
+        self.link.send(bytes).map_err(LineError::Send)
+    }
+}
+
+#[derive(Debug)]
+pub enum LineError {
+    Send(SendError),
+    Recv(io::Error),
+}
+
+impl LineError {
+    /// Bytes of the failed write that the port took: 0 for a read error
+    /// or a write that took none (nothing of it reached the line).
+    pub fn accepted(&self) -> usize {
+        match self {
+            LineError::Send(e) => e.accepted,
+            LineError::Recv(_) => 0,
+        }
+    }
+
+    /// Whether a command sent in the same write may have reached the line.
+    pub fn may_have_sent(&self) -> bool {
+        match self {
+            LineError::Send(e) => e.accepted > 0,
+            LineError::Recv(_) => true,
+        }
+    }
+}
+
+impl std::fmt::Display for LineError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LineError::Send(e) => write!(f, "{}", e.error),
+            LineError::Recv(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::VecDeque;
+
+    /// A scripted line: each query gets the reply the script says, after
+    /// the delay it says; time is real but short.
+    struct Scripted {
+        replies: VecDeque<(u8, Duration)>,
+        in_flight: VecDeque<(u8, Instant)>,
+    }
+
+    impl Link for Scripted {
+        fn send(&mut self, _: &[u8]) -> Result<(), SendError> {
+            if let Some((b, d)) = self.replies.pop_front() {
+                let at = self.in_flight.back().map_or(Instant::now() + d, |(_, t)| (*t).max(Instant::now() + d));
+                self.in_flight.push_back((b, at));
+            }
+            Ok(())
+        }
+        fn recv(&mut self, timeout: Duration) -> io::Result<Option<u8>> {
+            let deadline = Instant::now() + timeout;
+            match self.in_flight.front() {
+                Some(&(b, at)) if at <= deadline => {
+                    std::thread::sleep(at.saturating_duration_since(Instant::now()));
+                    self.in_flight.pop_front();
+                    Ok(Some(b))
+                }
+                _ => {
+                    std::thread::sleep(timeout);
+                    Ok(None)
+                }
+            }
+        }
+        fn discard_input(&mut self) {
+            let now = Instant::now();
+            self.in_flight.retain(|(_, at)| *at > now);
+        }
+    }
+
+    #[test]
+    fn a_late_reply_never_answers_the_next_question() {
+        let ms = Duration::from_millis;
+        // Motor F's query is answered 0 (done) but late; the retry is
+        // answered 0 at once; then motor E's query is answered 40.
+        let mut link =
+            Scripted { replies: VecDeque::from([(32, ms(60)), (32, ms(0)), (72, ms(0))]), in_flight: VecDeque::new() };
+        let mut log = Log::silent();
+        let mut line = Line { link: &mut link, limit: ms(200), owed: 0, last_query: Instant::now() };
+        assert_eq!(line.ask(b"F?", false, ms(20), &mut log).unwrap(), Reply::Silent);
+        assert_eq!(line.ask(b"F?", true, ms(100), &mut log).unwrap(), Reply::Value(0));
+        // The retry's own 0 is still owed: E's question waits it out and
+        // gets E's answer, not F's.
+        assert_eq!(line.ask(b"E?", false, ms(100), &mut log).unwrap(), Reply::Value(40));
+    }
+}

@@ -1,0 +1,135 @@
+//! What the operator is told when a run ends: exactly where the arm is (or
+//! the two places it may be), and the command that continues. What the
+//! journal on disk says is the ground truth; the failure adds what the
+//! player knew but could not record.
+
+use std::path::Path;
+
+use super::failure::{Failure, InFlight};
+use super::journal::{self, Standing};
+use super::plan::{Counts, Plan};
+use super::state::counts_text;
+use super::Outcome;
+use crate::drive::{Motor, command};
+
+/// How a run ended, for the caller to print.
+pub struct Report {
+    pub outcome: Result<Outcome, Failure>,
+    /// Samples played in this run, and the least time they can take.
+    pub played: u64,
+    pub lower_bound_seconds: f64,
+    /// Where the arm is and how to go on, a line each.
+    pub lines: Vec<String>,
+}
+
+/// The question for the operator about a command whose fate the
+/// controller cannot tell.
+pub fn ask_operator(command_line: &str, m: Motor, step: i8) -> String {
+    format!(
+        "Look at motor {m}. If it moved by {step:+} counts: {command_line} --resume --assume-sent. If it did not move: {command_line} --resume --assume-not-sent. Otherwise home it and start over: {command_line} --home"
+    )
+}
+
+/// The arm's counts if it is at rest at a known place (for the state
+/// file), and the lines to print.
+pub fn after(plan: &Plan, outcome: &Result<Outcome, Failure>, journal: &Path, command_line: &str) -> (Option<Counts>, Vec<String>) {
+    let resume = format!("{command_line} --resume");
+    match outcome {
+        Ok(Outcome::Completed) => {
+            let end = plan.position_after(plan.total().unwrap_or(0));
+            (Some(end), vec![format!("the arm is at {}", counts_text(&end))])
+        }
+        Ok(Outcome::Stopped { next }) => {
+            let at = plan.position_after(*next);
+            let when = match next {
+                0 => "before the first sample".to_string(),
+                n => format!("after sample {n} of {}, {}", total_text(plan), plan.describe(n - 1)),
+            };
+            (Some(at), vec![format!("stopped {when}"), format!("the arm is at {}", counts_text(&at)), format!("to resume: {resume}")])
+        }
+        Err(f) => failed(plan, f, journal, command_line, &resume),
+    }
+}
+
+fn total_text(plan: &Plan) -> String {
+    plan.total().map_or("a run until stopped".to_string(), |t| t.to_string())
+}
+
+fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: &str) -> (Option<Counts>, Vec<String>) {
+    let g = f.sample();
+    let mut lines = vec![format!("in sample {} of {}, {}", g + 1, total_text(plan), plan.describe(g))];
+    let standing = journal::load(journal).ok().and_then(|l| journal::standing(journal, &l, plan).ok());
+    let Some(st) = standing else {
+        lines.push(format!(
+            "the journal `{}` cannot be read back, so where the arm is, is not known: home it: {command_line} --home",
+            journal.display()
+        ));
+        return (None, lines);
+    };
+    let pending = match f.in_flight() {
+        InFlight::Pending { motor, step } => Some((motor, step)),
+        InFlight::None => st.pending,
+    };
+    if let Failure::Stall { motor, remaining, .. } = f {
+        let at = st.counts(plan);
+        let mut now = at;
+        now[motor.index()] -= i64::from(plan.steps(g)[motor.index()].signum()) * i64::from(*remaining);
+        lines.push(format!(
+            "the arm is at {}: motor {motor} is {remaining} counts short of its target, {}",
+            counts_text(&now),
+            counts_text(&at)
+        ));
+        lines.push(format!("clear what blocks motor {motor}, then: {resume}"));
+        return (None, lines);
+    }
+    match (f, pending) {
+        // What the player knew but the journal could not record.
+        (Failure::Journal { unrecorded: Some((m, s)), .. }, _) => {
+            lines.push(format!(
+                "`{}` was executed as sent; the arm is at {} once this sample's motors finish",
+                command(m.letter(), *s),
+                counts_text(&with(&st, plan, *m, *s))
+            ));
+            lines.push(format!("to continue: {resume} --assume-sent"));
+            (None, lines)
+        }
+        (Failure::NotExecuted { motor, step, .. }, Some(_)) => {
+            lines.push(format!("the arm is at {}{}", counts_text(&st.counts(plan)), moving(&st)));
+            lines.push(format!(
+                "`{}` was not executed, but the journal could not record it: to continue, {resume} --assume-not-sent",
+                command(motor.letter(), *step)
+            ));
+            (None, lines)
+        }
+        (_, Some((m, s))) => {
+            lines.push(format!(
+                "the arm is at {} if `{}` did not run, or at {} if it ran as sent{}",
+                counts_text(&st.counts(plan)),
+                command(m.letter(), s),
+                counts_text(&with(&st, plan, m, s)),
+                moving(&st)
+            ));
+            lines.push(ask_operator(command_line, m, s));
+            (None, lines)
+        }
+        (_, None) => {
+            let at = st.counts(plan);
+            lines.push(format!("the arm is at {}{}", counts_text(&at), moving(&st)));
+            lines.push(format!("to continue: {resume}"));
+            (st.sent.is_empty().then_some(at), lines)
+        }
+    }
+}
+
+/// The counts once `m`'s pending `step` has run too.
+fn with(st: &Standing, plan: &Plan, m: Motor, step: i8) -> Counts {
+    let mut c = Standing { pending: None, ..st.clone() }.counts(plan);
+    if !st.sent.contains(&m) {
+        c[m.index()] += i64::from(step);
+    }
+    c
+}
+
+fn moving(st: &Standing) -> &'static str {
+    if st.sent.is_empty() { "" } else { ", once this sample's motors finish the moves they were sent" }
+}

@@ -1,0 +1,407 @@
+//! One run of a drive file on a port, in the order its checks must go:
+//! [`prepare`] verifies the file, the journal and where the arm is, with no
+//! port open; [`Prepared::probe`] asks the controller (queries only, no
+//! motion); [`Ready::run`] moves the arm and says where it left it.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use super::home::{self, HomeError};
+use super::host::{Host, SPEED_MARGIN};
+use super::journal::{self, Journal, JournalError, Loaded, Record, Standing};
+use super::plan::{Counts, Plan, PlanError};
+use super::report::{self, Report};
+use super::state::{ArmState, StateError, Store, counts_text};
+use super::verdict::{confirmable, lost_digit_max};
+use super::{Outcome, Player};
+use crate::drive::{self, DriveFile, Motor, ReadError, command};
+
+/// The largest drive file read; beyond it a file is not one `rhino
+/// compile` wrote.
+const MAX_FILE_BYTES: u64 = 1 << 30;
+
+pub struct Options {
+    pub drive_path: PathBuf,
+    /// The port as the operator names it.
+    pub port: String,
+    pub baud: Option<u32>,
+    pub journal: PathBuf,
+    pub resume: bool,
+    /// The operator's word on a command the journal leaves unsettled.
+    pub assume_sent: Option<bool>,
+    pub cycles: Option<u64>,
+    pub go_to_start: bool,
+    pub home: bool,
+    pub reply_timeout: Option<Duration>,
+    pub reply_limit: Duration,
+    /// Arguments every later command must repeat (`--journal`, `--baud`).
+    pub repeat: Vec<String>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum Refused {
+    #[error("cannot read `{path}`: {error}")]
+    Read { path: PathBuf, error: String },
+    #[error("{path} is refused: {error}")]
+    File { path: PathBuf, error: ReadError },
+    #[error(
+        "{path} is refused: at up to {fastest:.0} counts/s ({SPEED_MARGIN}× the profile's {speed} counts/s), a motor can finish a command of {step} counts before its confirming reply can come ({wire_ms:.2} ms on the line at {baud} baud), and the player could not tell it from a command lost on the line. This file can be played soundly with motors of up to {covered:.0} counts/s, or at a higher baud rate"
+    )]
+    Speed { path: PathBuf, speed: f64, fastest: f64, step: u8, wire_ms: f64, baud: u32, covered: f64 },
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    #[error(transparent)]
+    Journal(#[from] JournalError),
+    #[error("cannot write the journal `{path}`: {error}")]
+    JournalWrite { path: PathBuf, error: std::io::Error },
+    #[error(transparent)]
+    State(#[from] StateError),
+    #[error("{0}")]
+    Position(String),
+    #[error("no reply on {port} at {settings}: is the controller on and in host mode?")]
+    NoController { port: String, settings: String },
+    #[error("{0}")]
+    Unsettled(String),
+    #[error("{0}; where the arm is, is not known: home it again with --home")]
+    Home(#[from] HomeError),
+}
+
+/// How the run starts.
+enum Start {
+    /// From counts known exactly.
+    Known(Counts),
+    /// From wherever homing finds the arm.
+    Home,
+    /// Continuing a journal.
+    Resume { loaded: Loaded, standing: Standing },
+}
+
+pub struct Prepared {
+    pub file: DriveFile,
+    pub baud: u32,
+    sha: String,
+    store: Store,
+    start: Start,
+    drive_path: PathBuf,
+    port: String,
+    journal: PathBuf,
+    cycles: Option<u64>,
+    assume_sent: Option<bool>,
+    repeat: Vec<String>,
+}
+
+/// Reads and verifies a drive file: a regular file, not absurdly large,
+/// that passes every check of the reader.
+pub fn read_file(path: &Path) -> Result<(DriveFile, Vec<u8>), Refused> {
+    let read_err = |e: std::io::Error| Refused::Read { path: path.to_path_buf(), error: e.to_string() };
+    let meta = std::fs::metadata(path).map_err(read_err)?;
+    if !meta.is_file() || meta.len() > MAX_FILE_BYTES {
+        return Err(Refused::Read { path: path.to_path_buf(), error: "not a regular file of at most 1 GiB".into() });
+    }
+    let bytes = std::fs::read(path).map_err(read_err)?;
+    let file = drive::read(&bytes).map_err(|error| Refused::File { path: path.to_path_buf(), error })?;
+    Ok((file, bytes))
+}
+
+/// Every step size in the file must be confirmable by a reply even when
+/// the motor runs at the fastest speed assumed.
+fn check_speed(path: &Path, file: &DriveFile, baud: u32) -> Result<(), Refused> {
+    let c = &file.header.profile.controller;
+    // The query's two characters follow the command's carriage return:
+    // the least time a motor runs before its reply is made.
+    let wire = 2.0 * c.char_seconds(baud);
+    let mut present = [false; 96];
+    for s in file.segments.iter().flat_map(|s| &s.steps).flatten() {
+        present[usize::from(s.unsigned_abs())] = true;
+    }
+    let sizes: Vec<u8> = (1..=95u8).filter(|&n| present[usize::from(n)]).collect();
+    let fastest = c.counts_per_second * SPEED_MARGIN;
+    let Some(&step) = sizes.iter().find(|&&n| !confirmable(n, fastest, wire)) else { return Ok(()) };
+    let covered = sizes
+        .iter()
+        .map(|&n| f64::from(n - lost_digit_max(n)) / wire / SPEED_MARGIN)
+        .fold(f64::INFINITY, f64::min);
+    Err(Refused::Speed {
+        path: path.to_path_buf(),
+        speed: c.counts_per_second,
+        fastest,
+        step,
+        wire_ms: wire * 1e3,
+        baud,
+        covered: (covered * 0.99).floor(),
+    })
+}
+
+fn canonical(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+/// Every check that needs no port: the file, the speed it asks for, the
+/// journal, and where the arm is.
+pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
+    let (file, bytes) = read_file(&opts.drive_path)?;
+    let baud = opts.baud.unwrap_or(file.header.profile.controller.baud);
+    check_speed(&opts.drive_path, &file, baud)?;
+    let sha = drive::hex(&drive::sha256(&bytes));
+    let store = Store::for_port(&opts.port)?;
+    let state = store.load()?;
+    let points_here = state.journal.as_ref().is_some_and(|j| canonical(j) == canonical(&opts.journal));
+    let (name, port) = (opts.drive_path.display(), &opts.port);
+    let start = if opts.resume {
+        let loaded = journal::load(&opts.journal)?;
+        if loaded.header.file_sha256 != sha {
+            return Err(JournalError::OtherFile { path: opts.journal.clone() }.into());
+        }
+        if !points_here {
+            let why = match &state.journal {
+                Some(j) => format!("a later run's journal, `{}`, does", j.display()),
+                None => "the arm has been moved or homed since".to_string(),
+            };
+            return Err(Refused::Position(format!(
+                "the journal `{}` no longer says where the arm on {port} is: {why}. Start the file again (see --go-to-start and --home)",
+                opts.journal.display()
+            )));
+        }
+        if opts.cycles.is_some() && opts.cycles != loaded.header.cycles {
+            let was = loaded.header.cycles.map_or("until stopped".to_string(), |n| n.to_string());
+            return Err(Refused::Position(format!("the run being resumed has --cycles {was}: resume without --cycles")));
+        }
+        let plan = Plan::new(&file, loaded.header.base, loaded.header.cycles)?;
+        let standing = journal::standing(&opts.journal, &loaded, &plan)?;
+        Start::Resume { loaded, standing }
+    } else if opts.home {
+        Plan::new(&file, [0; drive::MOTORS], opts.cycles)?;
+        Start::Home
+    } else {
+        let counts = match (state.counts, &state.journal) {
+            (Some(c), _) => c,
+            (None, Some(j)) => {
+                return Err(Refused::Position(format!(
+                    "a run on {port} did not finish, and only its journal `{}` says where the arm is: resume that run (with --resume), or home the arm with --home",
+                    j.display()
+                )));
+            }
+            (None, None) => {
+                return Err(Refused::Position(format!(
+                    "where the arm on {port} is, is not known: no run on this port has been recorded (in `{}`). Home it: rhino-play {name} --port {port} --home",
+                    store.path().display()
+                )));
+            }
+        };
+        let start = file.header.start_counts.map(i64::from);
+        if counts != start && !opts.go_to_start {
+            return Err(Refused::Position(format!(
+                "the arm on {port} is at {}, not at the file's start {}: add --go-to-start to move it there first (a joint move within the limits), or --home",
+                counts_text(&counts),
+                counts_text(&start)
+            )));
+        }
+        if points_here && !opts.go_to_start {
+            return Err(Refused::Position(format!(
+                "a run of {name} stopped before its end (journal `{}`): continue it with --resume, or start it again with --go-to-start",
+                opts.journal.display()
+            )));
+        }
+        Plan::new(&file, counts, opts.cycles)?;
+        Start::Known(counts)
+    };
+    let cycles = match &start {
+        Start::Resume { loaded, .. } => loaded.header.cycles,
+        _ => opts.cycles,
+    };
+    Ok(Prepared {
+        file,
+        baud,
+        sha,
+        store,
+        start,
+        drive_path: opts.drive_path.clone(),
+        port: opts.port.clone(),
+        journal: opts.journal.clone(),
+        cycles,
+        assume_sent: opts.assume_sent,
+        repeat: opts.repeat.clone(),
+    })
+}
+
+/// The line settings, as `9600 7E2`.
+pub fn settings_text(file: &DriveFile, baud: u32) -> String {
+    let c = &file.header.profile.controller;
+    format!("{baud} {}{}{}", c.data_bits, c.parity.letter(), c.stop_bits)
+}
+
+pub struct Ready {
+    prepared: Prepared,
+    /// The first sample, the motors of it already sent, and the settlement
+    /// of a command a killed run left pending, to record first.
+    from: u64,
+    sent: Vec<Motor>,
+    settle: Option<Record>,
+}
+
+impl Prepared {
+    pub fn is_homing(&self) -> bool {
+        matches!(self.start, Start::Home)
+    }
+
+    /// The sample the run resumes at, if it resumes.
+    pub fn resuming_at(&self) -> Option<u64> {
+        match &self.start {
+            Start::Resume { standing, .. } => Some(standing.next),
+            _ => None,
+        }
+    }
+
+    /// `rhino-play FILE --port PORT` and the arguments to repeat.
+    pub fn command_line(&self) -> String {
+        let mut s = format!("rhino-play {} --port {}", self.drive_path.display(), self.port);
+        for a in &self.repeat {
+            s.push(' ');
+            s.push_str(a);
+        }
+        s
+    }
+
+    /// Asks the controller what it can tell before anything moves: that it
+    /// answers, that its switches agree with where the arm is said to be,
+    /// and what became of a command a killed run left pending.
+    pub fn probe(self, host: &mut Host) -> Result<Ready, Refused> {
+        let settings = settings_text(&self.file, self.baud);
+        let bits = host.switches().map_err(|_| Refused::NoController { port: self.port.clone(), settings })?;
+        let (from, sent, settle) = match &self.start {
+            Start::Known(counts) => {
+                check_switches(&self.file, counts, bits, &[])?;
+                (0, Vec::new(), None)
+            }
+            Start::Home => (0, Vec::new(), None),
+            Start::Resume { standing, loaded } => {
+                let plan = Plan::new(&self.file, loaded.header.base, loaded.header.cycles)?;
+                let settle = match standing.pending {
+                    Some((m, step)) => Some(self.settle_pending(host, &plan, standing.next, m, step)?),
+                    None => None,
+                };
+                let mut sent = standing.sent.clone();
+                if let Some(Record::Sent { motor, .. }) = settle {
+                    sent.push(motor);
+                }
+                if !standing.ended {
+                    let at_rest = Standing { sent: sent.clone(), pending: None, ..standing.clone() }.counts(&plan);
+                    check_switches(&self.file, &at_rest, bits, &sent)?;
+                }
+                (standing.next, sent, settle)
+            }
+        };
+        Ok(Ready { prepared: self, from, sent, settle })
+    }
+
+    /// A command announced and never settled: a motor still moving proves
+    /// it arrived; otherwise the operator's word decides.
+    fn settle_pending(&self, host: &mut Host, plan: &Plan, g: u64, m: Motor, step: i8) -> Result<Record, Refused> {
+        let n = step.unsigned_abs();
+        let cmd = command(m.letter(), step);
+        let r = host.remaining(m, false).map_err(|e| Refused::Unsettled(format!("cannot ask motor {m}: {e}")))?;
+        // The motor was idle when the command was announced: counts to go
+        // now that no lost digit leaves prove the whole command arrived.
+        if r > lost_digit_max(n) && r <= n {
+            host.log.info(format_args!("motor {m} is still moving ({r} to go): `{cmd}` arrived as sent"));
+            return Ok(Record::Sent { sample: g, motor: m, step });
+        }
+        match self.assume_sent {
+            Some(true) => Ok(Record::Sent { sample: g, motor: m, step }),
+            Some(false) => Ok(Record::Unsent { sample: g, motor: m, step }),
+            None => Err(Refused::Unsettled(format!(
+                "`{cmd}` of sample {} ({}) may not have reached the arm as sent, and motor {m} is at rest, so the controller cannot tell: whether motor {m} moved, and by how much, is not known. {}",
+                g + 1,
+                plan.describe(g),
+                report::ask_operator(&self.command_line(), m, step)
+            ))),
+        }
+    }
+}
+
+/// Refuses a start where a switch says the arm is elsewhere: each motor
+/// with a switch (and not moving) must read closed exactly when its
+/// counts are at or past the switch.
+fn check_switches(file: &DriveFile, counts: &Counts, bits: u8, moving: &[Motor]) -> Result<(), Refused> {
+    for (m, s) in home::switched(&file.header.profile) {
+        if moving.contains(&m) {
+            continue;
+        }
+        let c = counts[m.index()];
+        let should_close = if s < 0 { c <= i64::from(s) } else { c >= i64::from(s) };
+        let closed = bits & m.switch_bit().expect("switched motors have a bit") == 0;
+        if closed != should_close {
+            return Err(Refused::Position(format!(
+                "motor {m}'s limit switch reads {}, but the recorded position puts it at {c} counts, {} its switch at {s}: the arm is not where it was left (moved by hand, or another arm on this port). Home it with --home",
+                if closed { "closed" } else { "open" },
+                if should_close { "past" } else { "short of" }
+            )));
+        }
+    }
+    Ok(())
+}
+
+impl Ready {
+    pub fn file(&self) -> &DriveFile {
+        &self.prepared.file
+    }
+
+    /// Homes (if asked), then plays; the arm's state and the journal are
+    /// written ahead of every action. `Err` only for what stops before
+    /// the first sample.
+    pub fn run(self, host: &mut Host, stop: Arc<AtomicBool>, progress: &mut dyn FnMut(u64)) -> Result<Report, Refused> {
+        let p = &self.prepared;
+        let write = |e| Refused::JournalWrite { path: p.journal.clone(), error: e };
+        let key = canonical(&p.journal);
+        let (base, mut journal) = match &p.start {
+            Start::Resume { loaded, .. } => {
+                p.store.save(&ArmState { counts: None, journal: Some(key.clone()) })?;
+                let mut j = Journal::append(&p.journal, loaded.valid_len).map_err(write)?;
+                if let Some(r) = self.settle {
+                    j.record(r).map_err(write)?;
+                }
+                (loaded.header.base, j)
+            }
+            start => {
+                let base = match start {
+                    Start::Known(c) => *c,
+                    _ => {
+                        // Nothing is known while homing: recorded first.
+                        p.store.save(&ArmState::default())?;
+                        let counts = home::home(host, &p.file.header.profile, &p.file.limits())?;
+                        p.store.save(&ArmState { counts: Some(counts), journal: None })?;
+                        counts
+                    }
+                };
+                p.store.save(&ArmState { counts: None, journal: Some(key.clone()) })?;
+                let header = journal::Header {
+                    file_sha256: p.sha.clone(),
+                    drive_path: p.drive_path.display().to_string(),
+                    cycles: p.cycles,
+                    base,
+                };
+                (base, Journal::create(&p.journal, &header).map_err(write)?)
+            }
+        };
+        let plan = Plan::new(&p.file, base, p.cycles)?;
+        let mut done = self.from;
+        let outcome = {
+            let mut count = |g: u64| {
+                done = g + 1;
+                progress(g);
+            };
+            let mut player = Player { plan: &plan, host, journal: &mut journal, stop, progress: &mut count };
+            player.play(self.from, &self.sent)
+        };
+        let c = &p.file.header.profile.controller;
+        let lower_bound_seconds = (self.from..done).map(|g| drive::sample_seconds(&plan.steps(g), c, p.baud)).sum();
+        let (arm, lines) = report::after(&plan, &outcome, &p.journal, &p.command_line());
+        p.store.save(&ArmState { counts: arm, journal: (!matches!(outcome, Ok(Outcome::Completed))).then_some(key) })?;
+        if matches!(outcome, Ok(Outcome::Completed)) {
+            let _ = std::fs::remove_file(&p.journal);
+        }
+        Ok(Report { outcome, played: done - self.from, lower_bound_seconds, lines })
+    }
+}
