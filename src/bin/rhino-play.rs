@@ -12,11 +12,11 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use rhino::drive::{self, DriveFile, Parity};
+use rhino::play::Outcome;
 use rhino::play::host::{Host, Timing};
 use rhino::play::line::Line;
 use rhino::play::log::Log;
 use rhino::play::session::{self, Options};
-use rhino::play::Outcome;
 
 #[derive(Parser)]
 #[command(name = "rhino-play", version, about = "Play a compiled drive file (.rhd) on a RHINO Mark III controller")]

@@ -44,10 +44,8 @@ fn fits_text(motor: Motor, step: i8, fits: &[u8]) -> String {
         return "no single fault on the line explains it".into();
     }
     let sign = if step < 0 { '-' } else { '+' };
-    let each: Vec<String> = fits
-        .iter()
-        .map(|&h| if h == 0 { "nothing".to_string() } else { format!("`{motor}{sign}{h}`") })
-        .collect();
+    let each: Vec<String> =
+        fits.iter().map(|&h| if h == 0 { "nothing".to_string() } else { format!("`{motor}{sign}{h}`") }).collect();
     format!("it may have executed {}", each.join(" or "))
 }
 
@@ -68,9 +66,9 @@ impl Failure {
     /// The command whose fate is not known, if any.
     pub fn in_flight(&self) -> InFlight {
         match self {
-            Failure::NoReply { in_flight, .. } | Failure::Line { in_flight, .. } | Failure::Journal { in_flight, .. } => {
-                *in_flight
-            }
+            Failure::NoReply { in_flight, .. }
+            | Failure::Line { in_flight, .. }
+            | Failure::Journal { in_flight, .. } => *in_flight,
             Failure::Uncertain { motor, step, .. } => InFlight::Pending { motor: *motor, step: *step },
             _ => InFlight::None,
         }

@@ -22,7 +22,9 @@ pub enum HomeError {
     #[error("the robot profile gives no switch position (`switch_counts`) for motor {}: --home cannot find {}",
         .0.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", "), if .0.len() == 1 { "it" } else { "them" })]
     NoSwitch(Vec<Motor>),
-    #[error("motor {motor}'s switch did not {what} within {travelled} counts of travel: check the switch and its position in the profile")]
+    #[error(
+        "motor {motor}'s switch did not {what} within {travelled} counts of travel: check the switch and its position in the profile"
+    )]
     Switch { motor: Motor, what: &'static str, travelled: u32 },
     #[error("motor {motor} did not finish a homing step in time: it is stalled or blocked")]
     Stall { motor: Motor },
@@ -39,8 +41,12 @@ pub fn switched(profile: &Profile) -> Vec<(Motor, i32)> {
 
 /// Motors C..F of the profile that have no switch position.
 pub fn unswitched(profile: &Profile) -> Vec<Motor> {
-    let mut v: Vec<Motor> =
-        profile.motors.iter().filter(|m| m.motor.switch_bit().is_some() && m.switch_counts.is_none()).map(|m| m.motor).collect();
+    let mut v: Vec<Motor> = profile
+        .motors
+        .iter()
+        .filter(|m| m.motor.switch_bit().is_some() && m.switch_counts.is_none())
+        .map(|m| m.motor)
+        .collect();
     v.sort();
     v
 }

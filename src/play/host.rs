@@ -50,7 +50,9 @@ impl Timing {
 pub enum HostError {
     Line(LineError),
     /// No valid reply to this many queries of the motor (or of `I`).
-    NoReply { queries: u32 },
+    NoReply {
+        queries: u32,
+    },
 }
 
 impl From<LineError> for HostError {
@@ -126,7 +128,9 @@ impl Host<'_> {
                 _ if asked > QUERY_RETRIES => return Err(HostError::NoReply { queries: asked }),
                 // The same question: whichever reply comes, it is of this
                 // motor after this command.
-                _ => reply = self.line.ask(&[m.letter() as u8, b'?'], true, self.timing.reply_timeout, &mut self.log)?,
+                _ => {
+                    reply = self.line.ask(&[m.letter() as u8, b'?'], true, self.timing.reply_timeout, &mut self.log)?
+                }
             }
             asked += 1;
         };

@@ -162,6 +162,10 @@ pub fn load(path: &Path) -> Result<Loaded, JournalError> {
         return Err(JournalError::NotAJournal { path: path.to_path_buf() });
     }
     let bytes = std::fs::read(path).map_err(read_err)?;
+    let first = bytes.split(|&b| b == b'\n').next().and_then(|l| std::str::from_utf8(l).ok());
+    if first.and_then(unseal) != Some(MAGIC) {
+        return Err(JournalError::NotAJournal { path: path.to_path_buf() });
+    }
     let damaged = |line: usize, text: &str| JournalError::Damaged {
         path: path.to_path_buf(),
         line,
@@ -189,7 +193,7 @@ pub fn load(path: &Path) -> Result<Loaded, JournalError> {
         rest = next;
     }
     let not_a_journal = || JournalError::NotAJournal { path: path.to_path_buf() };
-    if texts.len() < 5 || texts[0] != MAGIC {
+    if texts.len() < 5 {
         return Err(not_a_journal());
     }
     let field = |i: usize, key: &str| texts[i].strip_prefix(key).ok_or_else(|| damaged(i + 1, &texts[i]));
@@ -287,8 +291,12 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
             }
             let want = planned[motor.index()];
             if want != step || step == 0 {
-                let expect = if want == 0 { "no command".to_string() } else { format!("`{}`", command(motor.letter(), want)) };
-                return Err(bad(format!("`{}`, but sample {sample} has {expect} for motor {motor}", command(motor.letter(), step))));
+                let expect =
+                    if want == 0 { "no command".to_string() } else { format!("`{}`", command(motor.letter(), want)) };
+                return Err(bad(format!(
+                    "`{}`, but sample {sample} has {expect} for motor {motor}",
+                    command(motor.letter(), step)
+                )));
             }
             Ok(())
         };
@@ -320,8 +328,10 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
                 if sample != st.next {
                     return Err(bad(format!("sample {sample} done where sample {} is the next", st.next)));
                 }
-                let missing: Vec<char> =
-                    (0..MOTORS).filter(|&m| planned[m] != 0 && !st.sent.iter().any(|s| s.index() == m)).map(|m| LETTERS[m]).collect();
+                let missing: Vec<char> = (0..MOTORS)
+                    .filter(|&m| planned[m] != 0 && !st.sent.iter().any(|s| s.index() == m))
+                    .map(|m| LETTERS[m])
+                    .collect();
                 if st.pending.is_some() || !missing.is_empty() {
                     return Err(bad(format!("sample {sample} done before motors {missing:?} were sent")));
                 }

@@ -34,7 +34,9 @@ use verdict::Verdict;
 pub enum Outcome {
     Completed,
     /// Stopped on request before sample `next`, every earlier one done.
-    Stopped { next: u64 },
+    Stopped {
+        next: u64,
+    },
 }
 
 pub struct Player<'a, 'h> {
@@ -101,7 +103,9 @@ impl Player<'_, '_> {
             unrecorded,
         };
         self.host.settle().map_err(on_line(g, InFlight::None, m))?;
-        self.journal.record(Record::Intent { sample: g, motor: m, step }).map_err(|e| journal_failure(e, InFlight::None, None))?;
+        self.journal
+            .record(Record::Intent { sample: g, motor: m, step })
+            .map_err(|e| journal_failure(e, InFlight::None, None))?;
         let pending = InFlight::Pending { motor: m, step };
         let sent = match self.host.command(m, step) {
             Ok(sent) => sent,

@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
+use super::Outcome;
 use super::failure::{Failure, InFlight};
 use super::journal::{self, Standing};
 use super::plan::{Counts, Plan};
 use super::state::counts_text;
-use super::Outcome;
 use crate::drive::{Motor, command};
 
 /// How a run ended, for the caller to print.
@@ -32,7 +32,12 @@ pub fn ask_operator(command_line: &str, m: Motor, step: i8) -> String {
 
 /// The arm's counts if it is at rest at a known place (for the state
 /// file), and the lines to print.
-pub fn after(plan: &Plan, outcome: &Result<Outcome, Failure>, journal: &Path, command_line: &str) -> (Option<Counts>, Vec<String>) {
+pub fn after(
+    plan: &Plan,
+    outcome: &Result<Outcome, Failure>,
+    journal: &Path,
+    command_line: &str,
+) -> (Option<Counts>, Vec<String>) {
     let resume = format!("{command_line} --resume");
     match outcome {
         Ok(Outcome::Completed) => {
@@ -45,7 +50,14 @@ pub fn after(plan: &Plan, outcome: &Result<Outcome, Failure>, journal: &Path, co
                 0 => "before the first sample".to_string(),
                 n => format!("after sample {n} of {}, {}", total_text(plan), plan.describe(n - 1)),
             };
-            (Some(at), vec![format!("stopped {when}"), format!("the arm is at {}", counts_text(&at)), format!("to resume: {resume}")])
+            (
+                Some(at),
+                vec![
+                    format!("stopped {when}"),
+                    format!("the arm is at {}", counts_text(&at)),
+                    format!("to resume: {resume}"),
+                ],
+            )
         }
         Err(f) => failed(plan, f, journal, command_line, &resume),
     }

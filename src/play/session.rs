@@ -119,10 +119,8 @@ fn check_speed(path: &Path, file: &DriveFile, baud: u32) -> Result<(), Refused> 
     let sizes: Vec<u8> = (1..=95u8).filter(|&n| present[usize::from(n)]).collect();
     let fastest = c.counts_per_second * SPEED_MARGIN;
     let Some(&step) = sizes.iter().find(|&&n| !confirmable(n, fastest, wire)) else { return Ok(()) };
-    let covered = sizes
-        .iter()
-        .map(|&n| f64::from(n - lost_digit_max(n)) / wire / SPEED_MARGIN)
-        .fold(f64::INFINITY, f64::min);
+    let covered =
+        sizes.iter().map(|&n| f64::from(n - lost_digit_max(n)) / wire / SPEED_MARGIN).fold(f64::INFINITY, f64::min);
     Err(Refused::Speed {
         path: path.to_path_buf(),
         speed: c.counts_per_second,
@@ -130,7 +128,7 @@ fn check_speed(path: &Path, file: &DriveFile, baud: u32) -> Result<(), Refused> 
         step,
         wire_ms: wire * 1e3,
         baud,
-        covered: (covered * 0.99).floor(),
+        covered: (covered - 1e-9).floor(),
     })
 }
 
@@ -166,7 +164,9 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
         }
         if opts.cycles.is_some() && opts.cycles != loaded.header.cycles {
             let was = loaded.header.cycles.map_or("until stopped".to_string(), |n| n.to_string());
-            return Err(Refused::Position(format!("the run being resumed has --cycles {was}: resume without --cycles")));
+            return Err(Refused::Position(format!(
+                "the run being resumed has --cycles {was}: resume without --cycles"
+            )));
         }
         let plan = Plan::new(&file, loaded.header.base, loaded.header.cycles)?;
         let standing = journal::standing(&opts.journal, &loaded, &plan)?;
@@ -398,7 +398,8 @@ impl Ready {
         let c = &p.file.header.profile.controller;
         let lower_bound_seconds = (self.from..done).map(|g| drive::sample_seconds(&plan.steps(g), c, p.baud)).sum();
         let (arm, lines) = report::after(&plan, &outcome, &p.journal, &p.command_line());
-        p.store.save(&ArmState { counts: arm, journal: (!matches!(outcome, Ok(Outcome::Completed))).then_some(key) })?;
+        p.store
+            .save(&ArmState { counts: arm, journal: (!matches!(outcome, Ok(Outcome::Completed))).then_some(key) })?;
         if matches!(outcome, Ok(Outcome::Completed)) {
             let _ = std::fs::remove_file(&p.journal);
         }

@@ -73,7 +73,8 @@ impl Store {
                 .join(".local/state"),
         };
         let port = port.to_string();
-        let key: String = port.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' }).collect();
+        let key: String =
+            port.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' }).collect();
         Ok(Store { path: dir.join("rhino").join("arms").join(key), port })
     }
 
@@ -91,7 +92,8 @@ impl Store {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(ArmState::default()),
             Err(error) => return Err(StateError::Read { path: self.path.clone(), error }),
         };
-        let damaged = |line: usize, text: &str| StateError::Damaged { path: self.path.clone(), line, text: text.into() };
+        let damaged =
+            |line: usize, text: &str| StateError::Damaged { path: self.path.clone(), line, text: text.into() };
         let mut lines = text.lines().enumerate();
         match lines.next() {
             Some((_, "rhino-play arm 1")) => {}

@@ -1,0 +1,225 @@
+//! What `rhino-play` refuses before the first byte, and how it asks.
+
+mod rig;
+
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use rig::{Rig, moves, scratch, serial, text};
+
+fn refused_before_the_port(rig: &Rig, file: &std::path::Path, args: &[&str], says: &str) {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_rhino-play"));
+    // The rig's port has no controller behind it: reaching it would say
+    // "cannot open".
+    c.arg(file).args(["--port", &rig.port, "--yes"]).args(args).env("XDG_STATE_HOME", rig.dir.join("state"));
+    let o = c.output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains(says) && !text(&o).contains("cannot open"), "{says}: {}", text(&o));
+}
+
+#[test]
+fn damaged_or_unsafe_files_are_refused_before_the_port_is_opened() {
+    let rig = Rig::new("refuse", "pins", 1000.0);
+    rig.at_start();
+    let mut bytes = std::fs::read(&rig.file).unwrap();
+    bytes[300] ^= 4;
+    let bad = rig.dir.join("bad.rhd");
+    std::fs::write(&bad, &bytes).unwrap();
+    refused_before_the_port(&rig, &bad, &[], "is refused: checksum mismatch");
+
+    // A file with a valid checksum that leaves the limits.
+    let mut f = rhino::drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
+    f.segments[0].steps = vec![[0, 0, 0, 0, 0, -50]; 20];
+    f.segments[0].end_counts = [0, 0, 0, 0, 0, -1000];
+    f.header.sample_count = f.segments.iter().map(|s| s.steps.len() as u64).sum();
+    let unsafe_file = rig.dir.join("unsafe.rhd");
+    std::fs::write(&unsafe_file, rhino::drive::encode(&f)).unwrap();
+    refused_before_the_port(&rig, &unsafe_file, &[], "outside its limits");
+
+    // Not a file at all.
+    refused_before_the_port(&rig, std::path::Path::new("/dev/zero"), &[], "not a regular file");
+}
+
+#[test]
+fn a_file_for_another_controller_is_refused() {
+    let rig = Rig::new("kind", "pins", 1000.0);
+    // The controller kind is an enum in the file: give it a variant that
+    // this reader does not know, as a file for a later controller would.
+    let f = rhino::drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
+    let mut bytes = std::fs::read(&rig.file).unwrap();
+    let controller = postcard::to_allocvec(&f.header.profile.controller).unwrap();
+    let at = bytes.windows(controller.len()).position(|w| w == controller.as_slice()).unwrap();
+    bytes[at] = 1;
+    let n = bytes.len();
+    let crc = crc32fast::hash(&bytes[..n - 4]);
+    bytes[n - 4..].copy_from_slice(&crc.to_le_bytes());
+    let other = rig.dir.join("mark4.rhd");
+    std::fs::write(&other, &bytes).unwrap();
+    refused_before_the_port(&rig, &other, &[], "is refused");
+}
+
+#[test]
+fn motors_too_fast_for_the_confirmation_are_refused_saying_why() {
+    // The XR-2 profile's 9600 baud with motors at 3000 counts/s: pins's
+    // smallest command, 7 counts, can finish before its reply can leave.
+    let dir = scratch("too-fast");
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).args(["robot", "show"]).output().unwrap();
+    let profile =
+        String::from_utf8(o.stdout).unwrap().replace("counts_per_second = 150.0", "counts_per_second = 3000.0");
+    std::fs::write(dir.join("fast.toml"), profile).unwrap();
+    let file = dir.join("pins.rhd");
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(rig::ROOT)
+        .args([
+            "compile",
+            "examples/pins.rpl",
+            "--robot",
+            dir.join("fast.toml").to_str().unwrap(),
+            "-o",
+            file.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
+        .arg(&file)
+        .args(["--port", "/dev/no-such-port", "--yes"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let msg = text(&o);
+    assert!(
+        msg.contains("could not tell it from a command lost on the line") && msg.contains("at up to 6000 counts/s"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("a command of 7 counts") && msg.contains("soundly with motors of up to 1527 counts/s"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn absurd_arguments_are_usage_errors() {
+    for args in
+        [&["--baud", "0"][..], &["--cycles", "17723342345328784885"], &["--cycles", "0"], &["--reply-limit", "0"]]
+    {
+        let o = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
+            .arg("x.rhd")
+            .args(["--port", "p"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        assert!(!text(&o).contains("panicked"), "{}", text(&o));
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "no file is a usage error");
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg("--list-ports").output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+}
+
+#[test]
+fn cycles_on_a_program_that_does_not_cycle_is_refused() {
+    let rig = Rig::new("no-cycle", "pins", 1000.0);
+    rig.at_start();
+    refused_before_the_port(&rig, &rig.file, &["--cycles", "2"], "--cycles is for a program that cycles");
+}
+
+#[test]
+fn no_controller_on_the_port_is_a_clear_error() {
+    let _serial = serial();
+    let rig = Rig::new("silent", "pins", 1000.0);
+    // A pseudo-terminal with nothing answering on the other side.
+    let (_master, slave) = serialport::TTYPort::pair().unwrap();
+    let name = serialport::SerialPort::name(&slave).unwrap();
+    std::os::unix::fs::symlink(&name, &rig.port).unwrap();
+    rig.at_start();
+    let o = rig.play(&["--reply-limit", "100"]);
+    assert_eq!(o.status.code(), Some(1));
+    let port = &rig.port;
+    assert!(
+        text(&o).contains(&format!("no reply on {port} at 115200 7E2: is the controller on and in host mode?")),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn dry_run_prints_the_command_stream_and_the_estimate() {
+    let dir = scratch("dry");
+    let file = dir.join("pins.rhd");
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(rig::ROOT)
+        .args(["compile", "examples/pins.rpl", "-o", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg(&file).arg("--dry-run").output().unwrap();
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("F-12 E+40 D+48 B-21") && out.contains("# estimated time: 17.2 s a pass"), "{out}");
+}
+
+/// Without `--yes`, on a terminal, playback asks first; anything but `yes`
+/// starts nothing.
+#[test]
+fn on_a_terminal_playback_waits_for_a_typed_yes() {
+    use std::io::Write;
+    let _serial = serial();
+    let mut rig = Rig::new("confirm", "pins", 1000.0);
+    let vc = rig.controller(&[]);
+    rig.at_start();
+    for (answer, code) in [("no\n", 1), ("yes\n", 0)] {
+        // A pseudo-terminal as standard input, as an operator's would be.
+        let (mut terminal, tty) = serialport::TTYPort::pair().unwrap();
+        let stdin = std::fs::OpenOptions::new().read(true).open(serialport::SerialPort::name(&tty).unwrap()).unwrap();
+        let child = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
+            .arg(&rig.file)
+            .args(["--port", &rig.port, "--quiet", "--reply-limit", "200"])
+            .env("XDG_STATE_HOME", rig.dir.join("state"))
+            .stdin(stdin)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(600));
+        terminal.write_all(answer.as_bytes()).unwrap();
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(code), "{answer:?}: {}", text(&o));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("Type `yes` to start"), "{}", text(&o));
+        if code == 1 {
+            assert!(moves(&vc.log).is_empty(), "nothing may move before the operator says yes");
+        }
+    }
+    rig.assert_exact(vec![], vc);
+}
+
+/// The README's figure: playback against the line-rate-enforcing virtual
+/// controller at the XR-2's speed, as a ratio to the lower bound. Run with
+/// `cargo test --release --test play_checks -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn playback_time_against_the_lower_bound() {
+    let _serial = serial();
+    let dir = scratch("timing");
+    let file = dir.join("pins.rhd");
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(rig::ROOT)
+        .args(["compile", "examples/pins.rpl", "-o", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let mut rig = Rig::new("timing", "pins", 150.0);
+    rig.file = file;
+    // At the profile's own 9600 baud, enforced.
+    rig.line_rate = 9600;
+    let vc = rig.controller(&[]);
+    rig.at_start();
+    let o = rig.play(&[]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    let num = |after: &str| -> f64 { out.split(after).nth(1).unwrap().split(' ').next().unwrap().parse().unwrap() };
+    let (took, bound) = (num(" samples in "), num("(lower bound "));
+    eprintln!("playback {took} s, lower bound {bound} s, ratio {:.3}", took / bound);
+    rig.assert_exact(vec![], vc);
+}

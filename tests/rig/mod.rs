@@ -1,0 +1,204 @@
+//! A test bench for playback: a scratch directory with its own arm-state
+//! directory, a drive file compiled for a fast test profile, and the
+//! virtual Mark III on a pseudo-terminal behind a stable port name (a
+//! symlink, so that a controller started again answers on the same name).
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+
+pub const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// One playback at a time: the tests share two cores, and timing matters.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+pub fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The test profile: the XR-2's, with the motors at `speed` counts/s and
+/// the line at 115200 baud (so the player's confirmation covers that
+/// speed), written into `dir`.
+pub fn profile(dir: &Path, speed: f64, edit: &dyn Fn(String) -> String) -> PathBuf {
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).args(["robot", "show"]).output().unwrap();
+    let text = String::from_utf8(o.stdout).unwrap();
+    let text = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("baud = ") {
+                "baud = 115200".to_string()
+            } else if l.starts_with("counts_per_second = ") {
+                format!("counts_per_second = {speed:?}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let path = dir.join("test-robot.toml");
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+pub struct Vc {
+    child: Child,
+    out: BufReader<std::process::ChildStdout>,
+    pub log: PathBuf,
+}
+
+impl Vc {
+    /// The counts the controller's motors come to rest at, A..F, as
+    /// `A0 B-189 …`, once it is stopped (SIGTERM).
+    pub fn finish(mut self) -> String {
+        Command::new("kill").args(["-TERM", &self.child.id().to_string()]).status().unwrap();
+        let mut rest = String::new();
+        self.out.read_to_string(&mut rest).unwrap();
+        self.child.wait().unwrap();
+        let line =
+            rest.lines().find(|l| l.starts_with("final ")).unwrap_or_else(|| panic!("no final line in {rest:?}"));
+        line["final ".len()..].split(' ').take(6).collect::<Vec<_>>().join(" ")
+    }
+}
+
+/// The moves a controller's log records as executed, in order.
+pub fn moves(log: &Path) -> Vec<String> {
+    std::fs::read_to_string(log).unwrap_or_default().lines().filter(|l| !l.starts_with('#')).map(String::from).collect()
+}
+
+pub struct Rig {
+    pub dir: PathBuf,
+    pub file: PathBuf,
+    pub port: String,
+    pub speed: f64,
+    /// The line rate the controller enforces.
+    pub line_rate: u32,
+    vcs: usize,
+}
+
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rhino-play-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+impl Rig {
+    /// `examples/EXAMPLE.rpl` compiled for the test profile at `speed`.
+    pub fn new(name: &str, example: &str, speed: f64) -> Rig {
+        Rig::with_profile(name, example, speed, &|t| t)
+    }
+
+    pub fn with_profile(name: &str, example: &str, speed: f64, edit: &dyn Fn(String) -> String) -> Rig {
+        let dir = scratch(name);
+        let robot = profile(&dir, speed, edit);
+        let file = dir.join(format!("{example}.rhd"));
+        let program = format!("examples/{example}.rpl");
+        let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
+            .current_dir(ROOT)
+            .args(["compile", &program, "--robot", robot.to_str().unwrap(), "-o", file.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let port = dir.join("port").display().to_string();
+        Rig { dir, file, port, speed, line_rate: 115_200, vcs: 0 }
+    }
+
+    /// Starts a virtual controller (at the rig's speed and line rate)
+    /// behind the rig's port name.
+    pub fn controller(&mut self, args: &[&str]) -> Vc {
+        self.vcs += 1;
+        let log = self.dir.join(format!("vc{}.log", self.vcs));
+        let (speed, rate) = (self.speed.to_string(), self.line_rate.to_string());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
+            .arg("virtual-mark3")
+            .args(["--log", log.to_str().unwrap(), "--speed", &speed, "--line-rate", &rate])
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .unwrap();
+        let mut out = BufReader::new(child.stdout.take().unwrap());
+        let mut pty = String::new();
+        out.read_line(&mut pty).unwrap();
+        let _ = std::fs::remove_file(&self.port);
+        std::os::unix::fs::symlink(pty.trim(), &self.port).unwrap();
+        Vc { child, out, log }
+    }
+
+    /// `rhino-play FILE --port PORT --yes --quiet` and `args`, with the
+    /// rig's own arm-state directory.
+    pub fn play(&self, args: &[&str]) -> Output {
+        self.play_file(&self.file, args)
+    }
+
+    pub fn play_file(&self, file: &Path, args: &[&str]) -> Output {
+        self.command(file, args).output().unwrap()
+    }
+
+    pub fn command(&self, file: &Path, args: &[&str]) -> Command {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rhino-play"));
+        c.arg(file)
+            .args(["--port", &self.port, "--yes", "--quiet"])
+            .args(args)
+            .env("XDG_STATE_HOME", self.dir.join("state"));
+        c
+    }
+
+    /// Records the arm as at the file's start, as a finished run would.
+    pub fn at_start(&self) {
+        let (_, _, start) = self.dump();
+        let dir = self.dir.join("state/rhino/arms");
+        std::fs::create_dir_all(&dir).unwrap();
+        let key: String = self
+            .port
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' })
+            .collect();
+        std::fs::write(dir.join(key), format!("rhino-play arm 1\nport {}\ncounts {start}\n", self.port)).unwrap();
+    }
+
+    /// The commands `rhino dump` lists, in order, the file's final counts
+    /// and its start counts.
+    pub fn dump(&self) -> (Vec<String>, String, String) {
+        let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(&self.file).output().unwrap();
+        let dump = String::from_utf8(o.stdout).unwrap();
+        let commands = dump
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.is_empty())
+            .flat_map(|l| l.split(' '))
+            .map(String::from)
+            .collect();
+        let last = dump.lines().rfind(|l| l.starts_with("# end ")).unwrap()["# end ".len()..].to_string();
+        let start = dump.lines().find(|l| l.starts_with("# start ")).unwrap()["# start ".len()..].trim().to_string();
+        (commands, last, start)
+    }
+
+    /// What a user relies on after a complete run: the controller executed
+    /// exactly the dumped commands (with `before` them, from an earlier
+    /// run, the first ones), and its motors rest at the file's end.
+    pub fn assert_exact(&self, before: Vec<String>, vc: Vc) {
+        let (commands, last, _) = self.dump();
+        let mut all = before;
+        all.extend(moves(&vc.log));
+        assert_eq!(all, commands, "every command exactly once, in order");
+        assert_eq!(vc.finish(), last);
+    }
+}
+
+pub fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// Every motor's total travel in a list of moves (`F-12` …), A..F.
+pub fn travel(moves: &[String]) -> [i64; 6] {
+    let mut t = [0i64; 6];
+    for m in moves {
+        let letter = m.as_bytes()[0];
+        if (b'A'..=b'F').contains(&letter) {
+            t[usize::from(letter - b'A')] += m[1..].parse::<i64>().unwrap().abs();
+        }
+    }
+    t
+}
