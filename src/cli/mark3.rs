@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use rhino::mark3::{self, Config, Faults, LETTERS, MOTORS, PtyPort};
+use rhino::mark3::{self, Config, DEFAULT_SWITCHES, Faults, LETTERS, MOTORS, PtyPort};
 use serialport::SerialPort;
 
 #[derive(clap::Args)]
@@ -64,6 +64,7 @@ pub fn run(args: &Mark3Args) -> Result<ExitCode, ExitCode> {
         speed: args.speed,
         line_rate: args.line_rate,
         start,
+        switches: DEFAULT_SWITCHES,
         faults: Faults {
             drop_bytes: args.drop_byte.clone(),
             stall,

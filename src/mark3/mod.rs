@@ -4,8 +4,16 @@
 //! `I` answers the limit-switch byte. A move must carry its sign: a lost
 //! `-` is a protocol error, never a move the other way. Motors move concurrently at a set
 //! speed; the line rate can be enforced. Faults can be injected for tests.
+//!
+//! Counts are read as an encoder reads them: a count is done only once
+//! travelled in full, so the remaining count is `ceil(|target - pos| - 1e-9)`.
+//! A motor's limit switch sits at a nonzero count S and is closed from
+//! there on, away from the reference (`p <= S` for S < 0, `p >= S` for
+//! S > 0); in the `I` byte bit0 is motor C .. bit5 H, set while that switch
+//! is not closed. By default C, D, E and F have one at -50.
 //! Entry: [`run`].
 
+mod motor;
 mod protocol;
 
 use std::io::{Read, Write};
@@ -13,11 +21,17 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+pub use motor::{Motor, limit_bits};
 pub use protocol::{Event, Parser};
 
 /// Motors A..H.
 pub const MOTORS: usize = 8;
 pub const LETTERS: [char; MOTORS] = ['A', 'B', 'C', 'D', 'E', 'F', 'G', 'H'];
+
+/// Where the limit switches are without other word: C, D, E and F at -50
+/// counts, matching the XR-2 profile; A, B (no bit in `I`), G and H none.
+pub const DEFAULT_SWITCHES: [Option<i64>; MOTORS] =
+    [None, None, Some(-50), Some(-50), Some(-50), Some(-50), None, None];
 
 #[derive(Clone, Debug, Default)]
 pub struct Faults {
@@ -40,32 +54,20 @@ pub struct Config {
     pub line_rate: Option<u32>,
     /// Absolute counts at power-on.
     pub start: [i64; MOTORS],
+    /// Each motor's limit switch (see the module doc); A and B are ignored.
+    pub switches: [Option<i64>; MOTORS],
     pub faults: Faults,
 }
 
-struct Motor {
-    pos: f64,
-    target: i64,
-    stall_at: Option<i64>,
-}
-
-impl Motor {
-    fn remaining(&self) -> i64 {
-        (self.target - self.pos.round() as i64).abs()
-    }
-
-    /// Moves up to `counts` toward the target, but never past a stall
-    /// point that lies on the way (a target exactly at it is reached).
-    fn advance(&mut self, counts: f64) {
-        let mut goal = self.target as f64;
-        if let Some(s) = self.stall_at.map(|s| s as f64)
-            && (s - self.pos) * (goal - s) >= 0.0
-            && goal != s
-        {
-            goal = s;
+impl Default for Config {
+    fn default() -> Config {
+        Config {
+            speed: 150.0,
+            line_rate: None,
+            start: [0; MOTORS],
+            switches: DEFAULT_SWITCHES,
+            faults: Faults::default(),
         }
-        let d = goal - self.pos;
-        self.pos = if d.abs() <= counts { goal } else { self.pos + counts * d.signum() };
     }
 }
 
@@ -141,9 +143,7 @@ impl Controller<'_> {
                 }
             }
             Event::Limits => {
-                // Bit i is motor C+i's switch: set when it is not closed,
-                // and a switch is closed at the reference position.
-                let bits = (0..6).fold(0u8, |b, i| b | (u8::from(self.motors[2 + i].pos.round() as i64 != 0) << i));
+                let bits = limit_bits(&self.motors);
                 self.reply(port, 32 + bits);
             }
             Event::Error(msg) => {
@@ -161,7 +161,7 @@ pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log:
     let mut c = Controller {
         config,
         motors: (0..MOTORS)
-            .map(|i| Motor { pos: config.start[i] as f64, target: config.start[i], stall_at: stall_at(i) })
+            .map(|i| Motor { stall_at: stall_at(i), switch_at: config.switches[i], ..Motor::at(config.start[i]) })
             .collect(),
         last: Instant::now(),
         tx: Wire { char_time, free_at: Instant::now() },
@@ -200,7 +200,7 @@ pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log:
     for m in c.motors.iter_mut() {
         m.advance(f64::INFINITY);
     }
-    Report { final_counts: std::array::from_fn(|i| c.motors[i].pos.round() as i64) }
+    Report { final_counts: std::array::from_fn(|i| c.motors[i].encoder()) }
 }
 
 /// The controller's side of the line.
