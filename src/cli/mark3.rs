@@ -69,12 +69,12 @@ pub fn run(args: &Mark3Args) -> Result<ExitCode, ExitCode> {
             drop_bytes: args.drop_byte.clone(),
             stall,
             garbage_every: args.garbage_every,
+            late: None,
             hangup_after: args.hangup_after,
         },
     };
-    let (mut master, slave) =
+    let (master, slave) =
         serialport::TTYPort::pair().map_err(|e| bad(format!("cannot open a pseudo-terminal: {e}")))?;
-    let _ = master.set_timeout(std::time::Duration::from_millis(5));
     let name = slave.name().unwrap_or_default();
     let _ = writeln!(std::io::stdout(), "{name}");
     let _ = std::io::stdout().flush();

@@ -1,18 +1,50 @@
 //! A virtual Mark III controller on a pseudo-terminal, to the letter of
-//! the protocol notes: `X±n` CR moves motor X by n counts (n must fit the
-//! signed byte, -128..127); `X?` answers one byte, remaining counts + 32;
-//! `I` answers the limit-switch byte. A move must carry its sign: a lost
-//! `-` is a protocol error, never a move the other way. Motors move concurrently at a set
-//! speed; the line rate can be enforced. Faults can be injected for tests.
+//! the protocol notes. Entry: [`run`], which serves until its `stop` flag is
+//! set.
 //!
-//! Counts are read as an encoder reads them: a count is done only once
-//! travelled in full, so the remaining count is `ceil(|target - pos| - 1e-9)`.
-//! A motor's limit switch sits at a nonzero count S and is closed from
-//! there on, away from the reference (`p <= S` for S < 0, `p >= S` for
-//! S > 0); in the `I` byte bit0 is motor C .. bit5 H, set while that switch
-//! is not closed. By default C, D, E and F have one at -50.
-//! Entry: [`run`].
+//! **Commands.** `X±n` CR moves motor X (A..H) by n counts, relative; n
+//! must fit the signed byte, -128..127, or the command is refused (logged,
+//! not executed). A move must carry its sign: a lost `-` is a protocol
+//! error, never a move the other way. `X?` answers one byte, 32 + the
+//! motor's remaining counts, capped at 95. `I` answers one byte, 32 + the
+//! limit-switch bits. Nothing else is answered, and nothing is echoed. A
+//! malformed command is logged and dropped, and the byte that broke it
+//! starts afresh.
+//!
+//! **Motors** move concurrently, each at `speed` counts a second toward its
+//! target. Their counts are read as an encoder reads them: a count is done
+//! only once travelled in full, so the remaining count is
+//! `ceil(|target - pos| - 1e-9)` and the encoder's position is
+//! `target ∓ remaining` (for a move away from the reference, count 0, the
+//! position truncated toward the reference). A reply's value is taken at
+//! the moment its command's last byte (`?`, `I`) has arrived.
+//!
+//! **Limit switches.** A motor's switch sits at a nonzero count S near one
+//! end of its travel and is closed from there on: at encoder positions
+//! `p <= S` for S < 0, `p >= S` for S > 0. In the `I` byte bit0 is motor C,
+//! bit1 D, and so on to bit5 H; a set bit means that switch is *not* closed
+//! (a motor without a switch always has its bit set). Motors A and B have no
+//! bit. The default, [`DEFAULT_SWITCHES`], puts C, D, E and F at -50 (the
+//! XR-2 profile's estimate) and G, H without one.
+//!
+//! **The line.** Received bytes arrive one character time apart and reply
+//! bytes leave in order, one character time each, when a line rate is set
+//! (11 bits a character, 7E2); otherwise both are immediate. Replies go
+//! through a FIFO: one held back delays those behind it, while the
+//! controller goes on reading, executing and moving its motors.
+//!
+//! **Faults** for tests, counted from 1 over the bytes received or the
+//! reply bytes sent (`X?` and `I` answers alike): drop chosen received
+//! bytes; stall a motor at a count (it stops there and its remaining count
+//! never reaches 0); replace every Nth reply by the byte 0x15; hold every
+//! Nth reply back T ms; hang up after N received bytes, once the next `X?`
+//! has been answered (the line stays down, the motors finish their moves).
+//!
+//! The log gets one line per executed move (`F-12`) and a `#` line for each
+//! protocol error, dropped byte, garbage or late reply and the hang-up,
+//! flushed line by line.
 
+mod line;
 mod motor;
 mod protocol;
 
@@ -21,6 +53,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use line::{Rx, Tx};
 pub use motor::{Motor, limit_bits};
 pub use protocol::{Event, Parser};
 
@@ -33,6 +66,19 @@ pub const LETTERS: [char; MOTORS] = ['A', 'B', 'C', 'D', 'E', 'F', 'G', 'H'];
 pub const DEFAULT_SWITCHES: [Option<i64>; MOTORS] =
     [None, None, Some(-50), Some(-50), Some(-50), Some(-50), None, None];
 
+/// The byte that replaces a garbled reply.
+pub const GARBAGE: u8 = 0x15;
+
+/// The longest the loop waits for input before it looks at `stop` again.
+const IDLE: Duration = Duration::from_millis(5);
+
+/// Every `every`th reply is held back `hold` before it is sent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Late {
+    pub every: u64,
+    pub hold: Duration,
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct Faults {
     /// 1-based indices of received bytes to drop, as a noisy line would.
@@ -40,9 +86,11 @@ pub struct Faults {
     /// Motor index and the count at which it stalls: it stops there and its
     /// remaining count never reaches 0.
     pub stall: Vec<(usize, i64)>,
-    /// Every Nth reply is a garbage byte instead (a control character).
+    /// Every Nth reply is the byte [`GARBAGE`] instead.
     pub garbage_every: Option<u64>,
-    /// After this many received bytes, hang up at the next answered query.
+    /// Every Nth reply is late.
+    pub late: Option<Late>,
+    /// After this many received bytes, hang up at the next answered `X?`.
     pub hangup_after: Option<u64>,
 }
 
@@ -71,131 +119,161 @@ impl Default for Config {
     }
 }
 
-/// Paces bytes at the line rate: each direction of the line is busy for one
-/// character time per byte.
-struct Wire {
-    char_time: Option<Duration>,
-    free_at: Instant,
-}
-
-impl Wire {
-    fn pass(&mut self) {
-        let Some(t) = self.char_time else { return };
-        let now = Instant::now();
-        self.free_at = self.free_at.max(now) + t;
-        if self.free_at > now {
-            std::thread::sleep(self.free_at - now);
-        }
-    }
-}
-
 /// What happened, for the caller to print.
 pub struct Report {
     pub final_counts: [i64; MOTORS],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum LineState {
+    Up,
+    /// The controller hangs up once its last replies are out.
+    Closing,
+    Down,
 }
 
 /// The controller's state between bytes.
 struct Controller<'a> {
     config: &'a Config,
     motors: Vec<Motor>,
+    /// The time the motors' positions are for.
     last: Instant,
-    tx: Wire,
+    parser: Parser,
     received: u64,
     replies: u64,
-    hung_up: bool,
+    line: LineState,
+    log: &'a mut dyn Write,
 }
 
 impl Controller<'_> {
-    /// Moves every motor on by the time since the last tick.
-    fn tick(&mut self) {
-        let now = Instant::now();
-        let counts = self.config.speed * now.duration_since(self.last).as_secs_f64();
-        self.last = now;
+    /// One line of the log, flushed at once so that it can be read live.
+    fn note(&mut self, line: String) {
+        let _ = writeln!(self.log, "{line}");
+        let _ = self.log.flush();
+    }
+
+    /// Moves every motor on to time `at`.
+    fn tick(&mut self, at: Instant) {
+        if at <= self.last {
+            return;
+        }
+        let counts = self.config.speed * at.duration_since(self.last).as_secs_f64();
+        self.last = at;
         for m in self.motors.iter_mut() {
             m.advance(counts);
         }
     }
 
-    fn reply(&mut self, port: &mut dyn Port, byte: u8) {
-        self.tx.pass();
-        port.write_byte(byte);
+    /// A byte that arrived at `at`.
+    fn receive(&mut self, at: Instant, byte: u8, tx: &mut Tx) {
+        self.received += 1;
+        if self.config.faults.drop_bytes.contains(&self.received) {
+            self.note(format!("# dropped received byte {} ({:?})", self.received, byte as char));
+            return;
+        }
+        self.tick(at);
+        for event in self.parser.feed(byte) {
+            if self.line == LineState::Up {
+                self.event(at, event, tx);
+            }
+        }
     }
 
-    fn event(&mut self, event: Event, port: &mut dyn Port, log: &mut dyn Write) {
+    fn reply(&mut self, at: Instant, byte: u8, tx: &mut Tx) {
+        self.replies += 1;
+        let n = self.replies;
+        let config = self.config;
+        let faults = &config.faults;
+        let byte = if faults.garbage_every.is_some_and(|every| n.is_multiple_of(every)) {
+            self.note(format!("# reply {n} (0x{byte:02x}) replaced by garbage 0x{GARBAGE:02x}"));
+            GARBAGE
+        } else {
+            byte
+        };
+        let hold = match faults.late {
+            Some(late) if n.is_multiple_of(late.every) => {
+                self.note(format!("# reply {n} (0x{byte:02x}) held back {} ms", late.hold.as_millis()));
+                late.hold
+            }
+            _ => Duration::ZERO,
+        };
+        tx.send(at, hold, byte);
+    }
+
+    fn event(&mut self, at: Instant, event: Event, tx: &mut Tx) {
         match event {
             Event::Move { motor, counts } if !(-128..=127).contains(&counts) => {
-                let _ =
-                    writeln!(log, "# protocol error: {}{counts:+} does not fit a signed byte; ignored", LETTERS[motor]);
+                self.note(format!(
+                    "# protocol error: {}{counts:+} does not fit a signed byte; ignored",
+                    LETTERS[motor]
+                ));
             }
             Event::Move { motor, counts } => {
                 self.motors[motor].target += counts;
-                let _ = writeln!(log, "{}{counts:+}", LETTERS[motor]);
+                self.note(format!("{}{counts:+}", LETTERS[motor]));
             }
             Event::Query { motor } => {
-                self.replies += 1;
-                let garbage = self.config.faults.garbage_every.is_some_and(|n| n > 0 && self.replies.is_multiple_of(n));
-                let byte = if garbage { 0x15 } else { 32 + self.motors[motor].remaining().min(95) as u8 };
-                self.reply(port, byte);
+                let remaining = self.motors[motor].remaining().min(95) as u8;
+                self.reply(at, 32 + remaining, tx);
                 if self.config.faults.hangup_after.is_some_and(|n| self.received >= n) {
-                    let _ = writeln!(log, "# hung up after {} bytes", self.received);
-                    port.hang_up();
-                    self.hung_up = true;
+                    self.note(format!("# hung up after {} bytes", self.received));
+                    self.line = LineState::Closing;
                 }
             }
             Event::Limits => {
                 let bits = limit_bits(&self.motors);
-                self.reply(port, 32 + bits);
+                self.reply(at, 32 + bits, tx);
             }
-            Event::Error(msg) => {
-                let _ = writeln!(log, "# protocol error: {msg}");
-            }
+            Event::Error(msg) => self.note(format!("# protocol error: {msg}")),
         }
     }
 }
 
 /// Serves the controller on `port` until `stop` is set. `log` gets each
-/// executed move command and each protocol error, one a line.
+/// executed move command and each fault and protocol error, one a line.
 pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log: &mut dyn Write) -> Report {
     let stall_at = |i: usize| config.faults.stall.iter().find(|(m, _)| *m == i).map(|(_, c)| *c);
-    let char_time = config.line_rate.map(|baud| Duration::from_secs_f64(11.0 / f64::from(baud)));
+    let start = Instant::now();
     let mut c = Controller {
         config,
         motors: (0..MOTORS)
             .map(|i| Motor { stall_at: stall_at(i), switch_at: config.switches[i], ..Motor::at(config.start[i]) })
             .collect(),
-        last: Instant::now(),
-        tx: Wire { char_time, free_at: Instant::now() },
+        last: start,
+        parser: Parser::default(),
         received: 0,
         replies: 0,
-        hung_up: false,
+        line: LineState::Up,
+        log,
     };
-    let mut rx = Wire { char_time, free_at: Instant::now() };
-    let mut parser = Parser::default();
+    let char_time = config.line_rate.map(line::char_time);
+    let (mut rx, mut tx) = (Rx::new(char_time), Tx::new(char_time));
     let mut buf = [0u8; 64];
     while !stop.load(Ordering::SeqCst) {
-        if c.hung_up {
-            std::thread::sleep(Duration::from_millis(5));
-            c.tick();
-            continue;
+        let now = Instant::now();
+        while c.line == LineState::Up
+            && let Some((at, byte)) = rx.arrived(now)
+        {
+            c.receive(at, byte, &mut tx);
         }
-        let n = port.read_some(&mut buf);
-        for &byte in &buf[..n] {
-            c.received += 1;
-            rx.pass();
-            if config.faults.drop_bytes.contains(&c.received) {
-                let _ = writeln!(log, "# dropped received byte {} ({:?})", c.received, byte as char);
-                continue;
-            }
-            c.tick();
-            for event in parser.feed(byte) {
-                c.event(event, port.as_mut(), log);
-            }
-            if c.hung_up {
-                break;
-            }
+        while let Some(byte) = tx.due(now) {
+            port.write_byte(byte);
         }
-        c.tick();
+        if c.line == LineState::Closing && tx.is_empty() {
+            rx.clear();
+            port.hang_up();
+            c.line = LineState::Down;
+        }
+        let next = [rx.next_arrival(), tx.next_due()].into_iter().flatten().min();
+        let wait = next.map_or(IDLE, |t| t.saturating_duration_since(Instant::now()).min(IDLE));
+        if c.line == LineState::Up {
+            let n = port.read_some(&mut buf, wait);
+            rx.push(Instant::now(), &buf[..n]);
+        } else {
+            std::thread::sleep(wait);
+        }
     }
+    let _ = c.log.flush();
     // Moves under way finish: the counts are where the motors come to rest.
     for m in c.motors.iter_mut() {
         m.advance(f64::INFINITY);
@@ -205,8 +283,8 @@ pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log:
 
 /// The controller's side of the line.
 pub trait Port {
-    /// Reads what has arrived, waiting a little; 0 when nothing did.
-    fn read_some(&mut self, buf: &mut [u8]) -> usize;
+    /// Reads what has arrived, waiting up to `wait`; 0 when nothing did.
+    fn read_some(&mut self, buf: &mut [u8], wait: Duration) -> usize;
     fn write_byte(&mut self, byte: u8);
     /// Drops the line: the host sees a hang-up.
     fn hang_up(&mut self);
@@ -220,15 +298,30 @@ pub struct PtyPort {
 }
 
 impl Port for PtyPort {
-    fn read_some(&mut self, buf: &mut [u8]) -> usize {
-        let Some(m) = self.master.as_mut() else { return 0 };
-        // A timeout is "nothing arrived"; so is any other read failure,
-        // which the host notices by the missing replies.
-        m.read(buf).unwrap_or_default()
+    fn read_some(&mut self, buf: &mut [u8], wait: Duration) -> usize {
+        use serialport::SerialPort;
+        let Some(m) = self.master.as_mut() else {
+            std::thread::sleep(wait);
+            return 0;
+        };
+        let _ = m.set_timeout(wait);
+        match m.read(buf) {
+            Ok(n) => n,
+            // A timeout is "nothing arrived".
+            Err(e) if e.kind() == std::io::ErrorKind::TimedOut => 0,
+            // So is any other failure, which the host notices by the
+            // missing replies; waiting keeps it from spinning.
+            Err(_) => {
+                std::thread::sleep(wait);
+                0
+            }
+        }
     }
 
     fn write_byte(&mut self, byte: u8) {
+        use serialport::SerialPort;
         if let Some(m) = self.master.as_mut() {
+            let _ = m.set_timeout(IDLE);
             let _ = m.write_all(&[byte]);
         }
     }
