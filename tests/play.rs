@@ -29,7 +29,7 @@ impl Vc {
     fn start(dir: &Path, name: &str, args: &[&str]) -> Vc {
         let log = dir.join(format!("{name}.log"));
         let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
-            .arg("virtual-mark3")
+            .args(["virtual-mark3", "--exit-on-eof"])
             .args(["--log", log.to_str().unwrap()])
             .args(args)
             .stdin(Stdio::piped())

@@ -1,6 +1,7 @@
 //! A virtual Mark III controller on a pseudo-terminal, to the letter of
 //! the protocol notes. Entry: [`run`], which serves until its `stop` flag is
-//! set.
+//! set (`rhino virtual-mark3` sets it on SIGINT or SIGTERM, or with
+//! `--exit-on-eof` when its standard input ends).
 //!
 //! **Commands.** `X±n` CR moves motor X (A..H) by n counts, relative; n
 //! must fit the signed byte, -128..127, or the command is refused (logged,
