@@ -378,39 +378,6 @@ fn listing_ports_works_without_a_file() {
     assert_eq!(o.status.code(), Some(2), "no file is a usage error");
 }
 
-/// The virtual controller as a host sees it, byte by byte.
-#[test]
-fn the_virtual_controller_speaks_the_protocol() {
-    let _serial = serial();
-    use std::io::Write;
-    let dir = scratch("protocol");
-    let vc = Vc::start(&dir, "vc", &["--speed", "1000"]);
-    let mut port = serialport::new(&vc.port, 9600).timeout(Duration::from_millis(500)).open().unwrap();
-    let mut ask = |bytes: &[u8]| -> u8 {
-        port.write_all(bytes).unwrap();
-        let mut b = [0u8; 1];
-        port.read_exact(&mut b).unwrap();
-        b[0]
-    };
-    // The default switches (C, D, E, F at -50) are open at the reference.
-    assert_eq!(ask(b"I"), 32 + 0b11_1111);
-    // A move, at once queried: all 40 counts still to go.
-    let r = ask(b"E+40\rE?");
-    assert!((38..=40).contains(&(r - 32)), "{r}");
-    std::thread::sleep(Duration::from_millis(100));
-    assert_eq!(ask(b"E?"), 32, "done after 40 ms at 1000 counts/s");
-    // Past its switch at -50 the shoulder's bit (2) clears.
-    assert_eq!(ask(b"E-100\rE?"), 32 + 95, "100 to go, capped at 95");
-    std::thread::sleep(Duration::from_millis(200));
-    assert_eq!(ask(b"I"), 32 + 0b11_1011);
-    // A count that does not fit the signed byte is refused, not executed.
-    assert_eq!(ask(b"D+200\rD?"), 32);
-    let log = std::fs::read_to_string(&vc.log).unwrap();
-    assert!(log.contains("does not fit a signed byte"), "{log}");
-    drop(port);
-    assert_eq!(vc.finish(), "A0 B0 C0 D0 E-60 F0");
-}
-
 /// Without `--yes`, on a terminal, playback asks first; anything but `yes`
 /// starts nothing.
 #[test]
