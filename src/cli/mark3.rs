@@ -34,7 +34,7 @@ pub struct Mark3Args {
     #[arg(long)]
     exit_on_eof: bool,
     /// Write every executed move command (and faults and protocol errors) here.
-    #[arg(long)]
+    #[arg(long, value_name = "FILE")]
     log: Option<PathBuf>,
     /// Fault: drop the Nth received byte (1-based; may repeat).
     #[arg(long, value_name = "N", value_parser = at_least_one::<u64>, allow_negative_numbers = true)]
@@ -42,7 +42,8 @@ pub struct Mark3Args {
     /// Fault: motor X stalls at count N, as `X:N` (may repeat).
     #[arg(long, value_name = "X:N", value_parser = motor_count)]
     stall: Vec<(usize, i64)>,
-    /// Fault: every Nth reply is the garbage byte 0x15 instead.
+    /// Fault: every Nth reply (`X?` and `I` answers counted alike) is the
+    /// garbage byte 0x15 instead.
     #[arg(long, value_name = "N", value_parser = at_least_one::<u64>, allow_negative_numbers = true)]
     garbage_every: Option<u64>,
     /// Fault: every Nth reply is held back (with --late-ms); replies after
@@ -52,7 +53,7 @@ pub struct Mark3Args {
     /// How long a late reply is held back, in milliseconds.
     #[arg(long, value_name = "MS", value_parser = at_least_one::<u64>, allow_negative_numbers = true)]
     late_ms: Option<u64>,
-    /// Fault: hang up after N received bytes, at the next answered query.
+    /// Fault: hang up after N received bytes, once the next `X?` is answered.
     #[arg(long, value_name = "N", value_parser = whole, allow_negative_numbers = true)]
     hangup_after: Option<u64>,
 }
