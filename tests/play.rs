@@ -93,7 +93,10 @@ fn a_stalled_motor_stops_playback_naming_it_and_its_line_and_nothing_follows() {
     let msg = text(&o);
     assert!(msg.contains("motor F stalled") && msg.contains("line 1: MOVE PIN1 APPROACH"), "{msg}");
     assert!(msg.contains("in sample 5 of 59"), "{msg}");
-    assert!(msg.contains("the arm is at A0 B-105 C0 D240 E200 F-50: motor F is 10 counts short"), "{msg}");
+    assert!(
+        msg.contains("the arm is at A0 B-105 C0 D239 E200 F-50: motor F is 9 counts short of its target, A0 B-105 C0 D239 E200 F-59"),
+        "{msg}"
+    );
     // Nothing after the stalled sample: its commands are the last sent.
     let (commands, _, _) = rig.dump();
     let m = moves(&vc.log);
@@ -193,7 +196,16 @@ fn a_hang_up_leaves_a_journal_from_which_resume_finishes_exactly() {
     // The arm stayed where the line dropped: a controller that comes back
     // on the same port finds the motors there.
     let vc2 = rig.controller(&["--start", &at.replace(' ', ",")]);
-    let o = rig.play(&["--reply-limit", "200", "--resume"]);
+    let mut o = rig.play(&["--reply-limit", "200", "--resume"]);
+    if text(&o).contains("Look at motor") {
+        // The reply to the last command went down with the line: the
+        // operator looks at the arm. Did the last command the controller
+        // executed belong to the sample the player names?
+        let (commands, _, _) = rig.dump();
+        let ran = commands.get(first.len()).is_none_or(|next| !text(&o).contains(&format!("`{next}`")));
+        let answer = if ran { "--assume-sent" } else { "--assume-not-sent" };
+        o = rig.play(&["--reply-limit", "200", "--resume", answer]);
+    }
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     rig.assert_exact(first, vc2);
 }

@@ -9,8 +9,10 @@ use super::log::Log;
 use super::verdict::{Verdict, judge};
 use crate::drive::{Controller, Motor, command};
 
-/// How many times a query is asked again after a garbled or missing reply.
-pub const QUERY_RETRIES: u32 = 5;
+/// How many garbled replies in a row a query may get before the line is
+/// given up on. A missing reply is asked for again until the reply limit
+/// has passed since the first asking: a reply may be late, not lost.
+pub const GARBLED_RETRIES: u32 = 5;
 
 /// The player's checks assume no motor runs faster than this many times
 /// the profile's `counts_per_second` (and none slower than its inverse).
@@ -79,15 +81,31 @@ pub struct Host<'a> {
 impl Host<'_> {
     /// Asks `query` until a valid reply comes; the first ask is a new
     /// question (owed replies are waited out first) unless `again`.
-    fn ask_until_answered(&mut self, query: &[u8], mut again: bool) -> Result<u8, HostError> {
-        for _ in 0..=QUERY_RETRIES {
-            match self.line.ask(query, again, self.timing.reply_timeout, &mut self.log)? {
+    fn ask_until_answered(&mut self, query: &[u8], again: bool) -> Result<u8, HostError> {
+        let first = self.line.ask(query, again, self.timing.reply_timeout, &mut self.log)?;
+        self.until_answered(query, first)
+    }
+
+    /// Given the first reply to `query`, asks it again until a valid one
+    /// comes: while garbled replies come at most [`GARBLED_RETRIES`] times
+    /// in a row, and missing ones until the reply limit has passed.
+    fn until_answered(&mut self, query: &[u8], mut reply: Reply) -> Result<u8, HostError> {
+        let since = Instant::now();
+        let (mut asked, mut garbled) = (1, 0);
+        loop {
+            match reply {
                 Reply::Value(v) => return Ok(v),
-                other => self.log.info(format_args!("  {} -> {other:?}; asking again", String::from_utf8_lossy(query))),
+                Reply::Garbled(_) => garbled += 1,
+                Reply::Silent => garbled = 0,
             }
-            again = true;
+            if garbled > GARBLED_RETRIES || since.elapsed() > self.line.limit() + self.timing.reply_timeout {
+                return Err(HostError::NoReply { queries: asked });
+            }
+            self.log.info(format_args!("  {} -> {reply:?}; asking again", String::from_utf8_lossy(query)));
+            // The same question: whichever reply comes answers it.
+            reply = self.line.ask(query, true, self.timing.reply_timeout, &mut self.log)?;
+            asked += 1;
         }
-        Err(HostError::NoReply { queries: QUERY_RETRIES + 1 })
     }
 
     /// Motor `m`'s remaining count. `again`: the previous question was
@@ -120,20 +138,8 @@ impl Host<'_> {
         let sent_at = Instant::now();
         let bytes = format!("{cmd}\r{}?", m.letter());
         // Owed replies were waited out before the command was announced.
-        let mut reply = self.line.ask(bytes.as_bytes(), true, self.timing.reply_timeout, &mut self.log)?;
-        let mut asked = 1;
-        let remaining = loop {
-            match reply {
-                Reply::Value(v) => break v,
-                _ if asked > QUERY_RETRIES => return Err(HostError::NoReply { queries: asked }),
-                // The same question: whichever reply comes, it is of this
-                // motor after this command.
-                _ => {
-                    reply = self.line.ask(&[m.letter() as u8, b'?'], true, self.timing.reply_timeout, &mut self.log)?
-                }
-            }
-            asked += 1;
-        };
+        let first = self.line.ask(bytes.as_bytes(), true, self.timing.reply_timeout, &mut self.log)?;
+        let remaining = self.until_answered(&[m.letter() as u8, b'?'], first)?;
         let at = Instant::now();
         // The motor moved, at most, from the write to the reply, at the
         // fastest speed assumed: no wire time is subtracted, so this holds

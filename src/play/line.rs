@@ -90,6 +90,11 @@ impl<'a> Line<'a> {
         Ok(())
     }
 
+    /// The longest a reply may take.
+    pub fn limit(&self) -> Duration {
+        self.limit
+    }
+
     /// Sends bytes that ask nothing (a move command on its own).
     pub fn send(&mut self, bytes: &[u8]) -> Result<(), LineError> {
         self.link.send(bytes).map_err(LineError::Send)

@@ -114,13 +114,7 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
             (None, lines)
         }
         (_, Some((m, s))) => {
-            lines.push(format!(
-                "the arm is at {} if `{}` did not run, or at {} if it ran as sent{}",
-                counts_text(&st.counts(plan)),
-                command(m.letter(), s),
-                counts_text(&with(&st, plan, m, s)),
-                moving(&st)
-            ));
+            lines.push(format!("{}{}", where_if(plan, &st, m, s), moving(&st)));
             lines.push(ask_operator(command_line, m, s));
             (None, lines)
         }
@@ -131,6 +125,16 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
             (st.sent.is_empty().then_some(at), lines)
         }
     }
+}
+
+/// The two places the arm may be, as a sentence.
+pub fn where_if(plan: &Plan, st: &Standing, m: Motor, step: i8) -> String {
+    format!(
+        "the arm is at {} if `{}` did not run, or at {} if it ran as sent",
+        counts_text(&Standing { pending: None, ..st.clone() }.counts(plan)),
+        command(m.letter(), step),
+        counts_text(&with(st, plan, m, step))
+    )
 }
 
 /// The counts once `m`'s pending `step` has run too.

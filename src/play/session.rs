@@ -279,7 +279,7 @@ impl Prepared {
             Start::Resume { standing, loaded } => {
                 let plan = Plan::new(&self.file, loaded.header.base, loaded.header.cycles)?;
                 let settle = match standing.pending {
-                    Some((m, step)) => Some(self.settle_pending(host, &plan, standing.next, m, step)?),
+                    Some((m, step)) => Some(self.settle_pending(host, &plan, standing, m, step)?),
                     None => None,
                 };
                 let mut sent = standing.sent.clone();
@@ -298,8 +298,15 @@ impl Prepared {
 
     /// A command announced and never settled: a motor still moving proves
     /// it arrived; otherwise the operator's word decides.
-    fn settle_pending(&self, host: &mut Host, plan: &Plan, g: u64, m: Motor, step: i8) -> Result<Record, Refused> {
-        let n = step.unsigned_abs();
+    fn settle_pending(
+        &self,
+        host: &mut Host,
+        plan: &Plan,
+        st: &Standing,
+        m: Motor,
+        step: i8,
+    ) -> Result<Record, Refused> {
+        let (g, n) = (st.next, step.unsigned_abs());
         let cmd = command(m.letter(), step);
         let r = host.remaining(m, false).map_err(|e| Refused::Unsettled(format!("cannot ask motor {m}: {e}")))?;
         // The motor was idle when the command was announced: counts to go
@@ -312,9 +319,10 @@ impl Prepared {
             Some(true) => Ok(Record::Sent { sample: g, motor: m, step }),
             Some(false) => Ok(Record::Unsent { sample: g, motor: m, step }),
             None => Err(Refused::Unsettled(format!(
-                "`{cmd}` of sample {} ({}) may not have reached the arm as sent, and motor {m} is at rest, so the controller cannot tell: whether motor {m} moved, and by how much, is not known. {}",
+                "`{cmd}` of sample {} ({}) may not have reached the arm as sent, and motor {m} is at rest, so the controller cannot tell: whether motor {m} moved, and by how much, is not known. {}. {}",
                 g + 1,
                 plan.describe(g),
+                report::where_if(plan, st, m, step),
                 report::ask_operator(&self.command_line(), m, step)
             ))),
         }
@@ -375,14 +383,17 @@ impl Ready {
                         counts
                     }
                 };
-                p.store.save(&ArmState { counts: None, journal: Some(key.clone()) })?;
                 let header = journal::Header {
                     file_sha256: p.sha.clone(),
                     drive_path: p.drive_path.display().to_string(),
                     cycles: p.cycles,
                     base,
                 };
-                (base, Journal::create(&p.journal, &header).map_err(write)?)
+                // The journal first, then the state that points to it: a
+                // kill between the two leaves the counts known.
+                let j = Journal::create(&p.journal, &header).map_err(write)?;
+                p.store.save(&ArmState { counts: None, journal: Some(key.clone()) })?;
+                (base, j)
             }
         };
         let plan = Plan::new(&p.file, base, p.cycles)?;

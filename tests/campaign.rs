@@ -1,0 +1,276 @@
+//! The fault campaign: seeded trials of `rhino-play` against the virtual
+//! Mark III with a random fault (dropped bytes, garbled replies, late
+//! replies, a hang-up) and/or a SIGKILL of the player at a random moment,
+//! then continued exactly as the player tells the operator to, answering
+//! its questions about the arm the way a person would: by looking at it
+//! (here, the controller's log of what it executed).
+//!
+//! What must hold in every trial:
+//! - no panic, ever;
+//! - a run that says it completed leaves the controller exactly at the
+//!   file's final counts, having executed every command exactly once;
+//! - no motor ever travels more counts than the file holds for it;
+//! - a run that stops says where the arm is, truly, and how to go on, and
+//!   doing so reaches the file's end or an explicit "home and start over".
+//!
+//! `cargo test --test campaign` runs a few trials; the long form,
+//! `cargo test --release --test campaign -- --ignored`, runs trials for
+//! `RHINO_CAMPAIGN_SECONDS` (default 600). `RHINO_CAMPAIGN_SEED` repeats a
+//! campaign.
+
+mod rig;
+
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use rig::{Rig, Vc, moves, serial, text, travel};
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n.max(1)
+    }
+}
+
+/// One trial's faults, printed when it fails so that it can be re-run.
+#[derive(Debug)]
+struct Trial {
+    faults: Vec<String>,
+    /// Milliseconds after the start at which the player is killed.
+    kill_after_ms: Option<u64>,
+}
+
+fn draw(rng: &mut Rng) -> Trial {
+    let mut faults = Vec::new();
+    match rng.below(6) {
+        0 => {}
+        1 => {
+            for _ in 0..1 + rng.below(3) {
+                faults.extend(["--drop-byte".to_string(), (2 + rng.below(2500)).to_string()]);
+            }
+        }
+        2 => faults.extend(["--garbage-every".to_string(), (3 + rng.below(12)).to_string()]),
+        3 => faults.extend([
+            "--late-every".to_string(),
+            (4 + rng.below(20)).to_string(),
+            "--late-ms".to_string(),
+            (30 + rng.below(500)).to_string(),
+        ]),
+        4 => faults.extend(["--hangup-after".to_string(), (50 + rng.below(2500)).to_string()]),
+        _ => {
+            faults.extend(["--drop-byte".to_string(), (2 + rng.below(2500)).to_string()]);
+            faults.extend([
+                "--late-every".to_string(),
+                (5 + rng.below(10)).to_string(),
+                "--late-ms".into(),
+                "200".into(),
+            ]);
+        }
+    }
+    let kill_after_ms = (rng.below(2) == 0).then(|| 200 + rng.below(2800));
+    Trial { faults, kill_after_ms }
+}
+
+/// Where the controller's motors come to rest, from its log: the start
+/// plus every executed move.
+fn resting(start: &[i64; 6], log_moves: &[String]) -> [i64; 6] {
+    let mut at = *start;
+    for m in log_moves {
+        let letter = m.as_bytes()[0];
+        if (b'A'..=b'F').contains(&letter) {
+            at[usize::from(letter - b'A')] += m[1..].parse::<i64>().unwrap();
+        }
+    }
+    at
+}
+
+fn counts_of(text: &str) -> Option<[i64; 6]> {
+    let words: Vec<&str> = text.split_whitespace().take(6).collect();
+    let mut c = [0i64; 6];
+    for (i, w) in words.iter().enumerate() {
+        c[i] = w.strip_prefix((b'A' + i as u8) as char)?.trim_end_matches([',', ':', ';']).parse().ok()?;
+    }
+    (words.len() == 6).then_some(c)
+}
+
+/// The arguments of `rhino-play FILE --port PORT …` in an advice line.
+fn advice_args(line: &str) -> Option<Vec<String>> {
+    let at = line.find("rhino-play ")?;
+    let rest = &line[at + "rhino-play ".len()..];
+    let end = rest.find(". ").unwrap_or(rest.len());
+    let words: Vec<String> = rest[..end].trim_end_matches('.').split_whitespace().map(String::from).collect();
+    // FILE --port PORT are the rig's own; keep what follows.
+    Some(words.into_iter().skip(3).collect())
+}
+
+enum Next {
+    Done,
+    HomeAndStartOver,
+    Run(Vec<String>),
+}
+
+/// What the player's output tells the operator to do next.
+fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
+    let all = text(o);
+    if o.status.code() == Some(0) {
+        return Next::Done;
+    }
+    if o.status.code().is_none() {
+        // Killed: the operator starts it again, and it says what to do.
+        return Next::Run(Vec::new());
+    }
+    // A question about a command the controller cannot settle: look at
+    // the arm, and answer it truly.
+    if let Some(i) = all.find(" if `") {
+        let line = &all[all[..i].rfind("the arm is at ").unwrap()..];
+        let without = counts_of(&line["the arm is at ".len()..]).unwrap();
+        let j = line.find(", or at ").unwrap();
+        let with = counts_of(&line[j + ", or at ".len()..]).unwrap();
+        let truth = resting(start, log);
+        let pick = |flag: &str| {
+            let l = all.lines().find(|l| l.contains("Look at motor")).unwrap();
+            let at = l.find(&format!("{flag}")).unwrap();
+            let cmd = &l[..at + flag.len()];
+            advice_args(&cmd[cmd.rfind("rhino-play ").unwrap()..]).unwrap()
+        };
+        return if truth == with {
+            Next::Run(pick("--assume-sent"))
+        } else if truth == without {
+            Next::Run(pick("--assume-not-sent"))
+        } else {
+            Next::HomeAndStartOver
+        };
+    }
+    for line in all.lines().rev() {
+        if line.contains("with --resume") {
+            return Next::Run(vec!["--resume".into()]);
+        }
+        if (line.starts_with("to continue: ") || line.starts_with("to resume: ") || line.contains(", then: "))
+            && let Some(args) = advice_args(line)
+        {
+            return Next::Run(args);
+        }
+    }
+    panic!("the player stopped without saying how to go on:\n{all}");
+}
+
+fn run_trial(index: u64, trial: &Trial) {
+    let mut rig = Rig::new(&format!("campaign-{index}"), "pins", 1000.0);
+    let (commands, last, first) = rig.dump();
+    let end = counts_of(&last).unwrap();
+    let file_travel = travel(&commands);
+    let mut faults: Vec<&str> = trial.faults.iter().map(String::as_str).collect();
+    let mut vc: Vc = rig.controller(&faults);
+    rig.at_start();
+    let mut start = counts_of(&first).unwrap();
+    let mut executed: Vec<String> = Vec::new();
+    let mut args: Vec<String> = vec![];
+    let mut kill = trial.kill_after_ms;
+    for _ in 0..16 {
+        let mut cmd = rig.command(&rig.file, &args.iter().map(String::as_str).collect::<Vec<_>>());
+        let o = match kill.take() {
+            Some(ms) => {
+                let child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+                std::thread::sleep(Duration::from_millis(ms));
+                Command::new("kill").args(["-KILL", &child.id().to_string()]).status().unwrap();
+                child.wait_with_output().unwrap()
+            }
+            None => cmd.output().unwrap(),
+        };
+        let out = text(&o);
+        assert!(o.status.code() != Some(101) && !out.contains("panicked"), "trial {index} {trial:?}: a panic:\n{out}");
+        let log: Vec<String> = executed.iter().cloned().chain(moves(&vc.log)).collect();
+        let moved = travel(&log);
+        for m in 0..6 {
+            assert!(
+                moved[m] <= file_travel[m],
+                "trial {index} {trial:?}: motor {} moved {} counts, the file holds {}:\n{out}",
+                (b'A' + m as u8) as char,
+                moved[m],
+                file_travel[m]
+            );
+        }
+        // A stop that says exactly where the arm is must be right.
+        if let Some(at) =
+            out.lines().find(|l| l.starts_with("the arm is at ") && !l.contains(" if ") && !l.contains("once"))
+        {
+            let said = counts_of(&at["the arm is at ".len()..]).unwrap();
+            let truth = resting(&start, &moves(&vc.log));
+            assert_eq!(said, truth, "trial {index} {trial:?}: the player misstated the arm:\n{out}");
+        }
+        if std::fs::read_to_string(&vc.log).unwrap_or_default().contains("# hung up") {
+            // The line dropped: the arm stays where it came to rest, and a
+            // controller that comes back on the port finds it there.
+            executed = log;
+            let at = vc.finish();
+            start = counts_of(&at).unwrap();
+            let at = at.replace(' ', ",");
+            let mut again: Vec<&str> = Vec::new();
+            let mut f = faults.iter();
+            while let Some(&x) = f.next() {
+                if x == "--hangup-after" {
+                    f.next();
+                } else {
+                    again.push(x);
+                }
+            }
+            faults = again;
+            vc = rig.controller(&[&faults[..], &["--start", &at]].concat());
+        }
+        match follow(&o, &start, &moves(&vc.log)) {
+            Next::Done => {
+                assert!(out.contains("completed:"), "trial {index} {trial:?}:\n{out}");
+                let all: Vec<String> = executed.iter().cloned().chain(moves(&vc.log)).collect();
+                assert_eq!(all, commands, "trial {index} {trial:?}: every command exactly once, in order:\n{out}");
+                assert_eq!(
+                    resting(&start, &moves(&vc.log)),
+                    end,
+                    "trial {index} {trial:?}: completed with the arm elsewhere:\n{out}"
+                );
+                assert_eq!(vc.finish(), last, "trial {index} {trial:?}");
+                return;
+            }
+            Next::HomeAndStartOver => {
+                vc.finish();
+                return;
+            }
+            Next::Run(next) => args = next,
+        }
+    }
+    panic!("trial {index} {trial:?}: following the player's advice did not end");
+}
+
+fn campaign(trials: Option<u64>, seconds: u64) {
+    let _serial = serial();
+    let seed = std::env::var("RHINO_CAMPAIGN_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x5eed_1986u64);
+    eprintln!("fault campaign, seed {seed}");
+    let mut rng = Rng(seed | 1);
+    let started = Instant::now();
+    let mut i = 0;
+    while trials.is_none_or(|n| i < n) && started.elapsed() < Duration::from_secs(seconds) {
+        let trial = draw(&mut rng);
+        eprintln!("trial {i}: {trial:?}");
+        run_trial(i, &trial);
+        i += 1;
+    }
+    eprintln!("{i} trials in {:.0} s", started.elapsed().as_secs_f64());
+}
+
+#[test]
+fn a_few_trials_of_faults_and_kills() {
+    campaign(Some(6), 600);
+}
+
+#[test]
+#[ignore]
+fn the_long_campaign() {
+    let seconds = std::env::var("RHINO_CAMPAIGN_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(600);
+    campaign(None, seconds);
+}
