@@ -136,7 +136,7 @@ fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
         let truth = resting(start, log);
         let pick = |flag: &str| {
             let l = all.lines().find(|l| l.contains("Look at motor")).unwrap();
-            let at = l.find(&format!("{flag}")).unwrap();
+            let at = l.find(flag).unwrap();
             let cmd = &l[..at + flag.len()];
             advice_args(&cmd[cmd.rfind("rhino-play ").unwrap()..]).unwrap()
         };
