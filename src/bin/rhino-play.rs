@@ -212,15 +212,16 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     bar.finish_and_clear();
     let elapsed = drive::duration_text(started.elapsed().as_secs_f64());
     let (code, first) = match &report.outcome {
-        Ok(Outcome::Completed) => (
-            0,
-            format!(
-                "completed: {} sample{} in {elapsed} (lower bound {})",
-                report.played,
-                if report.played == 1 { "" } else { "s" },
-                drive::duration_text(report.lower_bound_seconds)
-            ),
-        ),
+        Ok(Outcome::Completed) => {
+            let n = report.played - report.to_start;
+            let plural = |n: u64| if n == 1 { "" } else { "s" };
+            let before = match report.to_start {
+                0 => String::new(),
+                k => format!(", after {k} sample{} to reach the file's start", plural(k)),
+            };
+            let bound = drive::duration_text(report.lower_bound_seconds);
+            (0, format!("completed: {n} sample{} in {elapsed} (lower bound {bound}){before}", plural(n)))
+        }
         Ok(Outcome::Stopped { .. }) => (130, String::new()),
         Err(f) => (1, format!("error: {f}")),
     };

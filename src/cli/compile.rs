@@ -25,12 +25,12 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
     }
     let h = &file.header;
     let summary = format!(
-        "compiled {} -> {}: {} segments, {} samples, estimated run time {:.1} s{}\n",
+        "compiled {} -> {}: {} segments, {} samples, estimated run time {}{}\n",
         inputs.program.display(),
         out.display(),
         h.segment_count,
         h.sample_count,
-        drive::estimate_seconds(file),
+        drive::duration_text(drive::estimate_seconds(file)),
         h.cycle_start.map_or(String::new(), |k| format!(" a pass, cycling from segment {k}")),
     );
     super::emit(&outcome, format, &summary, true);

@@ -47,10 +47,10 @@ pub fn text(file: &DriveFile) -> String {
     }
     s.push_str(&format!("# start      {}\n", counts_text(&h.start_counts)));
     s.push_str(&format!(
-        "# {} segments, {} samples, estimated {:.1} s{}\n",
+        "# {} segments, {} samples, estimated {}{}\n",
         h.segment_count,
         h.sample_count,
-        estimate_seconds(file),
+        super::duration_text(estimate_seconds(file)),
         h.cycle_start.map_or(String::new(), |k| format!(", cycling from segment {k}"))
     ));
     for (i, seg) in file.segments.iter().enumerate() {

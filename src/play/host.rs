@@ -108,6 +108,11 @@ impl Host<'_> {
         }
     }
 
+    /// Queries sent on the line so far.
+    pub fn line_queries(&self) -> u64 {
+        self.line.queries()
+    }
+
     /// Motor `m`'s remaining count. `again`: the previous question was
     /// this motor's, with no command since.
     pub fn remaining(&mut self, m: Motor, again: bool) -> Result<u8, HostError> {

@@ -22,6 +22,8 @@ pub struct Line<'a> {
     limit: Duration,
     /// Queries sent whose reply has not come.
     owed: u32,
+    /// Queries sent in all.
+    queries: u64,
     last_query: Instant,
 }
 
@@ -38,9 +40,10 @@ pub enum Reply {
 
 impl<'a> Line<'a> {
     /// A line on which replies to earlier queries, from an earlier process,
-    /// may still be under way: the first question waits them out.
+    /// may still be under way, how many not known: the first question
+    /// waits out the whole reply limit.
     pub fn new(link: &'a mut dyn Link, limit: Duration) -> Self {
-        Line { link, limit, owed: 1, last_query: Instant::now() }
+        Line { link, limit, owed: u32::MAX, queries: 0, last_query: Instant::now() }
     }
 
     /// Sends `bytes` (ending in one query) and waits up to `wait` for a
@@ -53,6 +56,7 @@ impl<'a> Line<'a> {
         }
         self.link.send(bytes).map_err(LineError::Send)?;
         self.owed += 1;
+        self.queries += 1;
         self.last_query = Instant::now();
         self.take(wait)
     }
@@ -88,6 +92,11 @@ impl<'a> Line<'a> {
         // A byte that arrived unasked cannot answer anything.
         self.link.discard_input();
         Ok(())
+    }
+
+    /// Queries sent so far.
+    pub fn queries(&self) -> u64 {
+        self.queries
     }
 
     /// The longest a reply may take.
@@ -183,7 +192,7 @@ mod tests {
         let mut link =
             Scripted { replies: VecDeque::from([(32, ms(60)), (32, ms(0)), (72, ms(0))]), in_flight: VecDeque::new() };
         let mut log = Log::silent();
-        let mut line = Line { link: &mut link, limit: ms(200), owed: 0, last_query: Instant::now() };
+        let mut line = Line { link: &mut link, limit: ms(200), owed: 0, queries: 0, last_query: Instant::now() };
         assert_eq!(line.ask(b"F?", false, ms(20), &mut log).unwrap(), Reply::Silent);
         assert_eq!(line.ask(b"F?", true, ms(100), &mut log).unwrap(), Reply::Value(0));
         // The retry's own 0 is still owed: E's question waits it out and

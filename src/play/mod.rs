@@ -151,6 +151,7 @@ impl Player<'_, '_> {
             moving.push((m, n, from + self.host.timing.deadline(n)));
         }
         let mut last: Option<Motor> = None;
+        let (polled, since) = (self.host.line_queries(), Instant::now());
         while !moving.is_empty() {
             let mut still = Vec::with_capacity(moving.len());
             for (m, n, deadline) in moving {
@@ -171,6 +172,12 @@ impl Player<'_, '_> {
             }
             moving = still;
         }
+        let polls = self.host.line_queries() - polled;
+        self.host.log.info(format_args!(
+            "sample {}: every motor done after {polls} polls, {:.0?}",
+            g + 1,
+            since.elapsed()
+        ));
         Ok(())
     }
 }

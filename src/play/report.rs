@@ -15,8 +15,10 @@ use crate::drive::{Motor, command};
 /// How a run ended, for the caller to print.
 pub struct Report {
     pub outcome: Result<Outcome, Failure>,
-    /// Samples played in this run, and the least time they can take.
+    /// Samples played in this run (of them `to_start` of the move to the
+    /// file's start), and the least time they can take.
     pub played: u64,
+    pub to_start: u64,
     pub lower_bound_seconds: f64,
     /// Where the arm is and how to go on, a line each.
     pub lines: Vec<String>,

@@ -414,6 +414,7 @@ impl Ready {
         if matches!(outcome, Ok(Outcome::Completed)) {
             let _ = std::fs::remove_file(&p.journal);
         }
-        Ok(Report { outcome, played: done - self.from, lower_bound_seconds, lines })
+        let to_start = plan.to_start().saturating_sub(self.from).min(done - self.from);
+        Ok(Report { outcome, played: done - self.from, to_start, lower_bound_seconds, lines })
     }
 }

@@ -42,7 +42,7 @@ pub fn profile(dir: &Path, speed: f64, edit: &dyn Fn(String) -> String) -> PathB
 }
 
 pub struct Vc {
-    child: Child,
+    child: Option<Child>,
     out: BufReader<std::process::ChildStdout>,
     pub log: PathBuf,
 }
@@ -51,13 +51,24 @@ impl Vc {
     /// The counts the controller's motors come to rest at, A..F, as
     /// `A0 B-189 …`, once it is stopped (SIGTERM).
     pub fn finish(mut self) -> String {
-        Command::new("kill").args(["-TERM", &self.child.id().to_string()]).status().unwrap();
+        let mut child = self.child.take().expect("running");
+        Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
         let mut rest = String::new();
         self.out.read_to_string(&mut rest).unwrap();
-        self.child.wait().unwrap();
+        child.wait().unwrap();
         let line =
             rest.lines().find(|l| l.starts_with("final ")).unwrap_or_else(|| panic!("no final line in {rest:?}"));
         line["final ".len()..].split(' ').take(6).collect::<Vec<_>>().join(" ")
+    }
+}
+
+/// A controller a failed test leaves is not left running.
+impl Drop for Vc {
+    fn drop(&mut self) {
+        if let Some(mut child) = self.child.take() {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
     }
 }
 
@@ -124,7 +135,7 @@ impl Rig {
         out.read_line(&mut pty).unwrap();
         let _ = std::fs::remove_file(&self.port);
         std::os::unix::fs::symlink(pty.trim(), &self.port).unwrap();
-        Vc { child, out, log }
+        Vc { child: Some(child), out, log }
     }
 
     /// `rhino-play FILE --port PORT --yes --quiet` and `args`, with the
