@@ -208,3 +208,42 @@ fn not_a_journal_is_refused() {
     refused(&path, &file, None, "is not a rhino-play journal");
     refused(Path::new("/dev/zero"), &file, None, "is not a rhino-play journal");
 }
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn record_soup() -> impl Strategy<Value = String> {
+        let kind = prop::sample::select(vec!["intent", "sent", "unsent", "uncertain", "done", "end", "base", "file"]);
+        let motor = prop::sample::select(vec!["A", "B", "C", "D", "E", "F", "G", "Z", ""]);
+        (kind, any::<u64>(), 0u64..70, motor, any::<i16>(), any::<bool>()).prop_map(|(k, big, small, m, step, sane)| {
+            let sample = if sane { small } else { big };
+            format!("{k} {sample} {m}{step:+}")
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+        /// Any bytes at all: refused or read, never a panic.
+        #[test]
+        fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+            let path = scratch("fuzz-bytes");
+            std::fs::write(&path, &bytes).unwrap();
+            let _ = journal::load(&path);
+        }
+
+        /// Well-sealed lines in any order and with any numbers, after a
+        /// valid header: checked against the file, never a panic.
+        #[test]
+        fn arbitrary_records_never_panic(lines in prop::collection::vec(record_soup(), 0..40), cycles in prop::option::of(1u64..4)) {
+            let file = common::compile_example(if cycles.is_some() { "cell" } else { "pins" });
+            let path = scratch("fuzz-records");
+            Journal::create(&path, &header(&file, cycles)).unwrap();
+            for l in &lines {
+                append(&path, &sealed(l));
+            }
+            let _ = standing(&path, &file, cycles);
+        }
+    }
+}
