@@ -408,11 +408,16 @@ impl Ready {
         };
         let c = &p.file.header.profile.controller;
         let lower_bound_seconds = (self.from..done).map(|g| drive::sample_seconds(&plan.steps(g), c, p.baud)).sum();
-        let (arm, lines) = report::after(&plan, &outcome, &p.journal, &p.command_line());
-        p.store
-            .save(&ArmState { counts: arm, journal: (!matches!(outcome, Ok(Outcome::Completed))).then_some(key) })?;
-        if matches!(outcome, Ok(Outcome::Completed)) {
-            let _ = std::fs::remove_file(&p.journal);
+        let (arm, mut lines) = report::after(&plan, &outcome, &p.journal, &p.command_line());
+        let completed = matches!(outcome, Ok(Outcome::Completed));
+        // The report stands even if the state cannot be written: the
+        // operator reads where the arm is, and the journal still says.
+        match p.store.save(&ArmState { counts: arm, journal: (!completed).then_some(key) }) {
+            Ok(()) if completed => {
+                let _ = std::fs::remove_file(&p.journal);
+            }
+            Ok(()) => {}
+            Err(e) => lines.push(format!("{e}: the next run will need --resume or --home")),
         }
         let to_start = plan.to_start().saturating_sub(self.from).min(done - self.from);
         Ok(Report { outcome, played: done - self.from, to_start, lower_bound_seconds, lines })
