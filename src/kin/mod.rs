@@ -11,6 +11,9 @@ use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::robot::{JOINTS, Profile};
 
+/// How far (radians) a link may be past its range: rounding, not motion.
+const LINK_EPS: f64 = 1e-9;
+
 /// Link angles in joint order (waist, shoulder, elbow, wrist pitch, wrist
 /// roll), radians.
 pub type Links = [f64; JOINTS];
@@ -36,6 +39,10 @@ pub struct Arm {
     /// Motors whose count range the link ranges already keep them in
     /// (true of every XR-2 motor): their check is skipped on the hot path.
     implied: [bool; JOINTS],
+    all_implied: bool,
+    /// The link ranges widened by [`LINK_EPS`], as the limit checks compare.
+    lo: Links,
+    hi: Links,
 }
 
 /// The points of the arm that matter for collisions with the table.
@@ -67,7 +74,10 @@ impl Arm {
                 && p.motors[m].max_counts.is_none_or(|c| hi.round() <= c as f64)
         });
         Arm {
+            all_implied: implied.iter().all(|&m| m),
             implied,
+            lo: std::array::from_fn(|i| min[i] - LINK_EPS),
+            hi: std::array::from_fn(|i| max[i] + LINK_EPS),
             d: std::array::from_fn(|i| p.joints[i].d_mm),
             a: std::array::from_fn(|i| p.joints[i].a_mm),
             sin_alpha: std::array::from_fn(|i| p.joints[i].alpha_deg.to_radians().sin()),
@@ -145,17 +155,18 @@ impl Arm {
 
     /// The first link outside its range, as (joint index, angle).
     pub fn link_violation(&self, q: &Links) -> Option<(usize, f64)> {
-        const EPS: f64 = 1e-9;
-        (0..JOINTS).find(|&i| q[i] < self.min[i] - EPS || q[i] > self.max[i] + EPS).map(|i| (i, q[i]))
+        (0..JOINTS).find(|&i| q[i] < self.lo[i] || q[i] > self.hi[i]).map(|i| (i, q[i]))
     }
 
     /// Within every link range and motor count range: what
     /// [`Self::link_violation`] and [`Self::motor_violation`] say together,
     /// without rounding counts that are clearly inside.
     pub fn within_limits(&self, q: &Links) -> bool {
-        const EPS: f64 = 1e-9;
-        if (0..JOINTS).any(|i| q[i] < self.min[i] - EPS || q[i] > self.max[i] + EPS) {
+        if (0..JOINTS).any(|i| q[i] < self.lo[i] || q[i] > self.hi[i]) {
             return false;
+        }
+        if self.all_implied {
+            return true;
         }
         (0..JOINTS).all(|i| {
             if self.implied[i] {
