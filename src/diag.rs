@@ -132,8 +132,10 @@ pub mod codes {
         DUPLICATE_FRAME = "E0310": "two frames have the same name (names ignore case)";
         BAD_FRAME_NAME = "E0311": "a frame name is not a valid program name";
         INCOMPLETE_FORM = "E0312": "a frame form is missing one of its keys";
+        WORLD_BOUND = "E0313": "a world number is not finite, or a frame's position is beyond the workspace bound";
         UNKNOWN_FRAME = "E0401": "a MOVE names a frame the world file does not define";
         MID_AMBIGUOUS = "E0402": "the halfway orientation of MID is not unique";
+        POSE_BOUND = "E0403": "a MOVE's pose is not finite or lies beyond the workspace bound";
         PROFILE_SCHEMA = "E0501": "the robot profile is not valid TOML or has a wrong field";
         PROFILE_JOINTS = "E0502": "the robot profile does not have five joints";
         PROFILE_MOTOR = "E0503": "a motor letter is unknown, repeated or has no motor entry";

@@ -4,8 +4,10 @@
 //! profile's offset, so that 0 is the reference position.
 
 mod ik;
+mod verify;
 
-pub use ik::{IkError, ORIENTATION_TOL_DEG, Solution, Solutions, distance2};
+pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Solution, Solutions, distance2};
+pub use verify::{Miss, POSITION_TOL_MM};
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, UnitQuaternion, Vector3};
 
@@ -43,6 +45,9 @@ pub struct Arm {
     /// The link ranges widened by [`LINK_EPS`], as the limit checks compare.
     lo: Links,
     hi: Links,
+    /// The orientation tolerance in the forms the solver and its check
+    /// compare with, computed once (`sin` is not a `const fn`).
+    tol: verify::Tolerances,
 }
 
 /// The points of the arm that matter for collisions with the table.
@@ -91,6 +96,7 @@ impl Arm {
             counts_per_link,
             min_counts: std::array::from_fn(|i| p.motors[i].min_counts),
             max_counts: std::array::from_fn(|i| p.motors[i].max_counts),
+            tol: verify::Tolerances::new(),
         }
     }
 
@@ -225,11 +231,16 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 
 /// Wraps an angle into (-π, π]. Angles here are sums of a few angles
 /// within ±π, so subtracting turns beats a division (`rem_euclid`) on the
-/// inverse kinematics' hot path.
+/// inverse kinematics' hot path; a larger angle (where subtracting a turn
+/// can change nothing: 1e300 − 2π is 1e300) is divided first.
 pub fn wrap(mut x: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    if !x.is_finite() {
-        return x;
+    let within_turns = x.abs() <= 4.0 * TAU;
+    if !within_turns {
+        if !x.is_finite() {
+            return x;
+        }
+        x = turns_off(x);
     }
     while x > PI {
         x -= TAU;
@@ -238,4 +249,13 @@ pub fn wrap(mut x: f64) -> f64 {
         x += TAU;
     }
     x
+}
+
+/// Finite `x` less whole turns, into [0, 2π). Out of line: LLVM would
+/// otherwise compute the remainder (a libm call) on every call of
+/// [`wrap`], whether needed or not.
+#[cold]
+#[inline(never)]
+fn turns_off(x: f64) -> f64 {
+    x.rem_euclid(std::f64::consts::TAU)
 }

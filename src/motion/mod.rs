@@ -267,6 +267,13 @@ impl Planner<'_> {
                     )
                     .with_label(op.span, "the wrist cannot get there")
                     .with_note(format!("the pose's position is {}", fmt_p(target))),
+                    // The resolver refuses such poses; this is for poses
+                    // given to the planner some other way.
+                    IkError::InvalidPose => Diagnostic::error(
+                        codes::POSE_BOUND,
+                        "this pose is not a rigid transform of finite numbers: the inverse kinematics cannot solve it",
+                    )
+                    .with_label(op.span, "no link angles reach this pose"),
                     IkError::Orientation { deviation_deg, nearest } => {
                         let a = nearest.rotation * nalgebra::Vector3::z();
                         let (r, p, y) = nearest.rotation.euler_angles();
