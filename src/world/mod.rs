@@ -2,6 +2,7 @@
 //! in TOML. Entry: [`load`]. Every problem is a diagnostic pointing into
 //! the file; all of them are collected in one pass.
 
+mod define;
 mod value;
 
 use std::collections::HashMap;
@@ -110,7 +111,7 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
             other => diags.push(unknown_key(file, k, other, TOP_KEYS, "at the top level of the world file")),
         }
     }
-    let frames = resolve_defines(pending, &mut diags);
+    let frames = define::resolve(pending, &mut diags);
     if diags.has_errors() {
         return (None, diags);
     }
@@ -274,7 +275,7 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
             ]),
             Err(d) => Err(vec![d]),
         },
-        _ => define(file, string_value(v("define")), v("define")).map_err(|d| vec![d]),
+        _ => define::parse(file, string_value(v("define")), v("define")).map_err(|d| vec![d]),
     };
     result.map_err(|ds| diags.extend(ds)).ok()
 }
@@ -292,35 +293,6 @@ fn string_value<'a>(v: &'a Spanned<DeValue<'_>>) -> Option<&'a str> {
         DeValue::String(s) => Some(s),
         _ => None,
     }
-}
-
-fn define(file: FileId, text: Option<&str>, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
-    let whole = span(file, v.span());
-    let text = text.ok_or_else(|| {
-        Diagnostic::error(
-            codes::BAD_VALUE,
-            format!("`define` must be a string of frame names, found {}", value::kind(v.get_ref())),
-        )
-        .with_label(whole, "expected a string such as \"pin1 grasp\"")
-    })?;
-    // Names get their own spans when the string is written plainly in
-    // quotes, so an unknown name is underlined by itself.
-    let inner_start = whole.start as usize + 1;
-    let plain = whole.end as usize - whole.start as usize == text.len() + 2;
-    let mut names = Vec::new();
-    let mut offset = 0;
-    for word in text.split_whitespace() {
-        let at = text[offset..].find(word).map_or(0, |i| i + offset);
-        offset = at + word.len();
-        let s = if plain { Span::new(file, inner_start + at..inner_start + at + word.len()) } else { whole };
-        names.push((word.to_string(), s));
-    }
-    if names.is_empty() {
-        return Err(Diagnostic::error(codes::BAD_VALUE, "`define` names no frame")
-            .with_label(whole, "empty")
-            .with_help("write the frames to compose, left to right: define = \"table pin1\""));
-    }
-    Ok(Form::Define(names, whole))
 }
 
 /// Checks n, o, a and returns the nearest rotation.
@@ -369,103 +341,6 @@ fn noa(name: &str, name_span: Span, v: &[[f64; 3]], spans: &[Span]) -> Result<Un
     }
     let m = Matrix3::from_columns(&[n, o, a]);
     Ok(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_eps(&m, 1e-12, 100, Rotation3::identity())))
-}
-
-/// Resolves `define`s in any order, without recursion: repeated passes
-/// until nothing changes; whatever is left waits on a cycle.
-fn resolve_defines(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Frame> {
-    let index: HashMap<String, usize> = pending.iter().enumerate().map(|(i, p)| (p.key.clone(), i)).collect();
-    let mut done: Vec<Option<Isometry3<f64>>> = vec![None; pending.len()];
-    let mut broken = vec![false; pending.len()];
-    for (i, p) in pending.iter().enumerate() {
-        match &p.form {
-            Some(Form::Direct(t)) => done[i] = Some(*t),
-            None => broken[i] = true,
-            Some(Form::Define(names, _)) => {
-                for (n, s) in names {
-                    if !index.contains_key(&n.to_ascii_lowercase()) {
-                        let help = did_you_mean(n, pending.iter().map(|p| p.name.as_str()));
-                        diags.push(
-                            Diagnostic::error(
-                                codes::DEFINE_UNKNOWN,
-                                format!("frame `{}` is defined from `{n}`, which is not a frame", p.name),
-                            )
-                            .with_label(*s, "no frame of this name")
-                            .with_label(p.span, "in this define")
-                            .with_help_opt(help),
-                        );
-                        broken[i] = true;
-                    }
-                }
-            }
-        }
-    }
-    let deps = |i: usize| -> Vec<usize> {
-        match &pending[i].form {
-            Some(Form::Define(names, _)) => {
-                names.iter().filter_map(|(n, _)| index.get(&n.to_ascii_lowercase()).copied()).collect()
-            }
-            _ => Vec::new(),
-        }
-    };
-    loop {
-        let mut progress = false;
-        for i in 0..pending.len() {
-            if done[i].is_some() || broken[i] {
-                continue;
-            }
-            let ds = deps(i);
-            if ds.iter().any(|&d| broken[d]) {
-                broken[i] = true;
-                progress = true;
-            } else if ds.iter().all(|&d| done[d].is_some()) {
-                done[i] = Some(ds.iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("resolved")));
-                progress = true;
-            }
-        }
-        if !progress {
-            break;
-        }
-    }
-    // What is left lies on or behind a cycle: walk to it and report it once.
-    let mut reported = vec![false; pending.len()];
-    for start in 0..pending.len() {
-        if done[start].is_some() || broken[start] || reported[start] {
-            continue;
-        }
-        let mut path = vec![start];
-        let cycle = loop {
-            let cur = *path.last().expect("non-empty");
-            let next = deps(cur).into_iter().find(|&d| done[d].is_none()).expect("an unresolved define waits on one");
-            if let Some(pos) = path.iter().position(|&p| p == next) {
-                break path[pos..].to_vec();
-            }
-            path.push(next);
-        };
-        for &c in &path {
-            reported[c] = true;
-        }
-        if cycle.iter().any(|&c| broken[c]) {
-            continue;
-        }
-        for &c in &cycle {
-            broken[c] = true;
-        }
-        let names: Vec<&str> = cycle.iter().chain(cycle.first()).map(|&c| pending[c].name.as_str()).collect();
-        let mut d =
-            Diagnostic::error(codes::DEFINE_CYCLE, format!("frames are defined in a cycle: {}", names.join(" -> ")));
-        for &c in &cycle {
-            if let Some(Form::Define(_, s)) = &pending[c].form {
-                d = d.with_label(*s, format!("`{}` is defined from this", pending[c].name));
-            }
-        }
-        diags.push(d.with_help("define one of these frames directly (position + rpy, n o a p, or translate)"));
-    }
-    pending
-        .into_iter()
-        .zip(done)
-        .filter_map(|(p, t)| t.map(|transform| Frame { name: p.name, key: p.key, span: p.span, transform }))
-        .collect()
 }
 
 /// `--emit world`: every frame as position and rotation rows.

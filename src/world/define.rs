@@ -1,0 +1,140 @@
+//! `define = "a b"`: a frame composed of others. Parsed with the other
+//! forms; resolved once every frame is read, in any file order.
+
+use std::collections::HashMap;
+
+use nalgebra::Isometry3;
+use toml::Spanned;
+use toml::de::DeValue;
+
+use super::value::{self, span};
+use super::{Form, Frame, Pending};
+use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::span::{FileId, Span};
+use crate::suggest::did_you_mean;
+
+pub(super) fn parse(file: FileId, text: Option<&str>, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
+    let whole = span(file, v.span());
+    let text = text.ok_or_else(|| {
+        Diagnostic::error(
+            codes::BAD_VALUE,
+            format!("`define` must be a string of frame names, found {}", value::kind(v.get_ref())),
+        )
+        .with_label(whole, "expected a string such as \"pin1 grasp\"")
+    })?;
+    // Names get their own spans when the string is written plainly in
+    // quotes, so an unknown name is underlined by itself.
+    let inner_start = whole.start as usize + 1;
+    let plain = whole.end as usize - whole.start as usize == text.len() + 2;
+    let mut names = Vec::new();
+    let mut offset = 0;
+    for word in text.split_whitespace() {
+        let at = text[offset..].find(word).map_or(0, |i| i + offset);
+        offset = at + word.len();
+        let s = if plain { Span::new(file, inner_start + at..inner_start + at + word.len()) } else { whole };
+        names.push((word.to_string(), s));
+    }
+    if names.is_empty() {
+        return Err(Diagnostic::error(codes::BAD_VALUE, "`define` names no frame")
+            .with_label(whole, "empty")
+            .with_help("write the frames to compose, left to right: define = \"table pin1\""));
+    }
+    Ok(Form::Define(names, whole))
+}
+
+/// Resolves `define`s in any order, without recursion: repeated passes
+/// until nothing changes; whatever is left waits on a cycle.
+pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Frame> {
+    let index: HashMap<String, usize> = pending.iter().enumerate().map(|(i, p)| (p.key.clone(), i)).collect();
+    let mut done: Vec<Option<Isometry3<f64>>> = vec![None; pending.len()];
+    let mut broken = vec![false; pending.len()];
+    for (i, p) in pending.iter().enumerate() {
+        match &p.form {
+            Some(Form::Direct(t)) => done[i] = Some(*t),
+            None => broken[i] = true,
+            Some(Form::Define(names, _)) => {
+                for (n, s) in names {
+                    if !index.contains_key(&n.to_ascii_lowercase()) {
+                        let help = did_you_mean(n, pending.iter().map(|p| p.name.as_str()));
+                        diags.push(
+                            Diagnostic::error(
+                                codes::DEFINE_UNKNOWN,
+                                format!("frame `{}` is defined from `{n}`, which is not a frame", p.name),
+                            )
+                            .with_label(*s, "no frame of this name")
+                            .with_label(p.span, "in this define")
+                            .with_help_opt(help),
+                        );
+                        broken[i] = true;
+                    }
+                }
+            }
+        }
+    }
+    let deps = |i: usize| -> Vec<usize> {
+        match &pending[i].form {
+            Some(Form::Define(names, _)) => {
+                names.iter().filter_map(|(n, _)| index.get(&n.to_ascii_lowercase()).copied()).collect()
+            }
+            _ => Vec::new(),
+        }
+    };
+    loop {
+        let mut progress = false;
+        for i in 0..pending.len() {
+            if done[i].is_some() || broken[i] {
+                continue;
+            }
+            let ds = deps(i);
+            if ds.iter().any(|&d| broken[d]) {
+                broken[i] = true;
+                progress = true;
+            } else if ds.iter().all(|&d| done[d].is_some()) {
+                done[i] = Some(ds.iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("resolved")));
+                progress = true;
+            }
+        }
+        if !progress {
+            break;
+        }
+    }
+    // What is left lies on or behind a cycle: walk to it and report it once.
+    let mut reported = vec![false; pending.len()];
+    for start in 0..pending.len() {
+        if done[start].is_some() || broken[start] || reported[start] {
+            continue;
+        }
+        let mut path = vec![start];
+        let cycle = loop {
+            let cur = *path.last().expect("non-empty");
+            let next = deps(cur).into_iter().find(|&d| done[d].is_none()).expect("an unresolved define waits on one");
+            if let Some(pos) = path.iter().position(|&p| p == next) {
+                break path[pos..].to_vec();
+            }
+            path.push(next);
+        };
+        for &c in &path {
+            reported[c] = true;
+        }
+        if cycle.iter().any(|&c| broken[c]) {
+            continue;
+        }
+        for &c in &cycle {
+            broken[c] = true;
+        }
+        let names: Vec<&str> = cycle.iter().chain(cycle.first()).map(|&c| pending[c].name.as_str()).collect();
+        let mut d =
+            Diagnostic::error(codes::DEFINE_CYCLE, format!("frames are defined in a cycle: {}", names.join(" -> ")));
+        for &c in &cycle {
+            if let Some(Form::Define(_, s)) = &pending[c].form {
+                d = d.with_label(*s, format!("`{}` is defined from this", pending[c].name));
+            }
+        }
+        diags.push(d.with_help("define one of these frames directly (position + rpy, n o a p, or translate)"));
+    }
+    pending
+        .into_iter()
+        .zip(done)
+        .filter_map(|(p, t)| t.map(|transform| Frame { name: p.name, key: p.key, span: p.span, transform }))
+        .collect()
+}
