@@ -58,3 +58,34 @@ fn mid_is_the_position_midpoint_and_the_half_rotation() {
     let flipped = Isometry3::new(Vector3::zeros(), Vector3::x() * std::f64::consts::PI);
     assert!(midpoint(&a, &flipped).is_none());
 }
+
+fn codes_of(text: &str) -> Vec<&'static str> {
+    let mut map = SourceMap::new();
+    let (file, _) = map.add("w.toml", text.as_bytes().to_vec());
+    let (w, diags) = load(&map, file);
+    assert_eq!(w.is_none(), diags.has_errors());
+    diags.0.iter().map(|d| d.code).collect()
+}
+
+#[test]
+fn every_non_finite_or_far_number_is_refused_where_it_is_written() {
+    for x in ["inf", "+inf", "-inf", "nan", "+nan", "-nan", "1e400", "100000.001", "-1e200", "99999999999999999999"] {
+        let codes = codes_of(&format!("[frames.t]\nposition = [0, {x}, 0]\nrpy = [0, 0, 0]\n"));
+        assert_eq!(codes, ["E0313"], "position {x}");
+        let codes = codes_of(&format!("[frames.t]\ntranslate = [{x}, {x}, 1]\n"));
+        assert_eq!(codes, ["E0313", "E0313"], "translate {x}");
+    }
+    for x in ["inf", "-nan", "1e400"] {
+        assert_eq!(codes_of(&format!("[frames.t]\nposition = [0, 0, 0]\nrpy = [0, {x}, 0]\n")), ["E0313"], "rpy {x}");
+        let noa = format!("[frames.t]\nn = [1, 0, 0]\no = [0, 1, {x}]\na = [0, 0, 1]\np = [0, 0, 0]\n");
+        assert_eq!(codes_of(&noa), ["E0313"], "o {x}");
+    }
+    // Up to the bound, and huge angles (they are still angles), are fine.
+    assert!(codes_of("[frames.t]\nposition = [100000, -100000, 1e-300]\nrpy = [1e300, 0, 0]\n").is_empty());
+}
+
+#[test]
+fn a_define_beyond_the_bound_is_refused_and_those_built_on_it_are_not_reported_again() {
+    let text = "[frames.a]\ntranslate = [70000, 0, 0]\n[frames.b]\ndefine = \"a a\"\n[frames.c]\ndefine = \"b b\"\n";
+    assert_eq!(codes_of(text), ["E0313"]);
+}

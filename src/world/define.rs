@@ -8,7 +8,7 @@ use toml::Spanned;
 use toml::de::DeValue;
 
 use super::value::{self, span};
-use super::{Form, Frame, Pending};
+use super::{Form, Frame, Pending, bound};
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
@@ -90,7 +90,17 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
                 broken[i] = true;
                 progress = true;
             } else if ds.iter().all(|&d| done[d].is_some()) {
-                done[i] = Some(ds.iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("resolved")));
+                let t = ds.iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("resolved"));
+                // Checked here, so that no chain of defines can double its
+                // way to an overflow.
+                if bound::within(&t) {
+                    done[i] = Some(t);
+                } else {
+                    if let Some(Form::Define(names, whole)) = &pending[i].form {
+                        diags.push(bound::define_beyond(&pending[i].name, names, *whole, &t));
+                    }
+                    broken[i] = true;
+                }
                 progress = true;
             }
         }

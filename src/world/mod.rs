@@ -2,6 +2,7 @@
 //! in TOML. Entry: [`load`]. Every problem is a diagnostic pointing into
 //! the file; all of them are collected in one pass.
 
+pub(crate) mod bound;
 mod define;
 mod value;
 
@@ -17,6 +18,8 @@ use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
 use crate::syntax::token::is_keyword;
 use value::span;
+
+pub use bound::WORKSPACE_MM;
 
 /// How far n, o, a may be from orthonormal: a hand-typed 0.7071 is fine,
 /// a wrong sign or a swapped component is not.
@@ -248,24 +251,23 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
     }
     let v = |k: &str| get(k).expect("checked present").1;
     let vec3 = |k: &str, what: &str| value::vec3(file, v(k), k, what).map_err(|d| vec![d]);
+    let position = |k: &str| vec3(k, "[x, y, z] in mm").and_then(|n| bound::position(name, k, &n));
+    let direction = |k: &str| vec3(k, "[x, y, z]").and_then(|n| bound::direction(name, k, &n));
+    let rpy = || vec3("rpy", "[roll, pitch, yaw] in degrees").and_then(|n| bound::angles(name, &n));
     let result: Result<Form, Vec<Diagnostic>> = match form_name {
-        "position + rpy" => both(vec3("position", "[x, y, z] in mm"), vec3("rpy", "[roll, pitch, yaw] in degrees"))
-            .map(|(p, r)| {
-                let rot = Rotation3::from_euler_angles(r[0].to_radians(), r[1].to_radians(), r[2].to_radians());
-                Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot.into()))
-            }),
+        "position + rpy" => both(position("position"), rpy()).map(|(p, r)| {
+            let rot = Rotation3::from_euler_angles(r[0].to_radians(), r[1].to_radians(), r[2].to_radians());
+            Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot.into()))
+        }),
         "n, o, a, p" => {
-            let (n, o, a, p) =
-                (vec3("n", "[x, y, z]"), vec3("o", "[x, y, z]"), vec3("a", "[x, y, z]"), vec3("p", "[x, y, z] in mm"));
+            let (n, o, a, p) = (direction("n"), direction("o"), direction("a"), position("p"));
             both(both(n, o), both(a, p)).and_then(|((n, o), (a, p))| {
                 let spans: Vec<Span> = ["n", "o", "a"].iter().map(|k| span(file, v(k).span())).collect();
                 let rot = noa(name, name_span, &[n, o, a], &spans).map_err(|d| vec![d])?;
                 Ok(Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot)))
             })
         }
-        "translate" => {
-            vec3("translate", "[x, y, z] in mm").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2])))
-        }
+        "translate" => position("translate").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2]))),
         "identity" => match value::boolean(file, v("identity"), "identity") {
             Ok(true) => Ok(Form::Direct(Isometry3::identity())),
             Ok(false) => Err(vec![

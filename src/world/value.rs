@@ -28,8 +28,19 @@ fn bad(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, wanted: &str) -> Diagn
         .with_label(span(file, v.span()), format!("expected {wanted}"))
 }
 
-pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<f64, Diagnostic> {
-    let parsed = match v.get_ref() {
+/// A number as written: its value, which may be infinite or NaN (TOML has
+/// `inf` and `nan`, and `1e400` overflows), its literal and where it is.
+#[derive(Clone, Debug)]
+pub struct Num {
+    pub value: f64,
+    pub text: String,
+    pub span: Span,
+}
+
+/// Any number; only a value of another type is refused here. Whether it
+/// is finite and in range is for the caller, which knows what it means.
+pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<Num, Diagnostic> {
+    let (parsed, text) = match v.get_ref() {
         DeValue::Integer(i) => {
             let digits = i.as_str().replace('_', "");
             let (neg, digits) = match digits.strip_prefix('-') {
@@ -37,15 +48,19 @@ pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<f64, 
                 None => (false, digits.trim_start_matches('+').to_string()),
             };
             let digits = digits.trim_start_matches("0x").trim_start_matches("0o").trim_start_matches("0b");
-            i64::from_str_radix(digits, i.radix()).ok().map(|n| if neg { -(n as f64) } else { n as f64 })
+            let n = i64::from_str_radix(digits, i.radix()).ok().map(|n| n as f64);
+            // Decimal digits past i64 are still a number, a large one.
+            let n = n.or_else(|| if i.radix() == 10 { digits.parse::<f64>().ok() } else { None });
+            (n.map(|n| if neg { -n } else { n }), i.as_str())
         }
-        DeValue::Float(f) => f.as_str().replace('_', "").parse::<f64>().ok(),
-        _ => None,
+        DeValue::Float(f) => (f.as_str().replace('_', "").parse::<f64>().ok(), f.as_str()),
+        _ => (None, ""),
     };
-    parsed.filter(|x| x.is_finite()).ok_or_else(|| bad(file, v, key, "a finite number"))
+    let value = parsed.ok_or_else(|| bad(file, v, key, "a finite number"))?;
+    Ok(Num { value, text: text.to_string(), span: span(file, v.span()) })
 }
 
-pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Result<[f64; 3], Diagnostic> {
+pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Result<[Num; 3], Diagnostic> {
     let wanted = format!("3 numbers {what}");
     let DeValue::Array(items) = v.get_ref() else {
         return Err(bad(file, v, key, &wanted));
@@ -57,11 +72,8 @@ pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Re
         )
         .with_label(span(file, v.span()), format!("expected {wanted}")));
     }
-    let mut out = [0.0; 3];
-    for (o, item) in out.iter_mut().zip(items.iter()) {
-        *o = number(file, item, key)?;
-    }
-    Ok(out)
+    let [x, y, z] = [0, 1, 2].map(|i| number(file, &items[i], key));
+    Ok([x?, y?, z?])
 }
 
 pub fn string<'a>(file: FileId, v: &'a Spanned<DeValue<'_>>, key: &str) -> Result<&'a str, Diagnostic> {
