@@ -1,7 +1,10 @@
 //! Poses to transforms: each MOVE's frame names looked up in the world and
 //! composed (Paul's transform equations, left to right), or interpolated
 //! halfway for MID. Entry: [`resolve`]. Done once per MOVE statement, not
-//! per executed op: every iteration of a loop moves to the same pose.
+//! per executed op: every iteration of a loop moves to the same pose. A
+//! pose whose position lies beyond the world's workspace bound (each frame
+//! is within it; their composition need not be) is refused here, so the
+//! kinematics only ever see positions within it.
 
 use nalgebra::Isometry3;
 
@@ -9,7 +12,7 @@ use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::lower::ir::Ir;
 use crate::suggest::closest;
 use crate::syntax::ast::{Name, PoseExpr};
-use crate::world::World;
+use crate::world::{World, bound};
 
 /// One transform per [`crate::lower::ir::PoseId`], in order.
 pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Isometry3<f64>>>, Diagnostics) {
@@ -46,6 +49,9 @@ pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Isometry3<f64>>>, Diagnost
                 _ => None,
             },
         };
+        if let Some(t) = t.filter(|t| !bound::within(t)) {
+            diags.push(beyond(&pose.expr, &t, world));
+        }
         out.push(t.unwrap_or_else(Isometry3::identity));
     }
     if diags.has_errors() { (None, diags) } else { (Some(out), diags) }
@@ -61,6 +67,36 @@ pub fn midpoint(a: &Isometry3<f64>, b: &Isometry3<f64>) -> Option<Isometry3<f64>
     }
     let r = a.rotation.try_slerp(&b.rotation, 0.5, 1e-9)?;
     Some(Isometry3::from_parts(p.into(), r))
+}
+
+/// A MOVE whose frames, each within the workspace bound, compose to a
+/// pose beyond it.
+fn beyond(expr: &PoseExpr, t: &Isometry3<f64>, world: &World) -> Diagnostic {
+    let names: Vec<&Name> = match expr {
+        PoseExpr::Compose(names) => names.iter().collect(),
+        PoseExpr::Mid(a, b) => vec![a, b],
+    };
+    let text = match expr {
+        PoseExpr::Compose(_) => names.iter().map(|n| n.text.as_str()).collect::<Vec<_>>().join(" "),
+        PoseExpr::Mid(a, b) => format!("{} MID {}", a.text, b.text),
+    };
+    let whole = names[0].span.to(names[names.len() - 1].span);
+    let mut d = Diagnostic::error(
+        codes::POSE_BOUND,
+        format!("the pose `{text}` lies beyond the workspace bound of {}", bound::bound_text()),
+    )
+    .with_label(whole, format!("composes to {}", bound::position_text(t)));
+    let mut seen: Vec<&str> = Vec::new();
+    for n in names {
+        if seen.contains(&n.key.as_str()) {
+            continue;
+        }
+        seen.push(&n.key);
+        if let Some(f) = world.get(&n.key) {
+            d = d.with_label(f.span, format!("`{}` is defined here", f.name));
+        }
+    }
+    d.with_help("each frame is within the bound, but their composition is not: check their translations")
 }
 
 fn unknown(n: &Name, world: &World) -> Diagnostic {

@@ -4,13 +4,14 @@
 
 pub mod dump;
 pub mod interp;
+mod unsolved;
 
 use std::collections::HashMap;
 
 use nalgebra::Isometry3;
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
-use crate::kin::{Arm, IkError, Links, Solution};
+use crate::kin::{Arm, Links, Solution};
 use crate::lower::ir::{End, Ir, Op, OpKind, StmtId};
 use crate::robot::{JOINTS, Profile};
 use crate::source::SourceMap;
@@ -260,32 +261,7 @@ impl Planner<'_> {
         let sols = match self.arm.ik(target, &state.links) {
             Ok(s) => s,
             Err(e) => {
-                let d = match e {
-                    IkError::OutOfReach { by_mm } => Diagnostic::error(
-                        codes::OUT_OF_REACH,
-                        format!("this pose is {by_mm:.1} mm out of the arm's reach"),
-                    )
-                    .with_label(op.span, "the wrist cannot get there")
-                    .with_note(format!("the pose's position is {}", fmt_p(target))),
-                    // The resolver refuses such poses; this is for poses
-                    // given to the planner some other way.
-                    IkError::InvalidPose => Diagnostic::error(
-                        codes::POSE_BOUND,
-                        "this pose is not a rigid transform of finite numbers: the inverse kinematics cannot solve it",
-                    )
-                    .with_label(op.span, "no link angles reach this pose"),
-                    IkError::Orientation { deviation_deg, nearest } => {
-                        let a = nearest.rotation * nalgebra::Vector3::z();
-                        let (r, p, y) = nearest.rotation.euler_angles();
-                        Diagnostic::error(codes::ORIENTATION, format!("the five-axis arm cannot take this orientation: the approach vector is {deviation_deg:.2}° out of the arm's vertical plane"))
-                            .with_label(op.span, format!("{deviation_deg:.2}° off; the limit is {}°", crate::kin::ORIENTATION_TOL_DEG))
-                            .with_note(format!(
-                                "the nearest reachable orientation has approach vector [{:.4}, {:.4}, {:.4}], rpy [{:.2}, {:.2}, {:.2}]",
-                                a.x, a.y, a.z, r.to_degrees(), p.to_degrees(), y.to_degrees()
-                            ))
-                            .with_help("the gripper can only tilt within the vertical plane through the base axis and the wrist")
-                    }
-                };
+                let d = unsolved::diagnostic(e, op.span, target);
                 let d = self.frame_labels(op, d);
                 self.report(op, d);
                 return state;
@@ -414,11 +390,6 @@ impl Planner<'_> {
         self.seen.insert(key, (self.diags.len(), 1));
         self.diags.push(d);
     }
-}
-
-fn fmt_p(t: &Isometry3<f64>) -> String {
-    let p = t.translation.vector;
-    format!("[{:.1}, {:.1}, {:.1}] mm", p.x, p.y, p.z)
 }
 
 pub fn fmt_links(q: &Links, profile: &Profile) -> String {
