@@ -4,12 +4,17 @@
 //! profile's offset, so that 0 is the reference position.
 
 mod ik;
+mod verify;
 
-pub use ik::{IkError, ORIENTATION_TOL_DEG, Solution, Solutions, distance2};
+pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Solution, Solutions, distance2};
+pub use verify::{Miss, POSITION_TOL_MM};
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::robot::{JOINTS, Profile};
+
+/// How far (radians) a link may be past its range: rounding, not motion.
+const LINK_EPS: f64 = 1e-9;
 
 /// Link angles in joint order (waist, shoulder, elbow, wrist pitch, wrist
 /// roll), radians.
@@ -36,6 +41,13 @@ pub struct Arm {
     /// Motors whose count range the link ranges already keep them in
     /// (true of every XR-2 motor): their check is skipped on the hot path.
     implied: [bool; JOINTS],
+    all_implied: bool,
+    /// The link ranges widened by [`LINK_EPS`], as the limit checks compare.
+    lo: Links,
+    hi: Links,
+    /// The orientation tolerance in the forms the solver and its check
+    /// compare with, computed once (`sin` is not a `const fn`).
+    tol: verify::Tolerances,
 }
 
 /// The points of the arm that matter for collisions with the table.
@@ -67,7 +79,10 @@ impl Arm {
                 && p.motors[m].max_counts.is_none_or(|c| hi.round() <= c as f64)
         });
         Arm {
+            all_implied: implied.iter().all(|&m| m),
             implied,
+            lo: std::array::from_fn(|i| min[i] - LINK_EPS),
+            hi: std::array::from_fn(|i| max[i] + LINK_EPS),
             d: std::array::from_fn(|i| p.joints[i].d_mm),
             a: std::array::from_fn(|i| p.joints[i].a_mm),
             sin_alpha: std::array::from_fn(|i| p.joints[i].alpha_deg.to_radians().sin()),
@@ -81,6 +96,7 @@ impl Arm {
             counts_per_link,
             min_counts: std::array::from_fn(|i| p.motors[i].min_counts),
             max_counts: std::array::from_fn(|i| p.motors[i].max_counts),
+            tol: verify::Tolerances::new(),
         }
     }
 
@@ -145,17 +161,18 @@ impl Arm {
 
     /// The first link outside its range, as (joint index, angle).
     pub fn link_violation(&self, q: &Links) -> Option<(usize, f64)> {
-        const EPS: f64 = 1e-9;
-        (0..JOINTS).find(|&i| q[i] < self.min[i] - EPS || q[i] > self.max[i] + EPS).map(|i| (i, q[i]))
+        (0..JOINTS).find(|&i| q[i] < self.lo[i] || q[i] > self.hi[i]).map(|i| (i, q[i]))
     }
 
     /// Within every link range and motor count range: what
     /// [`Self::link_violation`] and [`Self::motor_violation`] say together,
     /// without rounding counts that are clearly inside.
     pub fn within_limits(&self, q: &Links) -> bool {
-        const EPS: f64 = 1e-9;
-        if (0..JOINTS).any(|i| q[i] < self.min[i] - EPS || q[i] > self.max[i] + EPS) {
+        if (0..JOINTS).any(|i| q[i] < self.lo[i] || q[i] > self.hi[i]) {
             return false;
+        }
+        if self.all_implied {
+            return true;
         }
         (0..JOINTS).all(|i| {
             if self.implied[i] {
@@ -214,11 +231,16 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 
 /// Wraps an angle into (-π, π]. Angles here are sums of a few angles
 /// within ±π, so subtracting turns beats a division (`rem_euclid`) on the
-/// inverse kinematics' hot path.
+/// inverse kinematics' hot path; a larger angle (where subtracting a turn
+/// can change nothing: 1e300 − 2π is 1e300) is divided first.
 pub fn wrap(mut x: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    if !x.is_finite() {
-        return x;
+    let within_turns = x.abs() <= 4.0 * TAU;
+    if !within_turns {
+        if !x.is_finite() {
+            return x;
+        }
+        x = turns_off(x);
     }
     while x > PI {
         x -= TAU;
@@ -227,4 +249,13 @@ pub fn wrap(mut x: f64) -> f64 {
         x += TAU;
     }
     x
+}
+
+/// Finite `x` less whole turns, into [0, 2π). Out of line: LLVM would
+/// otherwise compute the remainder (a libm call) on every call of
+/// [`wrap`], whether needed or not.
+#[cold]
+#[inline(never)]
+fn turns_off(x: f64) -> f64 {
+    x.rem_euclid(std::f64::consts::TAU)
 }
