@@ -146,14 +146,7 @@ fn no_controller_on_the_port_is_a_clear_error() {
 
 #[test]
 fn dry_run_prints_the_command_stream_and_the_estimate() {
-    let dir = scratch("dry");
-    let file = dir.join("pins.rhd");
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
-        .current_dir(rig::ROOT)
-        .args(["compile", "examples/pins.rpl", "-o", file.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success());
+    let file = rig::compile(&scratch("dry"), "pins", None);
     let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg(&file).arg("--dry-run").output().unwrap();
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
@@ -201,14 +194,7 @@ fn on_a_terminal_playback_waits_for_a_typed_yes() {
 #[ignore]
 fn playback_time_against_the_lower_bound() {
     let _serial = serial();
-    let dir = scratch("timing");
-    let file = dir.join("pins.rhd");
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
-        .current_dir(rig::ROOT)
-        .args(["compile", "examples/pins.rpl", "-o", file.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success());
+    let file = rig::compile(&scratch("timing"), "pins", None);
     let mut rig = Rig::new("timing", "pins", 150.0);
     rig.file = file;
     // At the profile's own 9600 baud, enforced.

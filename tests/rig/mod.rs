@@ -87,6 +87,19 @@ pub struct Rig {
     vcs: usize,
 }
 
+/// `examples/EXAMPLE.rpl` compiled into `dir` (for `robot`, or the XR-2).
+pub fn compile(dir: &Path, example: &str, robot: Option<&Path>) -> PathBuf {
+    let file = dir.join(format!("{example}.rhd"));
+    let mut c = Command::new(env!("CARGO_BIN_EXE_rhino"));
+    c.current_dir(ROOT).args(["compile", &format!("examples/{example}.rpl"), "-o", file.to_str().unwrap()]);
+    if let Some(r) = robot {
+        c.args(["--robot", r.to_str().unwrap()]);
+    }
+    let o = c.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    file
+}
+
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rhino-play-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -103,14 +116,7 @@ impl Rig {
     pub fn with_profile(name: &str, example: &str, speed: f64, edit: &dyn Fn(String) -> String) -> Rig {
         let dir = scratch(name);
         let robot = profile(&dir, speed, edit);
-        let file = dir.join(format!("{example}.rhd"));
-        let program = format!("examples/{example}.rpl");
-        let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
-            .current_dir(ROOT)
-            .args(["compile", &program, "--robot", robot.to_str().unwrap(), "-o", file.to_str().unwrap()])
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let file = compile(&dir, example, Some(&robot));
         let port = dir.join("port").display().to_string();
         Rig { dir, file, port, speed, line_rate: 115_200, vcs: 0 }
     }
