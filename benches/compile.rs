@@ -4,7 +4,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rhino::check::{Options, WorldInput, check};
-use rhino::drive;
+use rhino_drive as drive;
 
 const PASSES: usize = 10_000;
 

@@ -6,7 +6,8 @@ use crate::diag::{Diagnostic, Severity, codes};
 use crate::lower::{self, ir};
 use crate::source::SourceMap;
 use crate::syntax::{ast, parse, token};
-use crate::{drive, kin, motion, resolve, robot, world};
+use crate::{emit, kin, motion, resolve, robot, world};
+use rhino_drive as drive;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Emit {
@@ -158,8 +159,8 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         return None;
     }
     if opts.drive {
-        let src = drive::build::Sources { program_name, program_sha256, world_sha256 };
-        out.drive = Some(drive::build::build(&src, &ir, &poses, &motion, &profile, &out.map));
+        let src = emit::Sources { program_name, program_sha256, world_sha256 };
+        out.drive = Some(emit::build(&src, &ir, &poses, &motion, &profile, &out.map));
     }
     let warnings = out.diags.iter().filter(|d| d.severity == Severity::Warning).count();
     let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });

@@ -3,12 +3,10 @@
 
 pub mod check;
 pub mod diag;
-pub mod drive;
+pub mod emit;
 pub mod kin;
 pub mod lower;
-pub mod mark3;
 pub mod motion;
-pub mod play;
 pub mod render;
 pub mod resolve;
 pub mod robot;

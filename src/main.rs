@@ -65,7 +65,7 @@ enum Command {
     Diff { a: PathBuf, b: PathBuf },
     /// Run a virtual Mark III controller on a pseudo-terminal (prints its path).
     #[command(name = "virtual-mark3")]
-    VirtualMark3(cli::mark3::Mark3Args),
+    VirtualMark3(cli::virtual_mark3::Mark3Args),
     /// Robot profiles.
     Robot {
         #[command(subcommand)]
@@ -90,7 +90,7 @@ fn main() -> ExitCode {
         Command::Dump { file, format } => cli::dump::run(&file, format),
         Command::Diff { a, b } => cli::dump::diff(&a, &b),
         Command::Robot { command: RobotCommand::Show { robot } } => cli::robot::show(robot),
-        Command::VirtualMark3(args) => cli::mark3::run(&args),
+        Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
     };
     result.unwrap_or_else(|code| code)
 }

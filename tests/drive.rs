@@ -1,7 +1,7 @@
 //! Drive files: the format's laws, and that nothing damaged is trusted.
 
 use proptest::prelude::*;
-use rhino::drive::{self, DriveFile, Limit, ReadError, Segment, SegmentKind};
+use rhino_drive::{self as drive, DriveFile, Limit, ReadError, Segment, SegmentKind};
 
 mod common;
 

@@ -6,7 +6,7 @@
 mod common;
 
 use common::compile_example;
-use rhino::drive;
+use rhino_drive as drive;
 
 #[test]
 fn every_example_matches_its_golden_dump() {
@@ -36,4 +36,17 @@ fn every_example_matches_its_golden_dump() {
         "golden files differ (RHINO_BLESS=1 cargo test rewrites them):\n{}",
         failures.join("\n")
     );
+}
+
+/// Every byte of a compiled file, not only what the dump shows: the
+/// SHA-256 of `examples/pins.rpl` compiled. It changes only with the
+/// format's version, the compiler's version or the motion; bless it then.
+#[test]
+fn the_pins_drive_file_is_the_same_to_the_byte() {
+    let bytes = drive::encode(&compile_example("pins"));
+    let sha = drive::hex(&drive::sha256(&bytes));
+    let path = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/golden/pins.rhd.sha256"));
+    if let Some(f) = common::compare(&path, &format!("{sha}\n")) {
+        panic!("the bytes of pins.rhd changed (RHINO_BLESS=1 cargo test rewrites the hash):\n{f}");
+    }
 }

@@ -8,7 +8,7 @@ use std::time::Duration;
 use rig::{Rig, moves, scratch, serial, text};
 
 fn refused_before_the_port(rig: &Rig, file: &std::path::Path, args: &[&str], says: &str) {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_rhino-play"));
+    let mut c = Command::new(rig::rhino_play());
     // The rig's port has no controller behind it: reaching it would say
     // "cannot open".
     c.arg(file).args(["--port", &rig.port, "--yes"]).args(args).env("XDG_STATE_HOME", rig.dir.join("state"));
@@ -28,12 +28,12 @@ fn damaged_or_unsafe_files_are_refused_before_the_port_is_opened() {
     refused_before_the_port(&rig, &bad, &[], "is refused: checksum mismatch");
 
     // A file with a valid checksum that leaves the limits.
-    let mut f = rhino::drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
+    let mut f = rhino_drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
     f.segments[0].steps = vec![[0, 0, 0, 0, 0, -50]; 20];
     f.segments[0].end_counts = [0, 0, 0, 0, 0, -1000];
     f.header.sample_count = f.segments.iter().map(|s| s.steps.len() as u64).sum();
     let unsafe_file = rig.dir.join("unsafe.rhd");
-    std::fs::write(&unsafe_file, rhino::drive::encode(&f)).unwrap();
+    std::fs::write(&unsafe_file, rhino_drive::encode(&f)).unwrap();
     refused_before_the_port(&rig, &unsafe_file, &[], "outside its limits");
 
     // Not a file at all.
@@ -45,7 +45,7 @@ fn a_file_for_another_controller_is_refused() {
     let rig = Rig::new("kind", "pins", 1000.0);
     // The controller kind is an enum in the file: give it a variant that
     // this reader does not know, as a file for a later controller would.
-    let f = rhino::drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
+    let f = rhino_drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
     let mut bytes = std::fs::read(&rig.file).unwrap();
     let controller = postcard::to_allocvec(&f.header.profile.controller).unwrap();
     let at = bytes.windows(controller.len()).position(|w| w == controller.as_slice()).unwrap();
@@ -81,11 +81,7 @@ fn motors_too_fast_for_the_confirmation_are_refused_saying_why() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", text(&o));
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
-        .arg(&file)
-        .args(["--port", "/dev/no-such-port", "--yes"])
-        .output()
-        .unwrap();
+    let o = Command::new(rig::rhino_play()).arg(&file).args(["--port", "/dev/no-such-port", "--yes"]).output().unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let msg = text(&o);
     assert!(
@@ -103,18 +99,13 @@ fn absurd_arguments_are_usage_errors() {
     for args in
         [&["--baud", "0"][..], &["--cycles", "17723342345328784885"], &["--cycles", "0"], &["--reply-limit", "0"]]
     {
-        let o = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
-            .arg("x.rhd")
-            .args(["--port", "p"])
-            .args(args)
-            .output()
-            .unwrap();
+        let o = Command::new(rig::rhino_play()).arg("x.rhd").args(["--port", "p"]).args(args).output().unwrap();
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
         assert!(!text(&o).contains("panicked"), "{}", text(&o));
     }
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).output().unwrap();
+    let o = Command::new(rig::rhino_play()).output().unwrap();
     assert_eq!(o.status.code(), Some(2), "no file is a usage error");
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg("--list-ports").output().unwrap();
+    let o = Command::new(rig::rhino_play()).arg("--list-ports").output().unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
 }
 
@@ -147,7 +138,7 @@ fn no_controller_on_the_port_is_a_clear_error() {
 #[test]
 fn dry_run_prints_the_command_stream_and_the_estimate() {
     let file = rig::compile(&scratch("dry"), "pins", None);
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino-play")).arg(&file).arg("--dry-run").output().unwrap();
+    let o = Command::new(rig::rhino_play()).arg(&file).arg("--dry-run").output().unwrap();
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("F-12 E+40 D+48 B-21") && out.contains("# estimated time: 17.2 s a pass"), "{out}");
@@ -166,7 +157,7 @@ fn on_a_terminal_playback_waits_for_a_typed_yes() {
         // A pseudo-terminal as standard input, as an operator's would be.
         let (mut terminal, tty) = serialport::TTYPort::pair().unwrap();
         let stdin = std::fs::OpenOptions::new().read(true).open(serialport::SerialPort::name(&tty).unwrap()).unwrap();
-        let child = Command::new(env!("CARGO_BIN_EXE_rhino-play"))
+        let child = Command::new(rig::rhino_play())
             .arg(&rig.file)
             .args(["--port", &rig.port, "--quiet", "--reply-limit", "200"])
             .env("XDG_STATE_HOME", rig.dir.join("state"))

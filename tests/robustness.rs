@@ -99,13 +99,13 @@ proptest! {
     ]), 0..12)) {
         let path = std::env::temp_dir().join(format!("rhino-journal-fuzz-{}", std::process::id()));
         std::fs::write(&path, lines.join("\n")).unwrap();
-        let _ = rhino::play::journal::load(&path);
+        let _ = rhino_play::journal::load(&path);
     }
 
     /// The virtual controller's parser takes any bytes.
     #[test]
     fn arbitrary_controller_input(bytes in prop::collection::vec(any::<u8>(), 0..200)) {
-        let mut p = rhino::mark3::Parser::default();
+        let mut p = rhino_play::sim::Parser::default();
         for b in bytes {
             let _ = p.feed(b);
         }

@@ -4,7 +4,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use rhino::{check, drive};
+use rhino::check;
+use rhino_drive as drive;
 
 use crate::Inputs;
 

@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use rhino::drive::{self, DriveFile};
+use rhino_drive::{self as drive, DriveFile};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum DumpFormat {
@@ -26,7 +26,7 @@ pub fn run(path: &Path, format: DumpFormat) -> Result<ExitCode, ExitCode> {
         DumpFormat::Text => super::out(&drive::dump::text(&file)),
         DumpFormat::Json => super::out(&format!(
             "{}\n",
-            serde_json::to_string_pretty(&drive::json::json(&file)).expect("JSON values serialize")
+            serde_json::to_string_pretty(&super::dump_json::json(&file)).expect("JSON values serialize")
         )),
     }
     Ok(ExitCode::SUCCESS)

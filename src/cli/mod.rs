@@ -3,8 +3,9 @@
 pub mod check;
 pub mod compile;
 pub mod dump;
-pub mod mark3;
+pub mod dump_json;
 pub mod robot;
+pub mod virtual_mark3;
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};

@@ -6,7 +6,7 @@ use toml::Spanned;
 
 use super::schema::{ControllerSpec, GripperSpec, JointSpec, MotorSpec, ProfileFile, ToolSpec};
 use super::{Controller, Gripper, JOINTS, Joint, Motor, Profile};
-use crate::drive;
+use rhino_drive as drive;
 
 fn motor(c: char) -> drive::Motor {
     drive::Motor::from_letter(c).expect("a checked profile names motors A..F")

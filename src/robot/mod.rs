@@ -9,9 +9,9 @@ use nalgebra::Isometry3;
 use toml::Spanned;
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
-use crate::drive::{self, ControllerKind, Parity};
 use crate::source::SourceMap;
 use crate::span::{FileId, Span};
+use rhino_drive::{self as drive, ControllerKind, Parity};
 use schema::ProfileFile;
 
 pub const JOINTS: usize = 5;

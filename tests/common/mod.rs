@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use rhino::check::{Options, WorldInput, check};
-use rhino::drive;
+use rhino_drive as drive;
 
 #[allow(dead_code)]
 pub fn blessing() -> bool {

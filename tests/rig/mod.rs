@@ -41,6 +41,18 @@ pub fn profile(dir: &Path, speed: f64, edit: &dyn Fn(String) -> String) -> PathB
     path
 }
 
+/// The player's binary: built beside `rhino` by `cargo test` at the top,
+/// which covers every crate of the workspace.
+pub fn rhino_play() -> PathBuf {
+    let path = Path::new(env!("CARGO_BIN_EXE_rhino")).with_file_name("rhino-play");
+    assert!(
+        path.exists(),
+        "{} is not built: run `cargo test` at the top, or `cargo build -p rhino-play`",
+        path.display()
+    );
+    path
+}
+
 pub struct Vc {
     child: Option<Child>,
     out: BufReader<std::process::ChildStdout>,
@@ -155,7 +167,7 @@ impl Rig {
     }
 
     pub fn command(&self, file: &Path, args: &[&str]) -> Command {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_rhino-play"));
+        let mut c = Command::new(rhino_play());
         c.arg(file)
             .args(["--port", &self.port, "--yes", "--quiet"])
             .args(args)

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use super::line::{Line, LineError, Reply};
 use super::log::Log;
 use super::verdict::{Verdict, judge};
-use crate::drive::{Controller, Motor, command};
+use rhino_drive::{Controller, Motor, command};
 
 /// How many garbled replies in a row a query may get before the line is
 /// given up on. A missing reply is asked for again until the reply limit

@@ -1,15 +1,15 @@
 //! Controller-drive files (`.rhd`): the checked motion, standalone,
 //! versioned and checksummed, to run the arm with no compiler present.
 //! [`encode`] writes one; [`read`] trusts one only after every check.
-//! The reader (`format`, `verify`) uses nothing of the compiler, so
-//! playback links no parser and no kinematics; `build` is the compiler's
-//! side.
+//! This crate uses nothing of the compiler: playback links no parser and
+//! no kinematics. The compiler's side (motion to a drive file) is its
+//! `emit` stage.
 
-pub mod build;
+#![forbid(unsafe_code)]
+
 pub mod diff;
 pub mod dump;
 mod format;
-pub mod json;
 mod motor;
 mod profile;
 pub mod verify;

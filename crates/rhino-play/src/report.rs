@@ -10,7 +10,7 @@ use super::failure::{Failure, InFlight};
 use super::journal::{self, Standing};
 use super::plan::{Counts, Plan};
 use super::state::counts_text;
-use crate::drive::{Motor, command};
+use rhino_drive::{Motor, command};
 
 /// How a run ended, for the caller to print.
 pub struct Report {

@@ -16,7 +16,7 @@ use super::report::{self, Report};
 use super::state::{ArmState, StateError, Store, counts_text};
 use super::verdict::{confirmable, lost_digit_max};
 use super::{Outcome, Player};
-use crate::drive::{self, DriveFile, Motor, ReadError, command};
+use rhino_drive::{self as drive, DriveFile, Motor, ReadError, command};
 
 /// The largest drive file read; beyond it a file is not one `rhino
 /// compile` wrote.

@@ -3,12 +3,10 @@
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::Duration;
 
-use rhino::mark3::{self, Config, DEFAULT_SWITCHES, Faults, LETTERS, Late, MOTORS, PtyPort};
-use serialport::SerialPort;
+use rhino_play::sim::{self as mark3, Config, DEFAULT_SWITCHES, Faults, LETTERS, Late, MOTORS};
 
 #[derive(clap::Args)]
 pub struct Mark3Args {
@@ -167,15 +165,8 @@ pub fn run(args: &Mark3Args) -> Result<ExitCode, ExitCode> {
         Some(p) => Box::new(std::fs::File::create(p).map_err(|e| bad(format!("cannot write `{}`: {e}", p.display())))?),
         None => Box::new(std::io::sink()),
     };
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
-            .map_err(|e| bad(format!("cannot catch SIGINT and SIGTERM: {e}")))?;
-    }
-    let (master, slave) =
-        serialport::TTYPort::pair().map_err(|e| bad(format!("cannot open a pseudo-terminal: {e}")))?;
-    let name = slave.name().unwrap_or_default();
+    let stop = mark3::stop_on_signal().map_err(|e| bad(format!("cannot catch SIGINT and SIGTERM: {e}")))?;
+    let (port, name) = mark3::pty().map_err(|e| bad(format!("cannot open a pseudo-terminal: {e}")))?;
     let _ = writeln!(std::io::stdout(), "{name}");
     let _ = std::io::stdout().flush();
     if args.exit_on_eof {
@@ -186,7 +177,7 @@ pub fn run(args: &Mark3Args) -> Result<ExitCode, ExitCode> {
             stop.store(true, Ordering::SeqCst);
         });
     }
-    let report = mark3::run(&config, Box::new(PtyPort { master: Some(master), slave: Some(slave) }), stop, &mut log);
+    let report = mark3::run(&config, Box::new(port), stop, &mut log);
     let _ = log.flush();
     // The reader may be gone; the counts were still the last word.
     let _ = writeln!(std::io::stdout(), "{}", mark3::counts_line(&report.final_counts));

@@ -5,7 +5,7 @@
 //! journal and resume use these numbers. Every lookup is O(1) or O(one
 //! segment), however many cycles.
 
-use crate::drive::{DriveFile, MOTORS};
+use rhino_drive::{DriveFile, MOTORS};
 
 pub type Counts = [i64; MOTORS];
 

@@ -337,3 +337,20 @@ pub fn counts_line(counts: &[i64; MOTORS]) -> String {
     let parts: Vec<String> = (0..MOTORS).map(|i| format!("{}{}", LETTERS[i], counts[i])).collect();
     format!("final {}", parts.join(" "))
 }
+
+/// A fresh pseudo-terminal for the controller, and the device path a host
+/// opens to reach it.
+pub fn pty() -> Result<(PtyPort, String), serialport::Error> {
+    use serialport::SerialPort;
+    let (master, slave) = serialport::TTYPort::pair()?;
+    let name = slave.name().unwrap_or_default();
+    Ok((PtyPort { master: Some(master), slave: Some(slave) }, name))
+}
+
+/// A flag that SIGINT or SIGTERM sets: the controller's end.
+pub fn stop_on_signal() -> Result<Arc<AtomicBool>, String> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)).map_err(|e| e.to_string())?;
+    Ok(stop)
+}

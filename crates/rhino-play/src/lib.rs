@@ -5,6 +5,9 @@
 //! stops saying it is not known. Each sample ends only when every
 //! commanded motor reports 0. Nothing is skipped, nothing sent twice,
 //! nothing counted as sent or unsent on a guess. Entry: [`Player::play`].
+//! `sim` is a virtual Mark III, the controller's side of the line.
+
+#![forbid(unsafe_code)]
 
 pub mod failure;
 pub mod home;
@@ -16,6 +19,7 @@ pub mod log;
 pub mod plan;
 pub mod report;
 pub mod session;
+pub mod sim;
 pub mod state;
 pub mod verdict;
 
@@ -23,12 +27,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use crate::drive::dump::SEND_ORDER;
-use crate::drive::{MOTORS, Motor};
 use failure::{Failure, InFlight};
 use host::{Host, HostError};
 use journal::{Journal, Record};
 use plan::Plan;
+use rhino_drive::dump::SEND_ORDER;
+use rhino_drive::{MOTORS, Motor};
 use verdict::Verdict;
 
 pub enum Outcome {

@@ -12,7 +12,7 @@
 
 use super::host::{Host, HostError};
 use super::plan::Counts;
-use crate::drive::{Limit, MOTORS, Motor, Profile};
+use rhino_drive::{Limit, MOTORS, Motor, Profile};
 
 /// The largest homing step: one digit.
 const COARSE: i8 = 9;

@@ -1,12 +1,12 @@
-//! Checked motion to a drive file. The only part of `drive` that knows the
-//! compiler's types; playback never calls it.
+//! The last stage: checked motion to a drive file (the `rhino-drive`
+//! crate's types). Playback never calls it.
 
-use super::format::*;
 use crate::lower::ir::{Ir, OpKind};
 use crate::motion::{self, Motion};
 use crate::robot::Profile;
 use crate::source::SourceMap;
 use nalgebra::Isometry3;
+use rhino_drive::*;
 
 pub struct Sources<'a> {
     pub program_name: &'a str,

@@ -20,7 +20,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::plan::Counts;
-use crate::drive::{LETTERS, MOTORS};
+use rhino_drive::{LETTERS, MOTORS};
 
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct ArmState {

@@ -1,7 +1,7 @@
 //! Why playback stopped, and what it knows of the arm when it did. Every
 //! message is here, beside its case; sample numbers are the run's.
 
-use crate::drive::{Motor, command};
+use rhino_drive::{Motor, command};
 
 /// What is known of the command in flight when playback stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 
 use super::plan::{Counts, Plan};
 use super::state::{counts_text, parse_counts};
-use crate::drive::{LETTERS, MOTORS, Motor, command};
+use rhino_drive::{LETTERS, MOTORS, Motor, command};
 
 const MAGIC: &str = "rhino-play journal 2";
 /// A journal longer than this is not one the player wrote.

@@ -3,10 +3,9 @@
 
 use serde_json::{Value, json};
 
-use super::format::*;
-use super::hex;
-use crate::kin::Arm;
-use crate::robot;
+use rhino::kin::Arm;
+use rhino::robot;
+use rhino_drive::*;
 
 fn rows(m: &[f64; 16]) -> Value {
     json!((0..4).map(|r| m[r * 4..r * 4 + 4].to_vec()).collect::<Vec<_>>())
@@ -43,7 +42,7 @@ pub fn json(file: &DriveFile) -> Value {
         "format_version": VERSION,
         "header": {
             "profile": h.profile,
-            "profile_sha256": hex(&super::profile_sha256(&h.profile)),
+            "profile_sha256": hex(&profile_sha256(&h.profile)),
             "program_name": h.program_name,
             "program_sha256": hex(&h.program_sha256),
             "world_sha256": h.world_sha256.map(|w| hex(&w)),
@@ -53,7 +52,7 @@ pub fn json(file: &DriveFile) -> Value {
             "segment_count": h.segment_count,
             "sample_count": h.sample_count,
             "cycle_start": h.cycle_start,
-            "estimated_seconds": super::estimate_seconds(file),
+            "estimated_seconds": estimate_seconds(file),
         },
         "segments": segments,
     })

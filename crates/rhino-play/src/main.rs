@@ -11,12 +11,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
-use rhino::drive::{self, DriveFile, Parity};
-use rhino::play::Outcome;
-use rhino::play::host::{Host, Timing};
-use rhino::play::line::Line;
-use rhino::play::log::Log;
-use rhino::play::session::{self, Options};
+use rhino_drive::{self as drive, DriveFile, Parity};
+use rhino_play::Outcome;
+use rhino_play::host::{Host, Timing};
+use rhino_play::line::Line;
+use rhino_play::log::Log;
+use rhino_play::session::{self, Options};
 
 #[derive(Parser)]
 #[command(name = "rhino-play", version, about = "Play a compiled drive file (.rhd) on a RHINO Mark III controller")]
