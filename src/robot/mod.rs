@@ -321,7 +321,10 @@ fn motor(file: FileId, letter: char, m: &schema::MotorSpec, diags: &mut Diagnost
         let counts = *sw.get_ref();
         let in_range = m.min_counts.as_ref().is_none_or(|lo| counts >= *lo.get_ref())
             && m.max_counts.as_ref().is_none_or(|hi| counts <= *hi.get_ref());
-        let reported = drive::Motor::from_letter(letter).and_then(|m| m.switch_bit()).is_some();
+        // The controller section is read later; the one supported kind is
+        // the Mark III (the drive form's check covers any other).
+        let protocol = ControllerKind::Mark3.protocol();
+        let reported = drive::Motor::from_letter(letter).and_then(|m| protocol.switch_bit(m)).is_some();
         let problem = if !reported {
             Some(format!("the Mark III reports no limit switch for motor {letter}: only C to H have one"))
         } else if counts == 0 || !in_range {

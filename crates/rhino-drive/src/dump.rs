@@ -11,7 +11,7 @@ pub const SEND_ORDER: [usize; MOTORS] = [5, 4, 3, 2, 1, 0];
 
 /// The commands of one sample, in sending order: `F+12 E-7 D+3`.
 pub fn sample_commands(steps: &[i8; MOTORS]) -> Vec<String> {
-    SEND_ORDER.iter().filter(|&&m| steps[m] != 0).map(|&m| command(LETTERS[m], steps[m])).collect()
+    SEND_ORDER.iter().filter(|&&m| steps[m] != 0).map(|&m| command(Motor::ALL[m], steps[m])).collect()
 }
 
 pub fn counts_text(counts: &[i32; MOTORS]) -> String {

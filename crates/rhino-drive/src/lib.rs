@@ -7,6 +7,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod controller;
 pub mod diff;
 pub mod dump;
 mod format;
@@ -41,13 +42,14 @@ pub fn estimate_seconds(file: &DriveFile) -> f64 {
 
 /// One sample's share of [`estimate_seconds`], at `baud`.
 pub fn sample_seconds(steps: &[i8; MOTORS], c: &Controller, baud: u32) -> f64 {
-    let mut bytes = 0usize;
+    let protocol = c.kind.protocol();
+    let mut chars = 0usize;
     let mut largest = 0i32;
     for &step in steps.iter().filter(|s| **s != 0) {
-        bytes += command_len(step) + QUERY_BYTES;
+        chars += protocol.step_chars(step) + protocol.query_chars();
         largest = largest.max(i32::from(step).abs());
     }
-    (f64::from(largest) / c.counts_per_second).max(bytes as f64 * c.char_seconds(baud))
+    (f64::from(largest) / c.counts_per_second).max(chars as f64 * c.char_seconds(baud))
 }
 
 /// A duration for people: `17.2 s`, `2 min 56 s`, `49 h 2 min`.
@@ -61,22 +63,9 @@ pub fn duration_text(seconds: f64) -> String {
     if h > 0 { format!("{h} h {m} min") } else { format!("{m} min {sec} s") }
 }
 
-/// Bytes of a query (`X?`) and its reply (one byte).
-pub const QUERY_BYTES: usize = 3;
-
-/// Bytes of `X±n` and the carriage return.
-pub fn command_len(step: i8) -> usize {
-    let digits = match i32::from(step).abs() {
-        0..=9 => 1,
-        10..=99 => 2,
-        _ => 3,
-    };
-    3 + digits
-}
-
-/// The Mark III command for one motor's step: `F+12`.
-pub fn command(letter: char, step: i8) -> String {
-    format!("{letter}{step:+}")
+/// One motor's step as dumps, journals and messages write it: `F+12`.
+pub fn command(m: Motor, step: i8) -> String {
+    format!("{}{step:+}", m.letter())
 }
 
 pub fn sha256(bytes: &[u8]) -> [u8; 32] {

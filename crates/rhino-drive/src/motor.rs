@@ -36,12 +36,6 @@ impl Motor {
     pub fn driven() -> impl Iterator<Item = Motor> {
         Motor::ALL.into_iter().take(MOTORS)
     }
-
-    /// Its bit in the Mark III's `I` (limit switch) reply: C is bit 0, D
-    /// bit 1, … H bit 5; A and B have none.
-    pub fn switch_bit(self) -> Option<u8> {
-        self.0.checked_sub(2).map(|b| 1 << b)
-    }
 }
 
 impl std::fmt::Display for Motor {
@@ -78,12 +72,5 @@ mod tests {
         }
         assert_eq!(Motor::from_letter('I'), None);
         assert_eq!(Motor::from_index(8), None);
-    }
-
-    #[test]
-    fn switch_bits_follow_the_protocol_notes() {
-        let bit = |c| Motor::from_letter(c).unwrap().switch_bit();
-        assert_eq!((bit('A'), bit('B')), (None, None));
-        assert_eq!((bit('C'), bit('D'), bit('E'), bit('F'), bit('H')), (Some(1), Some(2), Some(4), Some(8), Some(32)));
     }
 }

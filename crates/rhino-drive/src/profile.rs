@@ -172,8 +172,14 @@ impl Profile {
                 c.data_bits, c.stop_bits
             ));
         }
-        if !(1..=95).contains(&c.max_counts_per_command) {
-            return Err(format!("max_counts_per_command is {}; it must be within 1..=95", c.max_counts_per_command));
+        let protocol = c.kind.protocol();
+        let largest = protocol.largest_step();
+        if !(1..=largest).contains(&c.max_counts_per_command) {
+            return Err(format!(
+                "max_counts_per_command is {}; the {} takes 1..={largest}",
+                c.max_counts_per_command,
+                protocol.name()
+            ));
         }
         if !COUNTS_PER_SECOND.contains(&c.counts_per_second) {
             return Err(format!(
@@ -208,7 +214,7 @@ impl Profile {
                 return Err(format!("motor {}'s count limits exclude 0, the reference position", m.motor));
             }
             if let Some(s) = m.switch_counts
-                && (s == 0 || m.motor.switch_bit().is_none())
+                && (s == 0 || protocol.switch_bit(m.motor).is_none())
             {
                 return Err(format!(
                     "motor {} has a switch at {s} counts: there is none the controller reports",

@@ -22,12 +22,12 @@ pub enum Failure {
     Line { sample: u64, error: String, in_flight: InFlight },
     #[error(
         "`{}` did not reach the controller: motor {motor} reported 0 remaining before it could have moved, so it executed nothing",
-        command(motor.letter(), *step)
+        command(*motor, *step)
     )]
     NotExecuted { motor: Motor, sample: u64, step: i8 },
     #[error(
         "motor {motor} reported {remaining} remaining right after `{}`, which does not settle what it executed: {}",
-        command(motor.letter(), *step), fits_text(*motor, *step, fits)
+        command(*motor, *step), fits_text(*motor, *step, fits)
     )]
     Uncertain { motor: Motor, sample: u64, step: i8, remaining: u8, fits: Vec<u8> },
     #[error("motor {motor}: {what}")]
@@ -35,7 +35,7 @@ pub enum Failure {
     #[error("the next sample would take motor {motor} to {counts} counts, outside its limits: not sent")]
     Limit { motor: Motor, sample: u64, counts: i64 },
     #[error("cannot write the journal ({error}){}", unrecorded.map_or(String::new(), |(m, s)| format!(
-        ": it does not record that `{}` was executed as sent", command(m.letter(), s))))]
+        ": it does not record that `{}` was executed as sent", command(m, s))))]
     Journal { sample: u64, error: String, in_flight: InFlight, unrecorded: Option<(Motor, i8)> },
 }
 

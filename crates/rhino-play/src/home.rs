@@ -41,18 +41,15 @@ pub fn switched(profile: &Profile) -> Vec<(Motor, i32)> {
 
 /// Motors C..F of the profile that have no switch position.
 pub fn unswitched(profile: &Profile) -> Vec<Motor> {
-    let mut v: Vec<Motor> = profile
-        .motors
-        .iter()
-        .filter(|m| m.motor.switch_bit().is_some() && m.switch_counts.is_none())
-        .map(|m| m.motor)
-        .collect();
+    let reported = |m: Motor| profile.controller.kind.protocol().switch_bit(m).is_some();
+    let mut v: Vec<Motor> =
+        profile.motors.iter().filter(|m| reported(m.motor) && m.switch_counts.is_none()).map(|m| m.motor).collect();
     v.sort();
     v
 }
 
 fn closed(host: &mut Host, m: Motor) -> Result<bool, HostError> {
-    let bit = m.switch_bit().expect("only motors with a switch bit are homed");
+    let bit = host.protocol.switch_bit(m).expect("only motors with a switch bit are homed");
     Ok(host.switches()? & bit == 0)
 }
 

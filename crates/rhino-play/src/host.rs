@@ -1,12 +1,14 @@
-//! The Mark III as the host drives it: a command with its confirming
-//! query, a motor's remaining count, the limit switches. Every reply goes
-//! through [`Line`], so that it is the answer to the question asked.
+//! The controller as the host drives it, in its own protocol (the seam in
+//! `rhino_drive::controller`): a step with its confirming query, a motor's
+//! counts to go, the limit switches. Every reply goes through [`Line`], so
+//! that it is the answer to the question asked.
 
 use std::time::{Duration, Instant};
 
 use super::line::{Line, LineError, Reply};
 use super::log::Log;
 use super::verdict::{Verdict, judge};
+use rhino_drive::controller::Protocol;
 use rhino_drive::{Controller, Motor, command};
 
 /// How many garbled replies in a row a query may get before the line is
@@ -74,28 +76,42 @@ pub struct Sent {
 
 pub struct Host<'a> {
     pub line: Line<'a>,
+    pub protocol: &'static dyn Protocol,
     pub timing: Timing,
     pub log: Log,
 }
 
 impl Host<'_> {
-    /// Asks `query` until a valid reply comes; the first ask is a new
-    /// question (owed replies are waited out first) unless `again`.
-    fn ask_until_answered(&mut self, query: &[u8], again: bool) -> Result<u8, HostError> {
+    /// Asks `query` until a valid reply comes (as `decode` reads it); the
+    /// first ask is a new question (owed replies are waited out first)
+    /// unless `again`.
+    fn ask_until_answered(
+        &mut self,
+        query: &[u8],
+        again: bool,
+        decode: fn(&dyn Protocol, &[u8]) -> Option<u8>,
+    ) -> Result<u8, HostError> {
         let first = self.line.ask(query, again, self.timing.reply_timeout, &mut self.log)?;
-        self.until_answered(query, first)
+        self.until_answered(query, first, decode)
     }
 
     /// Given the first reply to `query`, asks it again until a valid one
     /// comes: while garbled replies come at most [`GARBLED_RETRIES`] times
     /// in a row, and missing ones until the reply limit has passed.
-    fn until_answered(&mut self, query: &[u8], mut reply: Reply) -> Result<u8, HostError> {
+    fn until_answered(
+        &mut self,
+        query: &[u8],
+        mut reply: Reply,
+        decode: fn(&dyn Protocol, &[u8]) -> Option<u8>,
+    ) -> Result<u8, HostError> {
         let since = Instant::now();
         let (mut asked, mut garbled) = (1, 0);
         loop {
-            match reply {
-                Reply::Value(v) => return Ok(v),
-                Reply::Garbled(_) => garbled += 1,
+            match &reply {
+                Reply::Got(bytes) => match decode(self.protocol, bytes) {
+                    Some(v) => return Ok(v),
+                    None => garbled += 1,
+                },
                 Reply::Silent => garbled = 0,
             }
             if garbled > GARBLED_RETRIES || since.elapsed() > self.line.limit() + self.timing.reply_timeout {
@@ -113,18 +129,18 @@ impl Host<'_> {
         self.line.queries()
     }
 
-    /// Motor `m`'s remaining count. `again`: the previous question was
-    /// this motor's, with no command since.
+    /// Motor `m`'s counts to go. `again`: the previous question was this
+    /// motor's, with no step since.
     pub fn remaining(&mut self, m: Motor, again: bool) -> Result<u8, HostError> {
-        let r = self.ask_until_answered(&[m.letter() as u8, b'?'], again)?;
+        let r = self.ask_until_answered(&self.protocol.query(m), again, |p, r| p.remaining(r))?;
         self.log.detail(format_args!("  {m}? -> {r}"));
         Ok(r)
     }
 
-    /// The limit-switch byte's bits (bit set: that switch is not closed).
+    /// The limit-switch bits (bit set: that switch is not closed).
     pub fn switches(&mut self) -> Result<u8, HostError> {
-        let bits = self.ask_until_answered(b"I", false)?;
-        self.log.detail(format_args!("  I -> {bits:06b}"));
+        let bits = self.ask_until_answered(self.protocol.switch_query(), false, |p, r| p.switches(r))?;
+        self.log.detail(format_args!("  switches -> {bits:06b}"));
         Ok(bits)
     }
 
@@ -138,13 +154,12 @@ impl Host<'_> {
     /// the same write, and judges the first valid reply. Call
     /// [`Host::settle`] first, then announce the command, then this.
     pub fn command(&mut self, m: Motor, step: i8) -> Result<Sent, HostError> {
-        let cmd = command(m.letter(), step);
-        self.log.info(format_args!("  {cmd}"));
+        self.log.info(format_args!("  {}", command(m, step)));
         let sent_at = Instant::now();
-        let bytes = format!("{cmd}\r{}?", m.letter());
         // Owed replies were waited out before the command was announced.
-        let first = self.line.ask(bytes.as_bytes(), true, self.timing.reply_timeout, &mut self.log)?;
-        let remaining = self.until_answered(&[m.letter() as u8, b'?'], first)?;
+        let first =
+            self.line.ask(&self.protocol.step_and_query(m, step), true, self.timing.reply_timeout, &mut self.log)?;
+        let remaining = self.until_answered(&self.protocol.query(m), first, |p, r| p.remaining(r))?;
         let at = Instant::now();
         // The motor moved, at most, from the write to the reply, at the
         // fastest speed assumed: no wire time is subtracted, so this holds

@@ -58,7 +58,7 @@ pub enum Record {
 
 impl Record {
     fn text(&self) -> String {
-        let cmd = |m: &Motor, s: &i8| command(m.letter(), *s);
+        let cmd = |m: &Motor, s: &i8| command(*m, *s);
         match self {
             Record::Intent { sample, motor, step } => format!("intent {sample} {}", cmd(motor, step)),
             Record::Sent { sample, motor, step } => format!("sent {sample} {}", cmd(motor, step)),
@@ -291,11 +291,10 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
             }
             let want = planned[motor.index()];
             if want != step || step == 0 {
-                let expect =
-                    if want == 0 { "no command".to_string() } else { format!("`{}`", command(motor.letter(), want)) };
+                let expect = if want == 0 { "no command".to_string() } else { format!("`{}`", command(motor, want)) };
                 return Err(bad(format!(
                     "`{}`, but sample {sample} has {expect} for motor {motor}",
-                    command(motor.letter(), step)
+                    command(motor, step)
                 )));
             }
             Ok(())
@@ -311,7 +310,7 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
             Record::Sent { sample, motor, step } | Record::Unsent { sample, motor, step } => {
                 check(sample, motor, step)?;
                 if st.pending != Some((motor, step)) {
-                    return Err(bad(format!("`{}` settled but never announced", command(motor.letter(), step))));
+                    return Err(bad(format!("`{}` settled but never announced", command(motor, step))));
                 }
                 st.pending = None;
                 if matches!(r, Record::Sent { .. }) {
@@ -321,7 +320,7 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
             Record::Uncertain { sample, motor, step } => {
                 check(sample, motor, step)?;
                 if st.pending != Some((motor, step)) {
-                    return Err(bad(format!("`{}` uncertain but never announced", command(motor.letter(), step))));
+                    return Err(bad(format!("`{}` uncertain but never announced", command(motor, step))));
                 }
             }
             Record::Done { sample } => {

@@ -27,14 +27,11 @@ pub struct Line<'a> {
     last_query: Instant,
 }
 
-/// What one query brought back.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What one query brought back: a reply, framed as the controller frames
+/// them (for the Mark III, one byte), or nothing within the wait.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Reply {
-    /// A printable byte: the value it carries (byte − 32).
-    Value(u8),
-    /// A byte no reply can be: the answer, garbled on the line.
-    Garbled(u8),
-    /// Nothing within the wait.
+    Got(Vec<u8>),
     Silent,
 }
 
@@ -67,7 +64,7 @@ impl<'a> Line<'a> {
             None => Ok(Reply::Silent),
             Some(b) => {
                 self.owed = self.owed.saturating_sub(1);
-                Ok(if (32..=127).contains(&b) { Reply::Value(b - 32) } else { Reply::Garbled(b) })
+                Ok(Reply::Got(vec![b]))
             }
         }
     }
@@ -194,9 +191,9 @@ mod tests {
         let mut log = Log::silent();
         let mut line = Line { link: &mut link, limit: ms(200), owed: 0, queries: 0, last_query: Instant::now() };
         assert_eq!(line.ask(b"F?", false, ms(20), &mut log).unwrap(), Reply::Silent);
-        assert_eq!(line.ask(b"F?", true, ms(100), &mut log).unwrap(), Reply::Value(0));
+        assert_eq!(line.ask(b"F?", true, ms(100), &mut log).unwrap(), Reply::Got(vec![32]));
         // The retry's own 0 is still owed: E's question waits it out and
         // gets E's answer, not F's.
-        assert_eq!(line.ask(b"E?", false, ms(100), &mut log).unwrap(), Reply::Value(40));
+        assert_eq!(line.ask(b"E?", false, ms(100), &mut log).unwrap(), Reply::Got(vec![72]));
     }
 }

@@ -154,7 +154,8 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     let mut port = open_port(&port_name, &prepared.file, prepared.baud)?;
     let timing = Timing::new(&prepared.file.header.profile.controller, prepared.baud, opts.reply_timeout);
     let log = Log::new(Box::new(std::io::stderr()), args.verbose);
-    let mut host = Host { line: Line::new(&mut port, opts.reply_limit), timing, log };
+    let protocol = prepared.file.header.profile.controller.kind.protocol();
+    let mut host = Host { line: Line::new(&mut port, opts.reply_limit), protocol, timing, log };
     let (homing, resuming) = (prepared.is_homing(), prepared.resuming_at());
     let ready = prepared.probe(&mut host).map_err(|e| fail(1, e))?;
 

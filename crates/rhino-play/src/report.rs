@@ -101,7 +101,7 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
         (Failure::Journal { unrecorded: Some((m, s)), .. }, _) => {
             lines.push(format!(
                 "`{}` was executed as sent; the arm is at {} once this sample's motors finish",
-                command(m.letter(), *s),
+                command(*m, *s),
                 counts_text(&with(&st, plan, *m, *s))
             ));
             lines.push(format!("to continue: {resume} --assume-sent"));
@@ -111,7 +111,7 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
             lines.push(format!("the arm is at {}{}", counts_text(&st.counts(plan)), moving(&st)));
             lines.push(format!(
                 "`{}` was not executed, but the journal could not record it: to continue, {resume} --assume-not-sent",
-                command(motor.letter(), *step)
+                command(*motor, *step)
             ));
             (None, lines)
         }
@@ -134,7 +134,7 @@ pub fn where_if(plan: &Plan, st: &Standing, m: Motor, step: i8) -> String {
     format!(
         "the arm is at {} if `{}` did not run, or at {} if it ran as sent",
         counts_text(&Standing { pending: None, ..st.clone() }.counts(plan)),
-        command(m.letter(), step),
+        command(m, step),
         counts_text(&with(st, plan, m, step))
     )
 }

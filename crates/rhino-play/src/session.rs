@@ -109,9 +109,9 @@ pub fn read_file(path: &Path) -> Result<(DriveFile, Vec<u8>), Refused> {
 /// the motor runs at the fastest speed assumed.
 fn check_speed(path: &Path, file: &DriveFile, baud: u32) -> Result<(), Refused> {
     let c = &file.header.profile.controller;
-    // The query's two characters follow the command's carriage return:
-    // the least time a motor runs before its reply is made.
-    let wire = 2.0 * c.char_seconds(baud);
+    // The query's characters follow the step's last byte: the least time
+    // a motor runs before its reply is made.
+    let wire = c.kind.protocol().query_tail_chars() as f64 * c.char_seconds(baud);
     let mut present = [false; 96];
     for s in file.segments.iter().flat_map(|s| &s.steps).flatten() {
         present[usize::from(s.unsigned_abs())] = true;
@@ -307,7 +307,7 @@ impl Prepared {
         step: i8,
     ) -> Result<Record, Refused> {
         let (g, n) = (st.next, step.unsigned_abs());
-        let cmd = command(m.letter(), step);
+        let cmd = command(m, step);
         let r = host.remaining(m, false).map_err(|e| Refused::Unsettled(format!("cannot ask motor {m}: {e}")))?;
         // The motor was idle when the command was announced: counts to go
         // now that no lost digit leaves prove the whole command arrived.
@@ -339,7 +339,8 @@ fn check_switches(file: &DriveFile, counts: &Counts, bits: u8, moving: &[Motor])
         }
         let c = counts[m.index()];
         let should_close = if s < 0 { c <= i64::from(s) } else { c >= i64::from(s) };
-        let closed = bits & m.switch_bit().expect("switched motors have a bit") == 0;
+        let bit = file.header.profile.controller.kind.protocol().switch_bit(m);
+        let closed = bits & bit.expect("switched motors have a bit") == 0;
         if closed != should_close {
             return Err(Refused::Position(format!(
                 "motor {m}'s limit switch reads {}, but the recorded position puts it at {c} counts, {} its switch at {s}: the arm is not where it was left (moved by hand, or another arm on this port). Home it with --home",

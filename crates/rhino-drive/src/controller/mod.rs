@@ -1,0 +1,70 @@
+//! The controller seam: what differs from one controller to another, for
+//! the drive file (the largest step, how a step is written and how long it
+//! takes on the line) and for the player (the bytes of a step and of a
+//! query, how a reply reads, the probe, the limit switches). One
+//! [`ControllerKind`] arm and one module per controller; everything else
+//! (the line's framing and character time, the verified reader, the
+//! player's journal and verdicts) is shared.
+
+mod mark3;
+
+use crate::Motor;
+pub use crate::profile::ControllerKind;
+
+/// How a controller's replies are delimited on the line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Frame {
+    /// One byte a reply (the Mark III's).
+    Byte,
+}
+
+/// One controller's protocol, as the host speaks it.
+pub trait Protocol: Sync {
+    /// The controller's name, for messages: `Mark III`.
+    fn name(&self) -> &'static str;
+
+    /// The most counts one step of one motor may carry.
+    fn largest_step(&self) -> u8;
+
+    /// A relative step of motor `m` as the dumps write it: `F-12`.
+    fn step_text(&self, m: Motor, step: i8) -> String;
+
+    /// The bytes of a relative step of `m`, then of a query of the motor's
+    /// counts still to go, in one write: its reply confirms the step.
+    fn step_and_query(&self, m: Motor, step: i8) -> Vec<u8>;
+
+    /// The bytes of a query of `m`'s counts still to go.
+    fn query(&self, m: Motor) -> Vec<u8>;
+
+    /// Characters a step takes on the line, and a query with its reply.
+    fn step_chars(&self, step: i8) -> usize;
+    fn query_chars(&self) -> usize;
+
+    /// Characters of the query that follow a step's last byte, before the
+    /// controller can answer: the least time a motor runs unobserved.
+    fn query_tail_chars(&self) -> usize;
+
+    fn frame(&self) -> Frame;
+
+    /// The counts to go that a reply carries; `None` for a reply that is
+    /// no valid answer (garbled on the line).
+    fn remaining(&self, reply: &[u8]) -> Option<u8>;
+
+    /// The bytes that ask for the limit switches (the probe, too).
+    fn switch_query(&self) -> &'static [u8];
+
+    /// The switch bits a reply carries (a set bit: that switch open).
+    fn switches(&self, reply: &[u8]) -> Option<u8>;
+
+    /// Motor `m`'s bit in those, if the controller reports its switch.
+    fn switch_bit(&self, m: Motor) -> Option<u8>;
+}
+
+impl ControllerKind {
+    /// The protocol of this kind of controller.
+    pub fn protocol(self) -> &'static dyn Protocol {
+        match self {
+            ControllerKind::Mark3 => &mark3::MARK3,
+        }
+    }
+}
