@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
-use rhino_play::sim::{self as mark3, Config, DEFAULT_SWITCHES, Faults, LETTERS, Late, MOTORS};
+use rhino_drive::{Motor, PORTS};
+use rhino_play::sim::{self as mark3, Config, DEFAULT_SWITCHES, Faults, Late};
 
 #[derive(clap::Args)]
 pub struct Mark3Args {
@@ -23,7 +24,7 @@ pub struct Mark3Args {
     /// closed from S on, away from the reference. May repeat; replaces the
     /// default switches, C, D, E and F at -50.
     #[arg(long = "switch", value_name = "X:S", value_parser = switch, conflicts_with = "no_switches")]
-    switches: Vec<(usize, i64)>,
+    switches: Vec<(Motor, i64)>,
     /// No limit switches at all (every `I` bit stays set).
     #[arg(long)]
     no_switches: bool,
@@ -39,7 +40,7 @@ pub struct Mark3Args {
     drop_byte: Vec<u64>,
     /// Fault: motor X stalls at count N, as `X:N` (may repeat).
     #[arg(long, value_name = "X:N", value_parser = motor_count)]
-    stall: Vec<(usize, i64)>,
+    stall: Vec<(Motor, i64)>,
     /// Fault: every Nth reply (`X?` and `I` answers counted alike) is the
     /// garbage byte 0x15 instead.
     #[arg(long, value_name = "N", value_parser = at_least_one::<u64>, allow_negative_numbers = true)]
@@ -75,13 +76,13 @@ fn whole(s: &str) -> Result<u64, String> {
     s.trim().parse().map_err(|_| "expected a whole number".to_string())
 }
 
-fn letter(s: &str) -> Result<usize, String> {
-    let c = s.trim().chars().next().ok_or("expected a motor letter")?.to_ascii_uppercase();
-    LETTERS.iter().position(|l| *l == c).ok_or_else(|| format!("`{s}` is not a motor letter A..H"))
+fn letter(s: &str) -> Result<Motor, String> {
+    let c = s.trim().chars().next().ok_or("expected a motor letter")?;
+    Motor::from_letter(c).ok_or_else(|| format!("`{s}` is not a motor letter A..H"))
 }
 
 /// `F-107` or `F:-107`: a motor and a count.
-fn motor_count(spec: &str) -> Result<(usize, i64), String> {
+fn motor_count(spec: &str) -> Result<(Motor, i64), String> {
     let spec = spec.trim();
     let (l, n) = spec.split_at(spec.char_indices().nth(1).map_or(spec.len(), |(i, _)| i));
     let n = n.strip_prefix(':').unwrap_or(n);
@@ -89,9 +90,9 @@ fn motor_count(spec: &str) -> Result<(usize, i64), String> {
     Ok((m, n.parse().map_err(|_| "expected a motor letter and a count, like F:-107".to_string())?))
 }
 
-fn switch(spec: &str) -> Result<(usize, i64), String> {
+fn switch(spec: &str) -> Result<(Motor, i64), String> {
     let (m, s) = motor_count(spec)?;
-    if !(2..MOTORS).contains(&m) {
+    if rhino_drive::ControllerKind::Mark3.protocol().switch_bit(m).is_none() {
         return Err("only motors C..H have a switch bit".into());
     }
     if s == 0 {
@@ -102,25 +103,25 @@ fn switch(spec: &str) -> Result<(usize, i64), String> {
 
 /// The counts at power-on, each motor at most once.
 #[derive(Clone, Debug)]
-struct Start([i64; MOTORS]);
+struct Start([i64; PORTS]);
 
 fn start(list: &str) -> Result<Start, String> {
-    let mut counts = [None; MOTORS];
+    let mut counts = [None; PORTS];
     for spec in list.split(',').filter(|s| !s.trim().is_empty()) {
         let (m, n) = motor_count(spec)?;
-        if counts[m].replace(n).is_some() {
-            return Err(format!("motor {} given twice", LETTERS[m]));
+        if counts[m.index()].replace(n).is_some() {
+            return Err(format!("motor {m} given twice"));
         }
     }
     Ok(Start(counts.map(|c| c.unwrap_or(0))))
 }
 
 /// One entry a motor, from flags that may repeat.
-fn per_motor(flag: &str, specs: &[(usize, i64)]) -> Result<[Option<i64>; MOTORS], String> {
-    let mut out = [None; MOTORS];
+fn per_motor(flag: &str, specs: &[(Motor, i64)]) -> Result<[Option<i64>; PORTS], String> {
+    let mut out = [None; PORTS];
     for &(m, n) in specs {
-        if out[m].replace(n).is_some() {
-            return Err(format!("{flag} for motor {} given twice", LETTERS[m]));
+        if out[m.index()].replace(n).is_some() {
+            return Err(format!("{flag} for motor {m} given twice"));
         }
     }
     Ok(out)
@@ -128,7 +129,7 @@ fn per_motor(flag: &str, specs: &[(usize, i64)]) -> Result<[Option<i64>; MOTORS]
 
 fn config(args: &Mark3Args) -> Result<Config, String> {
     let switches = if args.no_switches {
-        [None; MOTORS]
+        [None; PORTS]
     } else if args.switches.is_empty() {
         DEFAULT_SWITCHES
     } else {
@@ -143,7 +144,7 @@ fn config(args: &Mark3Args) -> Result<Config, String> {
     Ok(Config {
         speed: args.speed,
         line_rate: args.line_rate,
-        start: args.start.as_ref().map_or([0; MOTORS], |s| s.0),
+        start: args.start.as_ref().map_or([0; PORTS], |s| s.0),
         switches,
         faults: Faults {
             drop_bytes: args.drop_byte.clone(),

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-pub use super::motor::{MOTORS, Motor};
+pub use super::motor::{MOTORS, Motor, PORTS};
 pub use super::profile::{
     BAUD, COUNTS_PER_SECOND, Controller, ControllerKind, Gripper, JOINTS, Joint, JointMotor, Limit, Parity, Profile,
     Tool,

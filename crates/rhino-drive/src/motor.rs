@@ -10,10 +10,12 @@ pub struct Motor(u8);
 
 /// Motors A..F: the ones a drive file commands.
 pub const MOTORS: usize = 6;
+/// The controller's motor ports, A..H.
+pub const PORTS: usize = 8;
 
 impl Motor {
     /// Every port of the controller, A to H.
-    pub const ALL: [Motor; 8] = [Motor(0), Motor(1), Motor(2), Motor(3), Motor(4), Motor(5), Motor(6), Motor(7)];
+    pub const ALL: [Motor; PORTS] = [Motor(0), Motor(1), Motor(2), Motor(3), Motor(4), Motor(5), Motor(6), Motor(7)];
 
     pub fn from_letter(c: char) -> Option<Motor> {
         let c = c.to_ascii_uppercase();
@@ -21,7 +23,7 @@ impl Motor {
     }
 
     pub fn from_index(i: usize) -> Option<Motor> {
-        (i < 8).then_some(Motor(i as u8))
+        (i < PORTS).then_some(Motor(i as u8))
     }
 
     pub fn letter(self) -> char {

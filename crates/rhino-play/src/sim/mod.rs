@@ -55,17 +55,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use line::{Rx, Tx};
-pub use motor::{Motor, limit_bits};
+pub use motor::{Axis, limit_bits};
 pub use protocol::{Event, Parser};
-
-/// Motors A..H.
-pub const MOTORS: usize = 8;
-pub const LETTERS: [char; MOTORS] = ['A', 'B', 'C', 'D', 'E', 'F', 'G', 'H'];
+use rhino_drive::{Motor, PORTS};
 
 /// Where the limit switches are without other word: C, D, E and F at -50
 /// counts, matching the XR-2 profile; A, B (no bit in `I`), G and H none.
-pub const DEFAULT_SWITCHES: [Option<i64>; MOTORS] =
-    [None, None, Some(-50), Some(-50), Some(-50), Some(-50), None, None];
+pub const DEFAULT_SWITCHES: [Option<i64>; PORTS] = [None, None, Some(-50), Some(-50), Some(-50), Some(-50), None, None];
 
 /// The byte that replaces a garbled reply.
 pub const GARBAGE: u8 = 0x15;
@@ -84,9 +80,9 @@ pub struct Late {
 pub struct Faults {
     /// 1-based indices of received bytes to drop, as a noisy line would.
     pub drop_bytes: Vec<u64>,
-    /// Motor index and the count at which it stalls: it stops there and its
+    /// A motor and the count at which it stalls: it stops there and its
     /// remaining count never reaches 0.
-    pub stall: Vec<(usize, i64)>,
+    pub stall: Vec<(Motor, i64)>,
     /// Every Nth reply is the byte [`GARBAGE`] instead.
     pub garbage_every: Option<u64>,
     /// Every Nth reply is late.
@@ -102,9 +98,9 @@ pub struct Config {
     /// Enforce this line rate (bits a second, 11 bits a character: 7E2).
     pub line_rate: Option<u32>,
     /// Absolute counts at power-on.
-    pub start: [i64; MOTORS],
+    pub start: [i64; PORTS],
     /// Each motor's limit switch (see the module doc); A and B are ignored.
-    pub switches: [Option<i64>; MOTORS],
+    pub switches: [Option<i64>; PORTS],
     pub faults: Faults,
 }
 
@@ -113,7 +109,7 @@ impl Default for Config {
         Config {
             speed: 150.0,
             line_rate: None,
-            start: [0; MOTORS],
+            start: [0; PORTS],
             switches: DEFAULT_SWITCHES,
             faults: Faults::default(),
         }
@@ -122,7 +118,7 @@ impl Default for Config {
 
 /// What happened, for the caller to print.
 pub struct Report {
-    pub final_counts: [i64; MOTORS],
+    pub final_counts: [i64; PORTS],
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,7 +132,7 @@ enum LineState {
 /// The controller's state between bytes.
 struct Controller<'a> {
     config: &'a Config,
-    motors: Vec<Motor>,
+    motors: Vec<Axis>,
     /// The time the motors' positions are for.
     last: Instant,
     parser: Parser,
@@ -204,17 +200,14 @@ impl Controller<'_> {
     fn event(&mut self, at: Instant, event: Event, tx: &mut Tx) {
         match event {
             Event::Move { motor, counts } if !(-128..=127).contains(&counts) => {
-                self.note(format!(
-                    "# protocol error: {}{counts:+} does not fit a signed byte; ignored",
-                    LETTERS[motor]
-                ));
+                self.note(format!("# protocol error: {motor}{counts:+} does not fit a signed byte; ignored"));
             }
             Event::Move { motor, counts } => {
-                self.motors[motor].target += counts;
-                self.note(format!("{}{counts:+}", LETTERS[motor]));
+                self.motors[motor.index()].target += counts;
+                self.note(format!("{motor}{counts:+}"));
             }
             Event::Query { motor } => {
-                let remaining = self.motors[motor].remaining().min(95) as u8;
+                let remaining = self.motors[motor.index()].remaining().min(95) as u8;
                 self.reply(at, 32 + remaining, tx);
                 if self.config.faults.hangup_after.is_some_and(|n| self.received >= n) {
                     self.note(format!("# hung up after {} bytes", self.received));
@@ -233,12 +226,12 @@ impl Controller<'_> {
 /// Serves the controller on `port` until `stop` is set. `log` gets each
 /// executed move command and each fault and protocol error, one a line.
 pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log: &mut dyn Write) -> Report {
-    let stall_at = |i: usize| config.faults.stall.iter().find(|(m, _)| *m == i).map(|(_, c)| *c);
+    let stall_at = |i: usize| config.faults.stall.iter().find(|(m, _)| m.index() == i).map(|(_, c)| *c);
     let start = Instant::now();
     let mut c = Controller {
         config,
-        motors: (0..MOTORS)
-            .map(|i| Motor { stall_at: stall_at(i), switch_at: config.switches[i], ..Motor::at(config.start[i]) })
+        motors: (0..PORTS)
+            .map(|i| Axis { stall_at: stall_at(i), switch_at: config.switches[i], ..Axis::at(config.start[i]) })
             .collect(),
         last: start,
         parser: Parser::default(),
@@ -333,8 +326,8 @@ impl Port for PtyPort {
     }
 }
 
-pub fn counts_line(counts: &[i64; MOTORS]) -> String {
-    let parts: Vec<String> = (0..MOTORS).map(|i| format!("{}{}", LETTERS[i], counts[i])).collect();
+pub fn counts_line(counts: &[i64; PORTS]) -> String {
+    let parts: Vec<String> = Motor::ALL.iter().map(|m| format!("{m}{}", counts[m.index()])).collect();
     format!("final {}", parts.join(" "))
 }
 

@@ -5,7 +5,7 @@ const EPS: f64 = 1e-9;
 
 /// A motor: where it is, where it is going, and where it stalls.
 #[derive(Clone, Debug)]
-pub struct Motor {
+pub struct Axis {
     /// Position in counts, fractional while a move is under way.
     pub pos: f64,
     /// Where the commanded moves take it, in counts.
@@ -16,9 +16,9 @@ pub struct Motor {
     pub switch_at: Option<i64>,
 }
 
-impl Motor {
-    pub fn at(count: i64) -> Motor {
-        Motor { pos: count as f64, target: count, stall_at: None, switch_at: None }
+impl Axis {
+    pub fn at(count: i64) -> Axis {
+        Axis { pos: count as f64, target: count, stall_at: None, switch_at: None }
     }
 
     /// Counts still to go, as `X?` reports them: a count is done only once
@@ -64,7 +64,7 @@ impl Motor {
 /// The `I` answer's bits for motors A..H: bit0 is motor C, up to bit5 for
 /// H; a set bit means that motor's switch is not closed (a motor without a
 /// switch has its bit set).
-pub fn limit_bits(motors: &[Motor]) -> u8 {
+pub fn limit_bits(motors: &[Axis]) -> u8 {
     (0..6).fold(0u8, |bits, i| bits | (u8::from(!motors[2 + i].switch_closed()) << i))
 }
 
@@ -72,8 +72,8 @@ pub fn limit_bits(motors: &[Motor]) -> u8 {
 mod tests {
     use super::*;
 
-    fn moving(from: i64, to: i64, pos: f64) -> Motor {
-        Motor { pos, target: to, ..Motor::at(from) }
+    fn moving(from: i64, to: i64, pos: f64) -> Axis {
+        Axis { pos, target: to, ..Axis::at(from) }
     }
 
     #[test]
@@ -103,7 +103,7 @@ mod tests {
 
     #[test]
     fn a_stalled_motor_rests_at_the_stall_with_counts_left() {
-        let mut m = Motor { stall_at: Some(-50), ..Motor::at(0) };
+        let mut m = Axis { stall_at: Some(-50), ..Axis::at(0) };
         m.target = -100;
         m.advance(1000.0);
         assert_eq!((m.encoder(), m.remaining()), (-50, 50));
@@ -111,15 +111,15 @@ mod tests {
 
     #[test]
     fn switch_bits_set_while_open_clear_once_closed() {
-        let mut motors: Vec<Motor> = (0..8).map(|_| Motor::at(0)).collect();
+        let mut motors: Vec<Axis> = (0..8).map(|_| Axis::at(0)).collect();
         for m in &mut motors[2..6] {
             m.switch_at = Some(-50);
         }
         motors[6].switch_at = Some(30);
         assert_eq!(limit_bits(&motors), 0b11_1111, "every switch open at the reference");
         // C exactly at its switch: closed. D half way past -49: still open.
-        motors[2] = Motor { switch_at: Some(-50), ..Motor::at(-50) };
-        motors[3] = Motor { switch_at: Some(-50), ..moving(0, -60, -49.5) };
+        motors[2] = Axis { switch_at: Some(-50), ..Axis::at(-50) };
+        motors[3] = Axis { switch_at: Some(-50), ..moving(0, -60, -49.5) };
         assert_eq!(limit_bits(&motors), 0b11_1110);
         // D a hair short of -50 on its way to -60: still open; past it: closed.
         motors[3].pos = -49.99;
@@ -127,13 +127,13 @@ mod tests {
         motors[3].pos = -50.01;
         assert_eq!(limit_bits(&motors), 0b11_1100);
         // E far on the other side of the reference: open.
-        motors[4] = Motor { switch_at: Some(-50), ..Motor::at(1000) };
+        motors[4] = Axis { switch_at: Some(-50), ..Axis::at(1000) };
         // G's switch at +30 closes from 30 on; H has none.
-        motors[6] = Motor { switch_at: Some(30), ..Motor::at(31) };
-        motors[7] = Motor::at(-5000);
+        motors[6] = Axis { switch_at: Some(30), ..Axis::at(31) };
+        motors[7] = Axis::at(-5000);
         assert_eq!(limit_bits(&motors), 0b10_1100);
         // A and B are not in the byte.
-        motors[0] = Motor { switch_at: Some(-1), ..Motor::at(-9) };
+        motors[0] = Axis { switch_at: Some(-1), ..Axis::at(-9) };
         assert_eq!(limit_bits(&motors), 0b10_1100);
     }
 }

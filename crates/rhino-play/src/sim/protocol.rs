@@ -2,11 +2,13 @@
 //! is reported and dropped, and the byte that broke it starts afresh, as a
 //! controller reading a noisy line would.
 
+use rhino_drive::Motor;
+
 /// What a complete command asks for.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Event {
-    Move { motor: usize, counts: i64 },
-    Query { motor: usize },
+    Move { motor: Motor, counts: i64 },
+    Query { motor: Motor },
     Limits,
     Error(String),
 }
@@ -16,9 +18,9 @@ enum State {
     #[default]
     Idle,
     /// A motor letter was read.
-    Letter(usize),
+    Letter(Motor),
     /// A motor letter, a sign and digits so far.
-    Number { motor: usize, negative: bool, digits: String },
+    Number { motor: Motor, negative: bool, digits: String },
 }
 
 #[derive(Default)]
@@ -26,8 +28,9 @@ pub struct Parser {
     state: State,
 }
 
-fn motor(byte: u8) -> Option<usize> {
-    (b'A'..=b'H').contains(&byte).then(|| (byte - b'A') as usize)
+/// Upper-case letters only, as the controller reads them.
+fn motor(byte: u8) -> Option<Motor> {
+    byte.checked_sub(b'A').and_then(|i| Motor::from_index(usize::from(i)))
 }
 
 impl Parser {
@@ -51,10 +54,7 @@ impl Parser {
                 b'?' => out.push(Event::Query { motor: m }),
                 b'+' | b'-' => self.state = State::Number { motor: m, negative: byte == b'-', digits: String::new() },
                 _ => {
-                    out.push(Event::Error(format!(
-                        "motor letter {} followed by 0x{byte:02x}",
-                        (b'A' + m as u8) as char
-                    )));
+                    out.push(Event::Error(format!("motor letter {m} followed by 0x{byte:02x}")));
                     self.step(byte, out);
                 }
             },
@@ -69,7 +69,7 @@ impl Parser {
                 }
                 _ => {
                     let sign = if negative { '-' } else { '+' };
-                    out.push(Event::Error(format!("unterminated move {}{sign}{digits}", (b'A' + motor as u8) as char)));
+                    out.push(Event::Error(format!("unterminated move {motor}{sign}{digits}")));
                     self.step(byte, out);
                 }
             },
@@ -81,6 +81,10 @@ impl Parser {
 mod tests {
     use super::*;
 
+    fn m(c: char) -> Motor {
+        Motor::from_letter(c).unwrap()
+    }
+
     fn all(bytes: &[u8]) -> Vec<Event> {
         let mut p = Parser::default();
         bytes.iter().flat_map(|b| p.feed(*b)).collect()
@@ -91,9 +95,9 @@ mod tests {
         assert_eq!(
             all(b"F-12\rE+40\rF?I"),
             vec![
-                Event::Move { motor: 5, counts: -12 },
-                Event::Move { motor: 4, counts: 40 },
-                Event::Query { motor: 5 },
+                Event::Move { motor: m('F'), counts: -12 },
+                Event::Move { motor: m('E'), counts: 40 },
+                Event::Query { motor: m('F') },
                 Event::Limits
             ]
         );
@@ -103,7 +107,7 @@ mod tests {
     fn a_lost_carriage_return_drops_the_move_and_keeps_what_follows() {
         let e = all(b"F-12F?");
         assert!(matches!(&e[0], Event::Error(m) if m.contains("unterminated")));
-        assert_eq!(e[1], Event::Query { motor: 5 });
+        assert_eq!(e[1], Event::Query { motor: m('F') });
     }
 
     #[test]
@@ -115,6 +119,6 @@ mod tests {
 
     #[test]
     fn out_of_byte_counts_parse_for_the_caller_to_refuse() {
-        assert_eq!(all(b"D+200\r"), vec![Event::Move { motor: 3, counts: 200 }]);
+        assert_eq!(all(b"D+200\r"), vec![Event::Move { motor: m('D'), counts: 200 }]);
     }
 }
