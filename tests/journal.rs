@@ -7,8 +7,8 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use rhino_drive::{DriveFile, Motor};
+use rhino_play::Plan;
 use rhino_play::journal::{self, Header, Journal, JournalError, Record, Standing};
-use rhino_play::plan::Plan;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rhino-journal-{name}-{}", std::process::id()));

@@ -20,7 +20,7 @@ pub fn json(file: &DriveFile) -> Value {
         .iter()
         .map(|s| {
             let counts: serde_json::Map<String, Value> =
-                (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!(s.end_counts[m]))).collect();
+                (0..MOTORS).map(|m| (Motor::ALL[m].to_string(), json!(s.end_counts[m]))).collect();
             let tcp = {
                 let m = arm.fk(&s.end_links_deg.map(f64::to_radians)).to_homogeneous();
                 rows(&std::array::from_fn(|k| m[(k / 4, k % 4)]))
@@ -47,8 +47,8 @@ pub fn json(file: &DriveFile) -> Value {
             "program_sha256": hex(&h.program_sha256),
             "world_sha256": h.world_sha256.map(|w| hex(&w)),
             "compiler_version": h.compiler_version,
-            "limits": (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!({"min": limits[m].min, "max": limits[m].max}))).collect::<serde_json::Map<_, _>>(),
-            "start_counts": (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!(h.start_counts[m]))).collect::<serde_json::Map<_, _>>(),
+            "limits": (0..MOTORS).map(|m| (Motor::ALL[m].to_string(), json!({"min": limits[m].min, "max": limits[m].max}))).collect::<serde_json::Map<_, _>>(),
+            "start_counts": (0..MOTORS).map(|m| (Motor::ALL[m].to_string(), json!(h.start_counts[m]))).collect::<serde_json::Map<_, _>>(),
             "segment_count": h.segment_count,
             "sample_count": h.sample_count,
             "cycle_start": h.cycle_start,

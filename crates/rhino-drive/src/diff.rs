@@ -52,7 +52,7 @@ pub fn diff(a: &DriveFile, b: &DriveFile, names: (&str, &str)) -> Option<String>
                 .map(|m| {
                     format!(
                         "{} {} -> {} ({:+})",
-                        LETTERS[m],
+                        Motor::ALL[m],
                         sa.end_counts[m],
                         sb.end_counts[m],
                         sb.end_counts[m] - sa.end_counts[m]

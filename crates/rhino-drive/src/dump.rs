@@ -15,7 +15,7 @@ pub fn sample_commands(steps: &[i8; MOTORS]) -> Vec<String> {
 }
 
 pub fn counts_text(counts: &[i32; MOTORS]) -> String {
-    let parts: Vec<String> = (0..MOTORS).map(|m| format!("{}{}", LETTERS[m], counts[m])).collect();
+    let parts: Vec<String> = (0..MOTORS).map(|m| format!("{}{}", Motor::ALL[m], counts[m])).collect();
     parts.join(" ")
 }
 
@@ -24,7 +24,7 @@ pub fn text(file: &DriveFile) -> String {
     let c = &h.profile.controller;
     let parity = c.parity.letter();
     let limits: Vec<String> =
-        file.limits().iter().zip(LETTERS).map(|(l, m)| format!("{m} {}..{}", l.min, l.max)).collect();
+        file.limits().iter().zip(Motor::ALL).map(|(l, m)| format!("{m} {}..{}", l.min, l.max)).collect();
     let switches: Vec<String> =
         h.profile.motors.iter().filter_map(|m| Some(format!("{}{:+}", m.motor, m.switch_counts?))).collect();
     let mut s = format!("# rhino drive file, format {VERSION}\n");

@@ -13,8 +13,6 @@ pub use super::profile::{
 pub const MAGIC: [u8; 8] = *b"RHINODRV";
 /// The format version this code writes and reads.
 pub const VERSION: u16 = 2;
-/// Motors A..F, in this order wherever a per-motor array appears.
-pub const LETTERS: [char; MOTORS] = ['A', 'B', 'C', 'D', 'E', 'F'];
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Header {

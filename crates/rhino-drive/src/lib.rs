@@ -3,7 +3,19 @@
 //! [`encode`] writes one; [`read`] trusts one only after every check.
 //! This crate uses nothing of the compiler: playback links no parser and
 //! no kinematics. The compiler's side (motion to a drive file) is its
-//! `emit` stage.
+//! `emit` stage. DRIVE_FORMAT.md specifies the bytes.
+//!
+//! The public surface:
+//! - the file: [`DriveFile`] = [`Header`] + [`Segment`]s ([`SegmentKind`]);
+//!   [`encode`]; [`read`], which refuses with a [`ReadError`] anything
+//!   unsound; [`verify::decode_unchecked`] for tools that inspect damage;
+//! - the robot it was compiled for: [`Profile`] ([`Joint`], [`JointMotor`],
+//!   [`Tool`], [`Gripper`], [`Controller`], [`Parity`]) and the [`Limit`]s
+//!   derived from it; [`Motor`], one of the controller's ports A..H;
+//! - [`controller`], the seam: a [`controller::Protocol`] per
+//!   [`ControllerKind`];
+//! - views: [`dump::text`] (the golden files), [`diff::diff`],
+//!   [`estimate_seconds`], [`command`], [`duration_text`], [`sha256`].
 
 #![forbid(unsafe_code)]
 

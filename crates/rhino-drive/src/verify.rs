@@ -2,103 +2,45 @@
 //! checksum, structure, then that the motion it describes is sound. A file
 //! is returned only when all of them pass: never partially trusted.
 
-use std::fmt;
-
 use super::format::*;
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ReadError {
-    TooShort {
-        len: usize,
-    },
-    Magic {
-        found: Vec<u8>,
-    },
-    Version {
-        found: u16,
-    },
-    Checksum {
-        stored: u32,
-        computed: u32,
-    },
-    Malformed {
-        offset: usize,
-        what: String,
-    },
-    Counts {
-        what: String,
-    },
+    #[error("too short to be a drive file: {len} bytes (at least {MIN_LEN} needed)")]
+    TooShort { len: usize },
+    #[error("not a rhino drive file: bytes 0..8 are {found:02x?}, not \"RHINODRV\"")]
+    Magic { found: Vec<u8> },
+    #[error(
+        "drive file format version {found} at byte offset 8; this reader reads version {VERSION} only: compile the program again with this rhino"
+    )]
+    Version { found: u16 },
+    #[error(
+        "checksum mismatch: the last 4 bytes say CRC-32 {stored:08x}, the contents give {computed:08x}: the file is damaged or truncated"
+    )]
+    Checksum { stored: u32, computed: u32 },
+    #[error("malformed drive file at byte offset {offset}: {what}")]
+    Malformed { offset: usize, what: String },
+    #[error("inconsistent drive file: {what}")]
+    Counts { what: String },
     /// The embedded robot profile has a number no arm can have.
-    Profile {
-        what: String,
-    },
-    Step {
-        segment: usize,
-        line: u32,
-        sample: usize,
-        motor: char,
-        step: i32,
-        max: u8,
-    },
-    Limit {
-        segment: usize,
-        line: u32,
-        sample: usize,
-        motor: char,
-        counts: i64,
-        limit: Limit,
-    },
-    EndCounts {
-        segment: usize,
-        line: u32,
-        motor: char,
-        running: i64,
-        stored: i32,
-    },
-    Cycle {
-        what: String,
-    },
+    #[error("the drive file's robot profile is not sound: {what}")]
+    Profile { what: String },
+    #[error(
+        "segment {segment} (line {line}), sample {sample}: motor {motor} steps {step:+} counts, beyond the ±{max} a command may carry"
+    )]
+    Step { segment: usize, line: u32, sample: usize, motor: char, step: i32, max: u8 },
+    #[error(
+        "segment {segment} (line {line}), sample {sample}: motor {motor} would reach {counts} counts, outside its limits {} to {}",
+        limit.min, limit.max
+    )]
+    Limit { segment: usize, line: u32, sample: usize, motor: char, counts: i64, limit: Limit },
+    #[error(
+        "segment {segment} (line {line}): its samples bring motor {motor} to {running} counts, but the segment says it ends at {stored}"
+    )]
+    EndCounts { segment: usize, line: u32, motor: char, running: i64, stored: i32 },
+    #[error("inconsistent cycle: {what}")]
+    Cycle { what: String },
 }
-
-impl fmt::Display for ReadError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ReadError::TooShort { len } => {
-                write!(f, "too short to be a drive file: {len} bytes (at least {} needed)", MIN_LEN)
-            }
-            ReadError::Magic { found } => {
-                write!(f, "not a rhino drive file: bytes 0..8 are {found:02x?}, not \"RHINODRV\"")
-            }
-            ReadError::Version { found } => write!(
-                f,
-                "drive file format version {found} at byte offset 8; this reader reads version {VERSION} only: compile the program again with this rhino"
-            ),
-            ReadError::Checksum { stored, computed } => write!(
-                f,
-                "checksum mismatch: the last 4 bytes say CRC-32 {stored:08x}, the contents give {computed:08x}: the file is damaged or truncated"
-            ),
-            ReadError::Malformed { offset, what } => write!(f, "malformed drive file at byte offset {offset}: {what}"),
-            ReadError::Counts { what } => write!(f, "inconsistent drive file: {what}"),
-            ReadError::Profile { what } => write!(f, "the drive file's robot profile is not sound: {what}"),
-            ReadError::Step { segment, line, sample, motor, step, max } => write!(
-                f,
-                "segment {segment} (line {line}), sample {sample}: motor {motor} steps {step:+} counts, beyond the ±{max} a command may carry"
-            ),
-            ReadError::Limit { segment, line, sample, motor, counts, limit } => write!(
-                f,
-                "segment {segment} (line {line}), sample {sample}: motor {motor} would reach {counts} counts, outside its limits {} to {}",
-                limit.min, limit.max
-            ),
-            ReadError::EndCounts { segment, line, motor, running, stored } => write!(
-                f,
-                "segment {segment} (line {line}): its samples bring motor {motor} to {running} counts, but the segment says it ends at {stored}"
-            ),
-            ReadError::Cycle { what } => write!(f, "inconsistent cycle: {what}"),
-        }
-    }
-}
-
-impl std::error::Error for ReadError {}
 
 /// Magic, version and checksum.
 const MIN_LEN: usize = 8 + 2 + 4;
@@ -185,7 +127,7 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
     };
     if let Some(m) = within(&pos) {
         return Err(ReadError::Counts {
-            what: format!("the start counts put motor {} at {}, outside its limits", LETTERS[m], pos[m]),
+            what: format!("the start counts put motor {} at {}, outside its limits", Motor::ALL[m].letter(), pos[m]),
         });
     }
     let mut at_cycle = None;
@@ -204,7 +146,7 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
                         segment: si,
                         line: seg.line,
                         sample: k,
-                        motor: LETTERS[m],
+                        motor: Motor::ALL[m].letter(),
                         step,
                         max: c.max_counts_per_command,
                     });
@@ -216,7 +158,7 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
                     segment: si,
                     line: seg.line,
                     sample: k,
-                    motor: LETTERS[m],
+                    motor: Motor::ALL[m].letter(),
                     counts: pos[m],
                     limit: limits[m],
                 });
@@ -226,7 +168,7 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
             return Err(ReadError::EndCounts {
                 segment: si,
                 line: seg.line,
-                motor: LETTERS[m],
+                motor: Motor::ALL[m].letter(),
                 running: pos[m],
                 stored: seg.end_counts[m],
             });

@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 
 use super::plan::{Counts, Plan};
 use super::state::{counts_text, parse_counts};
-use rhino_drive::{LETTERS, MOTORS, Motor, command};
+use rhino_drive::{MOTORS, Motor, command};
 
 const MAGIC: &str = "rhino-play journal 2";
 /// A journal longer than this is not one the player wrote.
@@ -329,7 +329,7 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
                 }
                 let missing: Vec<char> = (0..MOTORS)
                     .filter(|&m| planned[m] != 0 && !st.sent.iter().any(|s| s.index() == m))
-                    .map(|m| LETTERS[m])
+                    .map(|m| Motor::ALL[m].letter())
                     .collect();
                 if st.pending.is_some() || !missing.is_empty() {
                     return Err(bad(format!("sample {sample} done before motors {missing:?} were sent")));

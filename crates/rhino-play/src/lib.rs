@@ -4,33 +4,50 @@
 //! motor; the reply settles what the controller executed, or playback
 //! stops saying it is not known. Each sample ends only when every
 //! commanded motor reports 0. Nothing is skipped, nothing sent twice,
-//! nothing counted as sent or unsent on a guess. Entry: [`Player::play`].
-//! `sim` is a virtual Mark III, the controller's side of the line.
+//! nothing counted as sent or unsent on a guess.
+//!
+//! The public surface:
+//! - a run, in the order its checks go: [`prepare`] (no port) →
+//!   [`Prepared::probe`] (queries only) → [`Ready::run`] → [`Report`];
+//!   [`Options`], [`Refused`], [`read_file`], [`settings_text`];
+//! - the host's side of the line: [`Host`] with its [`Timing`], over a
+//!   [`Line`] on any [`Link`] (a serial port is one), logging to a [`Log`];
+//! - what a run plays and why it stopped: [`Plan`], [`Player`],
+//!   [`Outcome`], [`Failure`];
+//! - [`journal`], the write-ahead journal's format, reader and writer;
+//! - [`sim`], a virtual Mark III: the controller's side of the line.
 
 #![forbid(unsafe_code)]
 
-pub mod failure;
-pub mod home;
-pub mod host;
+mod failure;
+mod home;
+mod host;
 pub mod journal;
-pub mod line;
-pub mod link;
-pub mod log;
-pub mod plan;
-pub mod report;
-pub mod session;
+mod line;
+mod link;
+mod log;
+mod plan;
+mod report;
+mod session;
 pub mod sim;
-pub mod state;
-pub mod verdict;
+mod state;
+mod verdict;
+
+pub use failure::{Failure, InFlight};
+pub use host::{Host, SPEED_MARGIN, Timing};
+pub use line::Line;
+pub use link::Link;
+pub use log::Log;
+pub use plan::{Counts, Place, Plan};
+pub use report::Report;
+pub use session::{Options, Prepared, Ready, Refused, prepare, read_file, settings_text};
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use failure::{Failure, InFlight};
-use host::{Host, HostError};
+use host::HostError;
 use journal::{Journal, Record};
-use plan::Plan;
 use rhino_drive::dump::SEND_ORDER;
 use rhino_drive::{MOTORS, Motor};
 use verdict::Verdict;

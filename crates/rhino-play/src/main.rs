@@ -12,11 +12,7 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use rhino_drive::{self as drive, DriveFile, Parity};
-use rhino_play::Outcome;
-use rhino_play::host::{Host, Timing};
-use rhino_play::line::Line;
-use rhino_play::log::Log;
-use rhino_play::session::{self, Options};
+use rhino_play::{Host, Line, Log, Options, Outcome, Timing};
 
 #[derive(Parser)]
 #[command(name = "rhino-play", version, about = "Play a compiled drive file (.rhd) on a RHINO Mark III controller")]
@@ -104,7 +100,7 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     }
     let Some(path) = args.file.clone() else { return Err(fail(2, "no drive file given (see --help)")) };
     if args.dry_run {
-        let (file, _) = session::read_file(&path).map_err(|e| fail(1, e))?;
+        let (file, _) = rhino_play::read_file(&path).map_err(|e| fail(1, e))?;
         let text = format!(
             "{}# estimated time: {} a pass\n",
             drive::dump::text(&file),
@@ -141,7 +137,7 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     };
 
     // 1. Everything that needs no port: file, speed, journal, position.
-    let prepared = session::prepare(&opts).map_err(|e| fail(1, e))?;
+    let prepared = rhino_play::prepare(&opts).map_err(|e| fail(1, e))?;
     // 2. Ctrl-C must finish the sample in flight: without the handler,
     // nothing is sent at all.
     let stop = Arc::new(AtomicBool::new(false));

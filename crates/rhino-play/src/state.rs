@@ -20,7 +20,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::plan::Counts;
-use rhino_drive::{LETTERS, MOTORS};
+use rhino_drive::{MOTORS, Motor};
 
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct ArmState {
@@ -47,7 +47,7 @@ pub enum StateError {
 }
 
 pub fn counts_text(c: &Counts) -> String {
-    (0..MOTORS).map(|m| format!("{}{}", LETTERS[m], c[m])).collect::<Vec<_>>().join(" ")
+    (0..MOTORS).map(|m| format!("{}{}", Motor::ALL[m], c[m])).collect::<Vec<_>>().join(" ")
 }
 
 pub fn parse_counts(words: &[&str]) -> Option<Counts> {
@@ -56,7 +56,7 @@ pub fn parse_counts(words: &[&str]) -> Option<Counts> {
     }
     let mut c = [0i64; MOTORS];
     for (m, w) in words.iter().enumerate() {
-        let rest = w.strip_prefix(LETTERS[m])?;
+        let rest = w.strip_prefix(Motor::ALL[m].letter())?;
         c[m] = rest.parse().ok()?;
     }
     Some(c)
@@ -80,10 +80,6 @@ impl Store {
 
     pub fn path(&self) -> &Path {
         &self.path
-    }
-
-    pub fn port(&self) -> &str {
-        &self.port
     }
 
     pub fn load(&self) -> Result<ArmState, StateError> {
