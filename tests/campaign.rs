@@ -227,7 +227,14 @@ fn run_trial(index: u64, trial: &Trial) {
         match follow(&o, &start, &moves(&vc.log)) {
             Next::Done => {
                 assert!(out.contains("completed:"), "trial {index} {trial:?}:\n{out}");
-                let all: Vec<String> = executed.iter().cloned().chain(moves(&vc.log)).collect();
+                // A command that lost its only nonzero digit (`E+40` read as
+                // `E+0`) executes and moves nothing: not a move.
+                let all: Vec<String> = executed
+                    .iter()
+                    .cloned()
+                    .chain(moves(&vc.log))
+                    .filter(|m| !m.ends_with("+0") && !m.ends_with("-0"))
+                    .collect();
                 assert_eq!(all, commands, "trial {index} {trial:?}: every command exactly once, in order:\n{out}");
                 assert_eq!(
                     resting(&start, &moves(&vc.log)),
