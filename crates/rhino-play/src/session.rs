@@ -190,18 +190,18 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
                 )));
             }
         };
+        if points_here && !opts.go_to_start {
+            return Err(Refused::Position(format!(
+                "a run of {name} stopped before its end (journal `{}`): continue it with --resume, or start it again with --go-to-start",
+                opts.journal.display()
+            )));
+        }
         let start = file.header.start_counts.map(i64::from);
         if counts != start && !opts.go_to_start {
             return Err(Refused::Position(format!(
                 "the arm on {port} is at {}, not at the file's start {}: add --go-to-start to move it there first (a joint move within the limits), or --home",
                 counts_text(&counts),
                 counts_text(&start)
-            )));
-        }
-        if points_here && !opts.go_to_start {
-            return Err(Refused::Position(format!(
-                "a run of {name} stopped before its end (journal `{}`): continue it with --resume, or start it again with --go-to-start",
-                opts.journal.display()
             )));
         }
         Plan::new(&file, counts, opts.cycles)?;
