@@ -16,7 +16,7 @@
 //! `cargo test --test campaign` runs a few trials; the long form,
 //! `cargo test --release --test campaign -- --ignored`, runs trials for
 //! `RHINO_CAMPAIGN_SECONDS` (default 600). `RHINO_CAMPAIGN_SEED` repeats a
-//! campaign.
+//! campaign; `RHINO_CAMPAIGN_SKIP=N` starts it at trial N.
 
 mod rig;
 
@@ -171,10 +171,18 @@ fn run_trial(index: u64, trial: &Trial) {
     rig.at_start();
     let mut start = counts_of(&first).unwrap();
     let mut executed: Vec<String> = Vec::new();
+    // The reply limit is the player's word on the line: the latest a reply
+    // can come. Late replies queue behind each other, so give it room.
+    let late_ms = trial.faults.iter().skip_while(|f| *f != "--late-ms").nth(1).map_or(0, |m| m.parse::<u64>().unwrap());
+    let limit = (1000).max(3 * late_ms + 200).to_string();
     let mut args: Vec<String> = vec![];
     let mut kill = trial.kill_after_ms;
     for _ in 0..16 {
-        let mut cmd = rig.command(&rig.file, &args.iter().map(String::as_str).collect::<Vec<_>>());
+        let mut all: Vec<&str> = args.iter().map(String::as_str).collect();
+        if !args.iter().any(|a| a == "--reply-limit") {
+            all.extend(["--reply-limit", &limit]);
+        }
+        let mut cmd = rig.command(&rig.file, &all);
         let o = match kill.take() {
             Some(ms) => {
                 let child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
@@ -259,15 +267,21 @@ fn campaign(trials: Option<u64>, seconds: u64) {
     let seed = std::env::var("RHINO_CAMPAIGN_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x5eed_1986u64);
     eprintln!("fault campaign, seed {seed}");
     let mut rng = Rng(seed | 1);
+    // `RHINO_CAMPAIGN_SKIP=N` draws the first N trials without playing
+    // them: a failing trial of a long campaign can be played alone.
+    let skip: u64 = std::env::var("RHINO_CAMPAIGN_SKIP").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    for _ in 0..skip {
+        draw(&mut rng);
+    }
     let started = Instant::now();
-    let mut i = 0;
-    while trials.is_none_or(|n| i < n) && started.elapsed() < Duration::from_secs(seconds) {
+    let mut i = skip;
+    while trials.is_none_or(|n| i < skip + n) && started.elapsed() < Duration::from_secs(seconds) {
         let trial = draw(&mut rng);
         eprintln!("trial {i}: {trial:?}");
         run_trial(i, &trial);
         i += 1;
     }
-    eprintln!("{i} trials in {:.0} s", started.elapsed().as_secs_f64());
+    eprintln!("{} trials in {:.0} s", i - skip, started.elapsed().as_secs_f64());
 }
 
 #[test]

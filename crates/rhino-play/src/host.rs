@@ -16,6 +16,9 @@ use rhino_drive::{Controller, Motor, command};
 /// has passed since the first asking: a reply may be late, not lost.
 pub const GARBLED_RETRIES: u32 = 5;
 
+/// The most queries of one question owed at once.
+const MAX_OWED: u32 = 2;
+
 /// The player's checks assume no motor runs faster than this many times
 /// the profile's `counts_per_second` (and none slower than its inverse).
 pub const SPEED_MARGIN: f64 = 2.0;
@@ -117,10 +120,17 @@ impl Host<'_> {
             if garbled > GARBLED_RETRIES || since.elapsed() > self.line.limit() + self.timing.reply_timeout {
                 return Err(HostError::NoReply { queries: asked });
             }
-            self.log.info(format_args!("  {} -> {reply:?}; asking again", String::from_utf8_lossy(query)));
-            // The same question: whichever reply comes answers it.
-            reply = self.line.ask(query, true, self.timing.reply_timeout, &mut self.log)?;
-            asked += 1;
+            // The same question: whichever reply comes answers it. A reply
+            // that is late, not lost, comes anyway: with one query of it
+            // already owed beside the first, wait rather than ask again, so
+            // that retries do not pile replies up behind a slow one.
+            reply = if self.line.owed() < MAX_OWED {
+                self.log.info(format_args!("  {} -> {reply:?}; asking again", String::from_utf8_lossy(query)));
+                asked += 1;
+                self.line.ask(query, true, self.timing.reply_timeout, &mut self.log)?
+            } else {
+                self.line.take(self.timing.reply_timeout)?
+            };
         }
     }
 

@@ -91,6 +91,11 @@ impl<'a> Line<'a> {
         Ok(())
     }
 
+    /// Replies owed: queries whose reply has not come.
+    pub fn owed(&self) -> u32 {
+        self.owed
+    }
+
     /// Queries sent so far.
     pub fn queries(&self) -> u64 {
         self.queries
