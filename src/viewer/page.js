@@ -29,7 +29,10 @@
   var stateEl = $('state');
   var T;
   try {
-    T = JSON.parse($('trace').textContent);
+    var traceEl = $('trace');
+    T = JSON.parse(traceEl.textContent);
+    // the text is no longer needed: free it (it can be tens of megabytes)
+    traceEl.textContent = '';
     if (!T || typeof T !== 'object') throw new Error('the trace is not a JSON object');
     if (!Array.isArray(T.samples) || T.samples.length === 0) throw new Error('the trace has no samples');
     if (!T.robot || !Array.isArray(T.robot.joints) || T.robot.joints.length === 0) throw new Error('the trace has no robot joints');
@@ -44,6 +47,7 @@
     f.appendChild(el('b', null, 'This simulation cannot be shown. '));
     f.appendChild(doc.createTextNode(msg));
     f.hidden = false;
+    $('app').classList.add('dead');
     stateEl.textContent = JSON.stringify({ sample: null, line: null, links_deg: [], tip_mm: null, error: { code: 'TRACE', message: msg } });
     doc.body.setAttribute('data-ready', '1');
   }
@@ -169,17 +173,16 @@
   // Ghosts: the arm at each MOVE's end, one per distinct pose (FK done when first drawn).
   var ghosts = [];
   (function () {
-    var seen = {};
+    var seen = new Map();
     for (var k = 0; k < SEG.length; k++) {
       var g = SEG[k];
       if (g.kind !== 'move' || !(g.samples > 0)) continue;
       var last = segLast(k);
       var L = S[last].links_deg || [];
-      var key = '';
-      for (var i = 0; i < L.length; i++) key += Math.round(L[i] * 10) + ',';
-      key += Math.round(num(S[last].gripper, 0));
-      if (seen[key] != null) { if (g.error) ghosts[seen[key]].err = true; continue; }
-      seen[key] = ghosts.length;
+      var key = Math.round(num(S[last].gripper, 0));
+      for (var i = 0; i < L.length; i++) key = key * 7919 + Math.round(L[i] * 10);
+      if (seen.has(key)) { if (g.error) ghosts[seen.get(key)].err = true; continue; }
+      seen.set(key, ghosts.length);
       ghosts.push({ sample: last, seg: k, err: !!g.error, chain: null });
       if (ghosts.length >= 400) break;
     }
@@ -381,15 +384,16 @@
     var fl = 42;
     var palm = add(p, a, -fl);
     var lastNear = near[NJ - 1];
-    if (dist3(wristStart, palm) > 1) parts.push({ a: wristStart, b: palm, r: 15, c: lastNear ? COL.near : COL.link, h: lastNear ? COL.nearHi : COL.linkHi });
+    if (dist3(wristStart, palm) > 1) parts.push({ a: wristStart, b: add(palm, a, -6), r: 13, c: lastNear ? COL.near : COL.link, h: lastNear ? COL.nearHi : COL.linkHi });
     var half = gripperOpening(g) / 2;
-    parts.push({ a: add(palm, ov, -half - 6), b: add(palm, ov, half + 6), r: 7, c: COL.finger, h: COL.fingerHi });
-    parts.push({ a: add(palm, ov, -half), b: add(p, ov, -half), r: 4.5, c: COL.finger, h: COL.fingerHi });
-    parts.push({ a: add(palm, ov, half), b: add(p, ov, half), r: 4.5, c: COL.finger, h: COL.fingerHi });
+    parts.push({ a: add(palm, ov, -half - 7), b: add(palm, ov, half + 7), r: 8, c: COL.finger, h: COL.fingerHi, bias: -1 });
+    parts.push({ a: add(palm, ov, -half), b: add(p, ov, -half), r: 5, c: COL.finger, h: COL.fingerHi });
+    parts.push({ a: add(palm, ov, half), b: add(p, ov, half), r: 5, c: COL.finger, h: COL.fingerHi });
     return parts;
   }
 
-  function drawParts(ctx, parts) {
+  // Projects the parts, far ones first.
+  function projectParts(parts) {
     var A = new Float64Array(3), B = new Float64Array(3);
     var list = [];
     for (var i = 0; i < parts.length; i++) {
@@ -399,25 +403,25 @@
       list.push({ x1: A[0], y1: A[1], x2: B[0], y2: B[1], z: (A[2] + B[2]) / 2 + (q.bias || 0), w: q.r * (ka + kb), c: q.c, h: q.h });
     }
     list.sort(function (m, n) { return n.z - m.z; });
+    return list;
+  }
+  function drawSolid(ctx, s) {
     ctx.lineCap = 'round';
-    for (var k = 0; k < list.length; k++) {
-      var s = list[k];
-      var w = Math.max(2, s.w);
-      ctx.strokeStyle = 'rgba(20,28,38,0.55)';
-      ctx.lineWidth = w + 2;
-      ctx.beginPath(); ctx.moveTo(s.x1, s.y1); ctx.lineTo(s.x2, s.y2); ctx.stroke();
-      ctx.strokeStyle = s.c;
-      ctx.lineWidth = w;
-      ctx.stroke();
-      // a highlight along the upper side gives the link some roundness
-      var dx = s.x2 - s.x1, dy = s.y2 - s.y1, l = Math.hypot(dx, dy);
-      var nx = 0, ny = -1;
-      if (l > 1e-6) { nx = -dy / l; ny = dx / l; if (ny > 0) { nx = -nx; ny = -ny; } }
-      var off = w * 0.2;
-      ctx.strokeStyle = s.h;
-      ctx.lineWidth = Math.max(1, w * 0.28);
-      ctx.beginPath(); ctx.moveTo(s.x1 + nx * off, s.y1 + ny * off); ctx.lineTo(s.x2 + nx * off, s.y2 + ny * off); ctx.stroke();
-    }
+    var w = Math.max(2, s.w);
+    ctx.strokeStyle = 'rgba(20,28,38,0.55)';
+    ctx.lineWidth = w + 2;
+    ctx.beginPath(); ctx.moveTo(s.x1, s.y1); ctx.lineTo(s.x2, s.y2); ctx.stroke();
+    ctx.strokeStyle = s.c;
+    ctx.lineWidth = w;
+    ctx.stroke();
+    // a highlight along the upper side gives the link some roundness
+    var dx = s.x2 - s.x1, dy = s.y2 - s.y1, l = Math.hypot(dx, dy);
+    var nx = 0, ny = -1;
+    if (l > 1e-6) { nx = -dy / l; ny = dx / l; if (ny > 0) { nx = -nx; ny = -ny; } }
+    var off = w * 0.2;
+    ctx.strokeStyle = s.h;
+    ctx.lineWidth = Math.max(1, w * 0.28);
+    ctx.beginPath(); ctx.moveTo(s.x1 + nx * off, s.y1 + ny * off); ctx.lineTo(s.x2 + nx * off, s.y2 + ny * off); ctx.stroke();
   }
 
   function drawShadow(ctx, parts) {
@@ -477,18 +481,17 @@
     return lo.concat(up);
   }
 
-  // A skeleton of the arm, for ghosts.
-  function drawSkeleton(ctx, ch, g) {
-    var pts = ch.pts;
-    ctx.beginPath();
-    for (var i = 0; i + 1 < pts.length - 2; i++) seg3(ctx, pts[i], pts[i + 1]);
+  // A skeleton of the arm, for ghosts: its bones as pairs of points.
+  function skeletonBones(ch, g) {
+    var pts = ch.pts, out = [];
+    for (var i = 0; i + 1 < pts.length - 2; i++) if (dist3(pts[i], pts[i + 1]) > 0.5) out.push([pts[i], pts[i + 1]]);
     var tip = ch.tip, p = org(tip), a = axis(tip, 2), o = axis(tip, 1);
     var palm = add(p, a, -42), half = gripperOpening(g) / 2;
-    seg3(ctx, pts[pts.length - 3] || pts[0], palm);
-    seg3(ctx, add(palm, o, -half), add(palm, o, half));
-    seg3(ctx, add(palm, o, -half), add(p, o, -half));
-    seg3(ctx, add(palm, o, half), add(p, o, half));
-    ctx.stroke();
+    out.push([pts[pts.length - 3] || pts[0], palm]);
+    out.push([add(palm, o, -half), add(palm, o, half)]);
+    out.push([add(palm, o, -half), add(p, o, -half)]);
+    out.push([add(palm, o, half), add(p, o, half)]);
+    return out;
   }
 
   // A gripper-shaped outline at a pose (for targets the arm cannot reach).
@@ -541,29 +544,55 @@
     return { links: S[cur].links_deg || [], g: num(S[cur].gripper, 0) };
   }
 
+  // Painter's order: the arm's parts are sorted by depth, and everything else
+  // (path, frames, ghosts, targets) goes in between them by its own depth.
   function renderView() {
     var W = view.cw, H = view.ch, ctx = vctx;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, W, H);
     setupProjection(W, H);
+    var edgeOn = V.ortho && Math.abs(V.f[2]) < 0.01;
 
     drawTable(ctx);
-    drawBase(ctx);
-    if (show.frames) drawFrames(ctx);
-    if (show.path) drawPath(ctx);
-    if (show.ghosts) drawGhosts(ctx);
-    drawCurrentTarget(ctx);
-
     var pose = displayedPose();
     var ch = fk(pose.links);
     var near = nearOf(cur);
     var parts = armParts(ch, pose.g, near);
-    drawShadow(ctx, parts);
-    drawTipDrop(ctx, ch);
-    drawParts(ctx, parts);
+    if (!edgeOn) drawShadow(ctx, parts);
+    drawBase(ctx);
+
+    var solids = projectParts(parts);
+    var D = solids.map(function (q) { return q.z; });
+    var n = D.length;
+    // how many solids lie beyond depth d (D is in decreasing order)
+    function bucket(d) {
+      var lo = 0, hi = n;
+      while (lo < hi) { var mid = (lo + hi) >> 1; if (D[mid] > d) lo = mid + 1; else hi = mid; }
+      return lo;
+    }
+    var over = [];
+    for (var b = 0; b <= n; b++) over.push([]);
+    function put(p, draw) { if (P3(p)) over[bucket(P[2])].push(draw); else over[0].push(draw); }
+    if (show.frames) FRAMES.forEach(function (f) { var m = flat(f.pose); if (m) put(org(m), function () { drawFrame(ctx, m); }); });
+    if (show.ghosts) ghostOverlays(put, ctx);
+    currentTargetOverlay(put, ctx);
+    failedOverlay(put, ctx);
+    put(org(ch.tip), function () { drawTipDrop(ctx, ch); });
+    var pathB = show.path ? pathBuckets(bucket, n) : null;
+    if (pathB) ghosts.forEach(function (gh) {
+      var k = gh.sample;
+      if (!pathOk[k]) return;
+      over[bucket(pathScr[k * 3 + 2])].push(function () { drawMoveEnd(ctx, gh); });
+    });
+
+    for (b = 0; b <= n; b++) {
+      if (pathB) drawPathBucket(ctx, pathB, b);
+      for (var i = 0; i < over[b].length; i++) over[b][i]();
+      if (b < n) drawSolid(ctx, solids[b]);
+    }
 
     if (show.frames) drawFrameLabels(ctx);
-    drawFailed(ctx);
+    drawFailedLabel(ctx);
     drawGizmo(ctx, W, H);
     if (V.ortho) drawScaleBar(ctx, W, H);
   }
@@ -616,80 +645,161 @@
     ctx.beginPath(); seg3(ctx, [0, 0, 0.5], [Math.min(g.x1, 160), 0, 0.5]); ctx.stroke();
     ctx.strokeStyle = 'rgba(31,157,74,0.8)';
     ctx.beginPath(); seg3(ctx, [0, 0, 0.5], [0, Math.min(g.y1, 160), 0.5]); ctx.stroke();
-    if (proj(Math.min(g.x1, 160) + 12, 0, 0, P, 0)) haloText(ctx, 'x', P[0] - 3, P[1] + 4, '#e0362c', '600 11px ' + SANS);
-    if (proj(0, Math.min(g.y1, 160) + 12, 0, P, 0)) haloText(ctx, 'y', P[0] - 3, P[1] + 4, '#1f9d4a', '600 11px ' + SANS);
   }
 
-  function drawFrames(ctx) {
-    for (var i = 0; i < FRAMES.length; i++) {
-      var m = flat(FRAMES[i].pose);
-      if (!m) continue;
-      drawTriad(ctx, m, 36, 2.2);
-      ctx.fillStyle = '#3f4b59';
-      if (P3(org(m))) { ctx.beginPath(); ctx.arc(P[0], P[1], 2.5, 0, 7); ctx.fill(); }
-    }
+  function drawFrame(ctx, m) {
+    drawTriad(ctx, m, 36, 2.2);
+    ctx.fillStyle = '#3f4b59';
+    if (P3(org(m))) { ctx.beginPath(); ctx.arc(P[0], P[1], 2.5, 0, 7); ctx.fill(); }
   }
+  // Frame names, each moved down until it is clear of those already placed.
   function drawFrameLabels(ctx) {
     ctx.textAlign = 'left';
     ctx.textBaseline = 'alphabetic';
+    ctx.font = '600 11.5px ' + SANS;
+    var placed = [];
+    var items = [];
     for (var i = 0; i < FRAMES.length; i++) {
       var m = flat(FRAMES[i].pose);
       if (!m || !P3(org(m))) continue;
-      haloText(ctx, String(FRAMES[i].name), P[0] + 7, P[1] - 6, '#2f3a47', '600 11.5px ' + SANS);
+      items.push({ x: P[0] + 7, y: P[1] - 6, name: String(FRAMES[i].name) });
+    }
+    items.sort(function (a, b) { return a.y - b.y; });
+    items.forEach(function (it) {
+      var w = ctx.measureText(it.name).width, h = 13;
+      var y = it.y;
+      for (var tries = 0; tries < 12; tries++) {
+        var hit = false;
+        for (var k = 0; k < placed.length; k++) {
+          var r = placed[k];
+          if (it.x < r.x + r.w + 2 && it.x + w + 2 > r.x && y - h < r.y && y > r.y - r.h) { hit = true; y = r.y + h + 1; }
+        }
+        if (!hit) break;
+      }
+      placed.push({ x: it.x, y: y, w: w, h: h });
+      if (Math.abs(y - it.y) > 3) {
+        ctx.strokeStyle = 'rgba(63,75,89,0.35)'; ctx.lineWidth = 1;
+        ctx.beginPath(); ctx.moveTo(it.x - 6, it.y + 6); ctx.lineTo(it.x - 1, y - 4); ctx.stroke();
+      }
+      haloText(ctx, it.name, it.x, y, '#2f3a47', '600 11.5px ' + SANS);
+    });
+  }
+  // The path, projected once a frame. Segments that land on the same pixels as
+  // one already kept (a program that repeats itself) are dropped, then the
+  // rest are put in depth buckets (a counting sort).
+  var pathOk = null, pathBk = null, pathOrder = null, pathCls = null, hashA = null, hashB = null, hashMask = 0;
+  var SKIP = 0xffff;
+  function pathBuckets(bucket, n) {
+    if (!pathScr) {
+      pathScr = new Float64Array(NS * 3); pathOk = new Uint8Array(NS); pathBk = new Uint16Array(NS);
+      pathOrder = new Uint32Array(NS); pathCls = new Uint8Array(NS);
+      var size = 1024;
+      while (size < NS * 2) size *= 2;
+      hashMask = size - 1;
+      hashA = [new Int32Array(size), new Int32Array(size), new Int32Array(size)];
+      hashB = [new Int32Array(size), new Int32Array(size), new Int32Array(size)];
+    }
+    for (var c = 0; c < 3; c++) hashA[c].fill(-1);
+    for (var i = 0; i < NS; i++) pathOk[i] = proj(pathXYZ[i * 3], pathXYZ[i * 3 + 1], pathXYZ[i * 3 + 2], pathScr, i * 3) ? 1 : 0;
+    var start = new Uint32Array(n + 2);
+    var kept = [0, 0, 0];
+    var lastD = NaN, lastB = 0;
+    var qa = 0, qPrev = pathKey(0);
+    for (var k = 1; k < NS; k++) {
+      qa = qPrev; qPrev = pathKey(k);
+      var cls = errFlag[k] ? 2 : (k <= cur ? 1 : 0);
+      pathCls[k] = cls;
+      if (!pathOk[k] || !pathOk[k - 1] || qa === qPrev || !keep(cls, qa < qPrev ? qa : qPrev, qa < qPrev ? qPrev : qa)) { pathBk[k] = SKIP; continue; }
+      kept[cls]++;
+      var d = (pathScr[k * 3 - 1] + pathScr[k * 3 + 2]) / 2;
+      // consecutive samples often share a depth band: skip the search then
+      var bk = d === lastD ? lastB : bucket(d);
+      lastD = d; lastB = bk;
+      pathBk[k] = bk;
+      start[bk + 1]++;
+    }
+    for (var b = 1; b <= n + 1; b++) start[b] += start[b - 1];
+    var fill = start.slice(0, n + 1);
+    for (k = 1; k < NS; k++) if (pathBk[k] !== SKIP) pathOrder[fill[pathBk[k]]++] = k;
+    // many distinct segments: thin lines, which are much cheaper to draw
+    return { start: start, thin: kept.map(function (v) { return v > 6000; }) };
+  }
+  // a sample's screen position to half a pixel, as one integer
+  function pathKey(k) {
+    var x = Math.round(pathScr[k * 3] * 2), y = Math.round(pathScr[k * 3 + 1] * 2);
+    x = (x < -8192 ? -8192 : x > 24575 ? 24575 : x) + 8192;
+    y = (y < -8192 ? -8192 : y > 24575 ? 24575 : y) + 8192;
+    return x * 32768 + y;
+  }
+  function keep(cls, a, b) {
+    var A = hashA[cls], B = hashB[cls];
+    var h = (Math.imul(a, 0x9e3779b1) ^ Math.imul(b, 0x85ebca6b)) & hashMask;
+    for (;;) {
+      if (A[h] === -1) { A[h] = a; B[h] = b; return true; }
+      if (A[h] === a && B[h] === b) return false;
+      h = (h + 1) & hashMask;
     }
   }
-
-  function drawPath(ctx) {
-    if (!pathScr || pathScr.length !== NS * 3) pathScr = new Float64Array(NS * 3);
-    var ok = new Uint8Array(NS);
-    for (var i = 0; i < NS; i++) ok[i] = proj(pathXYZ[i * 3], pathXYZ[i * 3 + 1], pathXYZ[i * 3 + 2], pathScr, i * 3) ? 1 : 0;
-    ctx.lineJoin = 'round';
-    ctx.lineCap = 'round';
+  var PATH_STYLES = [['rgba(43,98,217,0.28)', 1.6], ['rgba(43,98,217,0.85)', 2.2], ['#d23a2e', 3.2]];
+  function drawPathBucket(ctx, pb, b) {
+    var s0 = pb.start[b], s1 = pb.start[b + 1];
+    if (s0 === s1) return;
     // 0: still to come, 1: done, 2: error
-    var styles = [['rgba(43,98,217,0.28)', 1.6], ['rgba(43,98,217,0.85)', 2.2], [COL.err, 3.2]];
     for (var cls = 0; cls < 3; cls++) {
-      ctx.strokeStyle = styles[cls][0];
-      ctx.lineWidth = styles[cls][1];
+      var thin = pb.thin[cls];
+      ctx.lineJoin = thin ? 'miter' : 'round';
+      ctx.lineCap = thin ? 'butt' : 'round';
+      ctx.strokeStyle = PATH_STYLES[cls][0];
+      ctx.lineWidth = thin ? 1 : PATH_STYLES[cls][1];
       ctx.beginPath();
-      var open = false;
-      for (var k = 1; k < NS; k++) {
-        var c = errFlag[k] ? 2 : (k <= cur ? 1 : 0);
-        if (c !== cls || !ok[k] || !ok[k - 1]) { open = false; continue; }
-        if (!open) { ctx.moveTo(pathScr[(k - 1) * 3], pathScr[(k - 1) * 3 + 1]); open = true; }
+      var prev = -2;
+      for (var q = s0; q < s1; q++) {
+        var k = pathOrder[q];
+        if (pathCls[k] !== cls) continue;
+        if (prev !== k - 1) ctx.moveTo(pathScr[(k - 1) * 3], pathScr[(k - 1) * 3 + 1]);
         ctx.lineTo(pathScr[k * 3], pathScr[k * 3 + 1]);
+        prev = k;
       }
       ctx.stroke();
     }
-    // MOVE ends as dots (few programs have many distinct ones)
-    ctx.fillStyle = 'rgba(43,98,217,0.9)';
-    for (var g = 0; g < ghosts.length; g++) {
-      var s = ghosts[g].sample;
-      if (!ok[s]) continue;
-      ctx.fillStyle = ghosts[g].err ? COL.err : 'rgba(43,98,217,0.9)';
-      ctx.beginPath(); ctx.arc(pathScr[s * 3], pathScr[s * 3 + 1], 2.6, 0, 7); ctx.fill();
-    }
+  }
+  // MOVE ends as dots (one per distinct pose)
+  function drawMoveEnd(ctx, gh) {
+    var k = gh.sample;
+    ctx.fillStyle = gh.err ? COL.err : 'rgba(43,98,217,0.9)';
+    ctx.strokeStyle = '#fff';
+    ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.arc(pathScr[k * 3], pathScr[k * 3 + 1], 2.8, 0, 7); ctx.fill(); ctx.stroke();
   }
 
-  function drawGhosts(ctx) {
-    ctx.lineCap = 'round';
-    ctx.lineJoin = 'round';
+  // Each ghost's bones go into the painter's order one by one.
+  function ghostOverlays(put, ctx) {
     var curSeg = S[cur].segment;
-    for (var i = 0; i < ghosts.length; i++) {
-      var gh = ghosts[i];
+    ghosts.forEach(function (gh) {
       if (!gh.chain) gh.chain = fk(S[gh.sample].links_deg || []);
       var isCur = gh.seg === curSeg && gh.sample !== cur;
-      ctx.strokeStyle = gh.err ? 'rgba(210,58,46,0.45)' : (isCur ? 'rgba(43,98,217,0.55)' : 'rgba(96,110,130,0.26)');
-      ctx.lineWidth = isCur ? 3 : 2.2;
-      drawSkeleton(ctx, gh.chain, num(S[gh.sample].gripper, 0));
-    }
+      var style = gh.err ? 'rgba(210,58,46,0.45)' : (isCur ? 'rgba(43,98,217,0.55)' : 'rgba(96,110,130,0.26)');
+      var width = isCur ? 3 : 2.2;
+      skeletonBones(gh.chain, num(S[gh.sample].gripper, 0)).forEach(function (bone) {
+        put([(bone[0][0] + bone[1][0]) / 2, (bone[0][1] + bone[1][1]) / 2, (bone[0][2] + bone[1][2]) / 2], function () {
+          ctx.lineCap = 'round';
+          ctx.strokeStyle = style;
+          ctx.lineWidth = width;
+          ctx.beginPath(); seg3(ctx, bone[0], bone[1]); ctx.stroke();
+        });
+      });
+    });
   }
 
-  function drawCurrentTarget(ctx) {
+  function currentTargetOverlay(put, ctx) {
     var k = S[cur].segment;
     if (k == null || !SEG[k] || !SEG[k].target) return;
     if (FAILED && FAILED.segment === k) return;
     var m = flat(SEG[k].target);
     if (!m) return;
+    put(org(m), function () { drawCurrentTarget(ctx, m, k); });
+  }
+  function drawCurrentTarget(ctx, m, k) {
     drawTriad(ctx, m, 22, 1.6);
     if (P3(org(m))) {
       ctx.strokeStyle = SEG[k].error ? COL.err : COL.accent;
@@ -722,10 +832,13 @@
     return [pathXYZ[s * 3], pathXYZ[s * 3 + 1], pathXYZ[s * 3 + 2]];
   }
 
-  function drawFailed(ctx) {
+  function failedOverlay(put, ctx) {
     if (!FAILED) return;
     var m = flat(FAILED.pose);
     if (!m) return;
+    put(org(m), function () { drawFailedGhost(ctx, m); });
+  }
+  function drawFailedGhost(ctx, m) {
     var p = org(m);
     var from = failedFrom();
     ctx.save();
@@ -741,41 +854,54 @@
     ctx.strokeStyle = COL.err;
     ctx.lineWidth = 2.4;
     drawToolAt(ctx, m, 25);
-    if (P3(p)) {
-      var x = P[0], y = P[1];
-      ctx.fillStyle = COL.err;
-      ctx.beginPath(); ctx.arc(x, y, 4.5, 0, 7); ctx.fill();
-      ctx.strokeStyle = 'rgba(210,58,46,0.5)'; ctx.lineWidth = 1.5;
-      ctx.beginPath(); ctx.arc(x, y, 10, 0, 7); ctx.stroke();
-      // the message beside it
-      var seg = SEG[FAILED.segment];
-      var head = (FAILED.code || 'error') + (seg && seg.line != null ? '  line ' + seg.line : '') + (seg && seg.text ? '  ' + seg.text : '');
-      var lines = wrap(ctx, String(FAILED.message || ''), 250, '12px ' + SANS);
-      ctx.font = '600 12px ' + MONO;
-      var w = Math.max(ctx.measureText(head).width, 0);
-      ctx.font = '12px ' + SANS;
-      lines.forEach(function (l) { w = Math.max(w, ctx.measureText(l).width); });
-      w += 18;
-      var h = 24 + lines.length * 16;
-      var bx = x + 18, by = y - h / 2;
-      if (bx + w > V.W - 8) { bx = x - w / 2; by = y - h - 22; }
-      if (by < 64) { by = y + 22; }
-      bx = clamp(bx, 8, Math.max(8, V.W - 8 - w));
-      by = clamp(by, 8, Math.max(8, V.H - 8 - h));
-      ctx.fillStyle = 'rgba(255,255,255,0.96)';
-      ctx.strokeStyle = 'rgba(210,58,46,0.7)';
-      ctx.lineWidth = 1;
-      roundRect(ctx, bx, by, w, h, 6); ctx.fill(); ctx.stroke();
-      ctx.fillStyle = COL.err;
-      ctx.fillRect(bx, by + 4, 3, h - 8);
-      ctx.textAlign = 'left';
-      ctx.textBaseline = 'alphabetic';
-      ctx.font = '600 12px ' + MONO;
-      ctx.fillText(head, bx + 11, by + 17);
-      ctx.font = '12px ' + SANS;
-      ctx.fillStyle = '#2f3a47';
-      lines.forEach(function (l, i) { ctx.fillText(l, bx + 11, by + 34 + i * 16); });
+    if (p[2] > 1) {
+      ctx.setLineDash([3, 4]); ctx.strokeStyle = 'rgba(210,58,46,0.6)'; ctx.lineWidth = 1;
+      ctx.beginPath(); seg3(ctx, p, [p[0], p[1], 0]);
+      for (var q = 0; q < 24; q++) seg3(ctx, [p[0] + 28 * Math.cos(q * Math.PI / 12), p[1] + 28 * Math.sin(q * Math.PI / 12), 0], [p[0] + 28 * Math.cos((q + 1) * Math.PI / 12), p[1] + 28 * Math.sin((q + 1) * Math.PI / 12), 0]);
+      ctx.stroke(); ctx.setLineDash([]);
     }
+    if (P3(p)) {
+      ctx.fillStyle = COL.err;
+      ctx.beginPath(); ctx.arc(P[0], P[1], 4.5, 0, 7); ctx.fill();
+      ctx.strokeStyle = 'rgba(210,58,46,0.5)'; ctx.lineWidth = 1.5;
+      ctx.beginPath(); ctx.arc(P[0], P[1], 10, 0, 7); ctx.stroke();
+    }
+    ctx.restore();
+  }
+  // the message beside the failed target
+  function drawFailedLabel(ctx) {
+    if (!FAILED) return;
+    var m = flat(FAILED.pose);
+    if (!m || !P3(org(m))) return;
+    var x = P[0], y = P[1];
+    ctx.save();
+    var seg = SEG[FAILED.segment];
+    var head = (FAILED.code || 'error') + (seg && seg.line != null ? '  line ' + seg.line : '') + (seg && seg.text ? '  ' + seg.text : '');
+    var lines = wrap(ctx, String(FAILED.message || ''), 250, '12px ' + SANS);
+    ctx.font = '600 12px ' + MONO;
+    var w = Math.max(ctx.measureText(head).width, 0);
+    ctx.font = '12px ' + SANS;
+    lines.forEach(function (l) { w = Math.max(w, ctx.measureText(l).width); });
+    w += 18;
+    var h = 24 + lines.length * 16;
+    var bx = x + 18, by = y - h / 2;
+    if (bx + w > V.W - 8) { bx = x - w / 2; by = y - h - 22; }
+    if (by < 64) { by = y + 22; }
+    bx = clamp(bx, 8, Math.max(8, V.W - 8 - w));
+    by = clamp(by, 8, Math.max(8, V.H - 8 - h));
+    ctx.fillStyle = 'rgba(255,255,255,0.96)';
+    ctx.strokeStyle = 'rgba(210,58,46,0.7)';
+    ctx.lineWidth = 1;
+    roundRect(ctx, bx, by, w, h, 6); ctx.fill(); ctx.stroke();
+    ctx.fillStyle = COL.err;
+    ctx.fillRect(bx, by + 4, 3, h - 8);
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'alphabetic';
+    ctx.font = '600 12px ' + MONO;
+    ctx.fillText(head, bx + 11, by + 17);
+    ctx.font = '12px ' + SANS;
+    ctx.fillStyle = '#2f3a47';
+    lines.forEach(function (l, i) { ctx.fillText(l, bx + 11, by + 34 + i * 16); });
     ctx.restore();
   }
   function wrap(ctx, text, width, font) {
@@ -1339,8 +1465,9 @@
   function scrollIntoList(le) {
     var box = $('listing');
     var top = le.offsetTop - box.offsetTop, h = le.offsetHeight;
-    if (top < box.scrollTop + 4) box.scrollTop = Math.max(0, top - 3 * h);
-    else if (top + h > box.scrollTop + box.clientHeight - 4) box.scrollTop = top + h - box.clientHeight + 3 * h;
+    var next = le.nextElementSibling;
+    while (next && next.classList.contains('ln-msg')) { h += next.offsetHeight; next = next.nextElementSibling; }
+    if (top < box.scrollTop + 2 || top + h > box.scrollTop + box.clientHeight - 2) box.scrollTop = Math.max(0, top - (box.clientHeight - h) / 2);
   }
 
   // The page's own state, for tests and links.
@@ -1388,7 +1515,8 @@
   function scheduleHash() {
     clearTimeout(hashTimer);
     hashTimer = setTimeout(function () {
-      var h = '#sample=' + cur;
+      var rest = (location.hash || '').replace(/^#/, '').split('&').filter(function (p) { return p && !/^sample=/.test(p); });
+      var h = '#' + ['sample=' + cur].concat(rest).join('&');
       if (location.hash === h) return;
       try { history.replaceState(null, '', h); } catch (e) { try { location.replace(h); } catch (e2) { /* no link then */ } }
     }, 300);
@@ -1559,13 +1687,27 @@
     seeker(plot, function (x) { return clamp((x - PL.left) / Math.max(1, plot.cw - PL.left - PL.right), 0, 1) * T_END; });
 
     window.addEventListener('hashchange', function () {
+      var v = /(?:^#|[#&;])view=(persp|top|front|side)\b/.exec(location.hash || '');
+      if (v && v[1] !== cam.mode) setMode(v[1]);
       var k = hashSample();
       if (k != null && k !== cur) go(k);
     });
     if (window.ResizeObserver) {
-      var first = true;
-      new ResizeObserver(function () { if (first) { first = false; return; } requestRender(); }).observe($('view-wrap'));
-      new ResizeObserver(function () { plotBaseKey = plotBaseKey + '?'; requestRender(); }).observe($('plot-wrap'));
+      // only a real change of size redraws (the first report is the size already drawn)
+      var sizes = {};
+      var ro = new ResizeObserver(function (entries) {
+        var changed = false;
+        entries.forEach(function (en) {
+          var r = en.contentRect, key = Math.round(r.width) + 'x' + Math.round(r.height);
+          if (sizes[en.target.id] !== key) { if (sizes[en.target.id] != null) changed = true; sizes[en.target.id] = key; }
+        });
+        if (changed) requestRender();
+      });
+      ['view-wrap', 'plot-wrap', 'timeline'].forEach(function (id) {
+        var e = $(id), r = e.getBoundingClientRect();
+        sizes[id] = Math.round(r.width) + 'x' + Math.round(r.height);
+        ro.observe(e);
+      });
     } else window.addEventListener('resize', requestRender);
   }
 
@@ -1596,11 +1738,34 @@
   bindUI();
   sizeCanvas(view);
   fitView();
+  var v0 = /(?:^#|[#&;])view=(persp|top|front|side)\b/.exec(location.hash || '');
+  if (v0) setMode(v0[1]);
   var k0 = hashSample();
   cur = k0 == null ? 0 : k0;
   playT = tOf(cur);
   updatePanel();
   renderAll();
   writeState();
+  // For tests and for other pages that embed this one.
+  window.rhinoViewer = {
+    go: function (k) { go(k); return cur; },
+    sample: function () { return cur; },
+    play: function () { setPlaying(true); },
+    pause: function () { setPlaying(false); },
+    view: function (m) { setMode(m); },
+    camera: function (c) {
+      if (c) {
+        if (c.az != null) cam.az = c.az * D2R;
+        if (c.el != null) cam.el = clamp(c.el * D2R, -0.2, 89 * D2R);
+        if (c.dist != null) cam.dist = c.dist;
+        if (c.scale != null) cam.scale = c.scale;
+        if (c.target) cam.target = c.target.slice(0, 3);
+        renderAll();
+      }
+      return { mode: cam.mode, az: cam.az / D2R, el: cam.el / D2R, dist: cam.dist, scale: cam.scale, target: cam.target.slice() };
+    },
+    state: function () { return JSON.parse(stateEl.textContent); }
+  };
+  doc.body.setAttribute('data-ready-ms', String(Math.round(performance.now())));
   doc.body.setAttribute('data-ready', '1');
 })();

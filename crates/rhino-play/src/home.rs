@@ -60,14 +60,15 @@ fn step(host: &mut Host, m: Motor, counts: i8) -> Result<(), HostError> {
     host.settle()?;
     let sent = host.command(m, counts)?;
     let deadline = sent.at + host.timing.deadline(counts.unsigned_abs());
-    let mut again = true;
-    while host.remaining(m, again)? > 0 {
-        again = true;
-        if std::time::Instant::now() > deadline {
+    loop {
+        let a = host.remaining(m, true)?;
+        if a.value == 0 {
+            return Ok(());
+        }
+        if a.asked > deadline {
             return Err(HostError::NoReply { queries: 0 });
         }
     }
-    Ok(())
 }
 
 /// Homes every switched motor; returns the arm's counts, with A open and

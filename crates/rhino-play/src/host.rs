@@ -17,7 +17,18 @@ use rhino_drive::{Controller, Motor, command};
 pub const GARBLED_RETRIES: u32 = 5;
 
 /// The most queries of one question owed at once.
-const MAX_OWED: u32 = 2;
+const MAX_OWED: usize = 2;
+
+/// Reads a value out of a reply, in the controller's protocol.
+type Decode = fn(&dyn Protocol, &[u8]) -> Option<u8>;
+
+/// A reply's value, and the earliest time it can tell of: a late reply's
+/// value is as old as its query.
+#[derive(Clone, Copy, Debug)]
+pub struct Answer {
+    pub value: u8,
+    pub asked: Instant,
+}
 
 /// The player's checks assume no motor runs faster than this many times
 /// the profile's `counts_per_second` (and none slower than its inverse).
@@ -88,12 +99,7 @@ impl Host<'_> {
     /// Asks `query` until a valid reply comes (as `decode` reads it); the
     /// first ask is a new question (owed replies are waited out first)
     /// unless `again`.
-    fn ask_until_answered(
-        &mut self,
-        query: &[u8],
-        again: bool,
-        decode: fn(&dyn Protocol, &[u8]) -> Option<u8>,
-    ) -> Result<u8, HostError> {
+    fn ask_until_answered(&mut self, query: &[u8], again: bool, decode: Decode) -> Result<Answer, HostError> {
         let first = self.line.ask(query, again, self.timing.reply_timeout, &mut self.log)?;
         self.until_answered(query, first, decode)
     }
@@ -101,18 +107,13 @@ impl Host<'_> {
     /// Given the first reply to `query`, asks it again until a valid one
     /// comes: while garbled replies come at most [`GARBLED_RETRIES`] times
     /// in a row, and missing ones until the reply limit has passed.
-    fn until_answered(
-        &mut self,
-        query: &[u8],
-        mut reply: Reply,
-        decode: fn(&dyn Protocol, &[u8]) -> Option<u8>,
-    ) -> Result<u8, HostError> {
+    fn until_answered(&mut self, query: &[u8], mut reply: Reply, decode: Decode) -> Result<Answer, HostError> {
         let since = Instant::now();
         let (mut asked, mut garbled) = (1, 0);
         loop {
             match &reply {
-                Reply::Got(bytes) => match decode(self.protocol, bytes) {
-                    Some(v) => return Ok(v),
+                Reply::Got { bytes, asked: at } => match decode(self.protocol, bytes) {
+                    Some(value) => return Ok(Answer { value, asked: *at }),
                     None => garbled += 1,
                 },
                 Reply::Silent => garbled = 0,
@@ -139,17 +140,18 @@ impl Host<'_> {
         self.line.queries()
     }
 
-    /// Motor `m`'s counts to go. `again`: the previous question was this
-    /// motor's, with no step since.
-    pub fn remaining(&mut self, m: Motor, again: bool) -> Result<u8, HostError> {
-        let r = self.ask_until_answered(&self.protocol.query(m), again, |p, r| p.remaining(r))?;
-        self.log.detail(format_args!("  {m}? -> {r}"));
-        Ok(r)
+    /// Motor `m`'s counts to go, and the earliest time the answer can
+    /// speak of. `again`: the previous question was this motor's, with no
+    /// step since.
+    pub fn remaining(&mut self, m: Motor, again: bool) -> Result<Answer, HostError> {
+        let a = self.ask_until_answered(&self.protocol.query(m), again, |p, r| p.remaining(r))?;
+        self.log.detail(format_args!("  {m}? -> {}", a.value));
+        Ok(a)
     }
 
     /// The limit-switch bits (bit set: that switch is not closed).
     pub fn switches(&mut self) -> Result<u8, HostError> {
-        let bits = self.ask_until_answered(self.protocol.switch_query(), false, |p, r| p.switches(r))?;
+        let bits = self.ask_until_answered(self.protocol.switch_query(), false, |p, r| p.switches(r))?.value;
         self.log.detail(format_args!("  switches -> {bits:06b}"));
         Ok(bits)
     }
@@ -169,7 +171,7 @@ impl Host<'_> {
         // Owed replies were waited out before the command was announced.
         let first =
             self.line.ask(&self.protocol.step_and_query(m, step), true, self.timing.reply_timeout, &mut self.log)?;
-        let remaining = self.until_answered(&self.protocol.query(m), first, |p, r| p.remaining(r))?;
+        let remaining = self.until_answered(&self.protocol.query(m), first, |p, r| p.remaining(r))?.value;
         let at = Instant::now();
         // The motor moved, at most, from the write to the reply, at the
         // fastest speed assumed: no wire time is subtracted, so this holds

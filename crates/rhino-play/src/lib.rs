@@ -178,7 +178,8 @@ impl Player<'_, '_> {
             for (m, n, deadline) in moving {
                 let again = last == Some(m);
                 last = Some(m);
-                let remaining = self.host.remaining(m, again).map_err(on_line(g, InFlight::None, m))?;
+                let answer = self.host.remaining(m, again).map_err(on_line(g, InFlight::None, m))?;
+                let remaining = answer.value;
                 if remaining == 0 {
                     continue;
                 }
@@ -186,7 +187,9 @@ impl Player<'_, '_> {
                     let what = format!("{remaining} counts remaining of a move of {n}: another command is moving it");
                     return Err(Failure::Inconsistent { motor: m, sample: g, what });
                 }
-                if Instant::now() > deadline {
+                // A stall only on word from after the deadline: a late reply
+                // tells of the motor when it was asked.
+                if answer.asked > deadline {
                     return Err(Failure::Stall { motor: m, sample: g, remaining });
                 }
                 still.push((m, n, deadline));

@@ -10,6 +10,7 @@
 //! limit of its query or never, and the line loses or garbles bytes but
 //! does not invent them.
 
+use std::collections::VecDeque;
 use std::io;
 use std::time::{Duration, Instant};
 
@@ -20,18 +21,24 @@ pub struct Line<'a> {
     link: &'a mut dyn Link,
     /// The longest a reply may take; later than this, it never comes.
     limit: Duration,
-    /// Queries sent whose reply has not come.
-    owed: u32,
+    /// When each query whose reply has not come was sent, oldest first:
+    /// replies come in order, so the next one answers the oldest (or, if
+    /// that one's reply was lost, a later one).
+    owed: VecDeque<Instant>,
+    /// Replies to an earlier process's queries may still come.
+    inherited: bool,
     /// Queries sent in all.
     queries: u64,
     last_query: Instant,
 }
 
 /// What one query brought back: a reply, framed as the controller frames
-/// them (for the Mark III, one byte), or nothing within the wait.
+/// them (for the Mark III, one byte), or nothing within the wait. A reply
+/// tells of the controller no earlier than `asked`: when the oldest query
+/// it can answer was sent.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Reply {
-    Got(Vec<u8>),
+    Got { bytes: Vec<u8>, asked: Instant },
     Silent,
 }
 
@@ -40,7 +47,7 @@ impl<'a> Line<'a> {
     /// may still be under way, how many not known: the first question
     /// waits out the whole reply limit.
     pub fn new(link: &'a mut dyn Link, limit: Duration) -> Self {
-        Line { link, limit, owed: u32::MAX, queries: 0, last_query: Instant::now() }
+        Line { link, limit, owed: VecDeque::new(), inherited: true, queries: 0, last_query: Instant::now() }
     }
 
     /// Sends `bytes` (ending in one query) and waits up to `wait` for a
@@ -52,9 +59,9 @@ impl<'a> Line<'a> {
             self.settle(log)?;
         }
         self.link.send(bytes).map_err(LineError::Send)?;
-        self.owed += 1;
-        self.queries += 1;
         self.last_query = Instant::now();
+        self.owed.push_back(self.last_query);
+        self.queries += 1;
         self.take(wait)
     }
 
@@ -63,8 +70,8 @@ impl<'a> Line<'a> {
         match self.link.recv(wait).map_err(LineError::Recv)? {
             None => Ok(Reply::Silent),
             Some(b) => {
-                self.owed = self.owed.saturating_sub(1);
-                Ok(Reply::Got(vec![b]))
+                let asked = self.owed.pop_front().unwrap_or(self.last_query);
+                Ok(Reply::Got { bytes: vec![b], asked })
             }
         }
     }
@@ -72,28 +79,29 @@ impl<'a> Line<'a> {
     /// Waits until no reply is owed: each owed one has come (and is
     /// dropped), or the limit since the last query has passed.
     pub fn settle(&mut self, log: &mut Log) -> Result<(), LineError> {
-        while self.owed > 0 {
+        while self.inherited || !self.owed.is_empty() {
             let left = (self.last_query + self.limit).saturating_duration_since(Instant::now());
             if left.is_zero() {
                 break;
             }
             match self.link.recv(left).map_err(LineError::Recv)? {
                 Some(b) => {
-                    self.owed -= 1;
+                    self.owed.pop_front();
                     log.detail(format_args!("  late reply 0x{b:02x} dropped"));
                 }
                 None => break,
             }
         }
-        self.owed = 0;
+        self.owed.clear();
+        self.inherited = false;
         // A byte that arrived unasked cannot answer anything.
         self.link.discard_input();
         Ok(())
     }
 
     /// Replies owed: queries whose reply has not come.
-    pub fn owed(&self) -> u32 {
-        self.owed
+    pub fn owed(&self) -> usize {
+        self.owed.len()
     }
 
     /// Queries sent so far.
@@ -194,11 +202,27 @@ mod tests {
         let mut link =
             Scripted { replies: VecDeque::from([(32, ms(60)), (32, ms(0)), (72, ms(0))]), in_flight: VecDeque::new() };
         let mut log = Log::silent();
-        let mut line = Line { link: &mut link, limit: ms(200), owed: 0, queries: 0, last_query: Instant::now() };
+        let mut line = Line {
+            link: &mut link,
+            limit: ms(200),
+            owed: VecDeque::new(),
+            inherited: false,
+            queries: 0,
+            last_query: Instant::now(),
+        };
+        let bytes = |r: Reply| match r {
+            Reply::Got { bytes, .. } => bytes,
+            Reply::Silent => vec![],
+        };
+        let first = Instant::now();
         assert_eq!(line.ask(b"F?", false, ms(20), &mut log).unwrap(), Reply::Silent);
-        assert_eq!(line.ask(b"F?", true, ms(100), &mut log).unwrap(), Reply::Got(vec![32]));
+        // The late reply answers the retry, and says it was asked first.
+        match line.ask(b"F?", true, ms(100), &mut log).unwrap() {
+            Reply::Got { bytes, asked } => assert!(bytes == vec![32] && asked < first + ms(10)),
+            other => panic!("{other:?}"),
+        }
         // The retry's own 0 is still owed: E's question waits it out and
         // gets E's answer, not F's.
-        assert_eq!(line.ask(b"E?", false, ms(100), &mut log).unwrap(), Reply::Got(vec![72]));
+        assert_eq!(bytes(line.ask(b"E?", false, ms(100), &mut log).unwrap()), vec![72]);
     }
 }

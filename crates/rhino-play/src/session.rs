@@ -308,7 +308,7 @@ impl Prepared {
     ) -> Result<Record, Refused> {
         let (g, n) = (st.next, step.unsigned_abs());
         let cmd = command(m, step);
-        let r = host.remaining(m, false).map_err(|e| Refused::Unsettled(format!("cannot ask motor {m}: {e}")))?;
+        let r = host.remaining(m, false).map_err(|e| Refused::Unsettled(format!("cannot ask motor {m}: {e}")))?.value;
         // The motor was idle when the command was announced: counts to go
         // now that no lost digit leaves prove the whole command arrived.
         if r > lost_digit_max(n) && r <= n {
