@@ -145,6 +145,7 @@
       var tp = s.tip;
       var x, y, z;
       if (tp && tp.length >= 3 && tp[0] && tp[0].length >= 4) { x = tp[0][3]; y = tp[1][3]; z = tp[2][3]; }
+      else if (s.tip_mm && s.tip_mm.length >= 3) { x = s.tip_mm[0]; y = s.tip_mm[1]; z = s.tip_mm[2]; }
       else { var m = fk(s.links_deg || []).tip; x = m[3]; y = m[7]; z = m[11]; }
       pathXYZ[i * 3] = x; pathXYZ[i * 3 + 1] = y; pathXYZ[i * 3 + 2] = z;
       var f = s.flags;
@@ -313,6 +314,12 @@
     for (var a = 0; a < 8; a++) out.push([90 * Math.cos(a * Math.PI / 4), 90 * Math.sin(a * Math.PI / 4), 0]);
     fitPts = out;
     return out;
+  }
+  var AZ0 = -58 * D2R, EL0 = 24 * D2R;
+  function resetView() {
+    cam.az = AZ0; cam.el = EL0;
+    fitView();
+    requestRender();
   }
   var FIT_MARGIN = { l: 40, r: 40, t: 72, b: 44 };
   function fitView() {
@@ -1602,7 +1609,7 @@
     Array.prototype.forEach.call(doc.querySelectorAll('[data-view]'), function (b) {
       b.addEventListener('click', function () { setMode(b.getAttribute('data-view')); });
     });
-    $('reset-view').addEventListener('click', function () { fitView(); requestRender(); });
+    $('reset-view').addEventListener('click', function () { resetView(); });
     ['path', 'ghosts', 'frames'].forEach(function (k) {
       var c = $('show-' + k);
       c.addEventListener('change', function () { show[k] = c.checked; requestRender(); });
@@ -1620,7 +1627,7 @@
       else if (k === 'End') { e.preventDefault(); go(NS - 1); }
       else if (k === '[' || k === '-') bumpSpeed(-1);
       else if (k === ']' || k === '+' || k === '=') bumpSpeed(1);
-      else if (k === 'r' || k === 'R') { fitView(); requestRender(); }
+      else if (k === 'r' || k === 'R') { resetView(); }
       else if (k === '1') setMode('persp');
       else if (k === '2') setMode('top');
       else if (k === '3') setMode('front');
@@ -1634,7 +1641,7 @@
     var drag = null;
     view.addEventListener('pointerdown', function (e) {
       drag = { x: e.clientX, y: e.clientY, pan: e.shiftKey || e.button !== 0 || cam.mode !== 'persp' };
-      view.setPointerCapture(e.pointerId);
+      try { view.setPointerCapture(e.pointerId); } catch (err) { /* a synthetic event has no pointer */ }
       view.classList.add('dragging');
     });
     view.addEventListener('pointermove', function (e) {
@@ -1655,7 +1662,7 @@
     view.addEventListener('pointerup', endDrag);
     view.addEventListener('pointercancel', endDrag);
     view.addEventListener('contextmenu', function (e) { e.preventDefault(); });
-    view.addEventListener('dblclick', function () { fitView(); requestRender(); });
+    view.addEventListener('dblclick', function () { resetView(); });
     view.addEventListener('wheel', function (e) {
       e.preventDefault();
       var f = Math.exp(clamp(e.deltaY, -300, 300) * (e.deltaMode === 1 ? 0.05 : 0.0015));
@@ -1678,7 +1685,7 @@
         var r = canvas.getBoundingClientRect();
         go(nearestAt(toT(e.clientX - r.left)));
       }
-      canvas.addEventListener('pointerdown', function (e) { on = true; canvas.setPointerCapture(e.pointerId); at(e); });
+      canvas.addEventListener('pointerdown', function (e) { on = true; try { canvas.setPointerCapture(e.pointerId); } catch (err) { /* as above */ } at(e); });
       canvas.addEventListener('pointermove', function (e) { if (on) at(e); });
       canvas.addEventListener('pointerup', function () { on = false; });
       canvas.addEventListener('pointercancel', function () { on = false; });
