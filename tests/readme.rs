@@ -30,7 +30,7 @@ fn the_readmes_two_lines_work_as_written() {
          rhino compile examples/pins.rpl > /dev/null\n\
          {} > vc.out &\n\
          VC=$!\n\
-         trap 'kill $VC 2>/dev/null' EXIT\n\
+         trap 'kill $VC 2>/dev/null || true' EXIT\n\
          for i in $(seq 100); do [ -s vc.out ] && break; sleep 0.05; done\n\
          PORT=$(head -n 1 vc.out)\n\
          {}\n\
