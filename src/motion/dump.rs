@@ -49,13 +49,7 @@ pub fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &Source
     s
 }
 
-/// Fixed precision without negative zeros.
+/// [`crate::text::fixed`], right-aligned in `width`.
 fn num(x: f64, prec: usize, width: usize) -> String {
-    let r = format!("{x:.prec$}");
-    let r = if r.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
-        r.trim_start_matches('-').to_string()
-    } else {
-        r
-    };
-    format!("{r:>width$}")
+    format!("{:>width$}", crate::text::fixed(x, prec))
 }
