@@ -7,6 +7,7 @@ pub mod emit;
 pub mod kin;
 pub mod lower;
 pub mod motion;
+pub mod name;
 pub mod render;
 pub mod resolve;
 pub mod robot;

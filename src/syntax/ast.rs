@@ -14,7 +14,7 @@ pub struct Name {
 
 impl Name {
     pub fn new(text: &str, span: Span) -> Self {
-        Name { text: text.to_string(), key: text.to_ascii_lowercase(), span }
+        Name { text: text.to_string(), key: crate::name::key(text), span }
     }
 }
 

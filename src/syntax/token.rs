@@ -47,6 +47,14 @@ pub fn is_keyword(word: &str) -> bool {
     KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(word))
 }
 
+/// Whether `word` can name a frame or a label in a program: the lexer
+/// reads it, whole, as one name (so not as a keyword). The lexer's
+/// pattern is the only definition of a name.
+pub fn is_name(word: &str) -> bool {
+    let mut tokens = Token::lexer(word);
+    matches!(tokens.next(), Some(Ok(Token::Ident(s))) if s.len() == word.len()) && tokens.next().is_none()
+}
+
 impl std::fmt::Display for Token<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

@@ -12,10 +12,11 @@ use super::{Form, Frame, Pending, bound};
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
+use crate::name::key;
 
-pub(super) fn parse(file: FileId, text: Option<&str>, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
+pub(super) fn parse(file: FileId, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
     let whole = span(file, v.span());
-    let text = text.ok_or_else(|| {
+    let text = v.get_ref().as_str().ok_or_else(|| {
         Diagnostic::error(
             codes::BAD_VALUE,
             format!("`define` must be a string of frame names, found {}", value::kind(v.get_ref())),
@@ -54,7 +55,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             None => broken[i] = true,
             Some(Form::Define(names, _)) => {
                 for (n, s) in names {
-                    if !index.contains_key(&n.to_ascii_lowercase()) {
+                    if !index.contains_key(&key(n)) {
                         let help = did_you_mean(n, pending.iter().map(|p| p.name.as_str()));
                         diags.push(
                             Diagnostic::error(
@@ -74,7 +75,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
     let deps = |i: usize| -> Vec<usize> {
         match &pending[i].form {
             Some(Form::Define(names, _)) => {
-                names.iter().filter_map(|(n, _)| index.get(&n.to_ascii_lowercase()).copied()).collect()
+                names.iter().filter_map(|(n, _)| index.get(&key(n)).copied()).collect()
             }
             _ => Vec::new(),
         }

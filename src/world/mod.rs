@@ -10,13 +10,13 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use toml::Spanned;
-use toml::de::{DeTable, DeValue};
+use toml::de::DeTable;
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::source::SourceMap;
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
-use crate::syntax::token::is_keyword;
+use crate::syntax::token::{is_keyword, is_name};
 use value::span;
 
 pub use bound::WORKSPACE_MM;
@@ -26,15 +26,48 @@ pub use bound::WORKSPACE_MM;
 pub const ORTHONORMAL_TOL: f64 = 1e-3;
 
 const TOP_KEYS: &[&str] = &["robot", "frames"];
-const FRAME_KEYS: &[&str] = &["position", "rpy", "n", "o", "a", "p", "translate", "identity", "define"];
-/// The forms a frame can take, each with its keys.
-const FORMS: &[(&str, &[&str])] = &[
-    ("position + rpy", &["position", "rpy"]),
-    ("n, o, a, p", &["n", "o", "a", "p"]),
-    ("translate", &["translate"]),
-    ("identity", &["identity"]),
-    ("define", &["define"]),
-];
+
+/// The forms a frame can take. A frame gives exactly one, by its keys.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FormKind {
+    PositionRpy,
+    Noap,
+    Translate,
+    Identity,
+    Define,
+}
+
+impl FormKind {
+    const ALL: [FormKind; 5] =
+        [FormKind::PositionRpy, FormKind::Noap, FormKind::Translate, FormKind::Identity, FormKind::Define];
+
+    /// As messages name it.
+    fn name(self) -> &'static str {
+        match self {
+            FormKind::PositionRpy => "position + rpy",
+            FormKind::Noap => "n, o, a, p",
+            FormKind::Translate => "translate",
+            FormKind::Identity => "identity",
+            FormKind::Define => "define",
+        }
+    }
+
+    /// Its keys, every one required.
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            FormKind::PositionRpy => &["position", "rpy"],
+            FormKind::Noap => &["n", "o", "a", "p"],
+            FormKind::Translate => &["translate"],
+            FormKind::Identity => &["identity"],
+            FormKind::Define => &["define"],
+        }
+    }
+
+    /// Every key a frame may have: those of all the forms.
+    fn all_keys() -> Vec<&'static str> {
+        FormKind::ALL.iter().flat_map(|f| f.keys().iter().copied()).collect()
+    }
+}
 
 #[derive(Clone, Debug)]
 pub struct Frame {
@@ -58,7 +91,7 @@ pub struct World {
 
 impl World {
     pub fn get(&self, key: &str) -> Option<&Frame> {
-        self.index.get(&key.to_ascii_lowercase()).map(|&i| &self.frames[i])
+        self.index.get(&crate::name::key(key)).map(|&i| &self.frames[i])
     }
 
     pub fn names(&self) -> impl Iterator<Item = &str> {
@@ -144,12 +177,9 @@ fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pen
     for (k, v) in table.iter() {
         let name = k.get_ref().to_string();
         let name_span = span(file, k.span());
-        let key = name.to_ascii_lowercase();
-        let valid = !name.is_empty()
-            && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-        if !valid || is_keyword(&name) {
-            let why = if valid {
+        let key = crate::name::key(&name);
+        if !is_name(&name) {
+            let why = if is_keyword(&name) {
                 "it is a keyword of the task language"
             } else {
                 "a name is letters, digits and `_`, starting with a letter or `_`"
@@ -187,10 +217,11 @@ fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pen
 }
 
 fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut Diagnostics) -> Option<Form> {
+    let frame_keys = FormKind::all_keys();
     let mut ok = true;
     for (k, _) in t.iter() {
-        if !FRAME_KEYS.contains(&k.get_ref().as_ref()) {
-            diags.push(unknown_key(file, k, k.get_ref(), FRAME_KEYS, &format!("in frame `{name}`")));
+        if !frame_keys.contains(&k.get_ref().as_ref()) {
+            diags.push(unknown_key(file, k, k.get_ref(), &frame_keys, &format!("in frame `{name}`")));
             ok = false;
         }
     }
@@ -199,10 +230,10 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
         return None;
     }
     let get = |key: &str| t.iter().find(|(k, _)| k.get_ref() == key);
-    let present: Vec<(&str, &[&str])> =
-        FORMS.iter().copied().filter(|(_, keys)| keys.iter().any(|k| get(k).is_some())).collect();
-    match present.len() {
-        0 => {
+    let present: Vec<FormKind> =
+        FormKind::ALL.into_iter().filter(|f| f.keys().iter().any(|k| get(k).is_some())).collect();
+    let kind = match present[..] {
+        [] => {
             diags.push(
                 Diagnostic::error(codes::NO_FORM, format!("frame `{name}` has no transform"))
                     .with_label(name_span, "this frame gives no form")
@@ -212,29 +243,29 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
             );
             return None;
         }
-        1 => {}
+        [kind] => kind,
         _ => {
             let mut d = Diagnostic::error(
                 codes::TWO_FORMS,
                 format!(
                     "frame `{name}` is given in {} forms: {}",
                     present.len(),
-                    present.iter().map(|p| p.0).collect::<Vec<_>>().join(" and ")
+                    present.iter().map(|f| f.name()).collect::<Vec<_>>().join(" and ")
                 ),
             )
             .with_label(name_span, "a frame takes exactly one form");
-            for (form, keys) in &present {
-                let (k, _) = keys.iter().find_map(|k| get(k)).expect("present");
-                d = d.with_label(span(file, k.span()), format!("{form} here"));
+            for form in &present {
+                if let Some((k, _)) = form.keys().iter().find_map(|k| get(k)) {
+                    d = d.with_label(span(file, k.span()), format!("{} here", form.name()));
+                }
             }
             diags.push(d.with_help("keep one form and remove the others"));
             return None;
         }
-    }
-    let (form_name, keys) = present[0];
-    let missing: Vec<&str> = keys.iter().copied().filter(|k| get(k).is_none()).collect();
+    };
+    let missing: Vec<&str> = kind.keys().iter().copied().filter(|k| get(k).is_none()).collect();
     if !missing.is_empty() {
-        let help = if form_name == "position + rpy" && missing == ["rpy"] {
+        let help = if kind == FormKind::PositionRpy && missing == ["rpy"] {
             "add `rpy = [0, 0, 0]`, or write `translate` for a pure translation".to_string()
         } else {
             format!("add {}", missing.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "))
@@ -242,24 +273,25 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
         diags.push(
             Diagnostic::error(
                 codes::INCOMPLETE_FORM,
-                format!("frame `{name}` uses the {form_name} form but lacks {}", missing.join(", ")),
+                format!("frame `{name}` uses the {} form but lacks {}", kind.name(), missing.join(", ")),
             )
             .with_label(name_span, format!("missing {}", missing.join(", ")))
             .with_help(help),
         );
         return None;
     }
-    let v = |k: &str| get(k).expect("checked present").1;
+    // Every key of `kind` is present: each arm below reads only its own.
+    let v = |k: &str| get(k).expect("a key of the frame's form, checked present").1;
     let vec3 = |k: &str, what: &str| value::vec3(file, v(k), k, what).map_err(|d| vec![d]);
     let position = |k: &str| vec3(k, "[x, y, z] in mm").and_then(|n| bound::position(name, k, &n));
     let direction = |k: &str| vec3(k, "[x, y, z]").and_then(|n| bound::direction(name, k, &n));
     let rpy = || vec3("rpy", "[roll, pitch, yaw] in degrees").and_then(|n| bound::angles(name, &n));
-    let result: Result<Form, Vec<Diagnostic>> = match form_name {
-        "position + rpy" => both(position("position"), rpy()).map(|(p, r)| {
+    let result: Result<Form, Vec<Diagnostic>> = match kind {
+        FormKind::PositionRpy => both(position("position"), rpy()).map(|(p, r)| {
             let rot = Rotation3::from_euler_angles(r[0].to_radians(), r[1].to_radians(), r[2].to_radians());
             Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot.into()))
         }),
-        "n, o, a, p" => {
+        FormKind::Noap => {
             let (n, o, a, p) = (direction("n"), direction("o"), direction("a"), position("p"));
             both(both(n, o), both(a, p)).and_then(|((n, o), (a, p))| {
                 let spans: Vec<Span> = ["n", "o", "a"].iter().map(|k| span(file, v(k).span())).collect();
@@ -267,8 +299,10 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
                 Ok(Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot)))
             })
         }
-        "translate" => position("translate").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2]))),
-        "identity" => match value::boolean(file, v("identity"), "identity") {
+        FormKind::Translate => {
+            position("translate").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2])))
+        }
+        FormKind::Identity => match value::boolean(file, v("identity"), "identity") {
             Ok(true) => Ok(Form::Direct(Isometry3::identity())),
             Ok(false) => Err(vec![
                 Diagnostic::error(codes::BAD_VALUE, "`identity = false` gives no transform")
@@ -277,7 +311,7 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
             ]),
             Err(d) => Err(vec![d]),
         },
-        _ => define::parse(file, string_value(v("define")), v("define")).map_err(|d| vec![d]),
+        FormKind::Define => define::parse(file, v("define")).map_err(|d| vec![d]),
     };
     result.map_err(|ds| diags.extend(ds)).ok()
 }
@@ -287,13 +321,6 @@ fn both<A, B>(a: Result<A, Vec<Diagnostic>>, b: Result<B, Vec<Diagnostic>>) -> R
     match (a, b) {
         (Ok(a), Ok(b)) => Ok((a, b)),
         (a, b) => Err(a.err().into_iter().chain(b.err()).flatten().collect()),
-    }
-}
-
-fn string_value<'a>(v: &'a Spanned<DeValue<'_>>) -> Option<&'a str> {
-    match v.get_ref() {
-        DeValue::String(s) => Some(s),
-        _ => None,
     }
 }
 

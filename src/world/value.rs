@@ -1,8 +1,9 @@
 //! Reading typed values out of spanned TOML, each failure a diagnostic
 //! into the world file.
 
+use serde::Deserialize;
 use toml::Spanned;
-use toml::de::{DeTable, DeValue};
+use toml::de::{DeTable, DeValue, ValueDeserializer};
 
 use crate::diag::{Diagnostic, codes};
 use crate::span::{FileId, Span};
@@ -39,24 +40,16 @@ pub struct Num {
 
 /// Any number; only a value of another type is refused here. Whether it
 /// is finite and in range is for the caller, which knows what it means.
+/// TOML refuses a number too large for its type (an integer past 64 bits,
+/// `1e400`); as a distance such a number is still one, an infinite one.
 pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<Num, Diagnostic> {
-    let (parsed, text) = match v.get_ref() {
-        DeValue::Integer(i) => {
-            let digits = i.as_str().replace('_', "");
-            let (neg, digits) = match digits.strip_prefix('-') {
-                Some(d) => (true, d.to_string()),
-                None => (false, digits.trim_start_matches('+').to_string()),
-            };
-            let digits = digits.trim_start_matches("0x").trim_start_matches("0o").trim_start_matches("0b");
-            let n = i64::from_str_radix(digits, i.radix()).ok().map(|n| n as f64);
-            // Decimal digits past i64 are still a number, a large one.
-            let n = n.or_else(|| if i.radix() == 10 { digits.parse::<f64>().ok() } else { None });
-            (n.map(|n| if neg { -n } else { n }), i.as_str())
-        }
-        DeValue::Float(f) => (f.as_str().replace('_', "").parse::<f64>().ok(), f.as_str()),
-        _ => (None, ""),
+    let text = match v.get_ref() {
+        DeValue::Integer(i) => i.as_str(),
+        DeValue::Float(f) => f.as_str(),
+        _ => return Err(bad(file, v, key, "a finite number")),
     };
-    let value = parsed.ok_or_else(|| bad(file, v, key, "a finite number"))?;
+    let overflowed = if text.starts_with('-') { f64::NEG_INFINITY } else { f64::INFINITY };
+    let value = f64::deserialize(ValueDeserializer::from(v.clone())).unwrap_or(overflowed);
     Ok(Num { value, text: text.to_string(), span: span(file, v.span()) })
 }
 

@@ -1,0 +1,8 @@
+//! Names of frames and labels, shared by the stages from the parser on:
+//! as written (for messages) and by key (for lookup: names ignore case).
+//! What may be a name is the lexer's to say: [`crate::syntax::token::is_name`].
+
+/// The key a name is looked up by.
+pub fn key(name: &str) -> String {
+    name.to_ascii_lowercase()
+}
