@@ -100,7 +100,7 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
     let (program, diags) = parse::parse(file, &tokens);
     out.diags.extend(diags.0);
     if opts.emit == Some(Emit::Ast) {
-        out.stdout = ast::dump(&program, |s| out.map.line_col(s.file, s.start as usize).0);
+        out.stdout = ast::dump(&program);
         return None;
     }
     if out.errors() > 0 {
@@ -141,17 +141,17 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         out.stdout = world.as_ref().map(world::dump).unwrap_or_default();
         return None;
     }
-    let poses = match &world {
+    let targets = match &world {
         Some(world) => {
-            let (poses, diags) = resolve::resolve(&ir, world);
+            let (targets, diags) = resolve::resolve(&ir, world);
             out.diags.extend(diags.0);
-            poses?
+            targets?
         }
         None => Vec::new(),
     };
     let profile = load_profile(opts, world.as_ref(), out)?;
     let arm = kin::Arm::new(&profile);
-    let (motion, diags) = motion::plan(&ir, &poses, world.as_ref(), &profile, &arm, &out.map);
+    let (motion, diags) = motion::plan(&ir, &targets, &profile, &arm);
     out.diags.extend(diags.0);
     let motion = motion?;
     if opts.emit == Some(Emit::Motion) {
@@ -160,7 +160,7 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
     }
     if opts.drive {
         let src = emit::Sources { program_name, program_sha256, world_sha256 };
-        out.drive = Some(emit::build(&src, &ir, &poses, &motion, &profile, &out.map));
+        out.drive = Some(emit::build(&src, &ir, &targets, &motion, &profile, &out.map));
     }
     let warnings = out.diags.iter().filter(|d| d.severity == Severity::Warning).count();
     let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
@@ -169,7 +169,7 @@ fn front(program_name: &str, bytes: Vec<u8>, world: WorldInput, opts: &Options, 
         plural(program.stmts.len(), "statement"),
         plural(ir.motions(), "motion"),
         plural(motion.samples(), "sample"),
-        profile.name,
+        profile.name(),
         plural(warnings, "warning"),
     );
     if let ir::End::Cycle { to, .. } = ir.end {
@@ -235,12 +235,12 @@ fn load_profile(opts: &Options, world: Option<&world::World>, out: &mut Outcome)
     out.diags.extend(diags.0);
     let profile = profile?;
     if let (Some((key, span)), Some(_)) = (&wanted, &opts.robot)
-        && !key.eq_ignore_ascii_case(&profile.name)
+        && !key.eq_ignore_ascii_case(profile.name())
     {
         out.diags.push(
             Diagnostic::warning(
                 codes::ROBOT_MISMATCH,
-                format!("the world file is for robot `{key}`, but the profile in use is `{}`", profile.name),
+                format!("the world file is for robot `{key}`, but the profile in use is `{}`", profile.name()),
             )
             .with_label(*span, "the world file's robot")
             .with_note("`--robot` takes precedence over the world file"),

@@ -2,10 +2,10 @@
 //! crate's types). Playback never calls it.
 
 use crate::lower::ir::{Ir, OpKind};
-use crate::motion::{self, Motion};
+use crate::motion::Motion;
+use crate::resolve::Target;
 use crate::robot::Profile;
 use crate::source::SourceMap;
-use nalgebra::Isometry3;
 use rhino_drive::*;
 
 pub struct Sources<'a> {
@@ -17,7 +17,7 @@ pub struct Sources<'a> {
 pub fn build(
     src: &Sources<'_>,
     ir: &Ir,
-    poses: &[Isometry3<f64>],
+    targets: &[Target],
     motion: &Motion,
     profile: &Profile,
     map: &SourceMap,
@@ -41,7 +41,7 @@ pub fn build(
                 .collect();
             let target = match op.kind {
                 OpKind::Move(pid) => {
-                    let m = poses[pid.0 as usize].to_homogeneous();
+                    let m = targets[pid.0 as usize].transform.to_homogeneous();
                     Some(std::array::from_fn(|k| m[(k / 4, k % 4)]))
                 }
                 _ => None,
@@ -49,11 +49,7 @@ pub fn build(
             Segment {
                 line: map.line_col(op.span.file, op.span.start as usize).0 as u32,
                 text: map.slice(op.span).to_string(),
-                kind: match seg.kind {
-                    motion::SegmentKind::Move => SegmentKind::Move,
-                    motion::SegmentKind::Gripper => SegmentKind::Gripper,
-                    motion::SegmentKind::Reset => SegmentKind::Reset,
-                },
+                kind: seg.kind,
                 end_links_deg: seg.end_links.map(f64::to_degrees),
                 end_counts: seg.end_counts().map(|c| c as i32),
                 target,
@@ -62,7 +58,7 @@ pub fn build(
         })
         .collect();
     let header = Header {
-        profile: profile.to_drive(),
+        profile: profile.drive.clone(),
         program_name: std::path::Path::new(src.program_name)
             .file_name()
             .map_or_else(|| src.program_name.to_string(), |n| n.to_string_lossy().into_owned()),

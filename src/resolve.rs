@@ -4,55 +4,76 @@
 //! per executed op: every iteration of a loop moves to the same pose. A
 //! pose whose position lies beyond the world's workspace bound (each frame
 //! is within it; their composition need not be) is refused here, so the
-//! kinematics only ever see positions within it.
+//! kinematics only ever see positions within it. Each target keeps the
+//! frames it came from, so the stages after this one need no world.
 
 use nalgebra::Isometry3;
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
-use crate::lower::ir::Ir;
+use crate::lower::ir::{Ir, Pose};
+use crate::name::Name;
+use crate::span::Span;
 use crate::suggest::closest;
-use crate::syntax::ast::{Name, PoseExpr};
-use crate::world::{World, bound};
+use crate::world::{Frame, World, bound};
 
-/// One transform per [`crate::lower::ir::PoseId`], in order.
-pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Isometry3<f64>>>, Diagnostics) {
+/// Where a MOVE goes.
+#[derive(Clone, Debug)]
+pub struct Target {
+    pub transform: Isometry3<f64>,
+    /// The world frames it names, in order, as many times as named: where
+    /// a diagnostic about the move points.
+    pub frames: Vec<FrameRef>,
+}
+
+/// A world frame as diagnostics name it: as the world file writes its
+/// name, and where it is defined.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FrameRef {
+    pub name: String,
+    pub span: Span,
+}
+
+impl From<&Frame> for FrameRef {
+    fn from(f: &Frame) -> Self {
+        FrameRef { name: f.name.clone(), span: f.span }
+    }
+}
+
+/// One target per [`crate::lower::ir::PoseId`], in order.
+pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Target>>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let mut out = Vec::with_capacity(ir.poses.len());
     for pose in &ir.poses {
-        let mut lookup = |n: &Name| match world.get(&n.key) {
-            Some(f) => Some(f.transform),
-            None => {
-                diags.push(unknown(n, world));
-                None
-            }
-        };
-        let t = match &pose.expr {
-            PoseExpr::Compose(names) => {
-                let parts: Vec<Option<Isometry3<f64>>> = names.iter().map(&mut lookup).collect();
-                parts.into_iter().try_fold(Isometry3::identity(), |acc, p| p.map(|p| acc * p))
-            }
-            PoseExpr::Mid(a, b) => match (lookup(a), lookup(b)) {
-                (Some(ta), Some(tb)) => {
-                    let mid = midpoint(&ta, &tb);
-                    if mid.is_none() {
-                        diags.push(
-                            Diagnostic::error(
-                                codes::MID_AMBIGUOUS,
-                                format!("`{} MID {}` has no single halfway orientation", a.text, b.text),
-                            )
-                            .with_label(a.span.to(b.span), "the two orientations are 180° apart")
-                            .with_help("turn one of the frames slightly, or MOVE to an explicit frame in between"),
-                        );
-                    }
-                    mid
+        // Every name is looked up, so that every unknown one is reported.
+        let found: Vec<Option<&Frame>> = pose
+            .frames()
+            .iter()
+            .map(|n| {
+                let f = world.get(&n.key);
+                if f.is_none() {
+                    diags.push(unknown(n, world));
                 }
-                _ => None,
-            },
+                f
+            })
+            .collect();
+        let Some(frames) = found.into_iter().collect::<Option<Vec<&Frame>>>() else {
+            continue;
         };
-        if let Some(t) = t.filter(|t| !bound::within(t)) {
-            diags.push(beyond(&pose.expr, &t, world));
+        let transform = match (pose, &frames[..]) {
+            (Pose::Mid(_), [a, b]) => match midpoint(&a.transform, &b.transform) {
+                Some(mid) => mid,
+                None => {
+                    diags.push(ambiguous(pose));
+                    continue;
+                }
+            },
+            _ => frames.iter().fold(Isometry3::identity(), |acc, f| acc * f.transform),
+        };
+        if !bound::within(&transform) {
+            diags.push(beyond(pose, &transform, &frames));
+            continue;
         }
-        out.push(t.unwrap_or_else(Isometry3::identity));
+        out.push(Target { transform, frames: frames.into_iter().map(FrameRef::from).collect() });
     }
     if diags.has_errors() { (None, diags) } else { (Some(out), diags) }
 }
@@ -69,30 +90,30 @@ pub fn midpoint(a: &Isometry3<f64>, b: &Isometry3<f64>) -> Option<Isometry3<f64>
     Some(Isometry3::from_parts(p.into(), r))
 }
 
+/// The span of a pose as written, from its first frame name to its last.
+fn whole(pose: &Pose) -> Span {
+    let names = pose.frames();
+    names.iter().skip(1).fold(names[0].span, |acc, n| acc.to(n.span))
+}
+
+fn ambiguous(pose: &Pose) -> Diagnostic {
+    Diagnostic::error(codes::MID_AMBIGUOUS, format!("`{}` has no single halfway orientation", pose.text()))
+        .with_label(whole(pose), "the two orientations are 180° apart")
+        .with_help("turn one of the frames slightly, or MOVE to an explicit frame in between")
+}
+
 /// A MOVE whose frames, each within the workspace bound, compose to a
 /// pose beyond it.
-fn beyond(expr: &PoseExpr, t: &Isometry3<f64>, world: &World) -> Diagnostic {
-    let names: Vec<&Name> = match expr {
-        PoseExpr::Compose(names) => names.iter().collect(),
-        PoseExpr::Mid(a, b) => vec![a, b],
-    };
-    let text = match expr {
-        PoseExpr::Compose(_) => names.iter().map(|n| n.text.as_str()).collect::<Vec<_>>().join(" "),
-        PoseExpr::Mid(a, b) => format!("{} MID {}", a.text, b.text),
-    };
-    let whole = names[0].span.to(names[names.len() - 1].span);
+fn beyond(pose: &Pose, t: &Isometry3<f64>, frames: &[&Frame]) -> Diagnostic {
     let mut d = Diagnostic::error(
         codes::POSE_BOUND,
-        format!("the pose `{text}` lies beyond the workspace bound of {}", bound::bound_text()),
+        format!("the pose `{}` lies beyond the workspace bound of {}", pose.text(), bound::bound_text()),
     )
-    .with_label(whole, format!("composes to {}", bound::position_text(t)));
+    .with_label(whole(pose), format!("composes to {}", bound::position_text(t)));
     let mut seen: Vec<&str> = Vec::new();
-    for n in names {
-        if seen.contains(&n.key.as_str()) {
-            continue;
-        }
-        seen.push(&n.key);
-        if let Some(f) = world.get(&n.key) {
+    for f in frames {
+        if !seen.contains(&f.key.as_str()) {
+            seen.push(&f.key);
             d = d.with_label(f.span, format!("`{}` is defined here", f.name));
         }
     }

@@ -239,7 +239,7 @@ proptest! {
         for s in sols.as_slice() {
             prop_assert!(arm.reaches(&s.links, &t), "{s:?}: {:?}", arm.miss(&s.links, &t));
         }
-        prop_assert!(arm.nearest(&sols, &q).is_some());
+        prop_assert!(arm.nearest(&sols, &q).is_ok());
     }
 
     #[test]

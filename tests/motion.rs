@@ -2,9 +2,10 @@
 
 use proptest::prelude::*;
 use rhino::kin::{Arm, Links};
-use rhino::motion::interp::{self, Counts, LETTERS, letter_index};
+use rhino::motion::interp::{self, Counts};
 use rhino::robot::{self, Profile};
 use rhino::source::SourceMap;
+use rhino_drive::{MOTORS, Motor};
 
 mod common;
 
@@ -22,15 +23,15 @@ proptest! {
     ) {
         let profile = xr2();
         let arm = Arm::new(&profile);
-        let motors: [usize; 5] = std::array::from_fn(|i| letter_index(profile.joints[i].motor));
+        let motors: [Motor; 5] = std::array::from_fn(|i| profile.drive.motors[i].motor);
         let mut at: Links = [0.0; 5];
-        let mut counts: Counts = [0; LETTERS];
-        let mut running: Counts = [0; LETTERS];
+        let mut counts: Counts = [0; MOTORS];
+        let mut running: Counts = [0; MOTORS];
         for t in &targets {
             let samples = interp::arm(&arm, &motors, &at, t, &counts, max_step);
             let mut prev = counts;
             for s in &samples {
-                for m in 0..LETTERS {
+                for m in 0..MOTORS {
                     let step = s.counts[m] - prev[m];
                     prop_assert!(step.abs() <= max_step, "motor {m}: step {step} > {max_step}");
                     running[m] += step;
@@ -39,7 +40,7 @@ proptest! {
             }
             let want = arm.motor_counts(t);
             for (i, &m) in motors.iter().enumerate() {
-                prop_assert_eq!(running[m], want[i].round() as i64, "motor {} missed its target", i);
+                prop_assert_eq!(running[m.index()], want[i].round() as i64, "motor {} missed its target", m);
             }
             counts = prev;
             at = *t;
@@ -48,9 +49,9 @@ proptest! {
 
     #[test]
     fn gripper_steps_stay_within_the_chunk_and_reach_the_target(from in -500i64..500, to in -500i64..500, max_step in 1i64..96) {
-        let mut start: Counts = [0; LETTERS];
+        let mut start: Counts = [0; MOTORS];
         start[0] = from;
-        let samples = interp::single(0, to, &start, max_step);
+        let samples = interp::single(Motor::from_index(0).unwrap(), to, &start, max_step);
         let mut prev = from;
         for s in &samples {
             prop_assert!((s[0] - prev).abs() <= max_step);
@@ -73,7 +74,7 @@ fn the_profile_shown_is_canonical_and_loads_back_to_the_same() {
     assert!(!diags.has_errors(), "{:?}", diags.0);
     let again = again.unwrap();
     assert_eq!(again.canonical, xr2().canonical);
-    assert_eq!(again.joints, xr2().joints);
+    assert_eq!(again.drive, xr2().drive);
     assert!(shown.contains("max_counts_per_command = 50"));
 }
 
@@ -92,10 +93,10 @@ fn the_papers_moves_end_at_their_world_poses() {
     assert!(!d.has_errors());
     let ir = lower::lower(&ast, 1000).0.unwrap();
     let world = rhino::world::load(&map, wf).0.unwrap();
-    let poses = rhino::resolve::resolve(&ir, &world).0.unwrap();
+    let targets = rhino::resolve::resolve(&ir, &world).0.unwrap();
     let profile = xr2();
     let arm = Arm::new(&profile);
-    let (motion, d) = rhino::motion::plan(&ir, &poses, Some(&world), &profile, &arm, &map);
+    let (motion, d) = rhino::motion::plan(&ir, &targets, &profile, &arm);
     assert!(!d.has_errors(), "{:?}", d.0);
     let motion = motion.unwrap();
     let mut moves = 0;
@@ -103,12 +104,12 @@ fn the_papers_moves_end_at_their_world_poses() {
         if let OpKind::Move(pid) = ir.ops[seg.op].kind {
             moves += 1;
             let reached = arm.fk(&seg.end_links);
-            let want = poses[pid.0 as usize];
+            let want = targets[pid.0 as usize].transform;
             assert!((reached.translation.vector - want.translation.vector).norm() < 1e-9);
             assert!(reached.rotation.angle_to(&want.rotation) < 1e-9);
             let counts = arm.motor_counts(&seg.end_links);
-            for (i, j) in profile.joints.iter().enumerate() {
-                assert_eq!(seg.end_counts()[letter_index(j.motor)], counts[i].round() as i64);
+            for (i, m) in profile.drive.motors.iter().enumerate() {
+                assert_eq!(seg.end_counts()[m.motor.index()], counts[i].round() as i64);
             }
         }
     }

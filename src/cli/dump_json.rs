@@ -14,7 +14,7 @@ fn rows(m: &[f64; 16]) -> Value {
 pub fn json(file: &DriveFile) -> Value {
     let h = &file.header;
     // The profile the file was compiled for, as it carries it.
-    let arm = Arm::new(&robot::Profile::from_drive(&h.profile));
+    let arm = Arm::new(&robot::Profile::from_drive(h.profile.clone()));
     let segments: Vec<Value> = file
         .segments
         .iter()

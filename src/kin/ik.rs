@@ -9,7 +9,7 @@
 
 use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 
-use super::{Arm, Links, POSITION_TOL_MM, atan2, wrap};
+use super::{Arm, Links, POSITION_TOL_MM, Violation, atan2, wrap};
 use crate::robot::JOINTS;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,6 +20,14 @@ pub struct Solution {
     /// The waist turned half a turn from facing the wrist: the arm reaches
     /// back over itself.
     pub flipped: bool,
+}
+
+/// Why no solution of a pose is within the limits: the one nearest the
+/// previous state, and the first limit it breaks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Refused {
+    pub nearest: Solution,
+    pub violation: Violation,
 }
 
 /// Up to four solutions (two waist angles × two elbows), on the stack.
@@ -189,19 +197,27 @@ impl Arm {
     }
 
     /// The solution within every limit nearest `prev` (least squared link
-    /// distance), if any.
-    pub fn nearest(&self, solutions: &Solutions, prev: &Links) -> Option<Solution> {
+    /// distance); when there is none, the nearest of all and the first
+    /// limit it breaks.
+    pub fn nearest(&self, solutions: &Solutions, prev: &Links) -> Result<Solution, Refused> {
         let mut best: Option<(f64, &Solution)> = None;
+        let mut refused: Option<(f64, Refused)> = None;
         for s in solutions.as_slice() {
-            if !self.within_limits(&s.links) {
-                continue;
-            }
             let d = distance2(&s.links, prev);
-            if best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, s));
+            match self.violation(&s.links) {
+                None if best.is_none_or(|(bd, _)| d < bd) => best = Some((d, s)),
+                None => {}
+                Some(violation) if refused.is_none_or(|(rd, _)| d.total_cmp(&rd).is_lt()) => {
+                    refused = Some((d, Refused { nearest: *s, violation }))
+                }
+                Some(_) => {}
             }
         }
-        best.map(|(_, s)| *s)
+        match (best, refused) {
+            (Some((_, s)), _) => Ok(*s),
+            (None, Some((_, r))) => Err(r),
+            (None, None) => unreachable!("`ik` returns at least one solution"),
+        }
     }
 }
 

@@ -4,17 +4,16 @@
 //! profile's offset, so that 0 is the reference position.
 
 mod ik;
+mod limits;
 mod verify;
 
-pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Solution, Solutions, distance2};
+pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Refused, Solution, Solutions, distance2};
+pub use limits::Violation;
 pub use verify::{Miss, POSITION_TOL_MM};
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::robot::{JOINTS, Profile};
-
-/// How far (radians) a link may be past its range: rounding, not motion.
-const LINK_EPS: f64 = 1e-9;
 
 /// Link angles in joint order (waist, shoulder, elbow, wrist pitch, wrist
 /// roll), radians.
@@ -28,23 +27,13 @@ pub struct Arm {
     sin_alpha: [f64; JOINTS],
     cos_alpha: [f64; JOINTS],
     offset: Links,
-    pub min: Links,
-    pub max: Links,
     tool: Isometry3<f64>,
     tool_inv: Isometry3<f64>,
     tool_is_identity: bool,
     /// Counts of each joint's motor per radian of each link, coupling
     /// included: counts = counts_per_link · links.
     counts_per_link: [[f64; JOINTS]; JOINTS],
-    pub min_counts: [Option<i64>; JOINTS],
-    pub max_counts: [Option<i64>; JOINTS],
-    /// Motors whose count range the link ranges already keep them in
-    /// (true of every XR-2 motor): their check is skipped on the hot path.
-    implied: [bool; JOINTS],
-    all_implied: bool,
-    /// The link ranges widened by [`LINK_EPS`], as the limit checks compare.
-    lo: Links,
-    hi: Links,
+    limits: limits::Limits,
     /// The orientation tolerance in the forms the solver and its check
     /// compare with, computed once (`sin` is not a `const fn`).
     tol: verify::Tolerances,
@@ -59,7 +48,8 @@ pub struct ArmPoints {
 }
 
 impl Arm {
-    pub fn new(p: &Profile) -> Self {
+    pub fn new(profile: &Profile) -> Self {
+        let p = &profile.drive;
         let rad = |f: &dyn Fn(usize) -> f64| -> Links { std::array::from_fn(|i| f(i).to_radians()) };
         let mut counts_per_link = [[0.0; JOINTS]; JOINTS];
         for (m, row) in p.motors.iter().zip(counts_per_link.iter_mut()) {
@@ -69,44 +59,19 @@ impl Arm {
         }
         let min: Links = rad(&|i| p.joints[i].min_deg);
         let max: Links = rad(&|i| p.joints[i].max_deg);
-        // The extreme counts a motor reaches over the box of link ranges:
-        // its coupling is linear, so they are at the box's corners.
-        let implied = std::array::from_fn(|m| {
-            let row = &counts_per_link[m];
-            let lo: f64 = (0..JOINTS).map(|i| (row[i] * min[i]).min(row[i] * max[i])).sum();
-            let hi: f64 = (0..JOINTS).map(|i| (row[i] * min[i]).max(row[i] * max[i])).sum();
-            p.motors[m].min_counts.is_none_or(|c| lo.round() >= c as f64)
-                && p.motors[m].max_counts.is_none_or(|c| hi.round() <= c as f64)
-        });
         Arm {
-            all_implied: implied.iter().all(|&m| m),
-            implied,
-            lo: std::array::from_fn(|i| min[i] - LINK_EPS),
-            hi: std::array::from_fn(|i| max[i] + LINK_EPS),
+            limits: limits::Limits::new(p, &counts_per_link, &min, &max),
             d: std::array::from_fn(|i| p.joints[i].d_mm),
             a: std::array::from_fn(|i| p.joints[i].a_mm),
             sin_alpha: std::array::from_fn(|i| p.joints[i].alpha_deg.to_radians().sin()),
             cos_alpha: std::array::from_fn(|i| p.joints[i].alpha_deg.to_radians().cos()),
             offset: rad(&|i| p.joints[i].offset_deg),
-            min,
-            max,
-            tool: p.tool,
-            tool_inv: p.tool.inverse(),
-            tool_is_identity: p.tool == Isometry3::identity(),
+            tool: profile.tool,
+            tool_inv: profile.tool.inverse(),
+            tool_is_identity: profile.tool == Isometry3::identity(),
             counts_per_link,
-            min_counts: std::array::from_fn(|i| p.motors[i].min_counts),
-            max_counts: std::array::from_fn(|i| p.motors[i].max_counts),
             tol: verify::Tolerances::new(),
         }
-    }
-
-    /// The counts joint i's motor can reach at all: its count limits, and
-    /// within them what the link ranges allow. A safe outer bound.
-    pub fn count_range(&self, i: usize) -> (i64, i64) {
-        let (lo, hi) = box_counts(&self.counts_per_link[i], &self.min, &self.max);
-        let lo = self.min_counts[i].map_or(lo.floor() as i64, |c| c.max(lo.floor() as i64));
-        let hi = self.max_counts[i].map_or(hi.ceil() as i64, |c| c.min(hi.ceil() as i64));
-        (lo, hi)
     }
 
     /// The frame of each DH link, chained: (rotation, origin) after link i.
@@ -159,51 +124,6 @@ impl Arm {
         std::array::from_fn(|m| self.counts_per_link[m].iter().zip(q).map(|(k, x)| k * x).sum())
     }
 
-    /// The first link outside its range, as (joint index, angle).
-    pub fn link_violation(&self, q: &Links) -> Option<(usize, f64)> {
-        (0..JOINTS).find(|&i| q[i] < self.lo[i] || q[i] > self.hi[i]).map(|i| (i, q[i]))
-    }
-
-    /// Within every link range and motor count range: what
-    /// [`Self::link_violation`] and [`Self::motor_violation`] say together,
-    /// without rounding counts that are clearly inside.
-    pub fn within_limits(&self, q: &Links) -> bool {
-        if (0..JOINTS).any(|i| q[i] < self.lo[i] || q[i] > self.hi[i]) {
-            return false;
-        }
-        if self.all_implied {
-            return true;
-        }
-        (0..JOINTS).all(|i| {
-            if self.implied[i] {
-                return true;
-            }
-            let (lo, hi) = (self.min_counts[i], self.max_counts[i]);
-            let c: f64 = self.counts_per_link[i].iter().zip(q).map(|(k, x)| k * x).sum();
-            let clearly_in = lo.is_none_or(|lo| c > lo as f64 - 0.5) && hi.is_none_or(|hi| c < hi as f64 + 0.5);
-            clearly_in || {
-                let r = c.round() as i64;
-                lo.is_none_or(|lo| r >= lo) && hi.is_none_or(|hi| r <= hi)
-            }
-        })
-    }
-
-    /// The first motor whose rounded counts leave its range, as (joint
-    /// index, counts).
-    pub fn motor_violation(&self, q: &Links) -> Option<(usize, i64)> {
-        let counts = self.motor_counts(q);
-        (0..JOINTS)
-            .map(|i| (i, counts[i].round() as i64))
-            .find(|&(i, c)| self.min_counts[i].is_some_and(|lo| c < lo) || self.max_counts[i].is_some_and(|hi| c > hi))
-    }
-}
-
-/// The extreme counts a motor reaches over the box of link ranges: its
-/// coupling is linear, so they are at the box's corners.
-fn box_counts(row: &[f64; JOINTS], min: &Links, max: &Links) -> (f64, f64) {
-    let lo = (0..JOINTS).map(|i| (row[i] * min[i]).min(row[i] * max[i])).sum();
-    let hi = (0..JOINTS).map(|i| (row[i] * min[i]).max(row[i] * max[i])).sum();
-    (lo, hi)
 }
 
 /// atan2 from one `atan` and the octant: as exact (to an ulp of π) and a

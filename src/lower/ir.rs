@@ -4,9 +4,9 @@
 
 use std::sync::Arc;
 
+use crate::name::Name;
 use crate::source::SourceMap;
 use crate::span::Span;
-use crate::syntax::ast::PoseExpr;
 
 /// Index of a statement in [`crate::syntax::ast::Program::stmts`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -23,6 +23,8 @@ pub struct PoseId(pub u32);
 pub struct LoopIter {
     pub repeat: StmtId,
     pub repeat_span: Span,
+    /// The REPEAT's line, for messages.
+    pub repeat_line: u32,
     pub iteration: u32,
     pub count: u32,
 }
@@ -57,8 +59,41 @@ pub enum End {
 
 /// The pose a MOVE statement names; its ops carry the statement's span.
 #[derive(Clone, Debug)]
-pub struct Pose {
-    pub expr: PoseExpr,
+pub enum Pose {
+    /// `a b c`: the transform a · b · c.
+    Compose(Vec<Name>),
+    /// `a MID b`: halfway between two frames.
+    Mid([Name; 2]),
+}
+
+impl Pose {
+    /// The frames named, in order.
+    pub fn frames(&self) -> &[Name] {
+        match self {
+            Pose::Compose(names) => names,
+            Pose::Mid(pair) => pair,
+        }
+    }
+
+    /// As written: `PIN1 approach`, `a MID b`.
+    pub fn text(&self) -> String {
+        self.join(|n| &n.text, "MID")
+    }
+
+    fn join<'a>(&'a self, name: impl Fn(&'a Name) -> &'a str, mid: &str) -> String {
+        let names: Vec<&str> = self.frames().iter().map(name).collect();
+        match self {
+            Pose::Compose(_) => names.join(" "),
+            Pose::Mid(_) => names.join(&format!(" {mid} ")),
+        }
+    }
+}
+
+/// By key: `pin1 approach`, `a mid b`.
+impl std::fmt::Display for Pose {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.join(|n| &n.key, "mid"))
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -84,14 +119,14 @@ pub fn dump(ir: &Ir, map: &SourceMap) -> String {
     let mut s = String::new();
     for (i, op) in ir.ops.iter().enumerate() {
         let what = match &op.kind {
-            OpKind::Move(p) => format!("MOVE {}", ir.pose(*p).expr),
+            OpKind::Move(p) => format!("MOVE {}", ir.pose(*p)),
             OpKind::Open => "OPEN".to_string(),
             OpKind::Close(n) => format!("CLOSE {n}"),
             OpKind::Reset => "RESET".to_string(),
         };
         let mut ctx = format!("line {}", line(op.span));
         for l in op.loops.iter() {
-            ctx.push_str(&format!(", loop@{} {}/{}", line(l.repeat_span), l.iteration, l.count));
+            ctx.push_str(&format!(", loop@{} {}/{}", l.repeat_line, l.iteration, l.count));
         }
         s.push_str(&format!("{i:>6}  {what:<28} ; {ctx}\n"));
     }

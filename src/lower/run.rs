@@ -10,7 +10,7 @@ use std::sync::Arc;
 use super::ir::{End, Ir, LoopIter, Op, OpKind, Pose, PoseId, StmtId};
 use super::structure::Structure;
 use crate::diag::{Diagnostic, Diagnostics, codes};
-use crate::syntax::ast::{Program, StmtKind};
+use crate::syntax::ast::{PoseExpr, Program, StmtKind};
 
 /// Control statements may run this many times the op limit before the run
 /// is stopped: loops that do nothing must still end in bounded time.
@@ -35,7 +35,10 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
     for (i, stmt) in stmts.iter().enumerate() {
         if let StmtKind::Move(expr) = &stmt.kind {
             pose_of[i] = Some(PoseId(poses.len() as u32));
-            poses.push(Pose { expr: expr.clone() });
+            poses.push(match expr {
+                PoseExpr::Compose(names) => Pose::Compose(names.clone()),
+                PoseExpr::Mid(a, b) => Pose::Mid([a.clone(), b.clone()]),
+            });
         }
     }
     let count_of = |r: usize| match stmts[r].kind {
@@ -99,6 +102,7 @@ pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnos
                         .map(|f| LoopIter {
                             repeat: StmtId(f.repeat as u32),
                             repeat_span: stmts[f.repeat].span,
+                            repeat_line: stmts[f.repeat].line,
                             iteration: f.iteration,
                             count: count_of(f.repeat),
                         })

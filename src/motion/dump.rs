@@ -1,21 +1,23 @@
 //! `--emit motion`: per sample the link angles, the motor counts, the tip
 //! position and the source line, in a stable text form.
 
-use super::{Motion, SegmentKind, interp};
+use rhino_drive::{Motor, SegmentKind};
+
+use super::{Motion, interp};
 use crate::kin::Arm;
 use crate::lower::ir::Ir;
 use crate::robot::Profile;
 use crate::source::SourceMap;
 
 pub fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &SourceMap) -> String {
-    let letters: Vec<char> =
-        profile.joints.iter().map(|j| j.motor).chain(std::iter::once(profile.gripper.motor)).collect();
+    let p = &profile.drive;
+    let motors: Vec<Motor> = p.motors.iter().map(|m| m.motor).chain([p.gripper.motor]).collect();
     let mut s = String::new();
-    let names: Vec<&str> = profile.joints.iter().map(|j| j.name.as_str()).collect();
+    let names: Vec<&str> = p.joints.iter().map(|j| j.name.as_str()).collect();
     s.push_str(&format!(
         "# sample line | link angles (deg): {} | counts {} | tip x y z (mm)\n",
         names.join(" "),
-        letters.iter().collect::<String>()
+        motors.iter().map(|m| m.letter()).collect::<String>()
     ));
     let mut n = 0;
     for (i, seg) in motion.segments.iter().enumerate() {
@@ -35,7 +37,7 @@ pub fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &Source
             let q = interp::lerp(&seg.start_links, &seg.end_links, *f);
             let tip = arm.points(&q).tcp;
             let angles: Vec<String> = q.iter().map(|x| num(x.to_degrees(), 3, 9)).collect();
-            let c: Vec<String> = letters.iter().map(|l| format!("{l}{}", counts[super::letter_index(*l)])).collect();
+            let c: Vec<String> = motors.iter().map(|m| format!("{m}{}", counts[m.index()])).collect();
             s.push_str(&format!(
                 "{n:>7} {line:>4} |{} | {} |{}{}{}\n",
                 angles.join(""),

@@ -4,16 +4,12 @@
 //! steps are differences of rounded absolutes, so they sum exactly to each
 //! target, with no drift however long the program.
 
+use rhino_drive::{JOINTS, MOTORS, Motor};
+
 use crate::kin::{Arm, Links};
-use crate::robot::JOINTS;
 
-/// Motors A..F; counts are indexed by letter.
-pub const LETTERS: usize = 6;
-pub type Counts = [i64; LETTERS];
-
-pub fn letter_index(c: char) -> usize {
-    (c as u8 - b'A') as usize
-}
+/// Counts of motors A..F, indexed by [`Motor::index`].
+pub type Counts = [i64; MOTORS];
 
 /// One sample of an arm move: the link angles at it and the counts.
 pub struct ArmSample {
@@ -21,12 +17,11 @@ pub struct ArmSample {
     pub counts: Counts,
 }
 
-/// Samples from `from` to `to` (links). `motors[i]` is the letter index of
-/// joint i's motor; `start` holds the counts now, which are the rounded
+/// Samples from `from` to `to` (links). `motors[i]` is joint i's motor; `start` holds the counts now, which are the rounded
 /// counts of `from`. Empty when no motor's count changes.
 pub fn arm(
     arm: &Arm,
-    motors: &[usize; JOINTS],
+    motors: &[Motor; JOINTS],
     from: &Links,
     to: &Links,
     start: &Counts,
@@ -35,7 +30,7 @@ pub fn arm(
     let c0 = arm.motor_counts(from);
     let c1 = arm.motor_counts(to);
     let end: [i64; JOINTS] = std::array::from_fn(|i| c1[i].round() as i64);
-    if (0..JOINTS).all(|i| end[i] == start[motors[i]]) {
+    if (0..JOINTS).all(|i| end[i] == start[motors[i].index()]) {
         return Vec::new();
     }
     let span = (0..JOINTS).map(|i| (c1[i] - c0[i]).abs()).fold(0.0, f64::max);
@@ -48,7 +43,7 @@ pub fn arm(
         let out = sample(motors, &c0, &c1, &end, start, n);
         let mut prev = *start;
         let ok = out.iter().all(|s| {
-            let fine = (0..LETTERS).all(|m| (s.counts[m] - prev[m]).abs() <= max_step);
+            let fine = s.counts.iter().zip(&prev).all(|(c, p)| (c - p).abs() <= max_step);
             prev = s.counts;
             fine
         });
@@ -62,7 +57,7 @@ pub fn arm(
 /// The samples at n even fractions, less those at which no count changes
 /// (possible when a share is under one count): they would send nothing.
 fn sample(
-    motors: &[usize; JOINTS],
+    motors: &[Motor; JOINTS],
     c0: &[f64; JOINTS],
     c1: &[f64; JOINTS],
     end: &[i64; JOINTS],
@@ -75,7 +70,7 @@ fn sample(
             let f = k as f64 / n as f64;
             let mut counts = *start;
             for i in 0..JOINTS {
-                counts[motors[i]] = if k == n { end[i] } else { (c0[i] + (c1[i] - c0[i]) * f).round() as i64 };
+                counts[motors[i].index()] = if k == n { end[i] } else { (c0[i] + (c1[i] - c0[i]) * f).round() as i64 };
             }
             ArmSample { fraction: f, counts }
         })
@@ -87,8 +82,9 @@ fn sample(
         .collect()
 }
 
-/// Samples moving one motor from `start[m]` to `target`.
-pub fn single(m: usize, target: i64, start: &Counts, max_step: i64) -> Vec<Counts> {
+/// Samples moving one motor from its count in `start` to `target`.
+pub fn single(m: Motor, target: i64, start: &Counts, max_step: i64) -> Vec<Counts> {
+    let m = m.index();
     let from = start[m];
     let delta = target - from;
     let n = (delta.abs() + max_step - 1) / max_step;

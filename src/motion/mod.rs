@@ -8,23 +8,14 @@ mod unsolved;
 
 use std::collections::HashMap;
 
-use nalgebra::Isometry3;
+use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
-use crate::kin::{Arm, Links, Solution};
+use crate::kin::{Arm, Links};
 use crate::lower::ir::{End, Ir, Op, OpKind, StmtId};
-use crate::robot::{JOINTS, Profile};
-use crate::source::SourceMap;
-use crate::syntax::ast::PoseExpr;
-use crate::world::World;
-pub use interp::{Counts, LETTERS, letter_index};
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SegmentKind {
-    Move,
-    Gripper,
-    Reset,
-}
+use crate::resolve::Target;
+use crate::robot::Profile;
+pub use interp::Counts;
 
 /// The motion of one executed op that moves something.
 #[derive(Clone, Debug)]
@@ -71,14 +62,12 @@ struct State {
 }
 
 struct Planner<'a> {
-    ir: &'a Ir,
-    poses: &'a [Isometry3<f64>],
-    world: Option<&'a World>,
+    targets: &'a [Target],
     profile: &'a Profile,
     arm: &'a Arm,
-    map: &'a SourceMap,
-    motors: [usize; JOINTS],
-    gripper: usize,
+    motors: [Motor; JOINTS],
+    gripper: Motor,
+    open: i64,
     max_step: i64,
     segments: Vec<Segment>,
     /// One diagnostic per (statement, code); the count of repeats.
@@ -89,27 +78,20 @@ struct Planner<'a> {
 /// How many extra passes over a cycle may pass before its motion repeats.
 const CYCLE_PASSES: usize = 4;
 
-pub fn plan(
-    ir: &Ir,
-    poses: &[Isometry3<f64>],
-    world: Option<&World>,
-    profile: &Profile,
-    arm: &Arm,
-    map: &SourceMap,
-) -> (Option<Motion>, Diagnostics) {
-    let mut start = [0; LETTERS];
-    let gripper = letter_index(profile.gripper.motor);
-    start[gripper] = profile.gripper.open_counts;
+/// `targets[k]` is where the MOVEs of pose k go (see [`crate::resolve`]).
+pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Option<Motion>, Diagnostics) {
+    let p = &profile.drive;
+    let mut start = [0; MOTORS];
+    let open = i64::from(p.gripper.open_counts);
+    start[p.gripper.motor.index()] = open;
     let mut p = Planner {
-        ir,
-        poses,
-        world,
+        targets,
         profile,
         arm,
-        map,
-        motors: std::array::from_fn(|i| letter_index(profile.joints[i].motor)),
-        gripper,
-        max_step: profile.controller.max_counts_per_command,
+        motors: std::array::from_fn(|i| p.motors[i].motor),
+        gripper: p.gripper.motor,
+        open,
+        max_step: i64::from(p.controller.max_counts_per_command),
         segments: Vec::new(),
         seen: HashMap::new(),
         diags: Vec::new(),
@@ -174,10 +156,10 @@ fn same(a: &State, b: &State) -> bool {
 impl Planner<'_> {
     fn op(&mut self, index: usize, op: &Op, state: State) -> State {
         match &op.kind {
-            OpKind::Move(pid) => self.move_to(index, op, &self.poses[pid.0 as usize].clone(), state),
-            OpKind::Open => self.gripper(index, self.profile.gripper.open_counts, state),
+            OpKind::Move(pid) => self.move_to(index, op, &self.targets[pid.0 as usize], state),
+            OpKind::Open => self.gripper(index, self.open, state),
             OpKind::Close(n) => {
-                let max = self.profile.gripper.max_close_counts;
+                let max = i64::from(self.profile.drive.gripper.max_close_counts);
                 if i64::from(*n) > max {
                     let d = Diagnostic::error(
                         codes::CLOSE_TOO_FAR,
@@ -186,18 +168,18 @@ impl Planner<'_> {
                     .with_label(op.span, format!("at most CLOSE {max}"))
                     .with_note(format!(
                         "the robot profile `{}` sets gripper.max_close_counts = {max}",
-                        self.profile.name
+                        self.profile.name()
                     ));
                     self.report(op, d);
                     return state;
                 }
-                self.gripper(index, self.profile.gripper.open_counts + i64::from(*n), state)
+                self.gripper(index, self.open + i64::from(*n), state)
             }
             OpKind::Reset => {
                 let home = [0.0; JOINTS];
-                let mut seg = self.arm_segment(index, op, SegmentKind::Reset, &state, &home);
+                let mut seg = self.arm_segment(index, op, None, SegmentKind::Reset, &state, &home);
                 let after = seg.samples.last().copied().unwrap_or(state.counts);
-                for c in interp::single(self.gripper, self.profile.gripper.open_counts, &after, self.max_step) {
+                for c in interp::single(self.gripper, self.open, &after, self.max_step) {
                     seg.samples.push(c);
                     seg.fractions.push(1.0);
                 }
@@ -225,7 +207,15 @@ impl Planner<'_> {
     }
 
     /// Samples of the arm from `state` to `to`, checked against the table.
-    fn arm_segment(&mut self, index: usize, op: &Op, kind: SegmentKind, state: &State, to: &Links) -> Segment {
+    fn arm_segment(
+        &mut self,
+        index: usize,
+        op: &Op,
+        target: Option<&Target>,
+        kind: SegmentKind,
+        state: &State,
+        to: &Links,
+    ) -> Segment {
         let samples = interp::arm(self.arm, &self.motors, &state.links, to, &state.counts, self.max_step);
         for (k, s) in samples.iter().enumerate() {
             let points = self.arm.points(&interp::lerp(&state.links, to, s.fraction));
@@ -242,7 +232,7 @@ impl Planner<'_> {
                     format!("at sample {} of {}, the {what} is at z = {:.1} mm", k + 1, samples.len(), p.z),
                 )
                 .with_note("the table is the plane z = 0 of the base frame");
-                let d = self.frame_labels(op, d);
+                let d = frame_labels(target, d);
                 self.report(op, d);
                 break;
             }
@@ -257,12 +247,12 @@ impl Planner<'_> {
         }
     }
 
-    fn move_to(&mut self, index: usize, op: &Op, target: &Isometry3<f64>, state: State) -> State {
-        let sols = match self.arm.ik(target, &state.links) {
+    fn move_to(&mut self, index: usize, op: &Op, target: &Target, state: State) -> State {
+        let sols = match self.arm.ik(&target.transform, &state.links) {
             Ok(s) => s,
             Err(e) => {
-                let d = unsolved::diagnostic(e, op.span, target);
-                let d = self.frame_labels(op, d);
+                let d = unsolved::diagnostic(e, op.span, &target.transform);
+                let d = frame_labels(Some(target), d);
                 self.report(op, d);
                 return state;
             }
@@ -275,10 +265,14 @@ impl Planner<'_> {
             .with_label(op.span, "any waist angle reaches this pose");
             self.report(op, d);
         }
-        let Some(best) = self.arm.nearest(&sols, &state.links) else {
-            let d = self.limit_error(op, &sols, &state.links);
-            self.report(op, d);
-            return state;
+        let best = match self.arm.nearest(&sols, &state.links) {
+            Ok(best) => best,
+            Err(refused) => {
+                let d = unsolved::limit_error(self.profile, op.span, &refused, sols.as_slice().len() - 1);
+                let d = frame_labels(Some(target), d);
+                self.report(op, d);
+                return state;
+            }
         };
         if let Some(prev) = state.config.filter(|c| *c != (best.elbow_up, best.flipped)) {
             let what = match (prev.1 != best.flipped, best.flipped) {
@@ -287,11 +281,8 @@ impl Planner<'_> {
                 _ if best.elbow_up => "the elbow flips up",
                 _ => "the elbow flips down",
             };
-            let stays = sols.as_slice().iter().any(|s| {
-                (s.elbow_up, s.flipped) == prev
-                    && self.arm.link_violation(&s.links).is_none()
-                    && self.arm.motor_violation(&s.links).is_none()
-            });
+            let stays =
+                sols.as_slice().iter().any(|s| (s.elbow_up, s.flipped) == prev && self.arm.within_limits(&s.links));
             let why = if stays {
                 "the nearest solution is in another configuration"
             } else {
@@ -305,76 +296,12 @@ impl Planner<'_> {
             .with_help("check the path in the simulator: a flip sweeps the arm through a wide arc");
             self.report(op, d);
         }
-        let seg = self.arm_segment(index, op, SegmentKind::Move, &state, &best.links);
+        let seg = self.arm_segment(index, op, Some(target), SegmentKind::Move, &state, &best.links);
         let counts = seg.samples.last().copied().unwrap_or(state.counts);
         if !seg.samples.is_empty() {
             self.segments.push(seg);
         }
         State { links: best.links, counts, config: Some((best.elbow_up, best.flipped)) }
-    }
-
-    /// Why no solution is within the limits: that of the solution nearest
-    /// the previous state, named as the paper does, by link.
-    fn limit_error(&self, op: &Op, sols: &crate::kin::Solutions, prev: &Links) -> Diagnostic {
-        let nearest: Solution = *sols
-            .as_slice()
-            .iter()
-            .min_by(|x, y| crate::kin::distance2(&x.links, prev).total_cmp(&crate::kin::distance2(&y.links, prev)))
-            .expect("ik returned solutions");
-        let others = sols.as_slice().len() - 1;
-        let d = if let Some((i, angle)) = self.arm.link_violation(&nearest.links) {
-            let j = &self.profile.joints[i];
-            Diagnostic::error(
-                codes::LINK_LIMIT,
-                format!(
-                    "this MOVE needs the {} link at {:.1}°, outside its range {} to {}°",
-                    j.name,
-                    angle.to_degrees(),
-                    j.min_deg,
-                    j.max_deg
-                ),
-            )
-            .with_label(op.span, format!("{} at {:.1}°", j.name, angle.to_degrees()))
-        } else {
-            let (i, counts) =
-                self.arm.motor_violation(&nearest.links).expect("a solution outside the limits breaks one");
-            let m = &self.profile.motors[i];
-            let range = format!(
-                "{} to {}",
-                m.min_counts.map_or("-inf".into(), |c| c.to_string()),
-                m.max_counts.map_or("+inf".into(), |c| c.to_string())
-            );
-            Diagnostic::error(
-                codes::MOTOR_LIMIT,
-                format!("this MOVE needs motor {} at {counts} counts, outside its range {range}", m.letter),
-            )
-            .with_label(op.span, format!("motor {} at {counts} counts", m.letter))
-            .with_note("the motor's angle combines several links (the profile's coupling)")
-        };
-        let d = d.with_note(format!("link angles of that solution: {}", fmt_links(&nearest.links, self.profile)));
-        let d = if others > 0 {
-            d.with_note(format!("the arm's {others} other solution(s) for this pose break a limit too"))
-        } else {
-            d
-        };
-        self.frame_labels(op, d)
-    }
-
-    /// Secondary labels on the world frames behind a MOVE, and notes on the
-    /// loop iteration it happened in.
-    fn frame_labels(&self, op: &Op, mut d: Diagnostic) -> Diagnostic {
-        if let (OpKind::Move(pid), Some(world)) = (&op.kind, self.world) {
-            let names: Vec<_> = match &self.ir.pose(*pid).expr {
-                PoseExpr::Compose(n) => n.iter().collect(),
-                PoseExpr::Mid(a, b) => vec![a, b],
-            };
-            for n in names {
-                if let Some(f) = world.get(&n.key) {
-                    d = d.with_label(f.span, format!("`{}` is defined here", f.name));
-                }
-            }
-        }
-        d
     }
 
     fn report(&mut self, op: &Op, mut d: Diagnostic) {
@@ -384,16 +311,20 @@ impl Planner<'_> {
             return;
         }
         for l in op.loops.iter() {
-            let line = self.map.line_col(l.repeat_span.file, l.repeat_span.start as usize).0;
-            d = d.with_note(format!("in iteration {} of {} of the REPEAT on line {line}", l.iteration, l.count));
+            d = d.with_note(format!(
+                "in iteration {} of {} of the REPEAT on line {}",
+                l.iteration, l.count, l.repeat_line
+            ));
         }
         self.seen.insert(key, (self.diags.len(), 1));
         self.diags.push(d);
     }
 }
 
-pub fn fmt_links(q: &Links, profile: &Profile) -> String {
-    let parts: Vec<String> =
-        q.iter().zip(&profile.joints).map(|(x, j)| format!("{} {:.1}°", j.name, x.to_degrees())).collect();
-    parts.join(", ")
+/// Secondary labels on the world frames behind a MOVE.
+fn frame_labels(target: Option<&Target>, d: Diagnostic) -> Diagnostic {
+    target
+        .into_iter()
+        .flat_map(|t| &t.frames)
+        .fold(d, |d, f| d.with_label(f.span, format!("`{}` is defined here", f.name)))
 }

@@ -1,10 +1,12 @@
-//! The diagnostic for a MOVE whose pose the inverse kinematics does not
-//! solve at all (limits come after: see `Planner::limit_error`).
+//! The diagnostics for a MOVE the arm cannot make: a pose the inverse
+//! kinematics does not solve at all ([`diagnostic`]), or one whose every
+//! solution breaks a limit ([`limit_error`]).
 
 use nalgebra::Isometry3;
 
 use crate::diag::{Diagnostic, codes};
-use crate::kin::IkError;
+use crate::kin::{IkError, Links, Refused, Violation};
+use crate::robot::Profile;
 use crate::span::Span;
 
 /// Why no link angles reach `target`, the pose of the MOVE at `span`.
@@ -44,4 +46,41 @@ fn fmt_p(t: &Isometry3<f64>) -> String {
 /// here) in exponent form, never hundreds of digits.
 fn fmt_mm(x: f64) -> String {
     if x.abs() < 1e9 { format!("{x:.1}") } else { format!("{x:.3e}") }
+}
+
+/// Why no solution is within the limits: that of the solution nearest
+/// the previous state, named as the paper does, by link; `others` is how
+/// many other solutions there were.
+pub(super) fn limit_error(profile: &Profile, span: Span, refused: &Refused, others: usize) -> Diagnostic {
+    let links = &refused.nearest.links;
+    let d = match refused.violation {
+        Violation::Link { joint, angle } => {
+            let j = &profile.drive.joints[joint];
+            Diagnostic::error(
+                codes::LINK_LIMIT,
+                format!(
+                    "this MOVE needs the {} link at {:.1}°, outside its range {} to {}°",
+                    j.name,
+                    angle.to_degrees(),
+                    j.min_deg,
+                    j.max_deg
+                ),
+            )
+            .with_label(span, format!("{} at {:.1}°", j.name, angle.to_degrees()))
+        }
+        Violation::Motor { motor, counts, limit, .. } => Diagnostic::error(
+            codes::MOTOR_LIMIT,
+            format!("this MOVE needs motor {motor} at {counts} counts, outside its range {} to {}", limit.min, limit.max),
+        )
+        .with_label(span, format!("motor {motor} at {counts} counts"))
+        .with_note("the motor's angle combines several links (the profile's coupling)"),
+    };
+    let d = d.with_note(format!("link angles of that solution: {}", fmt_links(links, profile)));
+    if others > 0 { d.with_note(format!("the arm's {others} other solution(s) for this pose break a limit too")) } else { d }
+}
+
+fn fmt_links(q: &Links, profile: &Profile) -> String {
+    let parts: Vec<String> =
+        q.iter().zip(&profile.drive.joints).map(|(x, j)| format!("{} {:.1}°", j.name, x.to_degrees())).collect();
+    parts.join(", ")
 }

@@ -1,5 +1,6 @@
 //! The robot profile file as serde reads it: every field the user can get
-//! wrong keeps its span, for diagnostics into the profile.
+//! wrong keeps its span, for diagnostics into the profile. Counts are
+//! `i32`, as a drive file carries them: a larger one is refused here.
 
 use std::collections::BTreeMap;
 
@@ -35,14 +36,14 @@ pub struct JointSpec {
 pub struct MotorSpec {
     pub counts_per_deg: Spanned<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub min_counts: Option<Spanned<i64>>,
+    pub min_counts: Option<Spanned<i32>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_counts: Option<Spanned<i64>>,
+    pub max_counts: Option<Spanned<i32>>,
     pub coupling: Spanned<Vec<f64>>,
     /// Counts from the reference position at which the motor's limit
     /// switch closes (closed from there on, away from the reference).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub switch_counts: Option<Spanned<i64>>,
+    pub switch_counts: Option<Spanned<i32>>,
 }
 
 #[derive(Debug, Default, Deserialize, Serialize)]
@@ -58,8 +59,8 @@ pub struct ToolSpec {
 #[serde(deny_unknown_fields)]
 pub struct GripperSpec {
     pub motor: Spanned<String>,
-    pub open_counts: Spanned<i64>,
-    pub max_close_counts: Spanned<i64>,
+    pub open_counts: Spanned<i32>,
+    pub max_close_counts: Spanned<i32>,
 }
 
 fn default_max_counts() -> Spanned<i64> {

@@ -2,21 +2,8 @@
 //! the paper's editor. Loop structure and jump targets are resolved later,
 //! in [`crate::lower`], because JUMP may cross them.
 
+pub use crate::name::Name;
 use crate::span::Span;
-
-/// A name as written (for messages) and its case-folded key (for lookup).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Name {
-    pub text: String,
-    pub key: String,
-    pub span: Span,
-}
-
-impl Name {
-    pub fn new(text: &str, span: Span) -> Self {
-        Name { text: text.to_string(), key: crate::name::key(text), span }
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Count {
@@ -78,6 +65,8 @@ impl StmtKind {
 pub struct Stmt {
     /// The line number written before it, if any.
     pub number: Option<Count>,
+    /// The line of the file it is on, 1-based.
+    pub line: u32,
     pub labels: Vec<Name>,
     pub kind: StmtKind,
     /// From the keyword to the last argument.
@@ -115,7 +104,7 @@ impl std::fmt::Display for StmtKind {
 }
 
 /// `--emit ast`: one statement a line.
-pub fn dump(program: &Program, line_of: impl Fn(Span) -> usize) -> String {
+pub fn dump(program: &Program) -> String {
     let mut s = String::new();
     for (i, stmt) in program.stmts.iter().enumerate() {
         let number = stmt.number.map_or("-".to_string(), |n| n.value.to_string());
@@ -123,7 +112,7 @@ pub fn dump(program: &Program, line_of: impl Fn(Span) -> usize) -> String {
         s.push_str(&format!(
             "stmt {} (number {number}, line {}, bytes {}..{}): {labels}{}\n",
             i + 1,
-            line_of(stmt.span),
+            stmt.line,
             stmt.span.start,
             stmt.span.end,
             stmt.kind

@@ -91,7 +91,7 @@ pub fn parse(file: FileId, tokens: &[(Token<'_>, Span)]) -> (Program, Diagnostic
     let mut diags = Diagnostics::default();
     let mut program = Program::default();
     let mut pending_labels: Vec<Name> = Vec::new();
-    for line_tokens in tokens.split(|(t, _)| *t == Token::Newline) {
+    for (number, line_tokens) in (1..).zip(tokens.split(|(t, _)| *t == Token::Newline)) {
         if line_tokens.is_empty() {
             continue;
         }
@@ -108,7 +108,7 @@ pub fn parse(file: FileId, tokens: &[(Token<'_>, Span)]) -> (Program, Diagnostic
         let last = line_tokens.last().map_or(0, |(_, s)| s.end as usize);
         let input = simple.as_slice().map(SimpleSpan::from(last..last), |(t, s)| (t, s));
         match line().parse(input).into_result() {
-            Ok(raw) => build(file, raw, &mut program, &mut pending_labels, &mut diags),
+            Ok(raw) => build(file, number, raw, &mut program, &mut pending_labels, &mut diags),
             Err(errs) => diags.extend(errs.into_iter().map(|e| syntax_error(file, e))),
         }
     }
@@ -170,7 +170,7 @@ fn pattern(p: &RichPattern<'_, Token<'_>>) -> String {
 }
 
 /// "a", "a or b", "one of a, b or c".
-pub fn one_of(mut items: Vec<String>) -> String {
+pub(crate) fn one_of(mut items: Vec<String>) -> String {
     items.sort();
     items.dedup();
     match items.len() {
@@ -215,7 +215,14 @@ fn count(file: FileId, (text, span): (&str, SimpleSpan), what: &str, diags: &mut
     Count { value, span }
 }
 
-fn build(file: FileId, raw: RawLine<'_>, program: &mut Program, pending: &mut Vec<Name>, diags: &mut Diagnostics) {
+fn build(
+    file: FileId,
+    line: u32,
+    raw: RawLine<'_>,
+    program: &mut Program,
+    pending: &mut Vec<Name>,
+    diags: &mut Diagnostics,
+) {
     let name = |(text, span): (&str, SimpleSpan)| Name::new(text, Span::new(file, span.into_range()));
     let number = raw.number.map(|n| count(file, n, "a statement number", diags));
     pending.extend(raw.labels.into_iter().map(name));
@@ -246,6 +253,7 @@ fn build(file: FileId, raw: RawLine<'_>, program: &mut Program, pending: &mut Ve
     };
     program.stmts.push(Stmt {
         number,
+        line,
         labels: std::mem::take(pending),
         kind,
         span: Span::new(file, span.into_range()),
