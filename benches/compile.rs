@@ -3,7 +3,9 @@
 //! statements (12 a pass: 120,000).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use rhino::check::{Options, WorldInput, check};
+use std::path::Path;
+
+use rhino::pipeline::{self, Options, Source};
 use rhino_drive as drive;
 
 const PASSES: usize = 10_000;
@@ -25,8 +27,9 @@ fn bench(c: &mut Criterion) {
     group.bench_function("pins_x10000", |b| {
         b.iter(|| {
             let opts = Options { drive: true, ..Options::default() };
-            let world = WorldInput::File { name: "pins.world.toml".into(), bytes: world.to_vec() };
-            let outcome = check("big.rpl", program.clone().into_bytes(), world, &opts);
+            let mut files = |_: &Path| Ok(world.to_vec());
+            let source = Source { path: "big.rpl".into(), bytes: program.clone().into_bytes() };
+            let outcome = pipeline::run(source, &mut files, &opts).expect("the world is in memory");
             drive::encode(outcome.drive.as_ref().expect("compiles"))
         })
     });

@@ -6,8 +6,9 @@ mod cli;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
-use rhino::check::Emit;
+use rhino::pipeline::Stage;
 
 use cli::MessageFormat;
 
@@ -44,8 +45,8 @@ enum Command {
         #[command(flatten)]
         inputs: Inputs,
         /// Print one stage's output and stop after it.
-        #[arg(long, value_enum)]
-        emit: Option<Emit>,
+        #[arg(long, value_parser = stage())]
+        emit: Option<Stage>,
     },
     /// Check a program and write its controller-drive file (.rhd).
     Compile {
@@ -81,6 +82,12 @@ enum RobotCommand {
         #[arg(long)]
         robot: Option<PathBuf>,
     },
+}
+
+/// `--emit`'s values: the stages' names.
+fn stage() -> impl TypedValueParser<Value = Stage> {
+    PossibleValuesParser::new(Stage::ALL.map(Stage::name))
+        .map(|name| Stage::from_name(&name).expect("one of the stages' names"))
 }
 
 fn main() -> ExitCode {

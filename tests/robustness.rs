@@ -1,14 +1,19 @@
 //! Whatever the bytes, checking never panics and always ends.
 
 use proptest::prelude::*;
-use rhino::check::{Options, WorldInput, check};
+use rhino::pipeline::{self, Options, Source};
 use rhino::render::{Format, render};
+
+mod common;
 
 const PINS_WORLD: &str = include_str!("../examples/pins.world.toml");
 
-fn run(program: Vec<u8>, world: WorldInput) {
+/// `world`: the world file beside `fuzz.rpl`, if there is one.
+fn run(program: Vec<u8>, world: Option<Vec<u8>>) {
     let opts = Options { max_ops: 20_000, ..Options::default() };
-    let outcome = check("fuzz.rpl", program, world, &opts);
+    let files = world.map(|bytes| ("fuzz.world.toml", bytes)).into_iter().collect();
+    let source = Source { path: "fuzz.rpl".into(), bytes: program };
+    let outcome = pipeline::run(source, &mut common::in_memory(files), &opts).unwrap();
     for format in [Format::Human { color: false, ascii: true }, Format::Json] {
         let mut sink = Vec::new();
         render(&mut sink, &outcome.map, &outcome.diags, format).unwrap();
@@ -63,18 +68,18 @@ proptest! {
 
     #[test]
     fn arbitrary_program_bytes(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
-        run(bytes, WorldInput::File { name: "w.toml".into(), bytes: PINS_WORLD.as_bytes().to_vec() });
+        run(bytes, Some(PINS_WORLD.as_bytes().to_vec()));
     }
 
     #[test]
     fn arbitrary_world_bytes(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
-        run(b"MOVE pin1 approach\nEND\n".to_vec(), WorldInput::File { name: "w.toml".into(), bytes });
+        run(b"MOVE pin1 approach\nEND\n".to_vec(), Some(bytes));
     }
 
     #[test]
     fn token_soup(program in soup()) {
-        run(program.clone().into_bytes(), WorldInput::File { name: "w.toml".into(), bytes: PINS_WORLD.as_bytes().to_vec() });
-        run(program.into_bytes(), WorldInput::Missing { looked: "fuzz.world.toml".into() });
+        run(program.clone().into_bytes(), Some(PINS_WORLD.as_bytes().to_vec()));
+        run(program.into_bytes(), None);
     }
 
     #[test]
@@ -84,7 +89,7 @@ proptest! {
         "identity = false", "n = [1, 0, 0]", "o = [0, 1, 0]", "a = [0, 0, 1]", "p = [0, 0, 0]", "robot = \"xr2\"",
         "x = 1", "[frames]", "position = [1e400, 0, 0]", "[[frames.c]]",
     ]), 0..20)) {
-        run(b"MOVE a b\nMOVE a MID b\nEND\n".to_vec(), WorldInput::File { name: "w.toml".into(), bytes: lines.join("\n").into_bytes() });
+        run(b"MOVE a b\nMOVE a MID b\nEND\n".to_vec(), Some(lines.join("\n").into_bytes()));
     }
 }
 

@@ -2,14 +2,35 @@
 
 use std::process::ExitCode;
 
-use rhino::check::{self, Emit};
+use rhino::pipeline::{Stage, Summary};
 
 use crate::Inputs;
 
-pub fn run(inputs: &Inputs, emit: Option<Emit>) -> Result<ExitCode, ExitCode> {
-    let (bytes, world, mut opts) = super::load(inputs)?;
-    opts.emit = emit;
-    let outcome = check::check(&inputs.program.display().to_string(), bytes, world, &opts);
-    super::emit(&outcome, super::format(inputs.message_format), &outcome.stdout, emit.is_none());
-    Ok(ExitCode::from(outcome.exit_code() as u8))
+pub fn run(inputs: &Inputs, emit: Option<Stage>) -> Result<ExitCode, ExitCode> {
+    let outcome = super::run(inputs, emit, false)?;
+    let stdout = match (&outcome.dump, &outcome.summary) {
+        (Some(dump), _) => dump.clone(),
+        (None, Some(summary)) => summary_text(&inputs.program.display().to_string(), summary),
+        (None, None) => String::new(),
+    };
+    super::emit(&outcome, super::format(inputs.message_format), &stdout, emit.is_none());
+    Ok(ExitCode::from(super::exit_code(&outcome)))
+}
+
+/// `checked pins.rpl: 17 statements, 12 motions, 59 samples for xr2, 0 warnings`.
+fn summary_text(program: &str, s: &Summary) -> String {
+    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    let mut text = format!(
+        "checked {program}: {}, {}, {} for {}, {}",
+        plural(s.statements, "statement"),
+        plural(s.motions, "motion"),
+        plural(s.samples, "sample"),
+        s.robot,
+        plural(s.warnings, "warning"),
+    );
+    if let Some(to) = s.cycle_from {
+        text.push_str(&format!("; cycles forever from op {to}"));
+    }
+    text.push('\n');
+    text
 }

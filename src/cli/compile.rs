@@ -4,21 +4,20 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use rhino::check;
+use rhino::pipeline::beside;
 use rhino_drive as drive;
 
 use crate::Inputs;
 
 pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
-    let (bytes, world, mut opts) = super::load(inputs)?;
-    opts.drive = true;
-    let outcome = check::check(&inputs.program.display().to_string(), bytes, world, &opts);
+    let outcome = super::run(inputs, None, true)?;
     let format = super::format(inputs.message_format);
     let Some(file) = &outcome.drive else {
         super::emit(&outcome, format, "", true);
-        return Ok(ExitCode::from(outcome.exit_code().max(1) as u8));
+        // Whatever stopped the drive file, it is not a success.
+        return Ok(ExitCode::from(super::exit_code(&outcome).max(1)));
     };
-    let out = output.unwrap_or_else(|| super::beside(&inputs.program, "rhd"));
+    let out = output.unwrap_or_else(|| beside(&inputs.program, "rhd"));
     if let Err(e) = write_atomically(&out, &drive::encode(file)) {
         super::emit(&outcome, format, "", true);
         eprintln!("error: cannot write the drive file `{}`: {e}", out.display());

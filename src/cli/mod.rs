@@ -8,10 +8,10 @@ pub mod robot;
 pub mod virtual_mark3;
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
-use rhino::check::{Options, Outcome, WorldInput};
+use rhino::pipeline::{self, Options, Outcome, Source, Stage, Status};
 use rhino::render::{self, Format};
 
 use crate::Inputs;
@@ -41,36 +41,31 @@ pub fn read(path: &Path, what: &str) -> Result<Vec<u8>, ExitCode> {
     })
 }
 
-/// `dir/pins.rpl` → `dir/pins.EXT`.
-pub fn beside(program: &Path, ext: &str) -> PathBuf {
-    let stem = program.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    program.with_file_name(format!("{stem}.{ext}"))
+/// Runs the pipeline on the program and the files `inputs` name, read
+/// from the disk. A file that cannot be read is reported here (exit 2).
+pub fn run(inputs: &Inputs, emit: Option<Stage>, drive: bool) -> Result<Outcome, ExitCode> {
+    let bytes = read(&inputs.program, "program")?;
+    let opts = Options {
+        max_ops: inputs.max_ops,
+        emit,
+        world: inputs.world.clone(),
+        robot: inputs.robot.clone(),
+        drive,
+    };
+    let mut disk = |path: &Path| std::fs::read(path);
+    pipeline::run(Source { path: inputs.program.clone(), bytes }, &mut disk, &opts).map_err(|e| {
+        eprintln!("error: {e}");
+        io_failure()
+    })
 }
 
-/// Reads the program, its world (given, or found beside it) and profile.
-pub fn load(inputs: &Inputs) -> Result<(Vec<u8>, WorldInput, Options), ExitCode> {
-    let bytes = read(&inputs.program, "program")?;
-    let robot = match &inputs.robot {
-        Some(path) => Some((path.display().to_string(), read(path, "robot profile")?)),
-        None => None,
-    };
-    let world = match &inputs.world {
-        Some(path) => WorldInput::File { name: path.display().to_string(), bytes: read(path, "world file")? },
-        None => {
-            let path = beside(&inputs.program, "world.toml");
-            match std::fs::read(&path) {
-                Ok(bytes) => WorldInput::File { name: path.display().to_string(), bytes },
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                    WorldInput::Missing { looked: path.display().to_string() }
-                }
-                Err(e) => {
-                    eprintln!("error: cannot read the world file `{}`: {e}", path.display());
-                    return Err(io_failure());
-                }
-            }
-        }
-    };
-    Ok((bytes, world, Options { max_ops: inputs.max_ops, robot, ..Options::default() }))
+/// 0 clean, 1 errors in the user's files, 2 a file that is missing.
+pub fn exit_code(outcome: &Outcome) -> u8 {
+    match outcome.status {
+        Status::Clean => 0,
+        Status::Errors => 1,
+        Status::NoWorld => 2,
+    }
 }
 
 pub fn format(message_format: MessageFormat) -> Format {

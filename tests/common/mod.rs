@@ -1,9 +1,9 @@
 //! Expected-output files shared by the snapshot tests: compare, or rewrite
 //! under `RHINO_BLESS=1`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use rhino::check::{Options, WorldInput, check};
+use rhino::pipeline::{self, Options, Source};
 use rhino_drive as drive;
 
 #[allow(dead_code)]
@@ -44,15 +44,28 @@ pub fn compare(expected_path: &Path, actual: &str) -> Option<String> {
     Some(report)
 }
 
-/// `examples/NAME.rpl` with its world, compiled to a drive file.
+/// A reader of files held in memory, as the pipeline is handed one: each
+/// `(path, bytes)`, any other path not found.
+#[allow(dead_code)]
+pub fn in_memory(files: Vec<(&str, Vec<u8>)>) -> impl FnMut(&Path) -> std::io::Result<Vec<u8>> {
+    let files: Vec<(PathBuf, Vec<u8>)> = files.into_iter().map(|(p, b)| (PathBuf::from(p), b)).collect();
+    move |path: &Path| {
+        files.iter().find(|(p, _)| p == path).map(|(_, b)| b.clone()).ok_or_else(|| std::io::ErrorKind::NotFound.into())
+    }
+}
+
+/// `examples/NAME.rpl` with its world, compiled to a drive file, both
+/// held in memory.
 #[allow(dead_code)]
 pub fn compile_example(name: &str) -> drive::DriveFile {
     let root = env!("CARGO_MANIFEST_DIR");
     let program = std::fs::read(format!("{root}/examples/{name}.rpl")).unwrap();
     let world = std::fs::read(format!("{root}/examples/{name}.world.toml")).unwrap();
     let opts = Options { drive: true, ..Options::default() };
-    let world = WorldInput::File { name: format!("examples/{name}.world.toml"), bytes: world };
-    let outcome = check(&format!("examples/{name}.rpl"), program, world, &opts);
+    let world_path = format!("examples/{name}.world.toml");
+    let mut files = in_memory(vec![(&world_path, world)]);
+    let source = Source { path: format!("examples/{name}.rpl").into(), bytes: program };
+    let outcome = pipeline::run(source, &mut files, &opts).unwrap();
     assert_eq!(outcome.errors(), 0, "{name}: {:?}", outcome.diags);
     outcome.drive.unwrap()
 }

@@ -1,0 +1,117 @@
+//! The files a run reads besides the program: the world file (named, or
+//! found beside the program) and the robot profile (named, or named by the
+//! world file, or built in). Read through [`Files`], never directly.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use super::{Files, Options, ReadError, Run, beside};
+use crate::diag::{Diagnostic, codes};
+use crate::robot::{self, Profile};
+
+pub(super) enum World {
+    File {
+        path: PathBuf,
+        bytes: Vec<u8>,
+    },
+    /// No world file was named, and none was beside the program.
+    Missing {
+        looked: PathBuf,
+    },
+}
+
+pub(super) struct Inputs {
+    pub world: World,
+    /// The profile file named in the options.
+    pub robot: Option<(PathBuf, Vec<u8>)>,
+}
+
+/// Reads the files the options name, and looks for the world file beside
+/// the program when they name none. A named file that cannot be read, or
+/// a world file found but unreadable, ends the run before it starts.
+pub(super) fn read(program: &Path, files: &mut dyn Files, opts: &Options) -> Result<Inputs, ReadError> {
+    let mut read = |what: &'static str, path: &Path| {
+        files.read(path).map_err(|error| ReadError { what, path: path.to_path_buf(), error })
+    };
+    let robot = match &opts.robot {
+        Some(path) => Some((path.clone(), read("robot profile", path)?)),
+        None => None,
+    };
+    let world = match &opts.world {
+        Some(path) => World::File { path: path.clone(), bytes: read("world file", path)? },
+        None => {
+            let path = beside(program, "world.toml");
+            match read("world file", &path) {
+                Ok(bytes) => World::File { path, bytes },
+                Err(e) if e.error.kind() == io::ErrorKind::NotFound => World::Missing { looked: path },
+                Err(e) => return Err(e),
+            }
+        }
+    };
+    Ok(Inputs { world, robot })
+}
+
+impl Run {
+    /// The profile in force: the one named in the options, else the
+    /// world's `robot`, else the built-in XR-2. `None` (with diagnostics)
+    /// when it is not valid. A profile file the world names is relative
+    /// to the world file.
+    pub(super) fn profile(
+        &mut self,
+        named: Option<(PathBuf, Vec<u8>)>,
+        world: Option<(&crate::world::World, &Path)>,
+        files: &mut dyn Files,
+    ) -> Option<Profile> {
+        let wanted = world.and_then(|(w, _)| w.robot.clone());
+        let overridden = named.is_some();
+        let (name, bytes) = match (named, &wanted) {
+            (Some((path, bytes)), _) => (path.display().to_string(), bytes),
+            (None, Some((key, span))) => match robot::builtin(key) {
+                Some(text) => (format!("<built-in {key}>"), text.as_bytes().to_vec()),
+                None if key.ends_with(".toml") => {
+                    let dir = world.and_then(|(_, p)| p.parent()).unwrap_or(Path::new(""));
+                    let path = dir.join(key);
+                    match files.read(&path) {
+                        Ok(bytes) => (path.display().to_string(), bytes),
+                        Err(e) => {
+                            self.out.diags.push(
+                                Diagnostic::error(
+                                    codes::UNKNOWN_ROBOT,
+                                    format!("cannot read the robot profile `{key}` that the world file names: {e}"),
+                                )
+                                .with_label(*span, format!("looked for `{}`", path.display()))
+                                .with_help("a profile file is named relative to the world file"),
+                            );
+                            return None;
+                        }
+                    }
+                }
+                None => {
+                    let names: Vec<&str> = robot::builtin_names().collect();
+                    self.out.diags.push(
+                        Diagnostic::error(codes::UNKNOWN_ROBOT, format!("the world file asks for robot `{key}`, which is not a built-in profile"))
+                            .with_label(*span, format!("built in: {}", names.join(", ")))
+                            .with_help("for a profile of your own, name its file (`robot = \"my_arm.toml\"`, beside the world file) or pass `--robot FILE`"),
+                    );
+                    return None;
+                }
+            },
+            (None, None) => ("<built-in xr2>".to_string(), robot::builtin("xr2").expect("built in").as_bytes().to_vec()),
+        };
+        let file = self.add_source(name, bytes)?;
+        let (profile, diags) = robot::load(&self.out.map, file);
+        self.out.diags.extend(diags.0);
+        let profile = profile?;
+        if let Some((key, span)) = wanted.filter(|(key, _)| overridden && !key.eq_ignore_ascii_case(profile.name())) {
+            self.out.diags.push(
+                Diagnostic::warning(
+                    codes::ROBOT_MISMATCH,
+                    format!("the world file is for robot `{key}`, but the profile in use is `{}`", profile.name()),
+                )
+                .with_label(span, "the world file's robot")
+                .with_note("`--robot` takes precedence over the world file"),
+            );
+        }
+        Some(profile)
+    }
+}

@@ -1,0 +1,299 @@
+//! The compiler's driver: the stages in order, from a program's text to a
+//! drive file. Entry: [`run`]. It is handed the program and a way to read
+//! the other files (the world file, a robot profile), so a program held in
+//! memory (the monitor's, the simulator's, a test's) runs the same path as
+//! one on disk. It returns what happened as types (a [`Status`], the
+//! diagnostics, a [`Summary`]); exit codes and text are the caller's.
+//!
+//! A stage whose input had errors is not run: errors are collected within
+//! a stage (every bad line, every bad frame), not cascaded across stages.
+
+mod inputs;
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use crate::diag::{Diagnostic, Severity, codes};
+use crate::lower::{self, ir};
+use crate::source::SourceMap;
+use crate::span::FileId;
+use crate::syntax::{ast, parse, token};
+use crate::{emit, kin, motion, resolve, world};
+use rhino_drive::{self as drive, DriveFile};
+
+/// Where the run's other files come from: the disk for the command line,
+/// memory for the monitor, the simulator and tests. Any
+/// `FnMut(&Path) -> io::Result<Vec<u8>>` is one.
+pub trait Files {
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>>;
+}
+
+impl<F: FnMut(&Path) -> io::Result<Vec<u8>>> Files for F {
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>> {
+        self(path)
+    }
+}
+
+/// The program to run: its bytes, and the path it goes by, which names it
+/// in diagnostics and beside which its world file is looked for.
+pub struct Source {
+    pub path: PathBuf,
+    pub bytes: Vec<u8>,
+}
+
+/// A stage whose output can be printed, after which the run stops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Tokens,
+    Ast,
+    Ir,
+    World,
+    Motion,
+}
+
+impl Stage {
+    pub const ALL: [Stage; 5] = [Stage::Tokens, Stage::Ast, Stage::Ir, Stage::World, Stage::Motion];
+
+    /// As `--emit` names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Tokens => "tokens",
+            Stage::Ast => "ast",
+            Stage::Ir => "ir",
+            Stage::World => "world",
+            Stage::Motion => "motion",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Stage> {
+        Stage::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub max_ops: usize,
+    /// Stop after this stage, with its output in [`Outcome::dump`].
+    pub emit: Option<Stage>,
+    /// The world file; else `PROGRAM.world.toml` beside the program, if
+    /// there is one.
+    pub world: Option<PathBuf>,
+    /// A robot profile file; else the one the world file names; else the
+    /// built-in XR-2.
+    pub robot: Option<PathBuf>,
+    /// Build the drive file when every check passes.
+    pub drive: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None, world: None, robot: None, drive: false }
+    }
+}
+
+/// A file the run was told to use, or found, that could not be read:
+/// nothing was checked.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot read the {what} `{}`: {error}", path.display())]
+pub struct ReadError {
+    /// `world file` or `robot profile`.
+    pub what: &'static str,
+    pub path: PathBuf,
+    #[source]
+    pub error: io::Error,
+}
+
+/// What the diagnostics add up to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// No errors (there may be warnings).
+    Clean,
+    /// Errors in the program, the world file or the profile.
+    Errors,
+    /// The program moves the arm but has no world file (E0002): the input
+    /// is missing rather than wrong.
+    NoWorld,
+}
+
+/// What a run that passed every stage checked.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Summary {
+    pub statements: usize,
+    /// MOVEs executed.
+    pub motions: usize,
+    pub samples: usize,
+    /// The robot profile's name.
+    pub robot: String,
+    pub warnings: usize,
+    /// For a program that cycles forever: the op the cycle repeats from.
+    pub cycle_from: Option<usize>,
+}
+
+pub struct Outcome {
+    /// Every file the run read, for rendering the diagnostics.
+    pub map: SourceMap,
+    /// In position order, program before world: the order a reader fixes them.
+    pub diags: Vec<Diagnostic>,
+    pub status: Status,
+    /// With [`Options::emit`]: the stage's output, if the run got there.
+    pub dump: Option<String>,
+    /// Without [`Options::emit`], when every stage ran without errors.
+    pub summary: Option<Summary>,
+    /// With [`Options::drive`], when every stage ran without errors.
+    pub drive: Option<DriveFile>,
+}
+
+impl Outcome {
+    pub fn errors(&self) -> usize {
+        self.diags.iter().filter(|d| d.is_error()).count()
+    }
+}
+
+/// `dir/pins.rpl` → `dir/pins.EXT`: where a program's files sit.
+pub fn beside(program: &Path, ext: &str) -> PathBuf {
+    let stem = program.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    program.with_file_name(format!("{stem}.{ext}"))
+}
+
+/// Runs the stages on `program`, reading the files `opts` names (or that
+/// are found beside the program) through `files`.
+pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Outcome, ReadError> {
+    let inputs = inputs::read(&program.path, files, opts)?;
+    let mut run = Run {
+        out: Outcome { map: SourceMap::new(), diags: Vec::new(), status: Status::Clean, dump: None, summary: None, drive: None },
+        no_world: false,
+    };
+    let summary = run.stages(program, inputs, files, opts);
+    let mut out = run.out;
+    if opts.emit.is_none() && out.errors() == 0 {
+        out.summary = summary;
+    }
+    if out.summary.is_none() {
+        out.drive = None;
+    }
+    out.status = if run.no_world {
+        Status::NoWorld
+    } else if out.errors() > 0 {
+        Status::Errors
+    } else {
+        Status::Clean
+    };
+    out.diags.sort_by_key(|d| d.primary_span().map(|s| (s.file, s.start)));
+    Ok(out)
+}
+
+struct Run {
+    out: Outcome,
+    no_world: bool,
+}
+
+impl Run {
+    fn errors(&self) -> bool {
+        self.out.diags.iter().any(Diagnostic::is_error)
+    }
+
+    /// Adds a file to the run; `None` (with the diagnostic) if it is not UTF-8.
+    fn add_source(&mut self, name: String, bytes: Vec<u8>) -> Option<FileId> {
+        let (file, bad) = self.out.map.add(name, bytes);
+        match bad {
+            Some(d) => {
+                self.out.diags.push(d);
+                None
+            }
+            None => Some(file),
+        }
+    }
+
+    /// Stops the run after `stage` when it is the one to print.
+    fn emitted(&mut self, opts: &Options, stage: Stage, dump: impl FnOnce(&SourceMap) -> String) -> bool {
+        let stop = opts.emit == Some(stage);
+        if stop {
+            self.out.dump = Some(dump(&self.out.map));
+        }
+        stop
+    }
+
+    /// The stages in order; the summary when all of them ran.
+    fn stages(&mut self, program: Source, inputs: inputs::Inputs, files: &mut dyn Files, opts: &Options) -> Option<Summary> {
+        let program_name = program.path.display().to_string();
+        // Hashed now for the drive file's header, rather than kept as a copy.
+        let program_sha256 = drive::sha256(&program.bytes);
+        let file = self.add_source(program_name.clone(), program.bytes)?;
+        let text = self.out.map.get(file).text.clone();
+        let tokens = token::lex(file, &text);
+        if self.emitted(opts, Stage::Tokens, |_| token::dump(&tokens, &text)) {
+            return None;
+        }
+        let (ast, diags) = parse::parse(file, &tokens);
+        self.out.diags.extend(diags.0);
+        if self.emitted(opts, Stage::Ast, |_| ast::dump(&ast)) || self.errors() {
+            return None;
+        }
+        let (ir, diags) = lower::lower(&ast, opts.max_ops);
+        self.out.diags.extend(diags.0);
+        let ir = ir?;
+        if self.emitted(opts, Stage::Ir, |map| ir::dump(&ir, map)) {
+            return None;
+        }
+        let mut world_sha256 = None;
+        let world = match inputs.world {
+            inputs::World::File { path, bytes } => {
+                world_sha256 = Some(drive::sha256(&bytes));
+                let wfile = self.add_source(path.display().to_string(), bytes)?;
+                let (w, diags) = world::load(&self.out.map, wfile);
+                self.out.diags.extend(diags.0);
+                Some((w?, path))
+            }
+            inputs::World::Missing { looked } => {
+                if let Some(first) = ast.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_))) {
+                    let looked = looked.display();
+                    self.out.diags.push(
+                        Diagnostic::error(
+                            codes::NO_WORLD,
+                            format!("this program moves the arm, but it has no world file: looked for `{looked}`"),
+                        )
+                        .with_label(first.span, "the first MOVE, whose frames need a world file")
+                        .with_help(format!("create `{looked}`, or name a world file with `--world FILE`")),
+                    );
+                    self.no_world = true;
+                    return None;
+                }
+                None
+            }
+        };
+        if self.emitted(opts, Stage::World, |_| world.as_ref().map(|(w, _)| world::dump(w)).unwrap_or_default()) {
+            return None;
+        }
+        let targets = match &world {
+            Some((world, _)) => {
+                let (targets, diags) = resolve::resolve(&ir, world);
+                self.out.diags.extend(diags.0);
+                targets?
+            }
+            None => Vec::new(),
+        };
+        let profile = self.profile(inputs.robot, world.as_ref().map(|(w, p)| (w, p.as_path())), files)?;
+        let arm = kin::Arm::new(&profile);
+        let (motion, diags) = motion::plan(&ir, &targets, &profile, &arm);
+        self.out.diags.extend(diags.0);
+        let motion = motion?;
+        if self.emitted(opts, Stage::Motion, |map| motion::dump::dump(&motion, &ir, &arm, &profile, map)) {
+            return None;
+        }
+        if opts.drive {
+            let src = emit::Sources { program_name: &program_name, program_sha256, world_sha256 };
+            self.out.drive = Some(emit::build(&src, &ir, &targets, &motion, &profile, &self.out.map));
+        }
+        Some(Summary {
+            statements: ast.stmts.len(),
+            motions: ir.motions(),
+            samples: motion.samples(),
+            robot: profile.name().to_string(),
+            warnings: self.out.diags.iter().filter(|d| d.severity == Severity::Warning).count(),
+            cycle_from: match ir.end {
+                ir::End::Cycle { to, .. } => Some(to),
+                _ => None,
+            },
+        })
+    }
+}
