@@ -8,13 +8,13 @@ use crate::robot::Profile;
 use crate::source::SourceMap;
 use rhino_drive::*;
 
-pub struct Sources<'a> {
+pub(crate) struct Sources<'a> {
     pub program_name: &'a str,
     pub program_sha256: [u8; 32],
     pub world_sha256: Option<[u8; 32]>,
 }
 
-pub fn build(
+pub(crate) fn build(
     src: &Sources<'_>,
     ir: &Ir,
     targets: &[Target],

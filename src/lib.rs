@@ -1,8 +1,30 @@
 //! `rhino`: an off-line programming toolchain for the RHINO XR-2 arm.
 //! The pipeline, stage by stage, is in ARCHITECTURE.md.
+//!
+//! The public API is what the `rhino` command, the tests, the benches, the
+//! monitor and the simulator use:
+//!
+//! - [`pipeline`]: the entry, [`pipeline::run`], on a program held in
+//!   memory and a [`pipeline::Files`] reader; its [`pipeline::Options`],
+//!   [`pipeline::Outcome`], [`pipeline::Status`], [`pipeline::Summary`].
+//! - [`source`], [`span`], [`diag`], [`render`]: the files of a run, spans
+//!   into them, diagnostics and their rendering (text or JSON lines).
+//! - The stages, each with its entry and its representation:
+//!   [`syntax`] (`token::lex`, `parse::parse`, the AST), [`lower`]
+//!   (`lower`, the IR in `lower::ir`), [`world`] (`load`, `World`),
+//!   [`resolve`] (`resolve`, `Target`), [`robot`] (`load`, `Profile`),
+//!   [`kin`] (`Arm`: `fk`, `ik`, `nearest`, `violation`), [`motion`]
+//!   (`plan`, `Motion`, the interpolation in `motion::interp`); and
+//!   [`name`], the names they share.
+//!
+//! Everything else is `pub(crate)`: the drive-file builder (`emit`), the
+//! suggestions, number formatting, and each stage's helpers.
+
+#![forbid(unsafe_code)]
+#![warn(unreachable_pub)]
 
 pub mod diag;
-pub mod emit;
+pub(crate) mod emit;
 pub mod kin;
 pub mod lower;
 pub mod motion;
@@ -13,7 +35,7 @@ pub mod resolve;
 pub mod robot;
 pub mod source;
 pub mod span;
-pub mod suggest;
+pub(crate) mod suggest;
 pub mod syntax;
-pub mod text;
+pub(crate) mod text;
 pub mod world;

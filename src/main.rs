@@ -1,6 +1,8 @@
 //! The `rhino` command line: arguments and files only; the work is in the
 //! library. Each subcommand is a module of `cli`.
 
+#![forbid(unsafe_code)]
+
 mod cli;
 
 use std::path::PathBuf;

@@ -123,7 +123,7 @@ fn location(map: &SourceMap, span: Span) -> serde_json::Value {
     })
 }
 
-pub fn to_json(map: &SourceMap, d: &Diagnostic) -> serde_json::Value {
+pub(crate) fn to_json(map: &SourceMap, d: &Diagnostic) -> serde_json::Value {
     let mut v = json!({
         "code": d.code,
         "severity": match d.severity { Severity::Error => "error", Severity::Warning => "warning" },

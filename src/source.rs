@@ -1,7 +1,12 @@
 //! The files of one run: read once, checked for UTF-8, addressed by [`FileId`].
 
 use crate::diag::{Diagnostic, codes};
-use crate::span::{FileId, Span};
+use crate::span::Span;
+
+/// A file of a run: made only by [`SourceMap::add`], so that every one
+/// names a file of its map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FileId(u32);
 
 pub struct SourceFile {
     /// The path as the user gave it: shown in diagnostics.
@@ -76,7 +81,7 @@ fn char_len_at(text: &str, at: usize) -> usize {
     text.get(at..).and_then(|s| s.chars().next()).map_or(0, char::len_utf8)
 }
 
-pub fn floor_char_boundary(text: &str, mut at: usize) -> usize {
+pub(crate) fn floor_char_boundary(text: &str, mut at: usize) -> usize {
     while at > 0 && !text.is_char_boundary(at) {
         at -= 1;
     }

@@ -2,9 +2,7 @@
 
 use std::ops::Range;
 
-/// Index of a file in the [`crate::source::SourceMap`] of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct FileId(pub u32);
+pub use crate::source::FileId;
 
 /// A byte range `start..end` in file `file`. Byte offsets, never char offsets:
 /// the renderer is configured for bytes too, so the two always agree.

@@ -2,7 +2,7 @@
 
 use std::collections::BTreeSet;
 
-use rhino::span::FileId;
+use rhino::source::SourceMap;
 use rhino::syntax::token::{KEYWORDS, Token, lex};
 
 fn grammar_keywords() -> BTreeSet<String> {
@@ -33,7 +33,8 @@ fn grammar_and_lexer_name_the_same_keywords() {
 fn every_keyword_lexes_as_a_keyword_in_any_case() {
     for k in KEYWORDS {
         for spelling in [k.to_string(), k.to_ascii_lowercase(), format!("{}{}", &k[..1], k[1..].to_ascii_lowercase())] {
-            let tokens = lex(FileId(0), &spelling);
+            let (file, _) = SourceMap::new().add("keyword.rpl", spelling.clone().into_bytes());
+            let tokens = lex(file, &spelling);
             assert_eq!(tokens.len(), 1, "{spelling} lexes to {tokens:?}");
             assert!(
                 !matches!(tokens[0].0, Token::Ident(_) | Token::Error),
@@ -46,7 +47,8 @@ fn every_keyword_lexes_as_a_keyword_in_any_case() {
 
 #[test]
 fn a_name_that_starts_with_a_keyword_is_a_name() {
-    let tokens = lex(FileId(0), "MOVEMENT ending");
+    let (file, _) = SourceMap::new().add("names.rpl", b"MOVEMENT ending".to_vec());
+    let tokens = lex(file, "MOVEMENT ending");
     assert!(matches!(tokens[0].0, Token::Ident("MOVEMENT")));
     assert!(matches!(tokens[1].0, Token::Ident("ending")));
 }

@@ -45,13 +45,8 @@ pub fn read(path: &Path, what: &str) -> Result<Vec<u8>, ExitCode> {
 /// from the disk. A file that cannot be read is reported here (exit 2).
 pub fn run(inputs: &Inputs, emit: Option<Stage>, drive: bool) -> Result<Outcome, ExitCode> {
     let bytes = read(&inputs.program, "program")?;
-    let opts = Options {
-        max_ops: inputs.max_ops,
-        emit,
-        world: inputs.world.clone(),
-        robot: inputs.robot.clone(),
-        drive,
-    };
+    let opts =
+        Options { max_ops: inputs.max_ops, emit, world: inputs.world.clone(), robot: inputs.robot.clone(), drive };
     let mut disk = |path: &Path| std::fs::read(path);
     pipeline::run(Source { path: inputs.program.clone(), bytes }, &mut disk, &opts).map_err(|e| {
         eprintln!("error: {e}");

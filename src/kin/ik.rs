@@ -221,7 +221,7 @@ impl Arm {
     }
 }
 
-pub fn distance2(a: &Links, b: &Links) -> f64 {
+pub(crate) fn distance2(a: &Links, b: &Links) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 

@@ -7,7 +7,7 @@ mod ik;
 mod limits;
 mod verify;
 
-pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Refused, Solution, Solutions, distance2};
+pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Refused, Solution, Solutions};
 pub use limits::Violation;
 pub use verify::{Miss, POSITION_TOL_MM};
 
@@ -123,13 +123,12 @@ impl Arm {
     pub fn motor_counts(&self, q: &Links) -> [f64; JOINTS] {
         std::array::from_fn(|m| self.counts_per_link[m].iter().zip(q).map(|(k, x)| k * x).sum())
     }
-
 }
 
 /// atan2 from one `atan` and the octant: as exact (to an ulp of π) and a
 /// third faster than `f64::atan2`, which the inverse kinematics calls seven
 /// times a solve.
-pub fn atan2(y: f64, x: f64) -> f64 {
+fn atan2(y: f64, x: f64) -> f64 {
     use std::f64::consts::{FRAC_PI_2, PI};
     if x == 0.0 && y == 0.0 {
         return y.atan2(x);

@@ -66,7 +66,7 @@ pub(super) struct Tolerances {
 }
 
 impl Tolerances {
-    pub fn new() -> Self {
+    pub(super) fn new() -> Self {
         let check = ORIENTATION_CHECK_DEG.to_radians();
         Tolerances { sin: ORIENTATION_TOL_DEG.to_radians().sin(), cos2: check.cos() * check.cos() }
     }

@@ -114,7 +114,7 @@ impl Ir {
 }
 
 /// `--emit ir`: one op a line, then how the program ends.
-pub fn dump(ir: &Ir, map: &SourceMap) -> String {
+pub(crate) fn dump(ir: &Ir, map: &SourceMap) -> String {
     let line = |span: Span| map.line_col(span.file, span.start as usize).0;
     let mut s = String::new();
     for (i, op) in ir.ops.iter().enumerate() {

@@ -22,13 +22,13 @@ struct Frame {
     iteration: u32,
 }
 
-pub struct Run {
+pub(super) struct Run {
     pub ir: Ir,
     /// Which statements ran at least once.
     pub visited: Vec<bool>,
 }
 
-pub fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnostics) -> Option<Run> {
+pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnostics) -> Option<Run> {
     let stmts = &program.stmts;
     let mut pose_of = vec![None; stmts.len()];
     let mut poses = Vec::new();

@@ -8,7 +8,7 @@ use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::suggest::did_you_mean;
 use crate::syntax::ast::{Program, StmtKind, Target};
 
-pub struct Structure {
+pub(super) struct Structure {
     /// For a REPEAT, its AGAIN; for an AGAIN, its REPEAT.
     pub partner: Vec<Option<usize>>,
     /// For a JUMP, the statement it goes to.
@@ -20,12 +20,12 @@ pub struct Structure {
 
 impl Structure {
     /// Does the body of the REPEAT at `repeat` contain statement `i`?
-    pub fn body_contains(&self, repeat: usize, i: usize) -> bool {
+    pub(super) fn body_contains(&self, repeat: usize, i: usize) -> bool {
         self.partner[repeat].is_some_and(|again| repeat < i && i <= again)
     }
 }
 
-pub fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
+pub(super) fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
     let n = program.stmts.len();
     let numbers = numbering(program, diags);
     let labels = labels(program, diags);

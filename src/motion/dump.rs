@@ -9,7 +9,7 @@ use crate::lower::ir::Ir;
 use crate::robot::Profile;
 use crate::source::SourceMap;
 
-pub fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &SourceMap) -> String {
+pub(crate) fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: &SourceMap) -> String {
     let p = &profile.drive;
     let motors: Vec<Motor> = p.motors.iter().map(|m| m.motor).chain([p.gripper.motor]).collect();
     let mut s = String::new();

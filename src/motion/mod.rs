@@ -2,7 +2,7 @@
 //! limit checks of the paper's Table 2, then joint-interpolated into
 //! samples of motor counts. Entry: [`plan`].
 
-pub mod dump;
+pub(crate) mod dump;
 pub mod interp;
 mod unsolved;
 

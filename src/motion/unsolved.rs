@@ -70,13 +70,20 @@ pub(super) fn limit_error(profile: &Profile, span: Span, refused: &Refused, othe
         }
         Violation::Motor { motor, counts, limit, .. } => Diagnostic::error(
             codes::MOTOR_LIMIT,
-            format!("this MOVE needs motor {motor} at {counts} counts, outside its range {} to {}", limit.min, limit.max),
+            format!(
+                "this MOVE needs motor {motor} at {counts} counts, outside its range {} to {}",
+                limit.min, limit.max
+            ),
         )
         .with_label(span, format!("motor {motor} at {counts} counts"))
         .with_note("the motor's angle combines several links (the profile's coupling)"),
     };
     let d = d.with_note(format!("link angles of that solution: {}", fmt_links(links, profile)));
-    if others > 0 { d.with_note(format!("the arm's {others} other solution(s) for this pose break a limit too")) } else { d }
+    if others > 0 {
+        d.with_note(format!("the arm's {others} other solution(s) for this pose break a limit too"))
+    } else {
+        d
+    }
 }
 
 fn fmt_links(q: &Links, profile: &Profile) -> String {

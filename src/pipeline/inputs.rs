@@ -96,7 +96,9 @@ impl Run {
                     return None;
                 }
             },
-            (None, None) => ("<built-in xr2>".to_string(), robot::builtin("xr2").expect("built in").as_bytes().to_vec()),
+            (None, None) => {
+                ("<built-in xr2>".to_string(), robot::builtin("xr2").expect("built in").as_bytes().to_vec())
+            }
         };
         let file = self.add_source(name, bytes)?;
         let (profile, diags) = robot::load(&self.out.map, file);

@@ -160,7 +160,14 @@ pub fn beside(program: &Path, ext: &str) -> PathBuf {
 pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Outcome, ReadError> {
     let inputs = inputs::read(&program.path, files, opts)?;
     let mut run = Run {
-        out: Outcome { map: SourceMap::new(), diags: Vec::new(), status: Status::Clean, dump: None, summary: None, drive: None },
+        out: Outcome {
+            map: SourceMap::new(),
+            diags: Vec::new(),
+            status: Status::Clean,
+            dump: None,
+            summary: None,
+            drive: None,
+        },
         no_world: false,
     };
     let summary = run.stages(program, inputs, files, opts);
@@ -214,7 +221,13 @@ impl Run {
     }
 
     /// The stages in order; the summary when all of them ran.
-    fn stages(&mut self, program: Source, inputs: inputs::Inputs, files: &mut dyn Files, opts: &Options) -> Option<Summary> {
+    fn stages(
+        &mut self,
+        program: Source,
+        inputs: inputs::Inputs,
+        files: &mut dyn Files,
+        opts: &Options,
+    ) -> Option<Summary> {
         let program_name = program.path.display().to_string();
         // Hashed now for the drive file's header, rather than kept as a copy.
         let program_sha256 = drive::sha256(&program.bytes);

@@ -35,7 +35,10 @@ fn range(what: &str, min: (f64, Span), max: (f64, Span), diags: &mut Diagnostics
     let (code, message) = if min.0 > max.0 {
         (codes::PROFILE_RANGE, format!("{what}: the minimum {} is greater than the maximum {}", min.0, max.0))
     } else if min.0 > 0.0 || max.0 < 0.0 {
-        (codes::PROFILE_REFERENCE, format!("{what}: the range {} to {} excludes 0, the reference position", min.0, max.0))
+        (
+            codes::PROFILE_REFERENCE,
+            format!("{what}: the range {} to {} excludes 0, the reference position", min.0, max.0),
+        )
     } else {
         return;
     };
@@ -218,7 +221,8 @@ fn motor(file: FileId, letter: Motor, m: &schema::MotorSpec, diags: &mut Diagnos
         }
     }
     let row = m.coupling.get_ref();
-    let coupling: Option<[f64; JOINTS]> = row.as_slice().try_into().ok().filter(|r: &[f64; JOINTS]| r.iter().all(|x| x.is_finite()));
+    let coupling: Option<[f64; JOINTS]> =
+        row.as_slice().try_into().ok().filter(|r: &[f64; JOINTS]| r.iter().all(|x| x.is_finite()));
     if coupling.is_none() {
         diags.push(
             Diagnostic::error(

@@ -9,7 +9,7 @@ use toml::Spanned;
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct ProfileFile {
+pub(super) struct ProfileFile {
     pub name: Spanned<String>,
     pub joints: Spanned<Vec<Spanned<JointSpec>>>,
     pub motors: Spanned<BTreeMap<String, Spanned<MotorSpec>>>,
@@ -20,7 +20,7 @@ pub struct ProfileFile {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct JointSpec {
+pub(super) struct JointSpec {
     pub name: String,
     pub motor: Spanned<String>,
     pub d_mm: f64,
@@ -33,7 +33,7 @@ pub struct JointSpec {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct MotorSpec {
+pub(super) struct MotorSpec {
     pub counts_per_deg: Spanned<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_counts: Option<Spanned<i32>>,
@@ -48,7 +48,7 @@ pub struct MotorSpec {
 
 #[derive(Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct ToolSpec {
+pub(super) struct ToolSpec {
     #[serde(default)]
     pub translate: [f64; 3],
     #[serde(default)]
@@ -57,7 +57,7 @@ pub struct ToolSpec {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct GripperSpec {
+pub(super) struct GripperSpec {
     pub motor: Spanned<String>,
     pub open_counts: Spanned<i32>,
     pub max_close_counts: Spanned<i32>,
@@ -69,7 +69,7 @@ fn default_max_counts() -> Spanned<i64> {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct ControllerSpec {
+pub(super) struct ControllerSpec {
     pub kind: Spanned<String>,
     pub baud: Spanned<u32>,
     pub data_bits: Spanned<u8>,

@@ -104,7 +104,7 @@ impl std::fmt::Display for StmtKind {
 }
 
 /// `--emit ast`: one statement a line.
-pub fn dump(program: &Program) -> String {
+pub(crate) fn dump(program: &Program) -> String {
     let mut s = String::new();
     for (i, stmt) in program.stmts.iter().enumerate() {
         let number = stmt.number.map_or("-".to_string(), |n| n.value.to_string());

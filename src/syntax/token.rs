@@ -92,7 +92,7 @@ pub fn lex(file: FileId, text: &str) -> Vec<(Token<'_>, Span)> {
 }
 
 /// `--emit tokens`: one token a line, `start..end KIND text`.
-pub fn dump(tokens: &[(Token<'_>, Span)], text: &str) -> String {
+pub(crate) fn dump(tokens: &[(Token<'_>, Span)], text: &str) -> String {
     let mut s = String::new();
     for (tok, span) in tokens {
         let kind = match tok {

@@ -16,19 +16,19 @@ use crate::span::Span;
 pub const WORKSPACE_MM: f64 = 100_000.0;
 
 /// The bound as messages say it.
-pub fn bound_text() -> String {
+pub(crate) fn bound_text() -> String {
     format!("±{WORKSPACE_MM} mm (±{} m)", WORKSPACE_MM / 1000.0)
 }
 
 /// Whether every coordinate of `t`'s position is within the bound (false
 /// for NaN).
-pub fn within(t: &Isometry3<f64>) -> bool {
+pub(crate) fn within(t: &Isometry3<f64>) -> bool {
     t.translation.vector.iter().all(|x| x.abs() <= WORKSPACE_MM)
 }
 
 /// A position for a message, to a tenth of a millimetre; never hundreds of
 /// digits long (past 1e9 in exponent form).
-pub fn position_text(t: &Isometry3<f64>) -> String {
+pub(crate) fn position_text(t: &Isometry3<f64>) -> String {
     let fmt = |x: f64| if x.abs() < 1e9 { format!("{x:.1}") } else { format!("{x:.3e}") };
     let v = t.translation.vector;
     format!("[{}, {}, {}] mm", fmt(v.x), fmt(v.y), fmt(v.z))
@@ -56,7 +56,7 @@ fn not_finite(frame: &str, key: &str, part: &str, n: &Num, help: String) -> Diag
 
 /// A `position`, `translate` or `p`: every component finite and within
 /// the bound; every component that is not, a diagnostic.
-pub fn position(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>> {
+pub(crate) fn position(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>> {
     let noun = if key == "translate" { "translation" } else { "position" };
     let help = || format!("give the {noun} in millimetres, within {}", bound_text());
     let mut errors = Vec::new();
@@ -86,7 +86,7 @@ pub fn position(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec
 }
 
 /// The `rpy` angles (degrees): each finite.
-pub fn angles(frame: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>> {
+pub(crate) fn angles(frame: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>> {
     let errors: Vec<Diagnostic> = nums
         .iter()
         .zip(RPY)
@@ -98,7 +98,7 @@ pub fn angles(frame: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>>
 
 /// One of `n`, `o`, `a`: each component finite and no larger than a unit
 /// vector's can be (the orthonormality check says the rest).
-pub fn direction(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>> {
+pub(crate) fn direction(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>> {
     let mut errors = Vec::new();
     for (n, part) in nums.iter().zip(XYZ) {
         if !n.value.is_finite() {
@@ -118,7 +118,7 @@ pub fn direction(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 3], Ve
 }
 
 /// A frame composed of others (`define`) whose position is out of bounds.
-pub fn define_beyond(frame: &str, names: &[(String, Span)], whole: Span, t: &Isometry3<f64>) -> Diagnostic {
+pub(crate) fn define_beyond(frame: &str, names: &[(String, Span)], whole: Span, t: &Isometry3<f64>) -> Diagnostic {
     let text: Vec<&str> = names.iter().map(|(n, _)| n.as_str()).collect();
     Diagnostic::error(
         codes::WORLD_BOUND,

@@ -10,9 +10,9 @@ use toml::de::DeValue;
 use super::value::{self, span};
 use super::{Form, Frame, Pending, bound};
 use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::name::key;
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
-use crate::name::key;
 
 pub(super) fn parse(file: FileId, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
     let whole = span(file, v.span());
@@ -74,9 +74,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
     }
     let deps = |i: usize| -> Vec<usize> {
         match &pending[i].form {
-            Some(Form::Define(names, _)) => {
-                names.iter().filter_map(|(n, _)| index.get(&key(n)).copied()).collect()
-            }
+            Some(Form::Define(names, _)) => names.iter().filter_map(|(n, _)| index.get(&key(n)).copied()).collect(),
             _ => Vec::new(),
         }
     };

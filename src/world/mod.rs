@@ -23,7 +23,7 @@ pub use bound::WORKSPACE_MM;
 
 /// How far n, o, a may be from orthonormal: a hand-typed 0.7071 is fine,
 /// a wrong sign or a swapped component is not.
-pub const ORTHONORMAL_TOL: f64 = 1e-3;
+pub(crate) const ORTHONORMAL_TOL: f64 = 1e-3;
 
 const TOP_KEYS: &[&str] = &["robot", "frames"];
 
@@ -299,9 +299,7 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
                 Ok(Form::Direct(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot)))
             })
         }
-        FormKind::Translate => {
-            position("translate").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2])))
-        }
+        FormKind::Translate => position("translate").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2]))),
         FormKind::Identity => match value::boolean(file, v("identity"), "identity") {
             Ok(true) => Ok(Form::Direct(Isometry3::identity())),
             Ok(false) => Err(vec![
@@ -373,7 +371,7 @@ fn noa(name: &str, name_span: Span, v: &[[f64; 3]], spans: &[Span]) -> Result<Un
 }
 
 /// `--emit world`: every frame as position and rotation rows.
-pub fn dump(world: &World) -> String {
+pub(crate) fn dump(world: &World) -> String {
     let mut s = String::new();
     if let Some((robot, _)) = &world.robot {
         s.push_str(&format!("robot {robot}\n"));
@@ -386,7 +384,7 @@ pub fn dump(world: &World) -> String {
 
 /// A transform as four rows of the homogeneous matrix, fixed precision,
 /// without negative zeros, so dumps are stable across platforms.
-pub fn matrix_text(t: &Isometry3<f64>) -> String {
+pub(crate) fn matrix_text(t: &Isometry3<f64>) -> String {
     let m = t.to_homogeneous();
     let fmt = |x: f64| crate::text::fixed(x, 4);
     let mut s = String::new();

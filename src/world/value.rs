@@ -8,11 +8,11 @@ use toml::de::{DeTable, DeValue, ValueDeserializer};
 use crate::diag::{Diagnostic, codes};
 use crate::span::{FileId, Span};
 
-pub fn span(file: FileId, range: std::ops::Range<usize>) -> Span {
+pub(super) fn span(file: FileId, range: std::ops::Range<usize>) -> Span {
     Span::new(file, range)
 }
 
-pub fn kind(v: &DeValue<'_>) -> &'static str {
+pub(super) fn kind(v: &DeValue<'_>) -> &'static str {
     match v {
         DeValue::String(_) => "a string",
         DeValue::Integer(_) => "an integer",
@@ -32,7 +32,7 @@ fn bad(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, wanted: &str) -> Diagn
 /// A number as written: its value, which may be infinite or NaN (TOML has
 /// `inf` and `nan`, and `1e400` overflows), its literal and where it is.
 #[derive(Clone, Debug)]
-pub struct Num {
+pub(crate) struct Num {
     pub value: f64,
     pub text: String,
     pub span: Span,
@@ -42,7 +42,7 @@ pub struct Num {
 /// is finite and in range is for the caller, which knows what it means.
 /// TOML refuses a number too large for its type (an integer past 64 bits,
 /// `1e400`); as a distance such a number is still one, an infinite one.
-pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<Num, Diagnostic> {
+pub(super) fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<Num, Diagnostic> {
     let text = match v.get_ref() {
         DeValue::Integer(i) => i.as_str(),
         DeValue::Float(f) => f.as_str(),
@@ -53,7 +53,7 @@ pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<Num, 
     Ok(Num { value, text: text.to_string(), span: span(file, v.span()) })
 }
 
-pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Result<[Num; 3], Diagnostic> {
+pub(super) fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Result<[Num; 3], Diagnostic> {
     let wanted = format!("3 numbers {what}");
     let DeValue::Array(items) = v.get_ref() else {
         return Err(bad(file, v, key, &wanted));
@@ -69,21 +69,25 @@ pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Re
     Ok([x?, y?, z?])
 }
 
-pub fn string<'a>(file: FileId, v: &'a Spanned<DeValue<'_>>, key: &str) -> Result<&'a str, Diagnostic> {
+pub(super) fn string<'a>(file: FileId, v: &'a Spanned<DeValue<'_>>, key: &str) -> Result<&'a str, Diagnostic> {
     match v.get_ref() {
         DeValue::String(s) => Ok(s),
         _ => Err(bad(file, v, key, "a string")),
     }
 }
 
-pub fn boolean(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<bool, Diagnostic> {
+pub(super) fn boolean(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<bool, Diagnostic> {
     match v.get_ref() {
         DeValue::Boolean(b) => Ok(*b),
         _ => Err(bad(file, v, key, "`true` or `false`")),
     }
 }
 
-pub fn table<'a, 'i>(file: FileId, v: &'a Spanned<DeValue<'i>>, key: &str) -> Result<&'a DeTable<'i>, Diagnostic> {
+pub(super) fn table<'a, 'i>(
+    file: FileId,
+    v: &'a Spanned<DeValue<'i>>,
+    key: &str,
+) -> Result<&'a DeTable<'i>, Diagnostic> {
     match v.get_ref() {
         DeValue::Table(t) => Ok(t),
         _ => Err(bad(file, v, key, "a table")),
