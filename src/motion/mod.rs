@@ -80,18 +80,18 @@ const CYCLE_PASSES: usize = 4;
 
 /// `targets[k]` is where the MOVEs of pose k go (see [`crate::resolve`]).
 pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Option<Motion>, Diagnostics) {
-    let p = &profile.drive;
+    let d = &profile.drive;
     let mut start = [0; MOTORS];
-    let open = i64::from(p.gripper.open_counts);
-    start[p.gripper.motor.index()] = open;
+    let open = i64::from(d.gripper.open_counts);
+    start[d.gripper.motor.index()] = open;
     let mut p = Planner {
         targets,
         profile,
         arm,
-        motors: std::array::from_fn(|i| p.motors[i].motor),
-        gripper: p.gripper.motor,
+        motors: std::array::from_fn(|i| d.motors[i].motor),
+        gripper: d.gripper.motor,
         open,
-        max_step: i64::from(p.controller.max_counts_per_command),
+        max_step: i64::from(d.controller.max_counts_per_command),
         segments: Vec::new(),
         seen: HashMap::new(),
         diags: Vec::new(),
