@@ -7,6 +7,11 @@ use rhino::kin::Arm;
 use rhino::robot;
 use rhino_drive::*;
 
+/// One entry per motor A..F, keyed by its letter; `value` takes its index.
+fn per_motor(value: impl Fn(usize) -> Value) -> Value {
+    Value::Object(Motor::driven().map(|m| (m.to_string(), value(m.index()))).collect())
+}
+
 fn rows(m: &[f64; 16]) -> Value {
     json!((0..4).map(|r| m[r * 4..r * 4 + 4].to_vec()).collect::<Vec<_>>())
 }
@@ -19,8 +24,7 @@ pub fn json(file: &DriveFile) -> Value {
         .segments
         .iter()
         .map(|s| {
-            let counts: serde_json::Map<String, Value> =
-                (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!(s.end_counts[m]))).collect();
+            let counts = per_motor(|m| json!(s.end_counts[m]));
             let tcp = {
                 let m = arm.fk(&s.end_links_deg.map(f64::to_radians)).to_homogeneous();
                 rows(&std::array::from_fn(|k| m[(k / 4, k % 4)]))
@@ -47,8 +51,8 @@ pub fn json(file: &DriveFile) -> Value {
             "program_sha256": hex(&h.program_sha256),
             "world_sha256": h.world_sha256.map(|w| hex(&w)),
             "compiler_version": h.compiler_version,
-            "limits": (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!({"min": limits[m].min, "max": limits[m].max}))).collect::<serde_json::Map<_, _>>(),
-            "start_counts": (0..MOTORS).map(|m| (LETTERS[m].to_string(), json!(h.start_counts[m]))).collect::<serde_json::Map<_, _>>(),
+            "limits": per_motor(|m| json!({"min": limits[m].min, "max": limits[m].max})),
+            "start_counts": per_motor(|m| json!(h.start_counts[m])),
             "segment_count": h.segment_count,
             "sample_count": h.sample_count,
             "cycle_start": h.cycle_start,

@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
-use rhino_play::sim::{self as mark3, Config, DEFAULT_SWITCHES, Faults, LETTERS, Late, MOTORS};
+use rhino_drive::Motor;
+use rhino_play::sim::{self as mark3, Config, DEFAULT_SWITCHES, Faults, Late, MOTORS};
 
 #[derive(clap::Args)]
 pub struct Mark3Args {
@@ -76,8 +77,13 @@ fn whole(s: &str) -> Result<u64, String> {
 }
 
 fn letter(s: &str) -> Result<usize, String> {
-    let c = s.trim().chars().next().ok_or("expected a motor letter")?.to_ascii_uppercase();
-    LETTERS.iter().position(|l| *l == c).ok_or_else(|| format!("`{s}` is not a motor letter A..H"))
+    let c = s.trim().chars().next().ok_or("expected a motor letter")?;
+    Motor::from_letter(c).map(Motor::index).ok_or_else(|| format!("`{s}` is not a motor letter A..H"))
+}
+
+/// Motor `m`'s letter, for messages (`m` is a parsed one).
+fn name(m: usize) -> String {
+    Motor::from_index(m).map_or_else(|| m.to_string(), |m| m.to_string())
 }
 
 /// `F-107` or `F:-107`: a motor and a count.
@@ -109,7 +115,7 @@ fn start(list: &str) -> Result<Start, String> {
     for spec in list.split(',').filter(|s| !s.trim().is_empty()) {
         let (m, n) = motor_count(spec)?;
         if counts[m].replace(n).is_some() {
-            return Err(format!("motor {} given twice", LETTERS[m]));
+            return Err(format!("motor {} given twice", name(m)));
         }
     }
     Ok(Start(counts.map(|c| c.unwrap_or(0))))
@@ -120,7 +126,7 @@ fn per_motor(flag: &str, specs: &[(usize, i64)]) -> Result<[Option<i64>; MOTORS]
     let mut out = [None; MOTORS];
     for &(m, n) in specs {
         if out[m].replace(n).is_some() {
-            return Err(format!("{flag} for motor {} given twice", LETTERS[m]));
+            return Err(format!("{flag} for motor {} given twice", name(m)));
         }
     }
     Ok(out)
