@@ -52,3 +52,15 @@ fn a_name_that_starts_with_a_keyword_is_a_name() {
     assert!(matches!(tokens[0].0, Token::Ident("MOVEMENT")));
     assert!(matches!(tokens[1].0, Token::Ident("ending")));
 }
+
+/// What the world file accepts as a frame name is what a program can say.
+#[test]
+fn a_name_is_one_name_token_and_nothing_else() {
+    use rhino::syntax::token::is_name;
+    for good in ["pin1", "_x", "MOVEMENT", "Hole_2"] {
+        assert!(is_name(good), "{good}");
+    }
+    for bad in ["", "move", "MID", "1a", "a b", " a", "a;", "a:", "é", "a-b"] {
+        assert!(!is_name(bad), "{bad:?}");
+    }
+}
