@@ -4,21 +4,20 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use rhino::check;
+use rhino::pipeline::beside;
 use rhino_drive as drive;
 
 use crate::Inputs;
 
 pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
-    let (bytes, world, mut opts) = super::load(inputs)?;
-    opts.drive = true;
-    let outcome = check::check(&inputs.program.display().to_string(), bytes, world, &opts);
+    let outcome = super::run(inputs, None, true)?;
     let format = super::format(inputs.message_format);
     let Some(file) = &outcome.drive else {
         super::emit(&outcome, format, "", true);
-        return Ok(ExitCode::from(outcome.exit_code().max(1) as u8));
+        // Whatever stopped the drive file, it is not a success.
+        return Ok(ExitCode::from(super::exit_code(&outcome).max(1)));
     };
-    let out = output.unwrap_or_else(|| super::beside(&inputs.program, "rhd"));
+    let out = output.unwrap_or_else(|| beside(&inputs.program, "rhd"));
     if let Err(e) = write_atomically(&out, &drive::encode(file)) {
         super::emit(&outcome, format, "", true);
         eprintln!("error: cannot write the drive file `{}`: {e}", out.display());
@@ -38,20 +37,15 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
     Ok(ExitCode::SUCCESS)
 }
 
-/// Writes a temporary file beside `path`, flushes it to disk, then renames
-/// it over `path`: a reader sees the old file or the new one, never part.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+/// Writes a temporary file beside `path`, flushes it to disk, renames it
+/// over `path`, then flushes the directory, so that the rename itself
+/// survives a crash: a reader sees the old file or the new one, never part.
+/// The temporary file is removed if anything fails before the rename.
+fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    std::fs::File::open(dir)?.sync_all()
 }

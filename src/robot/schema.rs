@@ -1,5 +1,6 @@
 //! The robot profile file as serde reads it: every field the user can get
-//! wrong keeps its span, for diagnostics into the profile.
+//! wrong keeps its span, for diagnostics into the profile. Counts are
+//! `i32`, as a drive file carries them: a larger one is refused here.
 
 use std::collections::BTreeMap;
 
@@ -8,7 +9,7 @@ use toml::Spanned;
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct ProfileFile {
+pub(super) struct ProfileFile {
     pub name: Spanned<String>,
     pub joints: Spanned<Vec<Spanned<JointSpec>>>,
     pub motors: Spanned<BTreeMap<String, Spanned<MotorSpec>>>,
@@ -19,7 +20,7 @@ pub struct ProfileFile {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct JointSpec {
+pub(super) struct JointSpec {
     pub name: String,
     pub motor: Spanned<String>,
     pub d_mm: f64,
@@ -32,22 +33,22 @@ pub struct JointSpec {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct MotorSpec {
+pub(super) struct MotorSpec {
     pub counts_per_deg: Spanned<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub min_counts: Option<Spanned<i64>>,
+    pub min_counts: Option<Spanned<i32>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_counts: Option<Spanned<i64>>,
+    pub max_counts: Option<Spanned<i32>>,
     pub coupling: Spanned<Vec<f64>>,
     /// Counts from the reference position at which the motor's limit
     /// switch closes (closed from there on, away from the reference).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub switch_counts: Option<Spanned<i64>>,
+    pub switch_counts: Option<Spanned<i32>>,
 }
 
 #[derive(Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct ToolSpec {
+pub(super) struct ToolSpec {
     #[serde(default)]
     pub translate: [f64; 3],
     #[serde(default)]
@@ -56,10 +57,10 @@ pub struct ToolSpec {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct GripperSpec {
+pub(super) struct GripperSpec {
     pub motor: Spanned<String>,
-    pub open_counts: Spanned<i64>,
-    pub max_close_counts: Spanned<i64>,
+    pub open_counts: Spanned<i32>,
+    pub max_close_counts: Spanned<i32>,
 }
 
 fn default_max_counts() -> Spanned<i64> {
@@ -68,7 +69,7 @@ fn default_max_counts() -> Spanned<i64> {
 
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct ControllerSpec {
+pub(super) struct ControllerSpec {
     pub kind: Spanned<String>,
     pub baud: Spanned<u32>,
     pub data_bits: Spanned<u8>,

@@ -1,17 +1,18 @@
 //! Reading typed values out of spanned TOML, each failure a diagnostic
 //! into the world file.
 
+use serde::Deserialize;
 use toml::Spanned;
-use toml::de::{DeTable, DeValue};
+use toml::de::{DeTable, DeValue, ValueDeserializer};
 
 use crate::diag::{Diagnostic, codes};
 use crate::span::{FileId, Span};
 
-pub fn span(file: FileId, range: std::ops::Range<usize>) -> Span {
+pub(super) fn span(file: FileId, range: std::ops::Range<usize>) -> Span {
     Span::new(file, range)
 }
 
-pub fn kind(v: &DeValue<'_>) -> &'static str {
+pub(super) fn kind(v: &DeValue<'_>) -> &'static str {
     match v {
         DeValue::String(_) => "a string",
         DeValue::Integer(_) => "an integer",
@@ -31,7 +32,7 @@ fn bad(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, wanted: &str) -> Diagn
 /// A number as written: its value, which may be infinite or NaN (TOML has
 /// `inf` and `nan`, and `1e400` overflows), its literal and where it is.
 #[derive(Clone, Debug)]
-pub struct Num {
+pub(crate) struct Num {
     pub value: f64,
     pub text: String,
     pub span: Span,
@@ -39,28 +40,20 @@ pub struct Num {
 
 /// Any number; only a value of another type is refused here. Whether it
 /// is finite and in range is for the caller, which knows what it means.
-pub fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<Num, Diagnostic> {
-    let (parsed, text) = match v.get_ref() {
-        DeValue::Integer(i) => {
-            let digits = i.as_str().replace('_', "");
-            let (neg, digits) = match digits.strip_prefix('-') {
-                Some(d) => (true, d.to_string()),
-                None => (false, digits.trim_start_matches('+').to_string()),
-            };
-            let digits = digits.trim_start_matches("0x").trim_start_matches("0o").trim_start_matches("0b");
-            let n = i64::from_str_radix(digits, i.radix()).ok().map(|n| n as f64);
-            // Decimal digits past i64 are still a number, a large one.
-            let n = n.or_else(|| if i.radix() == 10 { digits.parse::<f64>().ok() } else { None });
-            (n.map(|n| if neg { -n } else { n }), i.as_str())
-        }
-        DeValue::Float(f) => (f.as_str().replace('_', "").parse::<f64>().ok(), f.as_str()),
-        _ => (None, ""),
+/// TOML refuses a number too large for its type (an integer past 64 bits,
+/// `1e400`); as a distance such a number is still one, an infinite one.
+pub(super) fn number(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<Num, Diagnostic> {
+    let text = match v.get_ref() {
+        DeValue::Integer(i) => i.as_str(),
+        DeValue::Float(f) => f.as_str(),
+        _ => return Err(bad(file, v, key, "a finite number")),
     };
-    let value = parsed.ok_or_else(|| bad(file, v, key, "a finite number"))?;
+    let overflowed = if text.starts_with('-') { f64::NEG_INFINITY } else { f64::INFINITY };
+    let value = f64::deserialize(ValueDeserializer::from(v.clone())).unwrap_or(overflowed);
     Ok(Num { value, text: text.to_string(), span: span(file, v.span()) })
 }
 
-pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Result<[Num; 3], Diagnostic> {
+pub(super) fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Result<[Num; 3], Diagnostic> {
     let wanted = format!("3 numbers {what}");
     let DeValue::Array(items) = v.get_ref() else {
         return Err(bad(file, v, key, &wanted));
@@ -76,21 +69,25 @@ pub fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str) -> Re
     Ok([x?, y?, z?])
 }
 
-pub fn string<'a>(file: FileId, v: &'a Spanned<DeValue<'_>>, key: &str) -> Result<&'a str, Diagnostic> {
+pub(super) fn string<'a>(file: FileId, v: &'a Spanned<DeValue<'_>>, key: &str) -> Result<&'a str, Diagnostic> {
     match v.get_ref() {
         DeValue::String(s) => Ok(s),
         _ => Err(bad(file, v, key, "a string")),
     }
 }
 
-pub fn boolean(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<bool, Diagnostic> {
+pub(super) fn boolean(file: FileId, v: &Spanned<DeValue<'_>>, key: &str) -> Result<bool, Diagnostic> {
     match v.get_ref() {
         DeValue::Boolean(b) => Ok(*b),
         _ => Err(bad(file, v, key, "`true` or `false`")),
     }
 }
 
-pub fn table<'a, 'i>(file: FileId, v: &'a Spanned<DeValue<'i>>, key: &str) -> Result<&'a DeTable<'i>, Diagnostic> {
+pub(super) fn table<'a, 'i>(
+    file: FileId,
+    v: &'a Spanned<DeValue<'i>>,
+    key: &str,
+) -> Result<&'a DeTable<'i>, Diagnostic> {
     match v.get_ref() {
         DeValue::Table(t) => Ok(t),
         _ => Err(bad(file, v, key, "a table")),
