@@ -203,7 +203,9 @@ fn motor(file: FileId, letter: Motor, m: &schema::MotorSpec, diags: &mut Diagnos
         let counts = *sw.get_ref();
         let in_range = m.min_counts.as_ref().is_none_or(|lo| counts >= *lo.get_ref())
             && m.max_counts.as_ref().is_none_or(|hi| counts <= *hi.get_ref());
-        let problem = if letter.switch_bit().is_none() {
+        // The controller section is read after the motors; the one kind
+        // supported is the Mark III (the drive form's check covers others).
+        let problem = if ControllerKind::Mark3.protocol().switch_bit(letter).is_none() {
             Some(format!("the Mark III reports no limit switch for motor {letter}: only C to H have one"))
         } else if counts == 0 || !in_range {
             Some(format!(
