@@ -1,7 +1,6 @@
 //! `rhino compile`: every check, then the drive file, written atomically.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use rhino::pipeline::beside;
@@ -18,7 +17,7 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         return Ok(ExitCode::from(super::exit_code(&outcome).max(1)));
     };
     let out = output.unwrap_or_else(|| beside(&inputs.program, "rhd"));
-    if let Err(e) = write_atomically(&out, &drive::encode(file)) {
+    if let Err(e) = drive::write_atomically(&out, &drive::encode(file)) {
         super::emit(&outcome, format, "", true);
         eprintln!("error: cannot write the drive file `{}`: {e}", out.display());
         return Err(super::io_failure());
@@ -35,17 +34,4 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
     );
     super::emit(&outcome, format, &summary, true);
     Ok(ExitCode::SUCCESS)
-}
-
-/// Writes a temporary file beside `path`, flushes it to disk, renames it
-/// over `path`, then flushes the directory, so that the rename itself
-/// survives a crash: a reader sees the old file or the new one, never part.
-/// The temporary file is removed if anything fails before the rename.
-fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    std::fs::File::open(dir)?.sync_all()
 }

@@ -36,16 +36,12 @@ pub(super) struct Limits {
 }
 
 impl Limits {
-    /// `counts_per_link[i]`: joint i's motor counts per radian of each link.
-    pub(super) fn new(p: &drive::Profile, counts_per_link: &[[f64; JOINTS]; JOINTS], min: &Links, max: &Links) -> Self {
+    /// `min`, `max`: the link ranges, radians.
+    pub(super) fn new(p: &drive::Profile, min: &Links, max: &Links) -> Self {
         let limits = p.limits();
         let counts: [Limit; JOINTS] = std::array::from_fn(|i| limits[p.motors[i].motor.index()]);
-        // The extreme counts a motor reaches over the box of link ranges:
-        // its coupling is linear, so they are at the box's corners.
         let implied = std::array::from_fn(|i| {
-            let row = &counts_per_link[i];
-            let lo: f64 = (0..JOINTS).map(|k| (row[k] * min[k]).min(row[k] * max[k])).sum();
-            let hi: f64 = (0..JOINTS).map(|k| (row[k] * min[k]).max(row[k] * max[k])).sum();
+            let (lo, hi) = p.count_box(i);
             counts[i].contains(lo.round() as i64) && counts[i].contains(hi.round() as i64)
         });
         Limits {

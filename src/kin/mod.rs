@@ -60,7 +60,7 @@ impl Arm {
         let min: Links = rad(&|i| p.joints[i].min_deg);
         let max: Links = rad(&|i| p.joints[i].max_deg);
         Arm {
-            limits: limits::Limits::new(p, &counts_per_link, &min, &max),
+            limits: limits::Limits::new(p, &min, &max),
             d: std::array::from_fn(|i| p.joints[i].d_mm),
             a: std::array::from_fn(|i| p.joints[i].a_mm),
             sin_alpha: std::array::from_fn(|i| p.joints[i].alpha_deg.to_radians().sin()),

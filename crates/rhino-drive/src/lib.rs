@@ -15,7 +15,8 @@
 //! - [`controller`], the seam: a [`controller::Protocol`] per
 //!   [`ControllerKind`];
 //! - views: [`dump::text`] (the golden files), [`diff::diff`],
-//!   [`estimate_seconds`], [`command`], [`duration_text`], [`sha256`].
+//!   [`estimate_seconds`], [`command`], [`duration_text`], [`sha256`];
+//! - [`write_atomically`], how every output of the toolchain is written.
 
 #![forbid(unsafe_code)]
 
@@ -78,6 +79,20 @@ pub fn duration_text(seconds: f64) -> String {
 /// One motor's step as dumps, journals and messages write it: `F+12`.
 pub fn command(m: Motor, step: i8) -> String {
     format!("{}{step:+}", m.letter())
+}
+
+/// Writes `bytes` to a temporary file beside `path`, syncs it, renames it
+/// over `path` and syncs the directory: a reader sees the old file or the
+/// new one, never part of either, and a crash keeps one of them. The
+/// temporary file is removed if anything fails before the rename.
+pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    std::fs::File::open(dir)?.sync_all()
 }
 
 pub fn sha256(bytes: &[u8]) -> [u8; 32] {

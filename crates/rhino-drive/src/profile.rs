@@ -144,10 +144,8 @@ impl Profile {
     /// the gripper from open to fully closed.
     pub fn limits(&self) -> [Limit; MOTORS] {
         let mut out = [Limit { min: 0, max: 0 }; MOTORS];
-        for m in &self.motors {
-            let k = |i: usize| m.coupling[i] * m.counts_per_deg;
-            let lo: f64 = (0..JOINTS).map(|i| (k(i) * self.joints[i].min_deg).min(k(i) * self.joints[i].max_deg)).sum();
-            let hi: f64 = (0..JOINTS).map(|i| (k(i) * self.joints[i].min_deg).max(k(i) * self.joints[i].max_deg)).sum();
+        for (i, m) in self.motors.iter().enumerate() {
+            let (lo, hi) = self.count_box(i);
             // Within ±i32 by the ranges `check` enforces.
             let (lo, hi) = (lo.floor() as i32, hi.ceil() as i32);
             out[m.motor.index()] =
@@ -157,6 +155,21 @@ impl Profile {
         let closed = g.open_counts.saturating_add(g.max_close_counts);
         out[g.motor.index()] = Limit { min: g.open_counts.min(closed), max: g.open_counts.max(closed) };
         out
+    }
+
+    /// The least and most counts joint `i`'s motor reaches over the box of
+    /// link ranges, unrounded: its counts are linear in the links, so the
+    /// extremes are at the box's corners.
+    pub fn count_box(&self, i: usize) -> (f64, f64) {
+        let m = &self.motors[i];
+        let k = |j: usize| m.coupling[j] * m.counts_per_deg;
+        let (mut lo, mut hi) = (0.0, 0.0);
+        for (j, joint) in self.joints.iter().enumerate() {
+            let (a, b) = (k(j) * joint.min_deg, k(j) * joint.max_deg);
+            lo += a.min(b);
+            hi += a.max(b);
+        }
+        (lo, hi)
     }
 
     /// Every number within the ranges a reader accepts, and the motors a

@@ -16,7 +16,6 @@
 //! at `counts` and can be resumed. With neither (or no file), nothing is
 //! known: the arm must be homed.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::plan::Counts;
@@ -121,10 +120,6 @@ impl Store {
         if let Some(j) = &state.journal {
             text.push_str(&format!("journal {}\n", j.display()));
         }
-        let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
-        tmp.write_all(text.as_bytes()).map_err(err)?;
-        tmp.as_file().sync_all().map_err(err)?;
-        tmp.persist(&self.path).map_err(|e| err(e.error))?;
-        std::fs::File::open(dir).and_then(|d| d.sync_all()).map_err(err)
+        rhino_drive::write_atomically(&self.path, text.as_bytes()).map_err(err)
     }
 }
