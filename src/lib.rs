@@ -16,6 +16,9 @@
 //!   [`kin`] (`Arm`: `fk`, `ik`, `nearest`, `violation`), [`motion`]
 //!   (`plan`, `Motion`, the interpolation in `motion::interp`); and
 //!   [`name`], the names they share.
+//! - [`trace`]: every sample of a motion (from a program, through the
+//!   pipeline with [`pipeline::Options::trace`], or from a drive file),
+//!   what the simulator's views draw; [`viewer`], the page that shows it.
 //!
 //! Everything else is `pub(crate)`: the drive-file builder (`emit`), the
 //! suggestions, number formatting, and each stage's helpers.
@@ -38,4 +41,6 @@ pub mod span;
 pub(crate) mod suggest;
 pub mod syntax;
 pub(crate) mod text;
+pub mod trace;
+pub mod viewer;
 pub mod world;

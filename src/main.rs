@@ -66,6 +66,25 @@ enum Command {
     },
     /// Compare the motor commands of two drive files (exit 1 if they differ).
     Diff { a: PathBuf, b: PathBuf },
+    /// Every sample of a program's motion (or a drive file's), as JSON or CSV.
+    Trace {
+        #[command(flatten)]
+        inputs: Inputs,
+        /// JSON (one document) or CSV (a row a sample).
+        #[arg(long, value_enum, default_value = "json")]
+        format: cli::trace::TraceFormat,
+        /// Where to write it; default: standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// The graphic simulator: the motion as a self-contained web page.
+    Sim {
+        #[command(flatten)]
+        inputs: Inputs,
+        /// Write the page here (one file, no network needed to open it).
+        #[arg(long)]
+        html: Option<PathBuf>,
+    },
     /// Run a virtual Mark III controller on a pseudo-terminal (prints its path).
     #[command(name = "virtual-mark3")]
     VirtualMark3(cli::virtual_mark3::Mark3Args),
@@ -100,6 +119,8 @@ fn main() -> ExitCode {
         Command::Diff { a, b } => cli::dump::diff(&a, &b),
         Command::Robot { command: RobotCommand::Show { robot } } => cli::robot::show(robot),
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
+        Command::Trace { inputs, format, output } => cli::trace::run(&inputs, format, output),
+        Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),
     };
     result.unwrap_or_else(|code| code)
 }

@@ -97,8 +97,7 @@ fn the_papers_moves_end_at_their_world_poses() {
     let profile = xr2();
     let arm = Arm::new(&profile);
     let (motion, d) = rhino::motion::plan(&ir, &targets, &profile, &arm);
-    assert!(!d.has_errors(), "{:?}", d.0);
-    let motion = motion.unwrap();
+    assert!(!d.has_errors() && motion.failures.is_empty(), "{:?}", d.0);
     let mut moves = 0;
     for seg in &motion.segments {
         if let OpKind::Move(pid) = ir.ops[seg.op].kind {

@@ -5,6 +5,8 @@ pub mod compile;
 pub mod dump;
 pub mod dump_json;
 pub mod robot;
+pub mod sim_terminal;
+pub mod trace;
 pub mod virtual_mark3;
 
 use std::io::{IsTerminal, Write};
@@ -44,9 +46,13 @@ pub fn read(path: &Path, what: &str) -> Result<Vec<u8>, ExitCode> {
 /// Runs the pipeline on the program and the files `inputs` name, read
 /// from the disk. A file that cannot be read is reported here (exit 2).
 pub fn run(inputs: &Inputs, emit: Option<Stage>, drive: bool) -> Result<Outcome, ExitCode> {
+    run_with(inputs, Options { emit, drive, ..Options::default() })
+}
+
+/// [`run`] with more of the pipeline's options (the trace's).
+pub fn run_with(inputs: &Inputs, opts: Options) -> Result<Outcome, ExitCode> {
     let bytes = read(&inputs.program, "program")?;
-    let opts =
-        Options { max_ops: inputs.max_ops, emit, world: inputs.world.clone(), robot: inputs.robot.clone(), drive };
+    let opts = Options { max_ops: inputs.max_ops, world: inputs.world.clone(), robot: inputs.robot.clone(), ..opts };
     let mut disk = |path: &Path| std::fs::read(path);
     pipeline::run(Source { path: inputs.program.clone(), bytes }, &mut disk, &opts).map_err(|e| {
         eprintln!("error: {e}");

@@ -46,6 +46,24 @@ pub struct Motion {
     /// For a program that cycles: the segments from this index on repeat
     /// forever, each repetition ending where it began.
     pub cycle_from: Option<usize>,
+    /// Every error met, in the order the ops ran: with errors the motion
+    /// holds what could be planned (for the simulator to show), and is
+    /// not to be played.
+    pub failures: Vec<Failure>,
+}
+
+/// An error at an op: where in the motion it falls.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    /// The IR op.
+    pub op: usize,
+    /// The index its segment has (a move along which the error was found)
+    /// or would have had (a move that could not be planned at all).
+    pub segment: usize,
+    /// For an error found along a move: its sample.
+    pub sample: Option<usize>,
+    pub code: &'static str,
+    pub message: String,
 }
 
 impl Motion {
@@ -73,13 +91,16 @@ struct Planner<'a> {
     /// One diagnostic per (statement, code); the count of repeats.
     seen: HashMap<(StmtId, &'static str), (usize, usize)>,
     diags: Vec<Diagnostic>,
+    failures: Vec<Failure>,
 }
 
 /// How many extra passes over a cycle may pass before its motion repeats.
 const CYCLE_PASSES: usize = 4;
 
 /// `targets[k]` is where the MOVEs of pose k go (see [`crate::resolve`]).
-pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Option<Motion>, Diagnostics) {
+/// The motion of the whole program; with errors (see
+/// [`Motion::failures`]), what of it could be planned.
+pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Motion, Diagnostics) {
     let d = &profile.drive;
     let mut start = [0; MOTORS];
     let open = i64::from(d.gripper.open_counts);
@@ -95,6 +116,7 @@ pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Optio
         segments: Vec::new(),
         seen: HashMap::new(),
         diags: Vec::new(),
+        failures: Vec::new(),
     };
     let mut state = State { links: [0.0; JOINTS], counts: start, config: None };
     let mut cycle_from = None;
@@ -143,10 +165,7 @@ pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Optio
         }
     }
     diags.extend(p.diags);
-    if diags.has_errors() {
-        return (None, diags);
-    }
-    (Some(Motion { start, segments: p.segments, cycle_from }), diags)
+    (Motion { start, segments: p.segments, cycle_from, failures: p.failures }, diags)
 }
 
 fn same(a: &State, b: &State) -> bool {
@@ -170,7 +189,7 @@ impl Planner<'_> {
                         "the robot profile `{}` sets gripper.max_close_counts = {max}",
                         self.profile.name()
                     ));
-                    self.report(op, d);
+                    self.report(index, op, d, None);
                     return state;
                 }
                 self.gripper(index, self.open + i64::from(*n), state)
@@ -233,7 +252,7 @@ impl Planner<'_> {
                 )
                 .with_note("the table is the plane z = 0 of the base frame");
                 let d = frame_labels(target, d);
-                self.report(op, d);
+                self.report(index, op, d, Some(k));
                 break;
             }
         }
@@ -253,7 +272,7 @@ impl Planner<'_> {
             Err(e) => {
                 let d = unsolved::diagnostic(e, op.span, &target.transform);
                 let d = frame_labels(Some(target), d);
-                self.report(op, d);
+                self.report(index, op, d, None);
                 return state;
             }
         };
@@ -263,14 +282,14 @@ impl Planner<'_> {
                 "the wrist is on the base axis here: the waist angle is kept from the previous move",
             )
             .with_label(op.span, "any waist angle reaches this pose");
-            self.report(op, d);
+            self.report(index, op, d, None);
         }
         let best = match self.arm.nearest(&sols, &state.links) {
             Ok(best) => best,
             Err(refused) => {
                 let d = unsolved::limit_error(self.profile, op.span, &refused, sols.as_slice().len() - 1);
                 let d = frame_labels(Some(target), d);
-                self.report(op, d);
+                self.report(index, op, d, None);
                 return state;
             }
         };
@@ -294,7 +313,7 @@ impl Planner<'_> {
             )
             .with_label(op.span, why)
             .with_help("check the path in the simulator: a flip sweeps the arm through a wide arc");
-            self.report(op, d);
+            self.report(index, op, d, None);
         }
         let seg = self.arm_segment(index, op, Some(target), SegmentKind::Move, &state, &best.links);
         let counts = seg.samples.last().copied().unwrap_or(state.counts);
@@ -304,7 +323,19 @@ impl Planner<'_> {
         State { links: best.links, counts, config: Some((best.elbow_up, best.flipped)) }
     }
 
-    fn report(&mut self, op: &Op, mut d: Diagnostic) {
+    /// Records `d` for op `index` (at sample `sample` of the segment it
+    /// plans, for an error found along a move): once per statement and
+    /// code, with a count of repeats.
+    fn report(&mut self, index: usize, op: &Op, mut d: Diagnostic, sample: Option<usize>) {
+        if d.is_error() {
+            self.failures.push(Failure {
+                op: index,
+                segment: self.segments.len(),
+                sample,
+                code: d.code,
+                message: d.message.clone(),
+            });
+        }
         let key = (op.stmt, d.code);
         if let Some((_, count)) = self.seen.get_mut(&key) {
             *count += 1;

@@ -18,6 +18,7 @@ use crate::lower::{self, ir};
 use crate::source::SourceMap;
 use crate::span::FileId;
 use crate::syntax::{ast, parse, token};
+use crate::trace::{ProgramRun, Trace};
 use crate::{emit, kin, motion, resolve, world};
 use rhino_drive::{self as drive, DriveFile};
 
@@ -83,11 +84,14 @@ pub struct Options {
     pub robot: Option<PathBuf>,
     /// Build the drive file when every check passes.
     pub drive: bool,
+    /// Build the trace of the motion, errors and all, when the run gets
+    /// as far as planning it.
+    pub trace: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None, world: None, robot: None, drive: false }
+        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None, world: None, robot: None, drive: false, trace: false }
     }
 }
 
@@ -141,6 +145,8 @@ pub struct Outcome {
     pub summary: Option<Summary>,
     /// With [`Options::drive`], when every stage ran without errors.
     pub drive: Option<DriveFile>,
+    /// With [`Options::trace`], when the run got as far as the motion.
+    pub trace: Option<Trace>,
 }
 
 impl Outcome {
@@ -167,6 +173,7 @@ pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Out
             dump: None,
             summary: None,
             drive: None,
+            trace: None,
         },
         no_world: false,
     };
@@ -288,8 +295,25 @@ impl Run {
         let profile = self.profile(inputs.robot, world.as_ref().map(|(w, p)| (w, p.as_path())), files)?;
         let arm = kin::Arm::new(&profile);
         let (motion, diags) = motion::plan(&ir, &targets, &profile, &arm);
+        let unplayable = diags.has_errors();
         self.out.diags.extend(diags.0);
-        let motion = motion?;
+        if opts.trace {
+            let run = ProgramRun {
+                map: &self.out.map,
+                program: file,
+                ir: &ir,
+                targets: &targets,
+                world: world.as_ref().map(|(w, _)| w),
+                profile: &profile,
+                arm: &arm,
+                motion: &motion,
+                diags: &self.out.diags,
+            };
+            self.out.trace = Some(Trace::from_motion(&run));
+        }
+        if unplayable {
+            return None;
+        }
         if self.emitted(opts, Stage::Motion, |map| motion::dump::dump(&motion, &ir, &arm, &profile, map)) {
             return None;
         }

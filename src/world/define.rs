@@ -144,6 +144,8 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
     pending
         .into_iter()
         .zip(done)
-        .filter_map(|(p, t)| t.map(|transform| Frame { name: p.name, key: p.key, span: p.span, transform }))
+        .filter_map(|(p, t)| {
+            t.map(|transform| Frame { name: p.name, key: p.key, span: p.span, transform, offset: p.offset })
+        })
         .collect()
 }

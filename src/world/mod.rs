@@ -78,6 +78,9 @@ pub struct Frame {
     /// The name in the file (the table header).
     pub span: Span,
     pub transform: Isometry3<f64>,
+    /// Given as a bare `translate`: an offset to compose with a place
+    /// (`PIN1 APPROACH`), not a place itself.
+    pub offset: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -111,6 +114,7 @@ struct Pending {
     key: String,
     span: Span,
     form: Option<Form>,
+    offset: bool,
 }
 
 pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
@@ -204,14 +208,14 @@ fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pen
             continue;
         }
         seen.insert(key.clone(), name_span);
-        let form = match value::table(file, v, &format!("frames.{name}")) {
-            Ok(t) => form(file, &name, name_span, t, diags),
+        let (form, offset) = match value::table(file, v, &format!("frames.{name}")) {
+            Ok(t) => (form(file, &name, name_span, t, diags), t.get("translate").is_some()),
             Err(d) => {
                 diags.push(d);
-                None
+                (None, false)
             }
         };
-        out.push(Pending { name, key, span: name_span, form });
+        out.push(Pending { name, key, span: name_span, form, offset });
     }
     out
 }

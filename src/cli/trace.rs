@@ -1,0 +1,96 @@
+//! `rhino trace` and `rhino sim --html`: the trace of a program (through
+//! the pipeline, errors and all) or of a drive file, written out.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use rhino::pipeline::Options;
+use rhino::trace::{self, Trace};
+
+use crate::Inputs;
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum TraceFormat {
+    Json,
+    Csv,
+}
+
+fn is_drive_file(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("rhd"))
+}
+
+/// The trace of `inputs.program` (a `.rhd` drive file or a program), with
+/// the exit code its diagnostics give: 0 clean, 1 errors. `Err` when
+/// nothing can be traced (an unreadable file: exit 2; errors before the
+/// motion: exit 1), with the diagnostics already printed.
+pub fn load(inputs: &Inputs) -> Result<(Trace, u8), ExitCode> {
+    if is_drive_file(&inputs.program) {
+        let bytes = super::read(&inputs.program, "drive file")?;
+        let file = rhino_drive::read(&bytes).map_err(|e| {
+            eprintln!("error: {} is refused: {e}", inputs.program.display());
+            ExitCode::from(1)
+        })?;
+        let name = inputs.program.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+        let trace = Trace::from_drive(&name, &file).ok_or_else(|| {
+            eprintln!("error: {}: its profile's coupling cannot be inverted", inputs.program.display());
+            ExitCode::from(1)
+        })?;
+        return Ok((trace, 0));
+    }
+    let outcome = super::run_with(inputs, Options { trace: true, ..Options::default() })?;
+    super::emit(&outcome, super::format(inputs.message_format), "", true);
+    let code = super::exit_code(&outcome);
+    match outcome.trace {
+        Some(t) => Ok((t, code)),
+        None => {
+            eprintln!(
+                "error: {} has errors before its motion can be planned: there is nothing to trace yet",
+                inputs.program.display()
+            );
+            Err(ExitCode::from(code.max(1)))
+        }
+    }
+}
+
+/// Writes `text` to `output` (atomically) or to standard output.
+pub fn write(output: Option<&Path>, text: &str) -> Result<(), ExitCode> {
+    match output {
+        Some(path) => rhino_drive::write_atomically(path, text.as_bytes()).map_err(|e| {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            super::io_failure()
+        }),
+        None => {
+            super::out(text);
+            Ok(())
+        }
+    }
+}
+
+pub fn run(inputs: &Inputs, format: TraceFormat, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
+    let (trace, code) = load(inputs)?;
+    let text = match format {
+        TraceFormat::Json => serde_json::to_string_pretty(&trace).expect("a trace serializes") + "\n",
+        TraceFormat::Csv => trace::csv(&trace),
+    };
+    write(output.as_deref(), &text)?;
+    Ok(ExitCode::from(code))
+}
+
+/// `rhino sim FILE --html OUT.html`: the page, written even when the
+/// program has errors (they are the simulator's business), never when an
+/// input cannot be read.
+pub fn sim(inputs: &Inputs, html: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
+    let Some(html) = html else {
+        use std::io::IsTerminal;
+        if !std::io::stdout().is_terminal() {
+            eprintln!(
+                "error: the terminal simulator needs a terminal; for a page to open in a browser use --html OUT.html, for the samples `rhino trace`"
+            );
+            return Err(super::io_failure());
+        }
+        return super::sim_terminal::run(inputs);
+    };
+    let (trace, code) = load(inputs)?;
+    write(Some(&html), &rhino::viewer::page(&trace))?;
+    Ok(ExitCode::from(code))
+}

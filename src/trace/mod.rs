@@ -1,0 +1,232 @@
+//! The trace: every sample of a motion in order, with its time, its
+//! statement, the link angles, the motor counts and the tip's pose. The one
+//! source of truth of the simulator's views (the page, the terminal, the
+//! plots) and of `rhino trace`. Entries: [`Trace::from_motion`] (a program,
+//! through the pipeline, errors and all) and [`Trace::from_drive`] (what a
+//! drive file will tell the controller).
+//!
+//! Time is the playback clock of `rhino-play --dry-run`: per sample, the
+//! longer of its motion and its bytes on the line. Sample 0 is the start.
+
+mod csv;
+mod drive_file;
+mod program;
+
+use std::collections::BTreeMap;
+
+use nalgebra::Isometry3;
+use serde::Serialize;
+
+use crate::kin::{Arm, Links};
+use crate::robot::Profile;
+use rhino_drive::{self as drive, JOINTS, Limit, MOTORS, Motor, SegmentKind};
+
+pub use csv::csv;
+pub(crate) use program::ProgramRun;
+
+/// The format's name and version, first in every trace.
+pub const FORMAT: &str = "rhino-trace 1";
+
+/// A 4×4 homogeneous transform, rows, mm.
+pub type Pose = [[f64; 4]; 4];
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Trace {
+    pub format: &'static str,
+    pub source: SourceText,
+    pub robot: drive::Profile,
+    /// The counts each motor may reach, by letter.
+    pub limits: BTreeMap<String, Limit>,
+    /// The world frames that stand for places (see [`places`]).
+    pub frames: Vec<Frame>,
+    pub segments: Vec<Segment>,
+    pub samples: Vec<Sample>,
+    pub diagnostics: Vec<Note>,
+    /// The pose a failing MOVE asked for, which the arm cannot take.
+    pub failed_target: Option<FailedTarget>,
+    /// For a program that cycles: the segment its cycle starts at.
+    pub cycle_start: Option<usize>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SourceText {
+    /// `program` or `drive`.
+    pub kind: &'static str,
+    pub name: String,
+    /// The program's lines (`line` n is `lines[n - 1]`). From a drive file:
+    /// the statements it carries, at their lines, others empty.
+    pub lines: Vec<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Frame {
+    pub name: String,
+    pub pose: Pose,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Segment {
+    pub index: usize,
+    pub line: u32,
+    pub text: String,
+    pub kind: &'static str,
+    pub first_sample: usize,
+    pub samples: usize,
+    /// For a MOVE: the pose it asked for.
+    pub target: Option<Pose>,
+    pub error: Option<Error>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Error {
+    pub code: &'static str,
+    pub message: String,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Sample {
+    pub index: usize,
+    /// Seconds from the start, at the end of this sample.
+    pub t: f64,
+    pub segment: Option<usize>,
+    pub line: Option<u32>,
+    pub links_deg: [f64; JOINTS],
+    /// Motors A..F, by letter.
+    pub counts: BTreeMap<String, i64>,
+    pub gripper: i64,
+    pub tip: Pose,
+    pub flags: Flags,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Flags {
+    /// Joints whose link angle is within 5% of its range from a limit.
+    pub near_limit: Vec<String>,
+    pub error: Option<Error>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Note {
+    pub code: &'static str,
+    pub severity: &'static str,
+    pub message: String,
+    pub line: Option<u32>,
+    pub sample: Option<usize>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FailedTarget {
+    pub segment: usize,
+    pub pose: Pose,
+    pub code: &'static str,
+    pub message: String,
+}
+
+pub fn pose(t: &Isometry3<f64>) -> Pose {
+    let m = t.to_homogeneous();
+    std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+}
+
+fn kind(k: SegmentKind) -> &'static str {
+    match k {
+        SegmentKind::Move => "move",
+        SegmentKind::Gripper => "gripper",
+        SegmentKind::Reset => "reset",
+    }
+}
+
+fn by_letter<T: Copy>(values: &[T; MOTORS]) -> BTreeMap<String, T> {
+    Motor::driven().map(|m| (m.to_string(), values[m.index()])).collect()
+}
+
+/// What every trace shares: the profile, the start, and how samples are
+/// made from links and counts.
+pub(crate) struct Builder<'a> {
+    profile: &'a Profile,
+    arm: &'a Arm,
+    samples: Vec<Sample>,
+    counts: [i64; MOTORS],
+    t: f64,
+}
+
+impl<'a> Builder<'a> {
+    pub(crate) fn new(profile: &'a Profile, arm: &'a Arm, start: [i64; MOTORS]) -> Self {
+        let mut b = Builder { profile, arm, samples: Vec::new(), counts: start, t: 0.0 };
+        b.sample(None, None, &[0.0; JOINTS], start, None);
+        b
+    }
+
+    /// Adds the sample that brings the motors to `counts`, at links `q`.
+    pub(crate) fn sample(
+        &mut self,
+        segment: Option<usize>,
+        line: Option<u32>,
+        q: &Links,
+        counts: [i64; MOTORS],
+        error: Option<Error>,
+    ) {
+        let c = &self.profile.drive.controller;
+        if !self.samples.is_empty() {
+            let steps: [i8; MOTORS] = std::array::from_fn(|m| (counts[m] - self.counts[m]).clamp(-128, 127) as i8);
+            self.t += drive::sample_seconds(&steps, c, c.baud);
+        }
+        self.counts = counts;
+        let joints = &self.profile.drive.joints;
+        let near_limit = (0..JOINTS)
+            .filter(|&i| {
+                let (lo, hi) = (joints[i].min_deg, joints[i].max_deg);
+                let d = q[i].to_degrees();
+                let margin = 0.05 * (hi - lo);
+                d < lo + margin || d > hi - margin
+            })
+            .map(|i| joints[i].name.clone())
+            .collect();
+        self.samples.push(Sample {
+            index: self.samples.len(),
+            t: self.t,
+            segment,
+            line,
+            links_deg: q.map(f64::to_degrees),
+            counts: by_letter(&counts),
+            gripper: counts[self.profile.drive.gripper.motor.index()],
+            tip: pose(&self.arm.fk(q)),
+            flags: Flags { near_limit, error },
+        });
+    }
+
+    /// Marks the last sample with `error`: where the arm stops when the next
+    /// move cannot be planned at all.
+    pub(crate) fn flag_last(&mut self, error: Error) {
+        if let Some(s) = self.samples.last_mut() {
+            s.flags.error = Some(error);
+        }
+    }
+
+    pub(crate) fn next_index(&self) -> usize {
+        self.samples.len()
+    }
+
+    pub(crate) fn finish(self, source: SourceText, frames: Vec<Frame>, parts: Parts) -> Trace {
+        Trace {
+            format: FORMAT,
+            source,
+            limits: by_letter(&self.profile.drive.limits()),
+            robot: self.profile.drive.clone(),
+            frames,
+            segments: parts.segments,
+            samples: self.samples,
+            diagnostics: parts.diagnostics,
+            failed_target: parts.failed_target,
+            cycle_start: parts.cycle_start,
+        }
+    }
+}
+
+/// The rest of a trace, as its maker gathers it.
+#[derive(Default)]
+pub(crate) struct Parts {
+    pub segments: Vec<Segment>,
+    pub diagnostics: Vec<Note>,
+    pub failed_target: Option<FailedTarget>,
+    pub cycle_start: Option<usize>,
+}

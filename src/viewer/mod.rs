@@ -1,0 +1,55 @@
+//! The graphic simulator's page: `page.html` with its style, its script
+//! and the trace inlined, one file that opens from the file system with no
+//! network (see `README.md` here for the page's contract).
+
+use crate::trace::Trace;
+
+const HTML: &str = include_str!("page.html");
+const CSS: &str = include_str!("page.css");
+const JS: &str = include_str!("page.js");
+
+/// The trace as the page embeds it: the per-sample tip poses left out
+/// (the page computes them from the profile, as it must to be tested
+/// against ours), and every `<` written `\u003c`, so that no text of the
+/// program can end the script element it sits in.
+fn embedded(trace: &Trace) -> String {
+    let mut value = serde_json::to_value(trace).expect("a trace serializes");
+    if let Some(samples) = value.get_mut("samples").and_then(|s| s.as_array_mut()) {
+        for s in samples {
+            if let Some(o) = s.as_object_mut() {
+                o.remove("tip");
+            }
+        }
+    }
+    serde_json::to_string(&value).expect("JSON values serialize").replace('<', "\\u003c")
+}
+
+/// The page, in one pass over the template: nothing substituted into it
+/// is searched again.
+pub fn page(trace: &Trace) -> String {
+    let data = embedded(trace);
+    let mut out = String::with_capacity(HTML.len() + CSS.len() + JS.len() + data.len());
+    let mut rest = HTML;
+    let parts = [("/*RHINO_CSS*/", CSS), ("/*RHINO_JS*/", JS), ("/*RHINO_TRACE*/", data.as_str())];
+    while let Some((at, key, with)) =
+        parts.iter().filter_map(|(k, w)| rest.find(k).map(|i| (i, *k, *w))).min_by_key(|(i, _, _)| *i)
+    {
+        out.push_str(&rest[..at]);
+        out.push_str(with);
+        rest = &rest[at + key.len()..];
+    }
+    out.push_str(rest);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_template_has_each_placeholder_once_and_the_assets_none() {
+        for key in ["/*RHINO_CSS*/", "/*RHINO_JS*/", "/*RHINO_TRACE*/"] {
+            assert_eq!(super::HTML.matches(key).count(), 1, "{key}");
+            assert!(!super::CSS.contains(key) && !super::JS.contains(key), "{key}");
+        }
+        assert!(!super::JS.contains("</script") && !super::CSS.contains("</style"));
+    }
+}

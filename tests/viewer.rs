@@ -1,0 +1,198 @@
+//! The simulator's page, in a real browser: headless Chromium opens the
+//! page `rhino sim --html` wrote, at `#sample=K`, and the page's own state
+//! must agree with the Rust forward kinematics; a screenshot must show the
+//! arm. Run when `chromium` is on the PATH; skipped with a line saying so
+//! otherwise, except under `CI=true`, where a missing browser fails.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+fn chromium() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    let found = std::env::split_paths(&path).map(|d| d.join("chromium")).find(|p| p.is_file());
+    if found.is_none() {
+        assert!(
+            std::env::var("CI").ok().as_deref() != Some("true"),
+            "chromium is not on the PATH, and CI=true: the browser tests must run (apt-get install -y chromium)"
+        );
+        eprintln!("skipped: the browser tests need `chromium` on the PATH (apt-get install -y chromium)");
+    }
+    found
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rhino-viewer-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn browser(chromium: &Path, dir: &Path, args: &[&str], url: &str) -> std::process::Output {
+    let profile = dir.join(format!("profile-{}", rand_suffix()));
+    Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(args)
+        .arg(url)
+        .output()
+        .unwrap()
+}
+
+fn rand_suffix() -> u128 {
+    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_nanos()
+}
+
+/// The page for `args` (a program and its flags, or a drive file).
+fn page(dir: &Path, args: &[&str]) -> (PathBuf, Value) {
+    let html = dir.join("page.html");
+    let o = common::rhino(&[&["sim"], args, &["--html", html.to_str().unwrap()]].concat());
+    assert!(html.exists(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = common::rhino(&[&["trace"], args].concat());
+    let trace: Value = serde_json::from_slice(&o.stdout).unwrap();
+    (html, trace)
+}
+
+/// `#state` as the page wrote it, once ready.
+fn state(chromium: &Path, dir: &Path, html: &Path, sample: usize) -> Value {
+    let url = format!("file://{}#sample={sample}", html.display());
+    let o = browser(chromium, dir, &["--dump-dom", "--virtual-time-budget=5000"], &url);
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(dom.contains("data-ready=\"1\""), "the page did not get ready at sample {sample}");
+    let start = dom.find("<pre id=\"state\"").and_then(|i| dom[i..].find('>').map(|j| i + j + 1)).unwrap();
+    let end = start + dom[start..].find("</pre>").unwrap();
+    let text = dom[start..end].replace("&quot;", "\"").replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&");
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+/// The page's state at `sample` agrees with the trace (the Rust side):
+/// the line, the link angles, and the tip by the page's own kinematics.
+fn agrees(chromium: &Path, dir: &Path, html: &Path, trace: &Value, sample: usize) -> Value {
+    let s = state(chromium, dir, html, sample);
+    let samples = trace["samples"].as_array().unwrap();
+    let k = sample.min(samples.len() - 1);
+    let want = &samples[k];
+    assert_eq!(s["sample"].as_u64(), Some(k as u64), "{s}");
+    assert_eq!(s["line"], want["line"], "sample {k}: {s}");
+    let tip = &want["tip"];
+    for (axis, row) in [(0, 0), (1, 1), (2, 2)] {
+        let page = s["tip_mm"][axis].as_f64().unwrap();
+        let rust = tip[row][3].as_f64().unwrap();
+        assert!((page - rust).abs() < 0.01, "sample {k}, axis {axis}: the page's tip {page}, ours {rust}");
+    }
+    for j in 0..5 {
+        let (page, rust) = (s["links_deg"][j].as_f64().unwrap(), want["links_deg"][j].as_f64().unwrap());
+        assert!((page - rust).abs() < 1e-6, "sample {k}, link {j}: {page} vs {rust}");
+    }
+    s
+}
+
+#[test]
+fn the_page_of_pins_agrees_with_the_rust_kinematics() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("pins");
+    let (html, trace) = page(&dir, &["examples/pins.rpl"]);
+    let n = trace["samples"].as_array().unwrap().len();
+    for k in [0, 1, 13, 30, 47, n - 1, n + 100] {
+        let s = agrees(&chromium, &dir, &html, &trace, k);
+        assert!(s["error"].is_null(), "{s}");
+    }
+    // A page of pins is small.
+    assert!(std::fs::metadata(&html).unwrap().len() < 300_000);
+}
+
+#[test]
+fn the_page_of_a_drive_file_agrees_too() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("drive");
+    let rhd = dir.join("pins.rhd");
+    let o = common::rhino(&["compile", "examples/pins.rpl", "-o", rhd.to_str().unwrap()]);
+    assert!(o.status.success());
+    let (html, trace) = page(&dir, &[rhd.to_str().unwrap()]);
+    for k in [0, 20, 59] {
+        agrees(&chromium, &dir, &html, &trace, k);
+    }
+}
+
+#[test]
+fn a_failing_program_is_shown_up_to_its_error_with_the_target_it_could_not_reach() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("fail");
+    let args = ["tests/ui/motion_out_of_reach.rpl", "--world", "tests/ui/motion.world.toml"];
+    let html = dir.join("page.html");
+    let o = common::rhino(&[&["sim"][..], &args, &["--html", html.to_str().unwrap()]].concat());
+    assert_eq!(o.status.code(), Some(1), "errors: exit 1, page written anyway");
+    let (html, trace) = page(&dir, &args);
+    assert!(trace["failed_target"]["pose"].is_array(), "{}", trace["failed_target"]);
+    let last = trace["samples"].as_array().unwrap().len() - 1;
+    agrees(&chromium, &dir, &html, &trace, 3);
+    let s = agrees(&chromium, &dir, &html, &trace, last);
+    assert_eq!(s["error"]["code"], "E0601", "{s}");
+}
+
+#[test]
+fn unreadable_inputs_write_no_page() {
+    let dir = scratch("none");
+    let html = dir.join("page.html");
+    let o = common::rhino(&["sim", "no/such/program.rpl", "--html", html.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!html.exists());
+}
+
+/// Pixels that are not the page's background, in the 3D view's area, and
+/// of them the arm's orange.
+fn drawn_pixels(png: &Path) -> (usize, usize, usize) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(png).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let (w, h) = (info.width as usize, info.height as usize);
+    let at = |x: usize, y: usize| &buf[(y * w + x) * channels..(y * w + x) * channels + 3];
+    let background = at(w / 2, 60).to_vec();
+    let (mut differ, mut all, mut orange) = (0, 0, 0);
+    for y in (80..h * 7 / 10).step_by(2) {
+        for x in (20..w * 7 / 10).step_by(2) {
+            all += 1;
+            let p = at(x, y);
+            if p.iter().zip(&background).any(|(a, b)| a.abs_diff(*b) > 24) {
+                differ += 1;
+            }
+            if p[0] > 200 && (110..210).contains(&p[1]) && p[2] < 110 {
+                orange += 1;
+            }
+        }
+    }
+    (differ, all, orange)
+}
+
+#[test]
+fn a_screenshot_of_the_page_shows_the_arm() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("shot");
+    let (html, _) = page(&dir, &["examples/pins.rpl"]);
+    let shot = dir.join("shot.png");
+    let url = format!("file://{}#sample=30", html.display());
+    let arg = format!("--screenshot={}", shot.display());
+    browser(&chromium, &dir, &[&arg, "--window-size=1280,800", "--virtual-time-budget=5000"], &url);
+    let (drawn, all, arm) = drawn_pixels(&shot);
+    // The table, the frames, the path and the arm: a good part of the view;
+    // and the arm's links, orange, in a few thousand pixels of it.
+    assert!(drawn * 20 > all, "only {drawn} of {all} pixels of the view are drawn");
+    assert!(arm > 1000, "only {arm} pixels of the arm's orange (of {all})");
+    if common::blessing() {
+        std::fs::copy(&shot, concat!(env!("CARGO_MANIFEST_DIR"), "/docs/simulator.png")).unwrap();
+    }
+}
