@@ -196,3 +196,40 @@ fn a_screenshot_of_the_page_shows_the_arm() {
         std::fs::copy(&shot, concat!(env!("CARGO_MANIFEST_DIR"), "/docs/simulator.png")).unwrap();
     }
 }
+
+/// The README's figures for a long program: the page of pins × 1000
+/// (60,000 samples), its size and how long headless Chromium takes to
+/// have it ready (median of five). Run with
+/// `cargo test --release --test viewer -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn a_long_programs_page_size_and_time_to_ready() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("long");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let pins = std::fs::read_to_string(format!("{root}/examples/pins.rpl")).unwrap();
+    let body: Vec<&str> = pins
+        .lines()
+        .map(|l| l.trim_start_matches(|c: char| c.is_ascii_digit()).trim())
+        .filter(|l| *l != "END")
+        .collect();
+    let program = format!("REPEAT 1000\n{}\nAGAIN\nEND\n", body.join("\n"));
+    std::fs::write(dir.join("long.rpl"), program).unwrap();
+    std::fs::copy(format!("{root}/examples/pins.world.toml"), dir.join("long.world.toml")).unwrap();
+    let (html, trace) = page(&dir, &[dir.join("long.rpl").to_str().unwrap()]);
+    let samples = trace["samples"].as_array().unwrap().len();
+    let bytes = std::fs::metadata(&html).unwrap().len();
+    let mut times: Vec<f64> = (0..5)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            state(&chromium, &dir, &html, samples / 2);
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    eprintln!(
+        "{samples} samples: page {:.1} MB, ready in {:.2} s (median of 5 --dump-dom runs)",
+        bytes as f64 / 1e6,
+        times[2]
+    );
+}

@@ -8,17 +8,27 @@ const HTML: &str = include_str!("page.html");
 const CSS: &str = include_str!("page.css");
 const JS: &str = include_str!("page.js");
 
-/// The trace as the page embeds it: the per-sample tip poses left out
-/// (the page computes them from the profile, as it must to be tested
-/// against ours), and every `<` written `\u003c`, so that no text of the
-/// program can end the script element it sits in.
+/// The trace as the page embeds it, lean: the per-sample tip poses left
+/// out (the page computes them from the profile, as it must to be tested
+/// against ours), as are sample numbers (their place says them) and empty
+/// flags; angles and times to a millionth. Every `<` is written `\u003c`,
+/// so that no text of the program can end the script element it sits in.
 fn embedded(trace: &Trace) -> String {
+    let micro = |x: f64| serde_json::json!((x * 1e6).round() / 1e6);
     let mut value = serde_json::to_value(trace).expect("a trace serializes");
     if let Some(samples) = value.get_mut("samples").and_then(|s| s.as_array_mut()) {
-        for s in samples {
-            if let Some(o) = s.as_object_mut() {
-                o.remove("tip");
+        for (s, sample) in samples.iter_mut().zip(&trace.samples) {
+            let Some(o) = s.as_object_mut() else { continue };
+            o.remove("tip");
+            o.remove("index");
+            if sample.flags.near_limit.is_empty() && sample.flags.error.is_none() {
+                o.remove("flags");
             }
+            o.insert("t".into(), micro(sample.t));
+            o.insert(
+                "links_deg".into(),
+                serde_json::Value::Array(sample.links_deg.iter().map(|x| micro(*x)).collect()),
+            );
         }
     }
     serde_json::to_string(&value).expect("JSON values serialize").replace('<', "\\u003c")
