@@ -41,6 +41,7 @@ pub mod span;
 pub(crate) mod suggest;
 pub mod syntax;
 pub(crate) mod text;
+pub(crate) mod toml_syntax;
 pub mod trace;
 pub mod viewer;
 pub mod world;

@@ -29,9 +29,13 @@ impl SourceMap {
     /// Adds a file from its bytes. Bytes that are not UTF-8 give an error
     /// naming the byte offset of the first bad byte; the file is still added
     /// (lossily) so the error can point into it.
-    pub fn add(&mut self, name: impl Into<String>, bytes: Vec<u8>) -> (FileId, Option<Diagnostic>) {
+    /// A leading UTF-8 byte-order mark (as Notepad writes) is dropped.
+    pub fn add(&mut self, name: impl Into<String>, mut bytes: Vec<u8>) -> (FileId, Option<Diagnostic>) {
         let id = FileId(self.files.len() as u32);
         let name = name.into();
+        if bytes.starts_with(&[0xEF, 0xBB, 0xBF]) {
+            bytes.drain(..3);
+        }
         let (text, diag) = match String::from_utf8(bytes) {
             Ok(text) => (text, None),
             Err(err) => {

@@ -11,6 +11,19 @@ use ir::{End, Ir};
 
 pub const DEFAULT_MAX_OPS: usize = 1_000_000;
 
+/// The pose of every MOVE that parsed, in order: what the frames of a
+/// program can be checked on when its structure cannot be lowered.
+pub fn poses(program: &Program) -> Vec<ir::Pose> {
+    program
+        .stmts
+        .iter()
+        .filter_map(|s| match &s.kind {
+            crate::syntax::ast::StmtKind::Move(expr) => Some(run::pose(expr)),
+            _ => None,
+        })
+        .collect()
+}
+
 pub fn lower(program: &Program, max_ops: usize) -> (Option<Ir>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let s = structure::analyse(program, &mut diags);

@@ -28,6 +28,14 @@ pub(super) struct Run {
     pub visited: Vec<bool>,
 }
 
+/// The IR's pose of a MOVE's pose expression.
+pub(super) fn pose(expr: &PoseExpr) -> Pose {
+    match expr {
+        PoseExpr::Compose(names) => Pose::Compose(names.clone()),
+        PoseExpr::Mid(a, b) => Pose::Mid([a.clone(), b.clone()]),
+    }
+}
+
 pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut Diagnostics) -> Option<Run> {
     let stmts = &program.stmts;
     let mut pose_of = vec![None; stmts.len()];
@@ -35,10 +43,7 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
     for (i, stmt) in stmts.iter().enumerate() {
         if let StmtKind::Move(expr) = &stmt.kind {
             pose_of[i] = Some(PoseId(poses.len() as u32));
-            poses.push(match expr {
-                PoseExpr::Compose(names) => Pose::Compose(names.clone()),
-                PoseExpr::Mid(a, b) => Pose::Mid([a.clone(), b.clone()]),
-            });
+            poses.push(pose(expr));
         }
     }
     let count_of = |r: usize| match stmts[r].kind {

@@ -227,6 +227,37 @@ impl Run {
         stop
     }
 
+    /// The world file, loaded and checked: `None` when it has errors (or
+    /// is missing for a program that moves), `Some(None)` when there is
+    /// none and none is needed.
+    fn world(&mut self, input: inputs::World, ast: &ast::Program) -> Option<Option<(world::World, PathBuf, [u8; 32])>> {
+        match input {
+            inputs::World::File { path, bytes } => {
+                let sha = drive::sha256(&bytes);
+                let wfile = self.add_source(path.display().to_string(), bytes)?;
+                let (w, diags) = world::load(&self.out.map, wfile);
+                self.out.diags.extend(diags.0);
+                Some(Some((w?, path, sha)))
+            }
+            inputs::World::Missing { looked } => {
+                if let Some(first) = ast.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_))) {
+                    let looked = looked.display();
+                    self.out.diags.push(
+                        Diagnostic::error(
+                            codes::NO_WORLD,
+                            format!("this program moves the arm, but it has no world file: looked for `{looked}`"),
+                        )
+                        .with_label(first.span, "the first MOVE, whose frames need a world file")
+                        .with_help(format!("create `{looked}`, or name a world file with `--world FILE`")),
+                    );
+                    self.no_world = true;
+                    return None;
+                }
+                Some(None)
+            }
+        }
+    }
+
     /// The stages in order; the summary when all of them ran.
     fn stages(
         &mut self,
@@ -246,7 +277,16 @@ impl Run {
         }
         let (ast, diags) = parse::parse(file, &tokens);
         self.out.diags.extend(diags.0);
-        if self.emitted(opts, Stage::Ast, |_| ast::dump(&ast)) || self.errors() {
+        if self.emitted(opts, Stage::Ast, |_| ast::dump(&ast)) {
+            return None;
+        }
+        if self.errors() {
+            // Every problem in one run: the world file is checked still,
+            // and the frames of every statement that parsed.
+            if let Some(Some((world, _, _))) = self.world(inputs.world, &ast) {
+                let poses = ir::Ir { ops: Vec::new(), poses: lower::poses(&ast), end: ir::End::FellOff };
+                self.out.diags.extend(resolve::resolve(&poses, &world).1.0);
+            }
             return None;
         }
         let (ir, diags) = lower::lower(&ast, opts.max_ops);
@@ -255,31 +295,9 @@ impl Run {
         if self.emitted(opts, Stage::Ir, |map| ir::dump(&ir, map)) {
             return None;
         }
-        let mut world_sha256 = None;
-        let world = match inputs.world {
-            inputs::World::File { path, bytes } => {
-                world_sha256 = Some(drive::sha256(&bytes));
-                let wfile = self.add_source(path.display().to_string(), bytes)?;
-                let (w, diags) = world::load(&self.out.map, wfile);
-                self.out.diags.extend(diags.0);
-                Some((w?, path))
-            }
-            inputs::World::Missing { looked } => {
-                if let Some(first) = ast.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_))) {
-                    let looked = looked.display();
-                    self.out.diags.push(
-                        Diagnostic::error(
-                            codes::NO_WORLD,
-                            format!("this program moves the arm, but it has no world file: looked for `{looked}`"),
-                        )
-                        .with_label(first.span, "the first MOVE, whose frames need a world file")
-                        .with_help(format!("create `{looked}`, or name a world file with `--world FILE`")),
-                    );
-                    self.no_world = true;
-                    return None;
-                }
-                None
-            }
+        let (world, world_sha256) = match self.world(inputs.world, &ast)? {
+            Some((w, path, sha)) => (Some((w, path)), Some(sha)),
+            None => (None, None),
         };
         if self.emitted(opts, Stage::World, |_| world.as_ref().map(|(w, _)| world::dump(w)).unwrap_or_default()) {
             return None;

@@ -9,9 +9,9 @@ mod schema;
 
 use nalgebra::Isometry3;
 
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostics, codes};
 use crate::source::SourceMap;
-use crate::span::{FileId, Span};
+use crate::span::FileId;
 use rhino_drive as drive;
 use schema::ProfileFile;
 
@@ -66,12 +66,8 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<Profile>, Diagnostics) {
     let spec: ProfileFile = match toml::from_str(text) {
         Ok(spec) => spec,
         Err(e) => {
-            let d = Diagnostic::error(
-                codes::PROFILE_SCHEMA,
-                format!("the robot profile is not valid: {}", e.message().trim()),
-            )
-            .with_label(Span::new(file, e.span().unwrap_or(0..0)), "here");
-            diags.push(d);
+            let message = format!("the robot profile is not valid: {}", e.message().trim());
+            diags.push(crate::toml_syntax::diagnostic(file, text, e.span(), codes::PROFILE_SCHEMA, message));
             return (None, diags);
         }
     };

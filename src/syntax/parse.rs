@@ -190,7 +190,16 @@ fn syntax_error(file: FileId, e: Rich<'_, Token<'_>, SimpleSpan>) -> Diagnostic 
         RichReason::Custom(msg) => (msg.to_string(), String::new()),
     };
     let message = if found.is_empty() { expected.clone() } else { format!("expected {expected}, found {found}") };
-    Diagnostic::error(codes::UNEXPECTED_TOKEN, message).with_label(span, format!("expected {expected} here"))
+    let d = Diagnostic::error(codes::UNEXPECTED_TOKEN, message).with_label(span, format!("expected {expected} here"));
+    // A frame the world file names after a keyword (`[frames.close]`):
+    // the program's side says why it cannot be used, as the world's does.
+    if expected.contains("a frame name") && super::token::is_keyword(&found) {
+        let name = found.to_lowercase();
+        return d
+            .with_note(format!("`{name}` is a keyword of the task language, so it cannot name a frame"))
+            .with_help(format!("rename the frame in the world file and here, e.g. `{name}_pose`"));
+    }
+    d
 }
 
 fn count(file: FileId, (text, span): (&str, SimpleSpan), what: &str, diags: &mut Diagnostics) -> Count {

@@ -125,14 +125,8 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
     // into a cascade of errors that are not really there.
     if let Some(e) = errors.into_iter().min_by_key(|e| e.span().map_or(0, |s| s.start)) {
         {
-            let at = e.span().unwrap_or(0..0);
-            diags.push(
-                Diagnostic::error(
-                    codes::TOML_SYNTAX,
-                    format!("the world file is not valid TOML: {}", e.message().trim()),
-                )
-                .with_label(span(file, at), "here"),
-            );
+            let message = format!("the world file is not valid TOML: {}", e.message().trim());
+            diags.push(crate::toml_syntax::diagnostic(file, text, e.span(), codes::TOML_SYNTAX, message));
         }
         return (None, diags);
     }
