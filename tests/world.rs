@@ -89,3 +89,24 @@ fn a_define_beyond_the_bound_is_refused_and_those_built_on_it_are_not_reported_a
     let text = "[frames.a]\ntranslate = [70000, 0, 0]\n[frames.b]\ndefine = \"a a\"\n[frames.c]\ndefine = \"b b\"\n";
     assert_eq!(codes_of(text), ["E0313"]);
 }
+
+/// A long chain of defines, in either order, resolves once each: linear
+/// in its length (100,000 frames; a pass-until-nothing-changes resolver
+/// would take hours on the reversed chain).
+#[test]
+fn a_long_define_chain_resolves_in_either_order() {
+    let n = 100_000;
+    let head = "[frames.f0]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n".to_string();
+    let links: Vec<String> = (1..n).map(|i| format!("[frames.f{i}]\ndefine = \"f{}\"\n", i - 1)).collect();
+    let forward = format!("{head}{}", links.concat());
+    let backward = format!("{}{head}", links.iter().rev().cloned().collect::<String>());
+    for world in [forward, backward] {
+        let mut map = rhino::source::SourceMap::new();
+        let (file, _) = map.add("chain.world.toml", world.into_bytes());
+        let (w, d) = rhino::world::load(&map, file);
+        assert!(!d.has_errors(), "{:?}", d.0.first());
+        let w = w.unwrap();
+        let last = w.get(&format!("f{}", n - 1)).unwrap();
+        assert!((last.transform.translation.vector.x - 300.0).abs() < 1e-9);
+    }
+}

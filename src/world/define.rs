@@ -78,33 +78,45 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             _ => Vec::new(),
         }
     };
-    loop {
-        let mut progress = false;
-        for i in 0..pending.len() {
-            if done[i].is_some() || broken[i] {
-                continue;
-            }
-            let ds = deps(i);
-            if ds.iter().any(|&d| broken[d]) {
-                broken[i] = true;
-                progress = true;
-            } else if ds.iter().all(|&d| done[d].is_some()) {
-                let t = ds.iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("resolved"));
-                // Checked here, so that no chain of defines can double its
-                // way to an overflow.
-                if bound::within(&t) {
-                    done[i] = Some(t);
-                } else {
-                    if let Some(Form::Define(names, whole)) = &pending[i].form {
-                        diags.push(bound::define_beyond(&pending[i].name, names, *whole, &t));
-                    }
-                    broken[i] = true;
-                }
-                progress = true;
+    // In dependency order (Kahn's): each frame once, when the last frame
+    // it is composed of is settled; linear in the frames and their names.
+    let mut users: Vec<Vec<usize>> = vec![Vec::new(); pending.len()];
+    let mut waiting = vec![0usize; pending.len()];
+    for (i, user_waiting) in waiting.iter_mut().enumerate() {
+        if done[i].is_none() && !broken[i] {
+            for d in deps(i) {
+                users[d].push(i);
+                *user_waiting += 1;
             }
         }
-        if !progress {
-            break;
+    }
+    let mut settled: Vec<usize> = (0..pending.len()).filter(|&i| done[i].is_some() || broken[i]).collect();
+    while let Some(x) = settled.pop() {
+        for u in std::mem::take(&mut users[x]) {
+            if done[u].is_some() || broken[u] {
+                continue;
+            }
+            if broken[x] {
+                broken[u] = true;
+                settled.push(u);
+                continue;
+            }
+            waiting[u] -= 1;
+            if waiting[u] > 0 {
+                continue;
+            }
+            let t = deps(u).iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("settled before"));
+            // Checked here, so that no chain of defines can double its way
+            // to an overflow.
+            if bound::within(&t) {
+                done[u] = Some(t);
+            } else {
+                if let Some(Form::Define(names, whole)) = &pending[u].form {
+                    diags.push(bound::define_beyond(&pending[u].name, names, *whole, &t));
+                }
+                broken[u] = true;
+            }
+            settled.push(u);
         }
     }
     // What is left lies on or behind a cycle: walk to it and report it once.
@@ -118,9 +130,19 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             let cur = *path.last().expect("non-empty");
             let next = deps(cur).into_iter().find(|&d| done[d].is_none()).expect("an unresolved define waits on one");
             if let Some(pos) = path.iter().position(|&p| p == next) {
-                break path[pos..].to_vec();
+                break Some(path[pos..].to_vec());
+            }
+            // Behind a cycle already reported: walked once, not again.
+            if reported[next] {
+                break None;
             }
             path.push(next);
+        };
+        let Some(cycle) = cycle else {
+            for &c in &path {
+                reported[c] = true;
+            }
+            continue;
         };
         for &c in &path {
             reported[c] = true;
