@@ -52,8 +52,11 @@ fn json_diagnostics_are_one_object_per_line_on_stdout() {
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8(out.stdout).unwrap();
     let diags: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    assert_eq!(diags.len(), 1, "parse errors stop the run before name resolution: {text}");
-    let d = &diags[0];
+    // The syntax error, and the unknown frame of a statement that parsed:
+    // every problem in one run, in the order of the file.
+    let codes: Vec<&str> = diags.iter().map(|d| d["code"].as_str().unwrap()).collect();
+    assert_eq!(codes, ["E0401", "E0102"], "{text}");
+    let d = &diags[1];
     for key in ["code", "severity", "message", "file", "line", "column", "span", "labels", "help", "notes"] {
         assert!(d.get(key).is_some(), "missing `{key}` in {d}");
     }

@@ -19,7 +19,7 @@ pub fn run(inputs: &Inputs, emit: Option<Stage>) -> Result<ExitCode, ExitCode> {
 
 /// `checked pins.rpl: 17 statements, 12 motions, 59 samples for xr2, 0 warnings`.
 fn summary_text(program: &str, s: &Summary) -> String {
-    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    let plural = |n: usize, what: &str| rhino_drive::counted(n as u64, what);
     let mut text = format!(
         "checked {program}: {}, {}, {} for {}, {}",
         plural(s.statements, "statement"),
@@ -28,8 +28,8 @@ fn summary_text(program: &str, s: &Summary) -> String {
         s.robot,
         plural(s.warnings, "warning"),
     );
-    if let Some(to) = s.cycle_from {
-        text.push_str(&format!("; cycles forever from op {to}"));
+    if let Some((line, stmt)) = &s.cycle_from {
+        text.push_str(&format!("; cycles forever from line {line}: {stmt}"));
     }
     text.push('\n');
     text

@@ -24,13 +24,13 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
     }
     let h = &file.header;
     let summary = format!(
-        "compiled {} -> {}: {} segments, {} samples, estimated run time {}{}\n",
+        "compiled {} -> {}: {}, {}, estimated run time {}{}\n",
         inputs.program.display(),
         out.display(),
-        h.segment_count,
-        h.sample_count,
+        drive::counted(h.segment_count, "segment"),
+        drive::counted(h.sample_count, "sample"),
         drive::duration_text(drive::estimate_seconds(file)),
-        h.cycle_start.map_or(String::new(), |k| format!(" a pass, cycling from segment {k}")),
+        drive::dump::cycle_text(file).map_or(String::new(), |c| format!(" a pass, cycling from {c}")),
     );
     super::emit(&outcome, format, &summary, true);
     Ok(ExitCode::SUCCESS)

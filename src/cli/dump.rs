@@ -40,11 +40,11 @@ pub fn diff(a: &Path, b: &Path) -> Result<ExitCode, ExitCode> {
     match drive::diff::diff(&fa, &fb, (&names.0, &names.1)) {
         None => {
             super::out(&format!(
-                "{} and {} send the same motor commands: {} segments, {} samples\n",
+                "{} and {} send the same motor commands: {}, {}\n",
                 names.0,
                 names.1,
-                fa.segments.len(),
-                fa.header.sample_count
+                drive::counted(fa.segments.len() as u64, "segment"),
+                drive::counted(fa.header.sample_count, "sample")
             ));
             Ok(ExitCode::SUCCESS)
         }

@@ -37,7 +37,7 @@ pub fn json(file: &DriveFile) -> Value {
                 "counts": counts,
                 "tcp": tcp,
                 "target": s.target.as_ref().map(rows),
-                "steps": s.steps,
+                "steps": s.steps.iter().map(|st| per_motor(|m| json!(st[m]))).collect::<Vec<_>>(),
             })
         })
         .collect();
@@ -56,7 +56,7 @@ pub fn json(file: &DriveFile) -> Value {
             "segment_count": h.segment_count,
             "sample_count": h.sample_count,
             "cycle_start": h.cycle_start,
-            "estimated_seconds": estimate_seconds(file),
+            "estimated_seconds": (estimate_seconds(file) * 1000.0).round() / 1000.0,
         },
         "segments": segments,
     })

@@ -159,9 +159,10 @@ pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Motio
     let mut diags = Diagnostics::default();
     for (_, (index, count)) in p.seen.iter() {
         if *count > 1 {
-            p.diags[*index]
-                .notes
-                .push(format!("the same happens {} more time(s) at this statement; the first is shown", count - 1));
+            p.diags[*index].notes.push(format!(
+                "the same happens {} at this statement; the first is shown",
+                rhino_drive::counted(*count as u64 - 1, "more time")
+            ));
         }
     }
     diags.extend(p.diags);

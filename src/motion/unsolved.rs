@@ -80,7 +80,11 @@ pub(super) fn limit_error(profile: &Profile, span: Span, refused: &Refused, othe
     };
     let d = d.with_note(format!("link angles of that solution: {}", fmt_links(links, profile)));
     if others > 0 {
-        d.with_note(format!("the arm's {others} other solution(s) for this pose break a limit too"))
+        let (others, verb) = match others {
+            1 => ("other solution".to_string(), "breaks"),
+            n => (format!("{n} other solutions"), "break"),
+        };
+        d.with_note(format!("the arm's {others} for this pose {verb} a limit too"))
     } else {
         d
     }

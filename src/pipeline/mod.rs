@@ -129,8 +129,9 @@ pub struct Summary {
     /// The robot profile's name.
     pub robot: String,
     pub warnings: usize,
-    /// For a program that cycles forever: the op the cycle repeats from.
-    pub cycle_from: Option<usize>,
+    /// For a program that cycles forever: the statement the cycle repeats
+    /// from, as its line and text.
+    pub cycle_from: Option<(u32, String)>,
 }
 
 pub struct Outcome {
@@ -346,7 +347,10 @@ impl Run {
             robot: profile.name().to_string(),
             warnings: self.out.diags.iter().filter(|d| d.severity == Severity::Warning).count(),
             cycle_from: match ir.end {
-                ir::End::Cycle { to, .. } => Some(to),
+                ir::End::Cycle { to, .. } => ir.ops.get(to).map(|op| {
+                    let map = &self.out.map;
+                    (map.line_col(op.span.file, op.span.start as usize).0 as u32, map.slice(op.span).to_string())
+                }),
                 _ => None,
             },
         })

@@ -42,7 +42,9 @@ pub fn diff(a: &DriveFile, b: &DriveFile, names: (&str, &str)) -> Option<String>
     for &i in differing.iter().take(DETAILED) {
         let (sa, sb) = (a.segments.get(i), b.segments.get(i));
         let place = |s: Option<&Segment>, name: &str| match s {
-            Some(s) => format!("{name} line {}: {} ({} samples)", s.line, s.text, s.steps.len()),
+            Some(s) => {
+                format!("{name} line {}: {} ({})", s.line, s.text, super::counted(s.steps.len() as u64, "sample"))
+            }
             None => format!("{name}: no such segment"),
         };
         r.push_str(&format!("\nsegment {i}\n  {}\n  {}\n", place(sa, names.0), place(sb, names.1)));

@@ -19,6 +19,14 @@ pub fn counts_text(counts: &[i32; MOTORS]) -> String {
     parts.join(" ")
 }
 
+/// Where a cycling file's cycle starts, as a person finds it: `segment 8
+/// (line 5: MOVE feeder approach)`.
+pub fn cycle_text(file: &DriveFile) -> Option<String> {
+    let k = file.header.cycle_start? as usize;
+    let seg = file.segments.get(k)?;
+    Some(format!("segment {k} (line {}: {})", seg.line, seg.text))
+}
+
 pub fn text(file: &DriveFile) -> String {
     let h = &file.header;
     let c = &h.profile.controller;
@@ -47,11 +55,11 @@ pub fn text(file: &DriveFile) -> String {
     }
     s.push_str(&format!("# start      {}\n", counts_text(&h.start_counts)));
     s.push_str(&format!(
-        "# {} segments, {} samples, estimated {}{}\n",
-        h.segment_count,
-        h.sample_count,
+        "# {}, {}, estimated {}{}\n",
+        super::counted(h.segment_count, "segment"),
+        super::counted(h.sample_count, "sample"),
         super::duration_text(estimate_seconds(file)),
-        h.cycle_start.map_or(String::new(), |k| format!(", cycling from segment {k}"))
+        cycle_text(file).map_or(String::new(), |c| format!(", cycling from {c}"))
     ));
     for (i, seg) in file.segments.iter().enumerate() {
         if h.cycle_start == Some(i as u32) {

@@ -15,7 +15,8 @@
 //! - [`controller`], the seam: a [`controller::Protocol`] per
 //!   [`ControllerKind`];
 //! - views: [`dump::text`] (the golden files), [`diff::diff`],
-//!   [`estimate_seconds`], [`command`], [`duration_text`], [`sha256`];
+//!   [`estimate_seconds`], [`command`], [`duration_text`], [`counted`],
+//!   [`sha256`];
 //! - [`write_atomically`], how every output of the toolchain is written.
 
 #![forbid(unsafe_code)]
@@ -63,6 +64,12 @@ pub fn sample_seconds(steps: &[i8; MOTORS], c: &Controller, baud: u32) -> f64 {
         largest = largest.max(i32::from(step).abs());
     }
     (f64::from(largest) / c.counts_per_second).max(chars as f64 * c.char_seconds(baud))
+}
+
+/// `1 segment`, `2 segments`: a count and its noun, agreeing.
+pub fn counted(n: impl Into<u64>, noun: &str) -> String {
+    let n = n.into();
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
 }
 
 /// A duration for people: `17.2 s`, `2 min 56 s`, `49 h 2 min`.

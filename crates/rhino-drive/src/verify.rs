@@ -177,7 +177,10 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
     match (h.cycle_start, at_cycle) {
         (None, _) => Ok(()),
         (Some(k), None) => Err(ReadError::Cycle {
-            what: format!("the cycle starts at segment {k}, but there are {} segments", file.segments.len()),
+            what: format!(
+                "the cycle starts at segment {k}, but there are {}",
+                super::counted(file.segments.len() as u64, "segment")
+            ),
         }),
         // Replaying the cycle must start where it began, or the arm drifts.
         (Some(k), Some(start)) if start != pos => Err(ReadError::Cycle {

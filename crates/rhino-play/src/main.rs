@@ -161,10 +161,10 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     say(
         true,
         &format!(
-            "{}: {} segments, {} samples, estimated {} a pass{}",
+            "{}: {}, {}, estimated {} a pass{}",
             h.program_name,
-            h.segment_count,
-            h.sample_count,
+            drive::counted(h.segment_count, "segment"),
+            drive::counted(h.sample_count, "sample"),
             drive::duration_text(drive::estimate_seconds(file)),
             match (homing, resuming) {
                 (true, _) => "; homing first, then to the file's start".to_string(),
