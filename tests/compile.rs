@@ -101,3 +101,20 @@ fn diff_reports_a_moved_frame_by_the_source_line_that_uses_it() {
     assert!(report.contains("line 9: MOVE PIN2 APPROACH"), "{report}");
     assert!(!report.contains("line 8:"), "segments before the moved pin are the same: {report}");
 }
+
+/// One MOVE added is one segment inserted, not every later one differing:
+/// segments are lined up by their statements.
+#[test]
+fn diff_lines_segments_up_by_their_statements() {
+    let dir = scratch("diff-insert");
+    let (a, b) = (dir.join("a.rhd"), dir.join("b.rhd"));
+    assert!(rhino(&["compile", "examples/pins.rpl", "-o", s(&a)]).status.success());
+    assert!(rhino(&["compile", "examples/pins_mid.rpl", "-o", s(&b)]).status.success());
+    let out = rhino(&["diff", s(&a), s(&b)]);
+    assert_eq!(out.status.code(), Some(1));
+    let report = String::from_utf8(out.stdout).unwrap();
+    assert!(report.contains("1 segment inserted, 0 removed, 1 changed"), "{report}");
+    assert!(report.contains("line 5: MOVE PIN1 MID HOLE1 (5 samples): only in"), "{report}");
+    // The move after it starts elsewhere, so it sends other samples.
+    assert!(report.contains("~ ") && report.contains("line 6: MOVE HOLE1 APPROACH"), "{report}");
+}

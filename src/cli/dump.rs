@@ -37,7 +37,7 @@ pub fn diff(a: &Path, b: &Path) -> Result<ExitCode, ExitCode> {
     let fa = open(a).map_err(|_| super::io_failure())?;
     let fb = open(b).map_err(|_| super::io_failure())?;
     let names = (a.display().to_string(), b.display().to_string());
-    match drive::diff::diff(&fa, &fb, (&names.0, &names.1)) {
+    match super::diff::diff(&fa, &fb, (&names.0, &names.1)) {
         None => {
             super::out(&format!(
                 "{} and {} send the same motor commands: {}, {}\n",

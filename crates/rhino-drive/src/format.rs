@@ -32,7 +32,7 @@ pub struct Header {
     pub cycle_start: Option<u32>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum SegmentKind {
     Move,
     Gripper,

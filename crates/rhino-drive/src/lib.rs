@@ -14,7 +14,7 @@
 //!   derived from it; [`Motor`], one of the controller's ports A..H;
 //! - [`controller`], the seam: a [`controller::Protocol`] per
 //!   [`ControllerKind`];
-//! - views: [`dump::text`] (the golden files), [`diff::diff`],
+//! - views: [`dump::text`] (the golden files),
 //!   [`estimate_seconds`], [`command`], [`duration_text`], [`counted`],
 //!   [`sha256`];
 //! - [`write_atomically`], how every output of the toolchain is written.
@@ -22,7 +22,6 @@
 #![forbid(unsafe_code)]
 
 pub mod controller;
-pub mod diff;
 pub mod dump;
 mod format;
 mod motor;
