@@ -102,6 +102,11 @@ impl Arm {
         out
     }
 
+    /// The shoulder axis's height above the table (the waist's DH `d`).
+    pub fn shoulder_height(&self) -> f64 {
+        self.d[0]
+    }
+
     /// The gripper tip's pose at link angles `q`.
     pub fn fk(&self, q: &Links) -> Isometry3<f64> {
         let (r, p) = self.chain(q)[JOINTS - 1];

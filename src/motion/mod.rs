@@ -4,6 +4,7 @@
 
 pub(crate) mod dump;
 pub mod interp;
+mod table;
 mod unsolved;
 
 use std::collections::HashMap;
@@ -237,25 +238,11 @@ impl Planner<'_> {
         to: &Links,
     ) -> Segment {
         let samples = interp::arm(self.arm, &self.motors, &state.links, to, &state.counts, self.max_step);
-        for (k, s) in samples.iter().enumerate() {
-            let points = self.arm.points(&interp::lerp(&state.links, to, s.fraction));
-            let low = [("gripper tip", points.tcp), ("wrist", points.wrist), ("elbow", points.elbow)]
-                .into_iter()
-                .find(|(_, p)| p.z < 0.0);
-            if let Some((what, p)) = low {
-                let d = Diagnostic::error(
-                    codes::BELOW_TABLE,
-                    format!("the {what} goes {:.1} mm below the table during this move", -p.z),
-                )
-                .with_label(
-                    op.span,
-                    format!("at sample {} of {}, the {what} is at z = {:.1} mm", k + 1, samples.len(), p.z),
-                )
-                .with_note("the table is the plane z = 0 of the base frame");
-                let d = frame_labels(target, d);
-                self.report(index, op, d, Some(k));
-                break;
-            }
+        if let Some(dip) = table::lowest(self.arm, &state.links, to, &samples) {
+            let reached: Vec<Counts> = samples[..=dip.sample].iter().map(|s| s.counts).collect();
+            let t = self.time_before() + self.time_of(&state.counts, &reached);
+            let d = frame_labels(target, table::diagnostic(&dip, samples.len(), t, op.span));
+            self.report(index, op, d, Some(dip.sample));
         }
         Segment {
             op: index,
@@ -271,7 +258,7 @@ impl Planner<'_> {
         let sols = match self.arm.ik(&target.transform, &state.links) {
             Ok(s) => s,
             Err(e) => {
-                let d = unsolved::diagnostic(e, op.span, &target.transform);
+                let d = unsolved::diagnostic(e, op.span, &target.transform, self.arm, &state.links);
                 let d = frame_labels(Some(target), d);
                 self.report(index, op, d, None);
                 return state;
@@ -322,6 +309,36 @@ impl Planner<'_> {
             self.segments.push(seg);
         }
         State { links: best.links, counts, config: Some((best.elbow_up, best.flipped)) }
+    }
+
+    /// The playback time of every segment planned so far (the clock of
+    /// `rhino-play --dry-run`).
+    fn time_before(&self) -> f64 {
+        let mut at = None;
+        let mut t = 0.0;
+        for seg in &self.segments {
+            let (from, rest) = match at {
+                Some(c) => (c, &seg.samples[..]),
+                None => (seg.samples[0], &seg.samples[1..]),
+            };
+            t += self.time_of(&from, rest);
+            at = seg.samples.last().copied();
+        }
+        t
+    }
+
+    /// The time `samples` take from counts `from`.
+    fn time_of(&self, from: &Counts, samples: &[Counts]) -> f64 {
+        let c = &self.profile.drive.controller;
+        let mut prev = *from;
+        samples
+            .iter()
+            .map(|s| {
+                let steps = std::array::from_fn(|m| (s[m] - prev[m]).clamp(-128, 127) as i8);
+                prev = *s;
+                rhino_drive::sample_seconds(&steps, c, c.baud)
+            })
+            .sum()
     }
 
     /// Records `d` for op `index` (at sample `sample` of the segment it

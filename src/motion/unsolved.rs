@@ -2,20 +2,45 @@
 //! kinematics does not solve at all ([`diagnostic`]), or one whose every
 //! solution breaks a limit ([`limit_error`]).
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Translation3, Vector3};
 
 use crate::diag::{Diagnostic, codes};
-use crate::kin::{IkError, Links, Refused, Violation};
+use crate::kin::{Arm, IkError, Links, Refused, Violation};
 use crate::robot::Profile;
 use crate::span::Span;
 
-/// Why no link angles reach `target`, the pose of the MOVE at `span`.
-pub(super) fn diagnostic(e: IkError, span: Span, target: &Isometry3<f64>) -> Diagnostic {
+/// A pose of `target`'s orientation nearer the shoulder, on the line from
+/// the shoulder to it, that the arm reaches (from `prev`): how far it was
+/// moved, and the pose.
+fn nearer(arm: &Arm, target: &Isometry3<f64>, by_mm: f64, prev: &Links) -> Option<(f64, Isometry3<f64>)> {
+    let p = target.translation.vector;
+    let toward = (p - Vector3::new(0.0, 0.0, arm.shoulder_height())).try_normalize(1e-9)?;
+    [1.0, 5.0, 20.0, 50.0].into_iter().find_map(|extra| {
+        let shift = by_mm + extra;
+        let t = Isometry3::from_parts(Translation3::from(p - toward * shift), target.rotation);
+        arm.ik(&t, prev).is_ok().then_some((shift, t))
+    })
+}
+
+/// Why no link angles reach `target`, the pose of the MOVE at `span`,
+/// from link angles `prev`.
+pub(super) fn diagnostic(e: IkError, span: Span, target: &Isometry3<f64>, arm: &Arm, prev: &Links) -> Diagnostic {
     match e {
         IkError::OutOfReach { by_mm } => {
-            Diagnostic::error(codes::OUT_OF_REACH, format!("this pose is {} mm out of the arm's reach", fmt_mm(by_mm)))
-                .with_label(span, "the wrist cannot get there")
-                .with_note(format!("the pose's position is {}", fmt_p(target)))
+            let d = Diagnostic::error(
+                codes::OUT_OF_REACH,
+                format!("this pose is {} mm out of the arm's reach", fmt_mm(by_mm)),
+            )
+            .with_label(span, format!("the wrist cannot get there: {} mm too far from the shoulder", fmt_mm(by_mm)))
+            .with_note(format!("the pose's position is {}", fmt_p(target)));
+            match by_mm.is_finite().then(|| nearer(arm, target, by_mm, prev)).flatten() {
+                Some((shift, t)) => d.with_help(format!(
+                    "move it {} mm toward the shoulder: {} is within reach with this orientation",
+                    fmt_mm(shift),
+                    fmt_p(&t)
+                )),
+                None => d.with_help("bring the pose nearer the arm's shoulder"),
+            }
         }
         // The resolver keeps such poses from the planner; this is for
         // poses given to it some other way.

@@ -42,7 +42,8 @@ pub fn profile(dir: &Path, speed: f64, edit: &dyn Fn(String) -> String) -> PathB
 }
 
 /// The player's binary: built beside `rhino` by `cargo test` at the top,
-/// which covers every crate of the workspace.
+/// which covers every crate of the workspace (cargo builds a crate's binary
+/// for its own integration tests: `crates/rhino-play/tests/cli.rs`).
 pub fn rhino_play() -> PathBuf {
     let path = Path::new(env!("CARGO_BIN_EXE_rhino")).with_file_name("rhino-play");
     assert!(

@@ -1,0 +1,61 @@
+//! The table under the arm: where a move dips below the plane z = 0, and
+//! the error that says how deep, when and what to change.
+
+use nalgebra::Point3;
+
+use crate::diag::{Diagnostic, codes};
+use crate::kin::{Arm, Links};
+use crate::span::Span;
+
+use super::interp::{self, ArmSample};
+
+/// The deepest point below the table of one move.
+pub(super) struct Dip {
+    /// How high (negative: below the table), in mm.
+    pub z: f64,
+    /// The sample at which it is deepest.
+    pub sample: usize,
+    /// The part of the arm that is deepest.
+    pub what: &'static str,
+    /// Where the gripper tip is then.
+    pub tip: Point3<f64>,
+}
+
+/// The lowest point of the arm over the move from `from` to `to`: where it
+/// dips deepest, not merely where it first dips, says what to change.
+pub(super) fn lowest(arm: &Arm, from: &Links, to: &Links, samples: &[ArmSample]) -> Option<Dip> {
+    let mut lowest: Option<Dip> = None;
+    for (k, s) in samples.iter().enumerate() {
+        let points = arm.points(&interp::lerp(from, to, s.fraction));
+        for (what, p) in [("gripper tip", points.tcp), ("wrist", points.wrist), ("elbow", points.elbow)] {
+            if p.z < 0.0 && lowest.as_ref().is_none_or(|d| p.z < d.z) {
+                lowest = Some(Dip { z: p.z, sample: k, what, tip: points.tcp });
+            }
+        }
+    }
+    lowest
+}
+
+/// The error for `dip` in a move of `n` samples, at `t` seconds into the
+/// program's playback, for the MOVE at `span`.
+pub(super) fn diagnostic(dip: &Dip, n: usize, t: f64, span: Span) -> Diagnostic {
+    let Dip { z, sample: k, what, tip } = *dip;
+    let d =
+        Diagnostic::error(codes::BELOW_TABLE, format!("the {what} goes {:.1} mm below the table during this move", -z))
+            .with_label(
+                span,
+                format!("lowest at sample {} of {n} (t = {t:.2} s): the {what} is at z = {z:.1} mm", k + 1),
+            )
+            .with_note("the table is the plane z = 0 of the base frame");
+    if k + 1 == n {
+        d.with_help(format!("the target itself puts the {what} below the table: raise it by {:.1} mm or more", -z))
+    } else {
+        let lift = -z + 20.0;
+        d.with_help(format!(
+            "add a MOVE before this one to a pose above the dip, e.g. the tip's position there raised by {lift:.0} mm: [{:.1}, {:.1}, {:.1}] mm",
+            tip.x,
+            tip.y,
+            tip.z + lift
+        ))
+    }
+}
