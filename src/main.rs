@@ -60,12 +60,19 @@ enum Command {
     },
     /// Print a drive file: the Mark III commands it sends, or all of it as JSON.
     Dump {
+        /// The drive file (.rhd), from `rhino compile`.
         file: PathBuf,
+        /// `text`: the command stream, a line a sample; `json`: the whole file.
         #[arg(long, value_enum, default_value = "text")]
         format: cli::dump::DumpFormat,
     },
     /// Compare the motor commands of two drive files (exit 1 if they differ).
-    Diff { a: PathBuf, b: PathBuf },
+    Diff {
+        /// The drive file compared against (the old one).
+        a: PathBuf,
+        /// The drive file compared (the new one).
+        b: PathBuf,
+    },
     /// Every sample of a program's motion (or a drive file's), as JSON or CSV.
     Trace {
         #[command(flatten)]

@@ -2,6 +2,7 @@
 
 mod common;
 use common::rhino;
+use std::process::Command;
 
 #[test]
 fn the_papers_program_checks_clean_with_a_summary() {
@@ -80,4 +81,54 @@ fn usage_errors_exit_2() {
     assert_eq!(rhino(&["check"]).status.code(), Some(2));
     assert_eq!(rhino(&["check", "examples/pins.rpl", "--emit", "bogus"]).status.code(), Some(2));
     assert_eq!(rhino(&["frobnicate"]).status.code(), Some(2));
+}
+
+/// The help of `rhino` and of every subcommand, as `rhino … --help` prints it.
+fn every_help() -> Vec<(String, String)> {
+    let help = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_rhino")).args(args).arg("--help").output().unwrap();
+        assert!(o.status.success(), "{args:?}");
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let mut out = vec![("rhino".to_string(), help(&[]))];
+    let mut queue: Vec<Vec<String>> = vec![vec![]];
+    while let Some(path) = queue.pop() {
+        let args: Vec<&str> = path.iter().map(String::as_str).collect();
+        let text = help(&args);
+        let commands = text.lines().skip_while(|l| !l.starts_with("Commands:")).skip(1);
+        for l in commands.take_while(|l| l.starts_with("  ")) {
+            let name = l.split_whitespace().next().unwrap();
+            if name != "help" {
+                let mut p = path.clone();
+                p.push(name.to_string());
+                out.push((p.join(" "), help(&p.iter().map(String::as_str).collect::<Vec<_>>())));
+                queue.push(p);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_argument_of_every_command_is_described() {
+    let helps = every_help();
+    assert!(helps.len() >= 10, "{:?}", helps.iter().map(|h| &h.0).collect::<Vec<_>>());
+    for (command, text) in helps {
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, line) in lines.iter().enumerate() {
+            let t = line.trim_start();
+            let is_entry = line.starts_with("  ") && (t.starts_with('-') || t.starts_with('<') || t.starts_with('['));
+            if !is_entry {
+                continue;
+            }
+            // Either `--flag <V>  Description` on one line, or clap's
+            // long form: the description on the next, indented line.
+            let same_line = t.split("  ").skip(1).any(|w| !w.trim().is_empty());
+            let next_line = lines.get(i + 1).is_some_and(|n| {
+                let nt = n.trim_start();
+                n.len() - nt.len() > line.len() - t.len() && !nt.is_empty() && !nt.starts_with('-')
+            });
+            assert!(same_line || next_line, "`{command}`: {line:?} has no description\n{text}");
+        }
+    }
 }
