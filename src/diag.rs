@@ -159,5 +159,6 @@ pub mod codes {
         ROBOT_MISMATCH = "W0501": "the world file names another robot than the profile in use";
         SINGULAR = "W0601": "the wrist is on the base axis: the waist angle is kept";
         CONFIG_CHANGE = "W0602": "the arm changes configuration between two moves";
+        IDLE_CYCLE = "W0603": "a cycle that moves nothing after its first pass";
     }
 }

@@ -140,7 +140,20 @@ pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Motio
                     state = p.op(i, op, state);
                 }
             }
-            if cycle_from.is_none() {
+            // A cycle whose passes move nothing (the arm is already where
+            // each of its statements puts it) repeats no segment: the arm
+            // holds still, and so does a file that ends after the first pass.
+            if cycle_from == Some(p.segments.len()) {
+                cycle_from = None;
+                p.diags.push(
+                    Diagnostic::warning(
+                        codes::IDLE_CYCLE,
+                        "after its first pass this cycle moves nothing: the arm holds still",
+                    )
+                    .with_label(jump, "the cycle closes here")
+                    .with_note("the drive file ends after the first pass, where the arm stays"),
+                );
+            } else if cycle_from.is_none() {
                 p.diags.push(
                     Diagnostic::error(
                         codes::CYCLE_UNSETTLED,

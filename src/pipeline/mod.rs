@@ -346,8 +346,10 @@ impl Run {
             samples: motion.samples(),
             robot: profile.name().to_string(),
             warnings: self.out.diags.iter().filter(|d| d.severity == Severity::Warning).count(),
+            // From the motion, not the IR: a cycle that moves nothing
+            // after its first pass does not cycle in the drive file.
             cycle_from: match ir.end {
-                ir::End::Cycle { to, .. } => ir.ops.get(to).map(|op| {
+                ir::End::Cycle { to, .. } if motion.cycle_from.is_some() => ir.ops.get(to).map(|op| {
                     let map = &self.out.map;
                     (map.line_col(op.span.file, op.span.start as usize).0 as u32, map.slice(op.span).to_string())
                 }),

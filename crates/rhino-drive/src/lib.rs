@@ -73,7 +73,8 @@ pub fn counted(n: impl Into<u64>, noun: &str) -> String {
 
 /// A duration for people: `17.2 s`, `2 min 56 s`, `49 h 2 min`.
 pub fn duration_text(seconds: f64) -> String {
-    let s = if seconds.is_finite() { seconds.max(0.0) } else { 0.0 };
+    // An empty sum of floats is -0.0, which `max(0.0)` may keep.
+    let s = if seconds.is_finite() && seconds > 0.0 { seconds } else { 0.0 };
     if s < 59.95 {
         return format!("{s:.1} s");
     }
@@ -119,4 +120,33 @@ pub fn profile_sha256(profile: &Profile) -> [u8; 32] {
 
 pub fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_read_as_people_say_them() {
+        let empty: f64 = std::iter::empty::<f64>().sum();
+        for (s, text) in [
+            (empty, "0.0 s"),
+            (-0.0, "0.0 s"),
+            (f64::NAN, "0.0 s"),
+            (17.2, "17.2 s"),
+            (59.9, "59.9 s"),
+            (59.96, "1 min 0 s"),
+            (176.0, "2 min 56 s"),
+            (176_532.9, "49 h 2 min"),
+        ] {
+            assert_eq!(duration_text(s), text, "{s}");
+        }
+    }
+
+    #[test]
+    fn counts_agree_with_their_nouns() {
+        assert_eq!(counted(0u64, "segment"), "0 segments");
+        assert_eq!(counted(1u64, "segment"), "1 segment");
+        assert_eq!(counted(2u64, "sample"), "2 samples");
+    }
 }
