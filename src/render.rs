@@ -16,6 +16,32 @@ pub enum Format {
     Json,
 }
 
+/// The most diagnostics a run prints: past a screenful, more of them help
+/// no one, and printing each (with its source line) would make the time
+/// and the output grow with their number times the file's length.
+pub const SHOWN: usize = 100;
+
+/// The diagnostics to print, and `... and 4900 more errors and 2 more
+/// warnings, not shown (...)` when any are cut.
+pub fn cap(diags: &[Diagnostic]) -> (&[Diagnostic], Option<String>) {
+    (&diags[..diags.len().min(SHOWN)], more_text(diags))
+}
+
+fn more_text(diags: &[Diagnostic]) -> Option<String> {
+    let rest = diags.get(SHOWN..).filter(|r| !r.is_empty())?;
+    let errors = rest.iter().filter(|d| d.severity == Severity::Error).count();
+    let parts: Vec<String> = [(errors, "more error"), (rest.len() - errors, "more warning")]
+        .into_iter()
+        .filter(|(n, _)| *n > 0)
+        .map(|(n, what)| rhino_drive::counted(n as u64, what))
+        .collect();
+    Some(format!(
+        "... and {}, not shown (the first {SHOWN} of {} are)",
+        parts.join(" and "),
+        rhino_drive::counted(diags.len() as u64, "problem")
+    ))
+}
+
 pub fn render(out: &mut dyn Write, map: &SourceMap, diags: &[Diagnostic], format: Format) -> io::Result<()> {
     match format {
         Format::Human { color, ascii } => {

@@ -14,6 +14,12 @@ pub struct SourceFile {
     /// The text. For a file that is not UTF-8, the valid prefix with the
     /// rest replaced, so that diagnostics can still show where it broke.
     pub text: String,
+    /// The byte offset of every line's start: a position's line is a
+    /// binary search, not a scan of the text before it (a file with many
+    /// diagnostics would otherwise cost its length for each).
+    line_starts: Vec<usize>,
+    /// Bytes are characters: a column is a subtraction.
+    ascii: bool,
 }
 
 #[derive(Default)]
@@ -52,7 +58,9 @@ impl SourceMap {
                 (text, Some(diag))
             }
         };
-        self.files.push(SourceFile { name, text });
+        let line_starts = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
+        let ascii = text.is_ascii();
+        self.files.push(SourceFile { name, text, line_starts, ascii });
         (id, diag)
     }
 
@@ -71,13 +79,12 @@ impl SourceMap {
 
     /// 1-based line and column (in characters) of a byte offset.
     pub fn line_col(&self, file: FileId, offset: usize) -> (usize, usize) {
-        let text = &self.get(file).text;
-        let offset = floor_char_boundary(text, offset.min(text.len()));
-        let before = &text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let col = before[line_start..].chars().count() + 1;
-        (line, col)
+        let f = self.get(file);
+        let offset = floor_char_boundary(&f.text, offset.min(f.text.len()));
+        let line = f.line_starts.partition_point(|&start| start <= offset);
+        let line_start = f.line_starts[line - 1];
+        let col = if f.ascii { offset - line_start } else { f.text[line_start..offset].chars().count() };
+        (line, col + 1)
     }
 }
 
@@ -90,4 +97,24 @@ pub(crate) fn floor_char_boundary(text: &str, mut at: usize) -> usize {
         at -= 1;
     }
     at
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The index gives what counting the text before the offset gives.
+        #[test]
+        fn line_and_column_are_those_of_the_text_before(text in "[a\\né\\r\\t]{0,80}", at in 0usize..100) {
+            let mut map = SourceMap::new();
+            let (id, _) = map.add("f", text.clone().into_bytes());
+            let offset = floor_char_boundary(&text, at.min(text.len()));
+            let before = &text[..offset];
+            let line = before.matches('\n').count() + 1;
+            let col = before[before.rfind('\n').map_or(0, |i| i + 1)..].chars().count() + 1;
+            prop_assert_eq!(map.line_col(id, at), (line, col));
+        }
+    }
 }

@@ -132,3 +132,21 @@ fn every_argument_of_every_command_is_described() {
         }
     }
 }
+
+#[test]
+fn a_flood_of_errors_is_cut_at_a_hundred_and_the_rest_counted() {
+    let dir = tempfile::tempdir().unwrap();
+    let program = dir.path().join("flood.rpl");
+    std::fs::write(&program, "@\n".repeat(150)).unwrap();
+    std::fs::write(dir.path().join("flood.world.toml"), "").unwrap();
+    let p = program.to_str().unwrap();
+    let out = rhino(&["check", p]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("[E0101]").count(), 100, "{err}");
+    assert!(err.contains("... and 50 more errors, not shown (the first 100 of 150 problems are)"), "{err}");
+    // JSON keeps standard output to diagnostics, the count goes beside it.
+    let out = rhino(&["check", p, "--message-format", "json"]);
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 100);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("50 more errors"));
+}

@@ -88,9 +88,13 @@ pub fn emit(outcome: &Outcome, format: Format, stdout: &str, summary_only: bool)
         Format::Json if summary_only => (Box::new(std::io::stdout().lock()), Box::new(std::io::stderr().lock())),
         _ => (Box::new(std::io::stderr().lock()), Box::new(std::io::stdout().lock())),
     };
-    let _ = render::render(&mut diag_out, &outcome.map, &outcome.diags, format);
+    let (shown, more) = render::cap(&outcome.diags);
+    let _ = render::render(&mut diag_out, &outcome.map, shown, format);
     let _ = diag_out.flush();
     drop(diag_out);
+    if let Some(more) = more {
+        let _ = writeln!(std::io::stderr().lock(), "{more}");
+    }
     let _ = text_out.write_all(stdout.as_bytes());
     let _ = text_out.flush();
 }

@@ -42,8 +42,31 @@ pub struct Op {
     pub kind: OpKind,
     pub stmt: StmtId,
     pub span: Span,
-    /// Outermost loop first. Shared between the ops of one iteration.
-    pub loops: Arc<[LoopIter]>,
+    /// The innermost loop iteration the op runs in, if any.
+    pub loops: Option<Arc<Loops>>,
+}
+
+impl Op {
+    /// The loop iterations the op runs in, outermost first.
+    pub fn loop_iters(&self) -> Vec<LoopIter> {
+        let mut out = Vec::new();
+        let mut at = self.loops.as_deref();
+        while let Some(l) = at {
+            out.push(l.iter);
+            at = l.outer.as_deref();
+        }
+        out.reverse();
+        out
+    }
+}
+
+/// A loop iteration and the iterations around it: a list that shares its
+/// tail, so a new iteration costs one node however deep the nesting, and
+/// the IR's memory grows with the ops, not with ops × depth.
+#[derive(Debug)]
+pub struct Loops {
+    pub iter: LoopIter,
+    pub outer: Option<Arc<Loops>>,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -125,7 +148,7 @@ pub(crate) fn dump(ir: &Ir, map: &SourceMap) -> String {
             OpKind::Reset => "RESET".to_string(),
         };
         let mut ctx = format!("line {}", line(op.span));
-        for l in op.loops.iter() {
+        for l in op.loop_iters() {
             ctx.push_str(&format!(", loop@{} {}/{}", l.repeat_line, l.iteration, l.count));
         }
         s.push_str(&format!("{i:>6}  {what:<28} ; {ctx}\n"));

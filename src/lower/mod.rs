@@ -3,6 +3,7 @@
 
 pub mod ir;
 mod run;
+mod stack;
 mod structure;
 
 use crate::diag::{Diagnostic, Diagnostics, codes};

@@ -1,13 +1,14 @@
 //! Runs the control flow of a structurally valid program, producing the
 //! linear IR. The program has no conditions, so its run is deterministic:
-//! a control state (statement, loop counters) seen twice at a JUMP means
+//! a control state (statement, loop counters) seen twice at a JUMP target means
 //! the program cycles forever from there, which is detected exactly, not
 //! guessed from a step cap.
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use super::ir::{End, Ir, LoopIter, Op, OpKind, Pose, PoseId, StmtId};
+use super::ir::{End, Ir, LoopIter, Loops, Op, OpKind, Pose, PoseId, StmtId};
+use super::stack::{Frame, LoopStack};
 use super::structure::Structure;
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::syntax::ast::{PoseExpr, Program, StmtKind};
@@ -15,12 +16,6 @@ use crate::syntax::ast::{PoseExpr, Program, StmtKind};
 /// Control statements may run this many times the op limit before the run
 /// is stopped: loops that do nothing must still end in bounded time.
 const CONTROL_FACTOR: u64 = 16;
-
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
-struct Frame {
-    repeat: usize,
-    iteration: u32,
-}
 
 pub(super) struct Run {
     pub ir: Ir,
@@ -52,15 +47,32 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
     };
     let mut ops: Vec<Op> = Vec::new();
     let mut visited = vec![false; stmts.len()];
-    let mut stack: Vec<Frame> = Vec::new();
-    let mut ctx: Option<Arc<[LoopIter]>> = None;
-    let mut seen: HashMap<(usize, Vec<Frame>), usize> = HashMap::new();
+    let mut stack = LoopStack::default();
+    // The loop iterations the next op runs in, innermost first; kept in
+    // step with `stack`.
+    let mut ctx: Option<Arc<Loops>> = None;
+    let level = |f: &Frame, outer: Option<Arc<Loops>>| {
+        let iter = LoopIter {
+            repeat: StmtId(f.repeat as u32),
+            repeat_span: stmts[f.repeat].span,
+            repeat_line: stmts[f.repeat].line,
+            iteration: f.iteration,
+            count: count_of(f.repeat),
+        };
+        Some(Arc::new(Loops { iter, outer }))
+    };
+    let mut seen: HashMap<(usize, u32), usize> = HashMap::new();
     let mut ops_in = vec![0u64; stmts.len()];
     let mut control: u64 = 0;
     let control_limit = (max_ops as u64).saturating_mul(CONTROL_FACTOR).max(1 << 16);
+    // States are looked up at the targets of backward JUMPs only: a run
+    // that never ends must take some backward JUMP again and again (loops
+    // and forward jumps alone always end), so a state repeats there.
     let mut is_target = vec![false; stmts.len()];
-    for t in s.target.iter().flatten() {
-        is_target[*t] = true;
+    for (j, t) in s.target.iter().enumerate() {
+        if let Some(t) = t.filter(|&t| t <= j) {
+            is_target[t] = true;
+        }
     }
     let mut last_jump = None;
     let mut pc = 0;
@@ -68,7 +80,8 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
         let Some(stmt) = stmts.get(pc) else { break End::FellOff };
         if is_target[pc] {
             let jump = last_jump.unwrap_or(stmt.span);
-            match seen.get(&(pc, stack.clone())) {
+            let state = (pc, stack.id());
+            match seen.get(&state) {
                 Some(&k) if k == ops.len() => {
                     let mut d = Diagnostic::error(
                         codes::EMPTY_CYCLE,
@@ -83,7 +96,7 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
                 }
                 Some(&k) => break End::Cycle { to: k, jump },
                 None => {
-                    seen.insert((pc, stack.clone()), ops.len());
+                    seen.insert(state, ops.len());
                 }
             }
         }
@@ -97,24 +110,21 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
         };
         if let Some(kind) = kind {
             if ops.len() >= max_ops {
-                diags.push(too_long(program, &stack, &ops_in, (max_ops, max_ops), "operations", stmt.span));
+                diags.push(too_long(
+                    program,
+                    s,
+                    stack.frames(),
+                    &mut ops_in,
+                    (max_ops, max_ops),
+                    "operations",
+                    stmt.span,
+                ));
                 return None;
             }
-            let loops = ctx
-                .get_or_insert_with(|| {
-                    stack
-                        .iter()
-                        .map(|f| LoopIter {
-                            repeat: StmtId(f.repeat as u32),
-                            repeat_span: stmts[f.repeat].span,
-                            repeat_line: stmts[f.repeat].line,
-                            iteration: f.iteration,
-                            count: count_of(f.repeat),
-                        })
-                        .collect()
-                })
-                .clone();
-            for f in &stack {
+            let loops = ctx.clone();
+            // Counted in the innermost loop only (the outer ones' totals
+            // are summed when needed), so an op costs the same at any depth.
+            if let Some(f) = stack.last() {
                 ops_in[f.repeat] += 1;
             }
             ops.push(Op { kind, stmt: StmtId(pc as u32), span: stmt.span, loops });
@@ -125,8 +135,9 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
         if control > control_limit {
             diags.push(too_long(
                 program,
-                &stack,
-                &ops_in,
+                s,
+                stack.frames(),
+                &mut ops_in,
                 (control_limit as usize, max_ops),
                 "control statements",
                 stmt.span,
@@ -140,21 +151,24 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
                 if c.value == 0 {
                     pc = again + 1;
                 } else {
-                    stack.push(Frame { repeat: pc, iteration: 1 });
-                    ctx = None;
+                    let f = Frame { repeat: pc, iteration: 1 };
+                    ctx = level(&f, ctx.take());
+                    stack.push(f);
                     pc += 1;
                 }
             }
             StmtKind::Again => {
                 let repeat = s.partner[pc].expect("structure checked");
                 let top =
-                    stack.last_mut().filter(|f| f.repeat == repeat).expect("a body is only entered through its REPEAT");
-                ctx = None;
+                    *stack.last().filter(|f| f.repeat == repeat).expect("a body is only entered through its REPEAT");
+                let outer = ctx.as_ref().and_then(|l| l.outer.clone());
                 if top.iteration < count_of(repeat) {
-                    top.iteration += 1;
+                    stack.next_iteration();
+                    ctx = level(&Frame { iteration: top.iteration + 1, ..top }, outer);
                     pc = repeat + 1;
                 } else {
                     stack.pop();
+                    ctx = outer;
                     pc += 1;
                 }
             }
@@ -162,7 +176,7 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
                 let t = s.target[pc].expect("structure checked");
                 while stack.last().is_some_and(|f| !s.body_contains(f.repeat, t)) {
                     stack.pop();
-                    ctx = None;
+                    ctx = ctx.and_then(|l| l.outer.clone());
                 }
                 last_jump = Some(stmt.span);
                 pc = t;
@@ -175,12 +189,20 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
 
 fn too_long(
     program: &Program,
+    s: &Structure,
     stack: &[Frame],
-    ops_in: &[u64],
+    ops_in: &mut [u64],
     (limit, max_ops): (usize, usize),
     what: &str,
     at: crate::span::Span,
 ) -> Diagnostic {
+    // Each loop's ops include its nested loops': a nested REPEAT comes
+    // after the one around it, so one backward pass sums them.
+    for r in (0..ops_in.len()).rev() {
+        if let Some(outer) = s.inner[r] {
+            ops_in[outer] += ops_in[r];
+        }
+    }
     let mut d = Diagnostic::error(codes::TOO_LONG, format!("the program unrolls to more than {limit} {what}"))
         .with_label(at, "the limit was reached here");
     // The loops responsible: those open now, then those that produced most.

@@ -13,9 +13,11 @@ pub(super) struct Structure {
     pub partner: Vec<Option<usize>>,
     /// For a JUMP, the statement it goes to.
     pub target: Vec<Option<usize>>,
-    /// The REPEATs whose bodies contain each statement, outermost first.
-    /// A body runs from the statement after REPEAT to its AGAIN inclusive.
-    pub enclosing: Vec<Vec<usize>>,
+    /// The innermost REPEAT whose body contains each statement (a body runs
+    /// from the statement after REPEAT to its AGAIN inclusive); the next
+    /// one out is `inner[that REPEAT]`. One entry a statement, however
+    /// deep the nesting.
+    pub inner: Vec<Option<usize>>,
 }
 
 impl Structure {
@@ -23,14 +25,29 @@ impl Structure {
     pub(super) fn body_contains(&self, repeat: usize, i: usize) -> bool {
         self.partner[repeat].is_some_and(|again| repeat < i && i <= again)
     }
+
+    /// The outermost REPEAT whose body contains `t` but not `from`: the
+    /// loop a JUMP from `from` to `t` would enter other than through its
+    /// REPEAT. Bodies nest, so the walk out from `t` stops at the first
+    /// body that also holds `from`.
+    fn entered(&self, from: usize, t: usize) -> Option<usize> {
+        let mut found = None;
+        let mut at = self.inner[t];
+        while let Some(r) = at.filter(|&r| !self.body_contains(r, from)) {
+            found = Some(r);
+            at = self.inner[r];
+        }
+        found
+    }
 }
 
 pub(super) fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
     let n = program.stmts.len();
     let numbers = numbering(program, diags);
     let labels = labels(program, diags);
-    let (partner, enclosing) = loops(program, diags);
-    let mut s = Structure { partner, target: vec![None; n], enclosing };
+    let partner = loops(program, diags);
+    let inner = innermost(program, &partner);
+    let mut s = Structure { partner, target: vec![None; n], inner };
     for (i, stmt) in program.stmts.iter().enumerate() {
         let StmtKind::Jump(target) = &stmt.kind else { continue };
         let found = match target {
@@ -55,7 +72,7 @@ pub(super) fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
         let Some(t) = found else { continue };
         // Entering a body other than through its REPEAT would leave the
         // loop's count undefined, so it is refused.
-        if let Some(&repeat) = s.enclosing[t].iter().find(|r| !s.enclosing[i].contains(r)) {
+        if let Some(repeat) = s.entered(i, t) {
             diags.push(
                 Diagnostic::error(codes::JUMP_INTO_LOOP, "JUMP into the body of a REPEAT from outside it")
                     .with_label(target.span(), "this jumps into the loop")
@@ -136,15 +153,12 @@ fn labels<'p>(program: &'p Program, diags: &mut Diagnostics) -> HashMap<&'p str,
     map
 }
 
-type Loops = (Vec<Option<usize>>, Vec<Vec<usize>>);
-
-fn loops(program: &Program, diags: &mut Diagnostics) -> Loops {
+/// Which AGAIN closes which REPEAT (each the other's partner).
+fn loops(program: &Program, diags: &mut Diagnostics) -> Vec<Option<usize>> {
     let n = program.stmts.len();
     let mut partner = vec![None; n];
-    let mut enclosing = vec![Vec::new(); n];
     let mut open: Vec<usize> = Vec::new();
     for (i, s) in program.stmts.iter().enumerate() {
-        enclosing[i] = open.clone();
         match s.kind {
             StmtKind::Repeat(_) => open.push(i),
             StmtKind::Again => match open.pop() {
@@ -175,11 +189,25 @@ fn loops(program: &Program, diags: &mut Diagnostics) -> Loops {
         }
         diags.push(d.with_help("put AGAIN after the last statement to repeat"));
     }
-    // A statement inside an unclosed loop is in no body at all.
-    for e in &mut enclosing {
-        e.retain(|r| partner[*r].is_some());
+    partner
+}
+
+/// [`Structure::inner`]: a statement inside an unclosed loop is in no body
+/// of that loop at all.
+fn innermost(program: &Program, partner: &[Option<usize>]) -> Vec<Option<usize>> {
+    let mut inner = vec![None; partner.len()];
+    let mut open: Vec<usize> = Vec::new();
+    for (i, s) in program.stmts.iter().enumerate() {
+        inner[i] = open.last().copied();
+        match s.kind {
+            StmtKind::Repeat(_) if partner[i].is_some() => open.push(i),
+            StmtKind::Again if partner[i].is_some() => {
+                open.pop();
+            }
+            _ => {}
+        }
     }
-    (partner, enclosing)
+    inner
 }
 
 fn unknown_line(program: &Program, numbers: &[u32], wanted: u32, target: &Target) -> Diagnostic {

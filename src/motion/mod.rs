@@ -372,7 +372,7 @@ impl Planner<'_> {
             *count += 1;
             return;
         }
-        for l in op.loops.iter() {
+        for l in op.loop_iters() {
             d = d.with_note(format!(
                 "in iteration {} of {} of the REPEAT on line {}",
                 l.iteration, l.count, l.repeat_line
