@@ -18,7 +18,8 @@
 //!   [`name`], the names they share.
 //! - [`trace`]: every sample of a motion (from a program, through the
 //!   pipeline with [`pipeline::Options::trace`], or from a drive file),
-//!   what the simulator's views draw; [`viewer`], the page that shows it.
+//!   what the simulator's views draw; [`viewer`], the page that shows it;
+//!   [`plot`], static pictures of it (SVG, PNG) for a report.
 //!
 //! Everything else is `pub(crate)`: the drive-file builder (`emit`), the
 //! suggestions, number formatting, and each stage's helpers.
@@ -33,6 +34,7 @@ pub mod lower;
 pub mod motion;
 pub mod name;
 pub mod pipeline;
+pub mod plot;
 pub mod render;
 pub mod resolve;
 pub mod robot;

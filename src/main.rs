@@ -85,6 +85,33 @@ enum Command {
         #[arg(long)]
         html: Option<PathBuf>,
     },
+    /// A static picture of a program's motion (or a drive file's), for a
+    /// report: the link angles over time, a panel a joint with its limit band
+    /// and each statement's line number; or, with --view, the tip's path and
+    /// the arm at each MOVE's end.
+    /// Errors in the program are drawn in red (the file is still written:
+    /// exit 1).
+    Plot {
+        #[command(flatten)]
+        inputs: Inputs,
+        /// The picture to write: its format follows the extension, .svg or .png.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Plot the motors' counts over time instead of the link angles (the
+        /// gripper's motor too).
+        #[arg(long, conflicts_with = "view")]
+        counts: bool,
+        /// Draw the tip's path and the arm at each MOVE's end, seen from this
+        /// side, instead of values over time.
+        #[arg(long, value_enum)]
+        view: Option<cli::plot::ViewArg>,
+        /// The picture's width in pixels (400 to 8000).
+        #[arg(long, default_value_t = 1200, value_parser = side())]
+        width: u32,
+        /// The picture's height in pixels (400 to 8000).
+        #[arg(long, default_value_t = 900, value_parser = side())]
+        height: u32,
+    },
     /// Run a virtual Mark III controller on a pseudo-terminal (prints its path).
     #[command(name = "virtual-mark3")]
     VirtualMark3(cli::virtual_mark3::Mark3Args),
@@ -111,6 +138,11 @@ fn stage() -> impl TypedValueParser<Value = Stage> {
         .map(|name| Stage::from_name(&name).expect("one of the stages' names"))
 }
 
+/// `--width` and `--height`: what a plot may be.
+fn side() -> clap::builder::RangedI64ValueParser<u32> {
+    clap::value_parser!(u32).range(i64::from(*rhino::plot::SIDE.start())..=i64::from(*rhino::plot::SIDE.end()))
+}
+
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Check { inputs, emit } => cli::check::run(&inputs, emit),
@@ -121,6 +153,9 @@ fn main() -> ExitCode {
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
         Command::Trace { inputs, format, output } => cli::trace::run(&inputs, format, output),
         Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),
+        Command::Plot { inputs, output, counts, view, width, height } => {
+            cli::plot::run(&inputs, &cli::plot::PlotArgs { output, counts, view, width, height })
+        }
     };
     result.unwrap_or_else(|code| code)
 }

@@ -5,6 +5,7 @@ pub mod compile;
 pub mod diff;
 pub mod dump;
 pub mod dump_json;
+pub mod plot;
 pub mod robot;
 pub mod sim_terminal;
 pub mod trace;
