@@ -117,7 +117,10 @@ fn every_argument_of_every_command_is_described() {
         let lines: Vec<&str> = text.lines().collect();
         for (i, line) in lines.iter().enumerate() {
             let t = line.trim_start();
-            let is_entry = line.starts_with("  ") && (t.starts_with('-') || t.starts_with('<') || t.starts_with('['));
+            // Entries are indented 2 (arguments, `-x`) or 6 (`--long`)
+            // columns; descriptions and `[default: …]` further.
+            let indent = line.len() - t.len();
+            let is_entry = (2..=6).contains(&indent) && (t.starts_with('-') || t.starts_with('<') || t.starts_with('['));
             if !is_entry {
                 continue;
             }
