@@ -120,7 +120,8 @@ fn every_argument_of_every_command_is_described() {
             // Entries are indented 2 (arguments, `-x`) or 6 (`--long`)
             // columns; descriptions and `[default: …]` further.
             let indent = line.len() - t.len();
-            let is_entry = (2..=6).contains(&indent) && (t.starts_with('-') || t.starts_with('<') || t.starts_with('['));
+            let is_entry =
+                (2..=6).contains(&indent) && (t.starts_with('-') || t.starts_with('<') || t.starts_with('['));
             if !is_entry {
                 continue;
             }

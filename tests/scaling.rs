@@ -44,3 +44,33 @@ fn ten_thousand_nested_loops_are_ten_thousand_statements() {
     let o = check_within_512_mib(&nested(10_000, 1, "CLOSE 10"));
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn a_dump_is_streamed_not_built_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let program = dir.path().join("big.rpl");
+    std::fs::write(&program, "REPEAT 5000\nMOVE a\nMOVE b\nAGAIN\nEND\n").unwrap();
+    std::fs::write(
+        dir.path().join("big.world.toml"),
+        "[frames.a]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n[frames.b]\nposition = [200, 200, 200]\nrpy = [180, 0, 0]\n",
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("compile").arg(&program).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = dir.path().join("big.rhd");
+    // A 2.6 MB file whose JSON is 29 MB: as one JSON value in memory it
+    // needs over 200 MB; streamed, the file's own size and a little more.
+    for format in ["json", "text"] {
+        let script = "ulimit -v 102400 && exec \"$0\" dump --format \"$1\" \"$2\"";
+        let o = Command::new("sh")
+            .args(["-c", script, env!("CARGO_BIN_EXE_rhino"), format, file.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{format}: {}", stderr(&o));
+        if format == "json" {
+            let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            assert_eq!(v["segments"].as_array().unwrap().len(), 10_000);
+            assert_eq!(v["header"]["sample_count"], 119_997);
+        }
+    }
+}

@@ -22,14 +22,20 @@ fn open(path: &Path) -> Result<DriveFile, ExitCode> {
 
 pub fn run(path: &Path, format: DumpFormat) -> Result<ExitCode, ExitCode> {
     let file = open(path)?;
-    match format {
-        DumpFormat::Text => super::out(&drive::dump::text(&file)),
-        DumpFormat::Json => super::out(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&super::dump_json::json(&file)).expect("JSON values serialize")
-        )),
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let written = match format {
+        DumpFormat::Text => drive::dump::write_text(&mut out, &file),
+        DumpFormat::Json => super::dump_json::write(&mut out, &file).map_err(std::io::Error::from),
+    };
+    // A reader that stops early (`| head`) is not a failure of the dump.
+    match written.and_then(|()| std::io::Write::flush(&mut out)) {
+        Ok(()) => Ok(ExitCode::SUCCESS),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
+        Err(e) => {
+            eprintln!("error: cannot write the dump: {e}");
+            Err(super::io_failure())
+        }
     }
-    Ok(ExitCode::SUCCESS)
 }
 
 pub fn diff(a: &Path, b: &Path) -> Result<ExitCode, ExitCode> {

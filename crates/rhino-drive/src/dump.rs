@@ -27,7 +27,16 @@ pub fn cycle_text(file: &DriveFile) -> Option<String> {
     Some(format!("segment {k} (line {}: {})", seg.line, seg.text))
 }
 
+/// [`write_text`] into a string (the golden files, `--dry-run`'s tests).
 pub fn text(file: &DriveFile) -> String {
+    let mut out = Vec::new();
+    write_text(&mut out, file).expect("writing to memory does not fail");
+    String::from_utf8(out).expect("the dump is UTF-8")
+}
+
+/// The dump, a line at a time: its size is the file's times twenty or so,
+/// so it is streamed, never built whole.
+pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Result<()> {
     let h = &file.header;
     let c = &h.profile.controller;
     let parity = c.parity.letter();
@@ -35,47 +44,48 @@ pub fn text(file: &DriveFile) -> String {
         file.limits().iter().zip(Motor::ALL).map(|(l, m)| format!("{m} {}..{}", l.min, l.max)).collect();
     let switches: Vec<String> =
         h.profile.motors.iter().filter_map(|m| Some(format!("{}{:+}", m.motor, m.switch_counts?))).collect();
-    let mut s = format!("# rhino drive file, format {VERSION}\n");
-    s.push_str(&format!("# program    {} sha256 {}\n", h.program_name, hex(&h.program_sha256)));
-    s.push_str(&format!("# world      sha256 {}\n", h.world_sha256.map_or("(none)".to_string(), |w| hex(&w))));
-    s.push_str(&format!("# robot      {} sha256 {}\n", h.profile.name, hex(&profile_sha256(&h.profile))));
-    s.push_str(&format!(
-        "# controller {} {} {}{parity}{}, at most {} counts a command, motors {} counts/s\n",
+    writeln!(out, "# rhino drive file, format {VERSION}")?;
+    writeln!(out, "# program    {} sha256 {}", h.program_name, hex(&h.program_sha256))?;
+    writeln!(out, "# world      sha256 {}", h.world_sha256.map_or("(none)".to_string(), |w| hex(&w)))?;
+    writeln!(out, "# robot      {} sha256 {}", h.profile.name, hex(&profile_sha256(&h.profile)))?;
+    writeln!(
+        out,
+        "# controller {} {} {}{parity}{}, at most {} counts a command, motors {} counts/s",
         c.kind.name(),
         c.baud,
         c.data_bits,
         c.stop_bits,
         c.max_counts_per_command,
         c.counts_per_second
-    ));
-    s.push_str(&format!("# compiler   {}\n", h.compiler_version));
-    s.push_str(&format!("# limits     {}\n", limits.join(", ")));
+    )?;
+    writeln!(out, "# compiler   {}", h.compiler_version)?;
+    writeln!(out, "# limits     {}", limits.join(", "))?;
     if !switches.is_empty() {
-        s.push_str(&format!("# switches   {}\n", switches.join(" ")));
+        writeln!(out, "# switches   {}", switches.join(" "))?;
     }
-    s.push_str(&format!("# start      {}\n", counts_text(&h.start_counts)));
-    s.push_str(&format!(
-        "# {}, {}, estimated {}{}\n",
+    writeln!(out, "# start      {}", counts_text(&h.start_counts))?;
+    writeln!(
+        out,
+        "# {}, {}, estimated {}{}",
         super::counted(h.segment_count, "segment"),
         super::counted(h.sample_count, "sample"),
         super::duration_text(estimate_seconds(file)),
         cycle_text(file).map_or(String::new(), |c| format!(", cycling from {c}"))
-    ));
+    )?;
     for (i, seg) in file.segments.iter().enumerate() {
         if h.cycle_start == Some(i as u32) {
-            s.push_str("\n# cycle: from here to the end, repeated until stopped\n");
+            writeln!(out, "\n# cycle: from here to the end, repeated until stopped")?;
         }
         let kind = match seg.kind {
             SegmentKind::Move => "move",
             SegmentKind::Gripper => "gripper",
             SegmentKind::Reset => "reset",
         };
-        s.push_str(&format!("\n# segment {i}, line {}: {} ({kind})\n", seg.line, seg.text));
+        writeln!(out, "\n# segment {i}, line {}: {} ({kind})", seg.line, seg.text)?;
         for steps in &seg.steps {
-            s.push_str(&sample_commands(steps).join(" "));
-            s.push('\n');
+            writeln!(out, "{}", sample_commands(steps).join(" "))?;
         }
-        s.push_str(&format!("# end {}\n", counts_text(&seg.end_counts)));
+        writeln!(out, "# end {}", counts_text(&seg.end_counts))?;
     }
-    s
+    Ok(())
 }

@@ -101,12 +101,12 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     let Some(path) = args.file.clone() else { return Err(fail(2, "no drive file given (see --help)")) };
     if args.dry_run {
         let (file, _) = rhino_play::read_file(&path).map_err(|e| fail(1, e))?;
-        let text = format!(
-            "{}# estimated time: {} a pass\n",
-            drive::dump::text(&file),
-            drive::duration_text(drive::estimate_seconds(&file))
-        );
-        let _ = std::io::stdout().lock().write_all(text.as_bytes());
+        // Streamed: a long file's dump is many times its size.
+        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+        let _ = drive::dump::write_text(&mut out, &file).and_then(|()| {
+            writeln!(out, "# estimated time: {} a pass", drive::duration_text(drive::estimate_seconds(&file)))?;
+            out.flush()
+        });
         return Ok(ExitCode::SUCCESS);
     }
     let Some(port_name) = args.port.clone() else { return Err(fail(2, "--port is needed to play (or --dry-run)")) };
