@@ -38,6 +38,9 @@ pub struct Inputs {
     /// The most operations the unrolled program may have.
     #[arg(long, default_value_t = rhino::lower::DEFAULT_MAX_OPS)]
     pub max_ops: usize,
+    /// Let the world file's `robot` name a profile outside its folder (an absolute path, or through `..`).
+    #[arg(long)]
+    pub allow_robot_path: bool,
 }
 
 #[derive(Subcommand)]

@@ -17,7 +17,7 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         return Ok(ExitCode::from(super::exit_code(&outcome).max(1)));
     };
     let out = output.unwrap_or_else(|| beside(&inputs.program, "rhd"));
-    if let Err(e) = drive::write_atomically(&out, &drive::encode(file)) {
+    if let Err(e) = super::files::write(&out, &drive::encode(file)) {
         super::emit(&outcome, format, "", true);
         eprintln!("error: cannot write the drive file `{}`: {e}", out.display());
         return Err(super::io_failure());

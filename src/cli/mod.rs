@@ -5,6 +5,7 @@ pub mod compile;
 pub mod diff;
 pub mod dump;
 pub mod dump_json;
+pub mod files;
 pub mod plot;
 pub mod robot;
 pub mod sim_terminal;
@@ -38,8 +39,11 @@ pub fn io_failure() -> ExitCode {
     ExitCode::from(2)
 }
 
-pub fn read(path: &Path, what: &str) -> Result<Vec<u8>, ExitCode> {
-    std::fs::read(path).map_err(|e| {
+/// Reads an input of the command (a drive file may be as large as a
+/// drive file can be; the sources, [`files::MAX_SOURCE_BYTES`]).
+pub fn read(path: &Path, what: &'static str) -> Result<Vec<u8>, ExitCode> {
+    let max = if what == "drive file" { rhino_drive::MAX_FILE_BYTES } else { files::MAX_SOURCE_BYTES };
+    files::read(path, what, max).map_err(|e| {
         eprintln!("error: cannot read the {what} `{}`: {e}", path.display());
         io_failure()
     })
@@ -54,8 +58,19 @@ pub fn run(inputs: &Inputs, emit: Option<Stage>, drive: bool) -> Result<Outcome,
 /// [`run`] with more of the pipeline's options (the trace's).
 pub fn run_with(inputs: &Inputs, opts: Options) -> Result<Outcome, ExitCode> {
     let bytes = read(&inputs.program, "program")?;
-    let opts = Options { max_ops: inputs.max_ops, world: inputs.world.clone(), robot: inputs.robot.clone(), ..opts };
-    let mut disk = |path: &Path| std::fs::read(path);
+    let opts = Options {
+        max_ops: inputs.max_ops,
+        world: inputs.world.clone(),
+        robot: inputs.robot.clone(),
+        allow_robot_path: inputs.allow_robot_path,
+        ..opts
+    };
+    // The pipeline reads the world file and the robot profile through this.
+    let world = inputs.world.clone().unwrap_or_else(|| pipeline::beside(&inputs.program, "world.toml"));
+    let mut disk = |path: &Path| {
+        let what = if path == world { "world file" } else { "robot profile" };
+        files::read(path, what, files::MAX_SOURCE_BYTES)
+    };
     pipeline::run(Source { path: inputs.program.clone(), bytes }, &mut disk, &opts).map_err(|e| {
         eprintln!("error: {e}");
         io_failure()

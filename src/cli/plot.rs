@@ -51,7 +51,7 @@ pub fn run(inputs: &Inputs, args: &PlotArgs) -> Result<ExitCode, ExitCode> {
         eprintln!("error: {e}");
         super::io_failure()
     })?;
-    rhino_drive::write_atomically(&args.output, &bytes).map_err(|e| {
+    super::files::write(&args.output, &bytes).map_err(|e| {
         eprintln!("error: cannot write `{}`: {e}", args.output.display());
         super::io_failure()
     })?;

@@ -55,7 +55,7 @@ pub fn load(inputs: &Inputs) -> Result<(Trace, u8), ExitCode> {
 /// Writes `text` to `output` (atomically) or to standard output.
 pub fn write(output: Option<&Path>, text: &str) -> Result<(), ExitCode> {
     match output {
-        Some(path) => rhino_drive::write_atomically(path, text.as_bytes()).map_err(|e| {
+        Some(path) => super::files::write(path, text.as_bytes()).map_err(|e| {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             super::io_failure()
         }),

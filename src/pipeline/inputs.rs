@@ -61,6 +61,7 @@ impl Run {
         named: Option<(PathBuf, Vec<u8>)>,
         world: Option<(&crate::world::World, &Path)>,
         files: &mut dyn Files,
+        allow_path: bool,
     ) -> Option<Profile> {
         let wanted = world.and_then(|(w, _)| w.robot.clone());
         let overridden = named.is_some();
@@ -69,6 +70,24 @@ impl Run {
             (None, Some((key, span))) => match robot::builtin(key) {
                 Some(text) => (format!("<built-in {key}>"), text.as_bytes().to_vec()),
                 None if key.ends_with(".toml") => {
+                    // A world file from elsewhere must not make the run read
+                    // any file of the machine (and show its first line).
+                    let outside = Path::new(key).is_absolute()
+                        || Path::new(key).components().any(|c| c == std::path::Component::ParentDir);
+                    if outside && !allow_path {
+                        self.out.diags.push(
+                            Diagnostic::error(
+                                codes::UNKNOWN_ROBOT,
+                                format!("the world file names the robot profile `{key}`, outside the world file's folder"),
+                            )
+                            .with_label(*span, "an absolute path, or one through `..`")
+                            .with_help(
+                                "put the profile in the world file's folder (or below it), pass it with `--robot FILE`, \
+                                 or allow this with `--allow-robot-path`",
+                            ),
+                        );
+                        return None;
+                    }
                     let dir = world.and_then(|(_, p)| p.parent()).unwrap_or(Path::new(""));
                     let path = dir.join(key);
                     match files.read(&path) {

@@ -87,11 +87,22 @@ pub struct Options {
     /// Build the trace of the motion, errors and all, when the run gets
     /// as far as planning it.
     pub trace: bool,
+    /// Let the world file's `robot` name a profile outside the world
+    /// file's folder (an absolute path, or one through `..`).
+    pub allow_robot_path: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { max_ops: lower::DEFAULT_MAX_OPS, emit: None, world: None, robot: None, drive: false, trace: false }
+        Options {
+            max_ops: lower::DEFAULT_MAX_OPS,
+            emit: None,
+            world: None,
+            robot: None,
+            drive: false,
+            trace: false,
+            allow_robot_path: false,
+        }
     }
 }
 
@@ -311,7 +322,8 @@ impl Run {
             }
             None => Vec::new(),
         };
-        let profile = self.profile(inputs.robot, world.as_ref().map(|(w, p)| (w, p.as_path())), files)?;
+        let profile =
+            self.profile(inputs.robot, world.as_ref().map(|(w, p)| (w, p.as_path())), files, opts.allow_robot_path)?;
         let arm = kin::Arm::new(&profile);
         let (motion, diags) = motion::plan(&ir, &targets, &profile, &arm);
         let unplayable = diags.has_errors();

@@ -17,7 +17,8 @@
 //! - views: [`dump::text`] (the golden files),
 //!   [`estimate_seconds`], [`command`], [`duration_text`], [`counted`],
 //!   [`sha256`];
-//! - [`write_atomically`], how every output of the toolchain is written.
+//! - [`write_atomically`], how every output of the toolchain is written,
+//!   and [`read_regular`], how every input is read.
 
 #![forbid(unsafe_code)]
 
@@ -88,6 +89,43 @@ pub fn command(m: Motor, step: i8) -> String {
     format!("{}{step:+}", m.letter())
 }
 
+/// The largest drive file read: beyond it, a file is not one `rhino
+/// compile` wrote (its `--max-ops` bounds a file to a few hundred MB).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// Reads a whole input file: a regular file (following symbolic links) of
+/// at most `max_bytes`. A device, a pipe or a directory is refused, not
+/// read (`/dev/zero` would never end); the size is checked on what is
+/// read, not only on what the file claimed when it was opened.
+pub fn read_regular(path: &std::path::Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind, Read};
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() { "a directory" } else { "not a regular file (a device or a pipe)" };
+        return Err(Error::new(ErrorKind::InvalidInput, format!("it is {what}")));
+    }
+    let too_big = || Error::new(ErrorKind::InvalidData, format!("it is larger than {}", size_text(max_bytes)));
+    if meta.len() > max_bytes {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(max_bytes + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_big());
+    }
+    Ok(bytes)
+}
+
+/// `64 MiB`, `1 GiB`.
+fn size_text(bytes: u64) -> String {
+    match bytes {
+        b if b >= 1 << 30 && b % (1 << 30) == 0 => format!("{} GiB", b >> 30),
+        b if b >= 1 << 20 && b % (1 << 20) == 0 => format!("{} MiB", b >> 20),
+        b => format!("{b} bytes"),
+    }
+}
+
 /// Writes `bytes` to a temporary file beside `path`, syncs it, renames it
 /// over `path` and syncs the directory: a reader sees the old file or the
 /// new one, never part of either, and a crash keeps one of them. The
@@ -96,9 +134,20 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result
     use std::io::Write;
     use std::os::unix::fs::PermissionsExt;
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let name = path.file_name().ok_or_else(|| {
+        std::io::Error::new(std::io::ErrorKind::InvalidInput, "the output has no file name (it ends in `..`)")
+    })?;
+    // `.NAME.PID.XXXXXX.rhino-tmp`: a run killed before its rename leaves
+    // one, which the next write of NAME removes once its PID is gone.
+    let prefix = format!(".{}.", name.to_string_lossy());
+    remove_stale_temporaries(dir, &prefix);
     // As a plain create would make it (0666 less the umask), or as the file
     // it replaces was: a temporary file's private 0600 is not the user's.
-    let mut tmp = tempfile::Builder::new().permissions(std::fs::Permissions::from_mode(0o666)).tempfile_in(dir)?;
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!("{prefix}{}.", std::process::id()))
+        .suffix(TEMPORARY)
+        .permissions(std::fs::Permissions::from_mode(0o666))
+        .tempfile_in(dir)?;
     if let Ok(old) = std::fs::metadata(path) {
         tmp.as_file().set_permissions(old.permissions())?;
     }
@@ -106,6 +155,38 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     std::fs::File::open(dir)?.sync_all()
+}
+
+const TEMPORARY: &str = ".rhino-tmp";
+
+/// Removes `dir`'s temporaries of [`write_atomically`] for the file whose
+/// names start with `prefix`, left by runs that no longer exist (where
+/// `/proc` says which processes do; elsewhere, those a day old).
+/// Best effort: a temporary that cannot be removed stays.
+fn remove_stale_temporaries(dir: &std::path::Path, prefix: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let proc = std::path::Path::new("/proc/self").exists();
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(prefix))
+            .and_then(|rest| rest.strip_suffix(TEMPORARY))
+            .and_then(|rest| rest.split_once('.'))
+            .and_then(|(pid, _)| pid.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        let Ok(meta) = entry.path().symlink_metadata() else { continue };
+        let gone = if proc {
+            pid != std::process::id() && !std::path::Path::new("/proc").join(pid.to_string()).exists()
+        } else {
+            meta.modified().ok().and_then(|t| t.elapsed().ok()).is_some_and(|age| age.as_secs() > 86_400)
+        };
+        if meta.is_file() && gone {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
 
 pub fn sha256(bytes: &[u8]) -> [u8; 32] {
@@ -141,6 +222,37 @@ mod tests {
         ] {
             assert_eq!(duration_text(s), text, "{s}");
         }
+    }
+
+    #[test]
+    fn inputs_are_regular_files_of_bounded_size() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("p.rpl");
+        std::fs::write(&f, "MOVE a\n").unwrap();
+        assert_eq!(read_regular(&f, 7).unwrap(), b"MOVE a\n");
+        assert!(read_regular(&f, 6).unwrap_err().to_string().contains("larger than 6 bytes"));
+        assert!(read_regular(dir.path(), 1 << 20).unwrap_err().to_string().contains("a directory"));
+        let zero = read_regular(std::path::Path::new("/dev/zero"), 1 << 20).unwrap_err();
+        assert!(zero.to_string().contains("not a regular file"), "{zero}");
+    }
+
+    #[test]
+    fn a_killed_write_leaves_a_temporary_the_next_write_removes() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("pins.rhd");
+        // Past Linux's largest PID: a run that cannot still exist.
+        let stale = dir.path().join(".pins.rhd.4194399.AbC123.rhino-tmp");
+        let live = dir.path().join(format!(".pins.rhd.{}.XyZ.rhino-tmp", std::process::id()));
+        let other = dir.path().join(".pins.rhd.notes");
+        for p in [&stale, &live, &other] {
+            std::fs::write(p, "x").unwrap();
+        }
+        write_atomically(&out, b"new").unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), b"new");
+        assert!(!stale.exists(), "the dead run's temporary is removed");
+        assert!(live.exists() && other.exists(), "a live run's temporary and other files stay");
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+        assert_eq!(left.len(), 3, "{left:?}");
     }
 
     #[test]

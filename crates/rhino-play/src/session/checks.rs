@@ -10,19 +10,11 @@ use crate::plan::Counts;
 use crate::verdict::{confirmable, lost_digit_max};
 use rhino_drive::{self as drive, DriveFile, Motor};
 
-/// The largest drive file read; beyond it a file is not one `rhino
-/// compile` wrote.
-const MAX_FILE_BYTES: u64 = 1 << 30;
-
 /// Reads and verifies a drive file: a regular file, not absurdly large,
 /// that passes every check of the reader.
 pub fn read_file(path: &Path) -> Result<(DriveFile, Vec<u8>), Refused> {
-    let read_err = |e: std::io::Error| Refused::Read { path: path.to_path_buf(), error: e.to_string() };
-    let meta = std::fs::metadata(path).map_err(read_err)?;
-    if !meta.is_file() || meta.len() > MAX_FILE_BYTES {
-        return Err(Refused::Read { path: path.to_path_buf(), error: "not a regular file of at most 1 GiB".into() });
-    }
-    let bytes = std::fs::read(path).map_err(read_err)?;
+    let bytes = drive::read_regular(path, drive::MAX_FILE_BYTES)
+        .map_err(|e| Refused::Read { path: path.to_path_buf(), error: e.to_string() })?;
     let file = drive::read(&bytes).map_err(|error| Refused::File { path: path.to_path_buf(), error })?;
     Ok((file, bytes))
 }

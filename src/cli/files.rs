@@ -1,0 +1,77 @@
+//! The files of a command, at the edge: every input read through [`read`],
+//! which takes only regular files of bounded size and remembers each;
+//! every output written through [`write`], which refuses to write over an
+//! input of the same run, a directory or a special file, and writes
+//! through a character device or a pipe (`-o /dev/null`, `-o /dev/stdout`)
+//! instead of replacing it.
+
+use std::io::{Error, ErrorKind, Write};
+use std::os::unix::fs::{FileTypeExt, MetadataExt};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The largest program, world file or robot profile read.
+pub const MAX_SOURCE_BYTES: u64 = 64 << 20;
+
+/// A file read by this run: its identity on the disk, its path, and what
+/// it was to the run.
+struct Input {
+    id: (u64, u64),
+    path: PathBuf,
+    what: &'static str,
+}
+
+/// One command runs per process: the inputs read so far, for [`write`].
+static INPUTS: Mutex<Vec<Input>> = Mutex::new(Vec::new());
+
+/// Reads `path` (`what`: "program", "world file", …) of at most
+/// `max_bytes`, and remembers it as an input.
+pub fn read(path: &Path, what: &'static str, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    let bytes = rhino_drive::read_regular(path, max_bytes)?;
+    if let Ok(m) = std::fs::metadata(path) {
+        let input = Input { id: (m.dev(), m.ino()), path: path.to_path_buf(), what };
+        INPUTS.lock().unwrap_or_else(|e| e.into_inner()).push(input);
+    }
+    Ok(bytes)
+}
+
+/// Writes `bytes` to `path`: atomically over a regular file (through a
+/// symbolic link, to the file it names) or to a new one; straight into a
+/// character device or a pipe. Whatever is refused is left as it was.
+pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let refuse = |why: String| Err(Error::new(ErrorKind::InvalidInput, why));
+    let meta = match std::fs::metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == ErrorKind::NotFound => {
+            if path.symlink_metadata().is_ok() {
+                return refuse("it is a symbolic link to a file that does not exist: name the file itself".into());
+            }
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {
+                return refuse(format!("the folder `{}` does not exist", dir.display()));
+            }
+            return rhino_drive::write_atomically(path, bytes);
+        }
+        Err(e) => return Err(e),
+    };
+    let inputs = INPUTS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(input) = inputs.iter().find(|i| i.id == (meta.dev(), meta.ino())) {
+        return refuse(format!(
+            "it is the {} this run reads (`{}`): writing it would destroy it; name another output",
+            input.what,
+            input.path.display()
+        ));
+    }
+    drop(inputs);
+    let kind = meta.file_type();
+    if kind.is_dir() {
+        refuse("it is a directory: name a file in it".into())
+    } else if kind.is_char_device() || kind.is_fifo() {
+        std::fs::OpenOptions::new().write(true).open(path)?.write_all(bytes)
+    } else if !kind.is_file() {
+        refuse("it is not a regular file (a block device or a socket): name a file".into())
+    } else if path.symlink_metadata()?.file_type().is_symlink() {
+        rhino_drive::write_atomically(&std::fs::canonicalize(path)?, bytes)
+    } else {
+        rhino_drive::write_atomically(path, bytes)
+    }
+}
