@@ -19,7 +19,9 @@
 //! - [`trace`]: every sample of a motion (from a program, through the
 //!   pipeline with [`pipeline::Options::trace`], or from a drive file),
 //!   what the simulator's views draw; [`viewer`], the page that shows it;
-//!   [`plot`], static pictures of it (SVG, PNG) for a report.
+//!   [`plot`], static pictures of it (SVG, PNG) for a report;
+//!   [`tui`], the terminal's screen of it ([`tui::render`] into any
+//!   ratatui backend, [`tui::State`] and its keys).
 //!
 //! Everything else is `pub(crate)`: the drive-file builder (`emit`), the
 //! suggestions, number formatting, and each stage's helpers.
@@ -45,5 +47,6 @@ pub mod syntax;
 pub(crate) mod text;
 pub(crate) mod toml_syntax;
 pub mod trace;
+pub mod tui;
 pub mod viewer;
 pub mod world;

@@ -84,11 +84,13 @@ enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
-    /// The graphic simulator: the motion as a self-contained web page.
+    /// The graphic simulator: full-screen on the terminal, or (--html) a
+    /// self-contained web page.
     Sim {
         #[command(flatten)]
         inputs: Inputs,
-        /// Write the page here (one file, no network needed to open it).
+        /// Write the page here (one file, no network needed to open it)
+        /// instead of showing the motion on the terminal.
         #[arg(long)]
         html: Option<PathBuf>,
     },
