@@ -1625,8 +1625,10 @@
       else if (k === 'ArrowLeft') { e.preventDefault(); if (e.shiftKey) stepSeg(-1); else stepSample(-1); }
       else if (k === 'Home') { e.preventDefault(); go(0); }
       else if (k === 'End') { e.preventDefault(); go(NS - 1); }
-      else if (k === '[' || k === '-') bumpSpeed(-1);
-      else if (k === ']' || k === '+' || k === '=') bumpSpeed(1);
+      else if (k === '[') stepSeg(-1);
+      else if (k === ']') stepSeg(1);
+      else if (k === '-') bumpSpeed(-1);
+      else if (k === '+' || k === '=') bumpSpeed(1);
       else if (k === 'r' || k === 'R') { resetView(); }
       else if (k === '1') setMode('persp');
       else if (k === '2') setMode('top');
