@@ -29,7 +29,7 @@ pub struct LoopIter {
     pub count: u32,
 }
 
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum OpKind {
     Move(PoseId),
     Open,

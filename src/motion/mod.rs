@@ -80,6 +80,15 @@ struct State {
     config: Option<(bool, bool)>,
 }
 
+/// A [`State`] as a hash key: the link angles by their bits.
+type StateKey = ([u64; JOINTS], Counts, Option<(bool, bool)>);
+
+impl State {
+    fn key(&self) -> StateKey {
+        (self.links.map(f64::to_bits), self.counts, self.config)
+    }
+}
+
 struct Planner<'a> {
     targets: &'a [Target],
     profile: &'a Profile,
@@ -91,6 +100,14 @@ struct Planner<'a> {
     segments: Vec<Segment>,
     /// One diagnostic per (statement, code); the count of repeats.
     seen: HashMap<(StmtId, &'static str), (usize, usize)>,
+    /// Ops already planned cleanly from a state: the segments they made
+    /// (a range of `segments`) and the state after. Planning is a function
+    /// of the op and the state alone, so a loop whose passes start alike
+    /// is planned once and copied: exact, not an approximation.
+    planned: HashMap<(OpKind, StateKey), (std::ops::Range<usize>, State)>,
+    reuse: bool,
+    /// Diagnostics reported so far, repeats included.
+    reports: usize,
     diags: Vec<Diagnostic>,
     failures: Vec<Failure>,
 }
@@ -102,6 +119,11 @@ const CYCLE_PASSES: usize = 4;
 /// The motion of the whole program; with errors (see
 /// [`Motion::failures`]), what of it could be planned.
 pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Motion, Diagnostics) {
+    plan_with(ir, targets, profile, arm, true)
+}
+
+/// [`plan`], with the reuse of earlier plans (`Planner::planned`) on or off.
+fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: bool) -> (Motion, Diagnostics) {
     let d = &profile.drive;
     let mut start = [0; MOTORS];
     let open = i64::from(d.gripper.open_counts);
@@ -116,6 +138,9 @@ pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Motio
         max_step: i64::from(d.controller.max_counts_per_command),
         segments: Vec::new(),
         seen: HashMap::new(),
+        planned: HashMap::new(),
+        reuse,
+        reports: 0,
         diags: Vec::new(),
         failures: Vec::new(),
     };
@@ -188,7 +213,28 @@ fn same(a: &State, b: &State) -> bool {
 }
 
 impl Planner<'_> {
+    /// Plans op `index` from `state`, or copies what the same op planned
+    /// from the same state before. Only a plan that reported nothing is
+    /// reused, so every diagnostic and its count of repeats stays as if
+    /// each op were planned anew.
     fn op(&mut self, index: usize, op: &Op, state: State) -> State {
+        let key = (op.kind.clone(), state.key());
+        if let Some((range, after)) = self.planned.get(&key).cloned() {
+            for k in range {
+                let seg = Segment { op: index, ..self.segments[k].clone() };
+                self.segments.push(seg);
+            }
+            return after;
+        }
+        let (segments, reports) = (self.segments.len(), self.reports);
+        let after = self.plan_op(index, op, state);
+        if self.reuse && self.reports == reports {
+            self.planned.insert(key, (segments..self.segments.len(), after));
+        }
+        after
+    }
+
+    fn plan_op(&mut self, index: usize, op: &Op, state: State) -> State {
         match &op.kind {
             OpKind::Move(pid) => self.move_to(index, op, &self.targets[pid.0 as usize], state),
             OpKind::Open => self.gripper(index, self.open, state),
@@ -358,6 +404,7 @@ impl Planner<'_> {
     /// plans, for an error found along a move): once per statement and
     /// code, with a count of repeats.
     fn report(&mut self, index: usize, op: &Op, mut d: Diagnostic, sample: Option<usize>) {
+        self.reports += 1;
         if d.is_error() {
             self.failures.push(Failure {
                 op: index,
@@ -389,4 +436,50 @@ fn frame_labels(target: Option<&Target>, d: Diagnostic) -> Diagnostic {
         .into_iter()
         .flat_map(|t| &t.frames)
         .fold(d, |d, f| d.with_label(f.span, format!("`{}` is defined here", f.name)))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::source::SourceMap;
+    use crate::syntax::{parse, token};
+    use crate::{kin, lower, resolve, robot, world};
+
+    /// Plans `program` in `world` with and without reusing earlier plans.
+    fn both(program: &str, world_text: &str) -> [(super::Motion, usize); 2] {
+        let mut map = SourceMap::new();
+        let (pf, _) = map.add("p.rpl", program.as_bytes().to_vec());
+        let (wf, _) = map.add("p.world.toml", world_text.as_bytes().to_vec());
+        let tokens = token::lex(pf, &map.get(pf).text);
+        let (ast, _) = parse::parse(pf, &tokens);
+        let (ir, _) = lower::lower(&ast, 100_000);
+        let world = world::load(&map, wf).0.unwrap();
+        let (targets, _) = resolve::resolve(ir.as_ref().unwrap(), &world);
+        let profile = robot::load_builtin("xr2").unwrap();
+        let arm = kin::Arm::new(&profile);
+        [true, false].map(|reuse| {
+            let (m, d) = super::plan_with(ir.as_ref().unwrap(), targets.as_ref().unwrap(), &profile, &arm, reuse);
+            (m, d.0.len())
+        })
+    }
+
+    #[test]
+    fn reusing_plans_changes_nothing_planned_or_reported() {
+        let world = "[frames.a]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n\
+                     [frames.b]\nposition = [200, 150, 60]\nrpy = [180, 0, 0]\n\
+                     [frames.far]\nposition = [700, 0, 50]\nrpy = [180, 0, 0]\n";
+        for program in [
+            "REPEAT 4\nMOVE a\nCLOSE 20\nMOVE b\nOPEN\nAGAIN\nEND\n",
+            "REPEAT 3\nMOVE a\nMOVE far\nMOVE b\nRESET\nAGAIN\nEND\n",
+            "L: MOVE a\nMOVE b\nJUMP L\n",
+        ] {
+            let [(cached, n1), (fresh, n2)] = both(program, world);
+            assert_eq!(n1, n2, "{program}");
+            assert_eq!(cached.failures, fresh.failures, "{program}");
+            assert_eq!(cached.cycle_from, fresh.cycle_from, "{program}");
+            let key = |m: &super::Motion| {
+                m.segments.iter().map(|s| (s.op, s.kind, s.samples.clone(), s.end_links)).collect::<Vec<_>>()
+            };
+            assert_eq!(key(&cached), key(&fresh), "{program}");
+        }
+    }
 }
