@@ -4,6 +4,8 @@
 
 pub(crate) mod dump;
 pub mod interp;
+mod report;
+use report::frame_labels;
 mod table;
 mod unsolved;
 
@@ -369,117 +371,7 @@ impl Planner<'_> {
         }
         State { links: best.links, counts, config: Some((best.elbow_up, best.flipped)) }
     }
-
-    /// The playback time of every segment planned so far (the clock of
-    /// `rhino-play --dry-run`).
-    fn time_before(&self) -> f64 {
-        let mut at = None;
-        let mut t = 0.0;
-        for seg in &self.segments {
-            let (from, rest) = match at {
-                Some(c) => (c, &seg.samples[..]),
-                None => (seg.samples[0], &seg.samples[1..]),
-            };
-            t += self.time_of(&from, rest);
-            at = seg.samples.last().copied();
-        }
-        t
-    }
-
-    /// The time `samples` take from counts `from`.
-    fn time_of(&self, from: &Counts, samples: &[Counts]) -> f64 {
-        let c = &self.profile.drive.controller;
-        let mut prev = *from;
-        samples
-            .iter()
-            .map(|s| {
-                let steps = std::array::from_fn(|m| (s[m] - prev[m]).clamp(-128, 127) as i8);
-                prev = *s;
-                rhino_drive::sample_seconds(&steps, c, c.baud)
-            })
-            .sum()
-    }
-
-    /// Records `d` for op `index` (at sample `sample` of the segment it
-    /// plans, for an error found along a move): once per statement and
-    /// code, with a count of repeats.
-    fn report(&mut self, index: usize, op: &Op, mut d: Diagnostic, sample: Option<usize>) {
-        self.reports += 1;
-        if d.is_error() {
-            self.failures.push(Failure {
-                op: index,
-                segment: self.segments.len(),
-                sample,
-                code: d.code,
-                message: d.message.clone(),
-            });
-        }
-        let key = (op.stmt, d.code);
-        if let Some((_, count)) = self.seen.get_mut(&key) {
-            *count += 1;
-            return;
-        }
-        for l in op.loop_iters() {
-            d = d.with_note(format!(
-                "in iteration {} of {} of the REPEAT on line {}",
-                l.iteration, l.count, l.repeat_line
-            ));
-        }
-        self.seen.insert(key, (self.diags.len(), 1));
-        self.diags.push(d);
-    }
-}
-
-/// Secondary labels on the world frames behind a MOVE.
-fn frame_labels(target: Option<&Target>, d: Diagnostic) -> Diagnostic {
-    target
-        .into_iter()
-        .flat_map(|t| &t.frames)
-        .fold(d, |d, f| d.with_label(f.span, format!("`{}` is defined here", f.name)))
 }
 
 #[cfg(test)]
-mod tests {
-    use crate::source::SourceMap;
-    use crate::syntax::{parse, token};
-    use crate::{kin, lower, resolve, robot, world};
-
-    /// Plans `program` in `world` with and without reusing earlier plans.
-    fn both(program: &str, world_text: &str) -> [(super::Motion, usize); 2] {
-        let mut map = SourceMap::new();
-        let (pf, _) = map.add("p.rpl", program.as_bytes().to_vec());
-        let (wf, _) = map.add("p.world.toml", world_text.as_bytes().to_vec());
-        let tokens = token::lex(pf, &map.get(pf).text);
-        let (ast, _) = parse::parse(pf, &tokens);
-        let (ir, _) = lower::lower(&ast, 100_000);
-        let world = world::load(&map, wf).0.unwrap();
-        let (targets, _) = resolve::resolve(ir.as_ref().unwrap(), &world);
-        let profile = robot::load_builtin("xr2").unwrap();
-        let arm = kin::Arm::new(&profile);
-        [true, false].map(|reuse| {
-            let (m, d) = super::plan_with(ir.as_ref().unwrap(), targets.as_ref().unwrap(), &profile, &arm, reuse);
-            (m, d.0.len())
-        })
-    }
-
-    #[test]
-    fn reusing_plans_changes_nothing_planned_or_reported() {
-        let world = "[frames.a]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n\
-                     [frames.b]\nposition = [200, 150, 60]\nrpy = [180, 0, 0]\n\
-                     [frames.far]\nposition = [700, 0, 50]\nrpy = [180, 0, 0]\n";
-        for program in [
-            "REPEAT 4\nMOVE a\nCLOSE 20\nMOVE b\nOPEN\nAGAIN\nEND\n",
-            "REPEAT 3\nMOVE a\nMOVE far\nMOVE b\nRESET\nAGAIN\nEND\n",
-            "L: MOVE a\nMOVE b\nJUMP L\n",
-        ] {
-            let [(cached, n1), (fresh, n2)] = both(program, world);
-            assert_eq!(n1, n2, "{program}");
-            assert_eq!(cached.failures, fresh.failures, "{program}");
-            assert_eq!(cached.cycle_from, fresh.cycle_from, "{program}");
-            let key = |m: &super::Motion| {
-                m.segments.iter().map(|s| (s.op, s.kind, s.samples.clone(), s.end_links)).collect::<Vec<_>>()
-            };
-            assert_eq!(key(&cached), key(&fresh), "{program}");
-        }
-    }
-}
+mod tests;

@@ -1,0 +1,77 @@
+//! What the planner says: diagnostics at an op (once per statement and
+//! code, with a count of repeats), the world frames they name, and the
+//! playback time at which a problem occurs.
+
+use super::{Counts, Failure, Planner};
+use crate::diag::Diagnostic;
+use crate::lower::ir::Op;
+use crate::resolve::Target;
+
+impl Planner<'_> {
+    /// The playback time of every segment planned so far (the clock of
+    /// `rhino-play --dry-run`).
+    pub(super) fn time_before(&self) -> f64 {
+        let mut at = None;
+        let mut t = 0.0;
+        for seg in &self.segments {
+            let (from, rest) = match at {
+                Some(c) => (c, &seg.samples[..]),
+                None => (seg.samples[0], &seg.samples[1..]),
+            };
+            t += self.time_of(&from, rest);
+            at = seg.samples.last().copied();
+        }
+        t
+    }
+
+    /// The time `samples` take from counts `from`.
+    pub(super) fn time_of(&self, from: &Counts, samples: &[Counts]) -> f64 {
+        let c = &self.profile.drive.controller;
+        let mut prev = *from;
+        samples
+            .iter()
+            .map(|s| {
+                let steps = std::array::from_fn(|m| (s[m] - prev[m]).clamp(-128, 127) as i8);
+                prev = *s;
+                rhino_drive::sample_seconds(&steps, c, c.baud)
+            })
+            .sum()
+    }
+
+    /// Records `d` for op `index` (at sample `sample` of the segment it
+    /// plans, for an error found along a move): once per statement and
+    /// code, with a count of repeats.
+    pub(super) fn report(&mut self, index: usize, op: &Op, mut d: Diagnostic, sample: Option<usize>) {
+        self.reports += 1;
+        if d.is_error() {
+            self.failures.push(Failure {
+                op: index,
+                segment: self.segments.len(),
+                sample,
+                code: d.code,
+                message: d.message.clone(),
+            });
+        }
+        let key = (op.stmt, d.code);
+        if let Some((_, count)) = self.seen.get_mut(&key) {
+            *count += 1;
+            return;
+        }
+        for l in op.loop_iters() {
+            d = d.with_note(format!(
+                "in iteration {} of {} of the REPEAT on line {}",
+                l.iteration, l.count, l.repeat_line
+            ));
+        }
+        self.seen.insert(key, (self.diags.len(), 1));
+        self.diags.push(d);
+    }
+}
+
+/// Secondary labels on the world frames behind a MOVE.
+pub(super) fn frame_labels(target: Option<&Target>, d: Diagnostic) -> Diagnostic {
+    target
+        .into_iter()
+        .flat_map(|t| &t.frames)
+        .fold(d, |d, f| d.with_label(f.span, format!("`{}` is defined here", f.name)))
+}
