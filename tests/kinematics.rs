@@ -283,7 +283,9 @@ proptest! {
         let mut found = false;
         for s in sols.as_slice() {
             let (dp, dr) = pose_close(&arm.fk(&s.links), &t);
-            prop_assert!(dp < 1e-9 && dr < 1e-9, "solution {s:?}: {dp} mm, {dr} rad");
+            // A micrometre's thousandth: far below a count (about 0.1 mm at
+            // the tip) and above the rounding of a few hundred flops.
+            prop_assert!(dp < 1e-6 && dr < 1e-9, "solution {s:?}: {dp} mm, {dr} rad");
             let far = s.links.iter().zip(&q).map(|(a, b)| rhino::kin::wrap(a - b).abs()).fold(0.0, f64::max);
             found |= far < 1e-7;
         }
