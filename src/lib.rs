@@ -48,5 +48,6 @@ pub(crate) mod text;
 pub(crate) mod toml_syntax;
 pub mod trace;
 pub mod tui;
+pub mod urdf;
 pub mod viewer;
 pub mod world;

@@ -9,13 +9,18 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use rhino::pipeline::Stage;
 
 use cli::MessageFormat;
 
 #[derive(Parser)]
-#[command(name = "rhino", version, about = "Off-line programming for the RHINO XR-2 arm and its Mark III controller")]
+#[command(
+    name = "rhino",
+    version,
+    propagate_version = true,
+    about = "Off-line programming for the RHINO XR-2 arm and its Mark III controller"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -24,12 +29,14 @@ struct Cli {
 /// The inputs of `check` and `compile`.
 #[derive(clap::Args)]
 pub struct Inputs {
-    /// The task program (.rpl).
+    /// The task program (.rpl), or `-` to read it from standard input
+    /// (then named `<stdin>`, with no world file beside it).
     pub program: PathBuf,
     /// The world file; default: PROGRAM.world.toml beside the program.
     #[arg(long)]
     pub world: Option<PathBuf>,
-    /// A robot profile file (default: the world's `robot`, else the XR-2).
+    /// A robot profile file, or a built-in profile's name (`xr2`); default:
+    /// the world's `robot`, else the XR-2.
     #[arg(long)]
     pub robot: Option<PathBuf>,
     /// How diagnostics are printed.
@@ -41,6 +48,18 @@ pub struct Inputs {
     /// Let the world file's `robot` name a profile outside its folder (an absolute path, or through `..`).
     #[arg(long)]
     pub allow_robot_path: bool,
+}
+
+impl Inputs {
+    /// `-`: the program is read from standard input.
+    pub fn is_stdin(&self) -> bool {
+        self.program.as_os_str() == "-"
+    }
+
+    /// The program's name in diagnostics and summaries.
+    pub fn program_name(&self) -> PathBuf {
+        if self.is_stdin() { PathBuf::from("<stdin>") } else { self.program.clone() }
+    }
 }
 
 #[derive(Subcommand)]
@@ -80,7 +99,8 @@ enum Command {
     Trace {
         #[command(flatten)]
         inputs: Inputs,
-        /// JSON (one document) or CSV (a row a sample).
+        /// JSON (one document), CSV (a row a sample), or a ROS
+        /// trajectory_msgs/JointTrajectory as JSON (the joints of `rhino robot urdf`).
         #[arg(long, value_enum, default_value = "json")]
         format: cli::trace::TraceFormat,
         /// Where to write it; default: standard output.
@@ -132,15 +152,38 @@ enum Command {
         #[command(subcommand)]
         command: RobotCommand,
     },
+    /// Print a shell's completion script for `rhino` (for `rhino-play`:
+    /// `rhino-play --completions SHELL`).
+    Completions {
+        /// The shell to complete in.
+        shell: clap_complete::Shell,
+    },
+    /// Write the man pages of `rhino`, of each of its subcommands and of
+    /// `rhino-play` (rhino.1, rhino-check.1, ..., rhino-play.1).
+    Man {
+        /// The folder to write them in (made if missing); default: the current folder.
+        #[arg(short, long, value_name = "DIR")]
+        output: Option<PathBuf>,
+    },
 }
 
 #[derive(Subcommand)]
 enum RobotCommand {
     /// Print the effective robot profile in its canonical form.
     Show {
-        /// A robot profile file (default: the built-in XR-2).
+        /// A robot profile file, or a built-in profile's name (default: the built-in XR-2).
         #[arg(long)]
         robot: Option<PathBuf>,
+    },
+    /// Print the profile as a URDF (metres, radians) for ROS: the five
+    /// revolute joints, a fixed `tool0` at the gripper tip, the fingers.
+    Urdf {
+        /// A robot profile file, or a built-in profile's name (default: the built-in XR-2).
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// Where to write it; default: standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
     },
 }
 
@@ -162,6 +205,9 @@ fn main() -> ExitCode {
         Command::Dump { file, format } => cli::dump::run(&file, format),
         Command::Diff { a, b } => cli::dump::diff(&a, &b),
         Command::Robot { command: RobotCommand::Show { robot } } => cli::robot::show(robot),
+        Command::Robot { command: RobotCommand::Urdf { robot, output } } => cli::robot::urdf(robot, output),
+        Command::Completions { shell } => cli::completions::run(shell, &mut Cli::command()),
+        Command::Man { output } => cli::man::run(Cli::command(), output),
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
         Command::Trace { inputs, format, output } => cli::trace::run(&inputs, format, output),
         Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),

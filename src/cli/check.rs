@@ -10,7 +10,7 @@ pub fn run(inputs: &Inputs, emit: Option<Stage>) -> Result<ExitCode, ExitCode> {
     let outcome = super::run(inputs, emit, false)?;
     let stdout = match (&outcome.dump, &outcome.summary) {
         (Some(dump), _) => dump.clone(),
-        (None, Some(summary)) => summary_text(&inputs.program.display().to_string(), summary),
+        (None, Some(summary)) => summary_text(&inputs.program_name().display().to_string(), summary),
         (None, None) => String::new(),
     };
     super::emit(&outcome, super::format(inputs.message_format), &stdout, emit.is_none());

@@ -16,7 +16,17 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         // Whatever stopped the drive file, it is not a success.
         return Ok(ExitCode::from(super::exit_code(&outcome).max(1)));
     };
-    let out = output.unwrap_or_else(|| beside(&inputs.program, "rhd"));
+    let out = match output {
+        Some(out) => out,
+        None if inputs.is_stdin() => {
+            super::emit(&outcome, format, "", true);
+            eprintln!(
+                "error: a program from standard input has no folder to write its drive file beside: name it with -o FILE"
+            );
+            return Err(super::io_failure());
+        }
+        None => beside(&inputs.program, "rhd"),
+    };
     if let Err(e) = super::files::write(&out, &drive::encode(file)) {
         super::emit(&outcome, format, "", true);
         eprintln!("error: cannot write the drive file `{}`: {e}", out.display());
@@ -25,7 +35,7 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
     let h = &file.header;
     let summary = format!(
         "compiled {} -> {}: {}, {}, estimated run time {}{}\n",
-        inputs.program.display(),
+        inputs.program_name().display(),
         out.display(),
         drive::counted(h.segment_count, "segment"),
         drive::counted(h.sample_count, "sample"),

@@ -2,10 +2,12 @@
 
 pub mod check;
 pub mod compile;
+pub mod completions;
 pub mod diff;
 pub mod dump;
 pub mod dump_json;
 pub mod files;
+pub mod man;
 pub mod plot;
 pub mod robot;
 pub mod sim_terminal;
@@ -49,6 +51,24 @@ pub fn read(path: &Path, what: &'static str) -> Result<Vec<u8>, ExitCode> {
     })
 }
 
+/// The program from standard input (`-`), bounded as a file is.
+fn read_stdin() -> Result<Vec<u8>, ExitCode> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    let read = std::io::stdin().lock().take(files::MAX_SOURCE_BYTES + 1).read_to_end(&mut bytes);
+    match read {
+        Ok(n) if n as u64 > files::MAX_SOURCE_BYTES => {
+            eprintln!("error: the program on standard input is larger than {} bytes", files::MAX_SOURCE_BYTES);
+            Err(io_failure())
+        }
+        Ok(_) => Ok(bytes),
+        Err(e) => {
+            eprintln!("error: cannot read the program from standard input: {e}");
+            Err(io_failure())
+        }
+    }
+}
+
 /// Runs the pipeline on the program and the files `inputs` name, read
 /// from the disk. A file that cannot be read is reported here (exit 2).
 pub fn run(inputs: &Inputs, emit: Option<Stage>, drive: bool) -> Result<Outcome, ExitCode> {
@@ -57,7 +77,8 @@ pub fn run(inputs: &Inputs, emit: Option<Stage>, drive: bool) -> Result<Outcome,
 
 /// [`run`] with more of the pipeline's options (the trace's).
 pub fn run_with(inputs: &Inputs, opts: Options) -> Result<Outcome, ExitCode> {
-    let bytes = read(&inputs.program, "program")?;
+    let bytes = if inputs.is_stdin() { read_stdin()? } else { read(&inputs.program, "program")? };
+    let program = inputs.program_name();
     let opts = Options {
         max_ops: inputs.max_ops,
         world: inputs.world.clone(),
@@ -66,12 +87,12 @@ pub fn run_with(inputs: &Inputs, opts: Options) -> Result<Outcome, ExitCode> {
         ..opts
     };
     // The pipeline reads the world file and the robot profile through this.
-    let world = inputs.world.clone().unwrap_or_else(|| pipeline::beside(&inputs.program, "world.toml"));
+    let world = inputs.world.clone().unwrap_or_else(|| pipeline::beside(&program, "world.toml"));
     let mut disk = |path: &Path| {
         let what = if path == world { "world file" } else { "robot profile" };
         files::read(path, what, files::MAX_SOURCE_BYTES)
     };
-    pipeline::run(Source { path: inputs.program.clone(), bytes }, &mut disk, &opts).map_err(|e| {
+    pipeline::run(Source { path: program, bytes }, &mut disk, &opts).map_err(|e| {
         eprintln!("error: {e}");
         io_failure()
     })

@@ -13,6 +13,7 @@ use crate::Inputs;
 pub enum TraceFormat {
     Json,
     Csv,
+    JointTrajectory,
 }
 
 fn is_drive_file(path: &Path) -> bool {
@@ -45,7 +46,7 @@ pub fn load(inputs: &Inputs) -> Result<(Trace, u8), ExitCode> {
         None => {
             eprintln!(
                 "error: {} has errors before its motion can be planned: there is nothing to trace yet",
-                inputs.program.display()
+                inputs.program_name().display()
             );
             Err(ExitCode::from(code.max(1)))
         }
@@ -71,6 +72,9 @@ pub fn run(inputs: &Inputs, format: TraceFormat, output: Option<PathBuf>) -> Res
     let text = match format {
         TraceFormat::Json => serde_json::to_string_pretty(&trace).expect("a trace serializes") + "\n",
         TraceFormat::Csv => trace::csv(&trace),
+        TraceFormat::JointTrajectory => {
+            serde_json::to_string_pretty(&trace::joint_trajectory(&trace)).expect("a trajectory serializes") + "\n"
+        }
     };
     write(output.as_deref(), &text)?;
     Ok(ExitCode::from(code))

@@ -14,16 +14,18 @@ pub(super) enum World {
         path: PathBuf,
         bytes: Vec<u8>,
     },
-    /// No world file was named, and none was beside the program.
+    /// No world file was named, and none was beside the program (`None`:
+    /// the program is not a file, as `<stdin>`, so nothing is beside it).
     Missing {
-        looked: PathBuf,
+        looked: Option<PathBuf>,
     },
 }
 
 pub(super) struct Inputs {
     pub world: World,
-    /// The profile file named in the options.
-    pub robot: Option<(PathBuf, Vec<u8>)>,
+    /// The profile named in the options: its name in diagnostics and its
+    /// bytes.
+    pub robot: Option<(String, Vec<u8>)>,
 }
 
 /// Reads the files the options name, and looks for the world file beside
@@ -34,21 +36,39 @@ pub(super) fn read(program: &Path, files: &mut dyn Files, opts: &Options) -> Res
         files.read(path).map_err(|error| ReadError { what, path: path.to_path_buf(), error })
     };
     let robot = match &opts.robot {
-        Some(path) => Some((path.clone(), read("robot profile", path)?)),
+        Some(path) => Some(match builtin_named(path) {
+            Some((name, text)) => (name, text.as_bytes().to_vec()),
+            None => (path.display().to_string(), read("robot profile", path)?),
+        }),
         None => None,
     };
     let world = match &opts.world {
         Some(path) => World::File { path: path.clone(), bytes: read("world file", path)? },
+        None if is_not_a_file(program) => World::Missing { looked: None },
         None => {
             let path = beside(program, "world.toml");
             match read("world file", &path) {
                 Ok(bytes) => World::File { path, bytes },
-                Err(e) if e.error.kind() == io::ErrorKind::NotFound => World::Missing { looked: path },
+                Err(e) if e.error.kind() == io::ErrorKind::NotFound => World::Missing { looked: Some(path) },
                 Err(e) => return Err(e),
             }
         }
     };
     Ok(Inputs { world, robot })
+}
+
+/// A program named as `<stdin>` or `<monitor>` is: text with no folder,
+/// so with no world file beside it (whatever the current folder holds).
+fn is_not_a_file(program: &Path) -> bool {
+    program.to_str().is_some_and(|p| p.starts_with('<') && p.ends_with('>'))
+}
+
+/// `--robot xr2`: a built-in profile named as the world file's `robot`
+/// names one, with its name in diagnostics. Only a bare name is one (no
+/// folder, no extension): `./xr2` is the file `xr2`.
+pub fn builtin_named(path: &Path) -> Option<(String, &'static str)> {
+    let name = path.to_str().filter(|n| !n.contains(['/', '.']))?;
+    robot::builtin(name).map(|text| (format!("<built-in {}>", name.to_ascii_lowercase()), text))
 }
 
 impl Run {
@@ -58,7 +78,7 @@ impl Run {
     /// to the world file.
     pub(super) fn profile(
         &mut self,
-        named: Option<(PathBuf, Vec<u8>)>,
+        named: Option<(String, Vec<u8>)>,
         world: Option<(&crate::world::World, &Path)>,
         files: &mut dyn Files,
         allow_path: bool,
@@ -66,7 +86,7 @@ impl Run {
         let wanted = world.and_then(|(w, _)| w.robot.clone());
         let overridden = named.is_some();
         let (name, bytes) = match (named, &wanted) {
-            (Some((path, bytes)), _) => (path.display().to_string(), bytes),
+            (Some((name, bytes)), _) => (name, bytes),
             (None, Some((key, span))) => match robot::builtin(key) {
                 Some(text) => (format!("<built-in {key}>"), text.as_bytes().to_vec()),
                 None if key.ends_with(".toml") => {

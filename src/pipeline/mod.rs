@@ -10,6 +10,8 @@
 
 mod inputs;
 
+pub use inputs::builtin_named;
+
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -79,8 +81,8 @@ pub struct Options {
     /// The world file; else `PROGRAM.world.toml` beside the program, if
     /// there is one.
     pub world: Option<PathBuf>,
-    /// A robot profile file; else the one the world file names; else the
-    /// built-in XR-2.
+    /// A robot profile file, or a built-in profile's name (`xr2`); else
+    /// the one the world file names; else the built-in XR-2.
     pub robot: Option<PathBuf>,
     /// Build the drive file when every check passes.
     pub drive: bool,
@@ -253,14 +255,23 @@ impl Run {
             }
             inputs::World::Missing { looked } => {
                 if let Some(first) = ast.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_))) {
-                    let looked = looked.display();
+                    let (why, help) = match looked {
+                        Some(path) => (
+                            format!("looked for `{}`", path.display()),
+                            format!("create `{}`, or name a world file with `--world FILE`", path.display()),
+                        ),
+                        None => (
+                            "it is not read from a file, so none is beside it".to_string(),
+                            "name a world file with `--world FILE`".to_string(),
+                        ),
+                    };
                     self.out.diags.push(
                         Diagnostic::error(
                             codes::NO_WORLD,
-                            format!("this program moves the arm, but it has no world file: looked for `{looked}`"),
+                            format!("this program moves the arm, but it has no world file: {why}"),
                         )
                         .with_label(first.span, "the first MOVE, whose frames need a world file")
-                        .with_help(format!("create `{looked}`, or name a world file with `--world FILE`")),
+                        .with_help(help),
                     );
                     self.no_world = true;
                     return None;

@@ -10,6 +10,7 @@
 
 mod csv;
 mod drive_file;
+mod joint_trajectory;
 mod program;
 
 use std::collections::BTreeMap;
@@ -22,6 +23,7 @@ use crate::robot::Profile;
 use rhino_drive::{self as drive, JOINTS, Limit, MOTORS, Motor, SegmentKind};
 
 pub use csv::csv;
+pub use joint_trajectory::{JointTrajectory, joint_trajectory};
 pub(crate) use program::ProgramRun;
 
 /// The format's name and version, first in every trace.

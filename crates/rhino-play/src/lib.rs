@@ -15,10 +15,12 @@
 //! - what a run plays and why it stopped: [`Plan`], [`Player`],
 //!   [`Outcome`], [`Failure`];
 //! - [`journal`], the write-ahead journal's format, reader and writer;
-//! - [`sim`], a virtual Mark III: the controller's side of the line.
+//! - [`sim`], a virtual Mark III: the controller's side of the line;
+//! - [`Args`] and [`command`]: the `rhino-play` command line.
 
 #![forbid(unsafe_code)]
 
+mod args;
 mod failure;
 mod home;
 mod host;
@@ -33,6 +35,7 @@ pub mod sim;
 mod state;
 mod verdict;
 
+pub use args::{Args, command};
 pub use failure::{Failure, InFlight};
 pub use host::{Host, SPEED_MARGIN, Timing};
 pub use line::Line;

@@ -12,62 +12,7 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use rhino_drive::{self as drive, DriveFile, Parity};
-use rhino_play::{Host, Line, Log, Options, Outcome, Timing};
-
-#[derive(Parser)]
-#[command(name = "rhino-play", version, about = "Play a compiled drive file (.rhd) on a RHINO Mark III controller")]
-struct Args {
-    /// The drive file, from `rhino compile`.
-    file: Option<PathBuf>,
-    /// The serial port of the controller (e.g. /dev/ttyUSB0).
-    #[arg(long)]
-    port: Option<String>,
-    /// Override the file's baud rate.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(50..=4_000_000))]
-    baud: Option<u32>,
-    /// Start without asking.
-    #[arg(long)]
-    yes: bool,
-    /// The journal (default: FILE.journal).
-    #[arg(long)]
-    journal: Option<PathBuf>,
-    /// Continue an interrupted run from its journal.
-    #[arg(long, conflicts_with_all = ["home", "go_to_start"])]
-    resume: bool,
-    /// On resume: the command the journal leaves unsettled did reach the arm.
-    #[arg(long, requires = "resume", conflicts_with = "assume_not_sent")]
-    assume_sent: bool,
-    /// On resume: the command the journal leaves unsettled did not reach the arm.
-    #[arg(long, requires = "resume")]
-    assume_not_sent: bool,
-    /// First move the arm from where it is to the file's start (a joint move within the limits).
-    #[arg(long)]
-    go_to_start: bool,
-    /// First home the arm: drive motors C..F to their limit switches, then go to the file's start.
-    #[arg(long, conflicts_with = "go_to_start")]
-    home: bool,
-    /// For a cycling program: passes through the cycle (default: until Ctrl-C).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
-    cycles: Option<u64>,
-    /// Milliseconds to wait for a reply before asking again (default: from the baud rate).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=60_000))]
-    reply_timeout: Option<u64>,
-    /// Milliseconds after which a reply can no longer come: late replies are waited out this long.
-    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=600_000))]
-    reply_limit: u64,
-    /// No progress bar.
-    #[arg(long, short)]
-    quiet: bool,
-    /// Log commands and verdicts (-v), and every query (-vv), to standard error.
-    #[arg(long, short, action = clap::ArgAction::Count)]
-    verbose: u8,
-    /// Open no port: print the command stream and the estimated time.
-    #[arg(long)]
-    dry_run: bool,
-    /// List serial ports and exit.
-    #[arg(long)]
-    list_ports: bool,
-}
+use rhino_play::{Args, Host, Line, Log, Options, Outcome, Timing};
 
 /// Prints, ignoring a closed pipe: a reader gone must not stop the arm.
 fn say(to_stderr: bool, text: &str) {
@@ -88,6 +33,10 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode, ExitCode> {
+    if let Some(shell) = args.completions {
+        clap_complete::generate(shell, &mut rhino_play::command(), "rhino-play", &mut std::io::stdout());
+        return Ok(ExitCode::SUCCESS);
+    }
     if args.list_ports {
         let ports = serialport::available_ports().map_err(|e| fail(1, format!("cannot list serial ports: {e}")))?;
         for p in &ports {

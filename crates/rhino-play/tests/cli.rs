@@ -64,3 +64,14 @@ fn a_missing_or_foreign_file_is_refused_before_the_port_is_opened() {
     assert!(!err.contains("no-such-port"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn completions_generate_for_every_shell() {
+    for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
+        let o = play(&["--completions", shell]);
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        let script = String::from_utf8_lossy(&o.stdout);
+        assert!(script.contains("rhino-play") && script.contains("dry-run"), "{shell}:\n{script}");
+    }
+    assert_eq!(play(&["--completions", "tcsh"]).status.code(), Some(2));
+}

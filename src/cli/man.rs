@@ -1,0 +1,52 @@
+//! `rhino man [-o DIR]`: a man page for `rhino`, one for each subcommand
+//! (`rhino-check.1`, `rhino-robot-urdf.1`, ...), and one for `rhino-play`,
+//! whose command its library lends (the compiler does not link the
+//! player's binary, only its argument definitions).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Every page of `command` and its subcommands, as (file name, roff).
+fn pages(command: clap::Command) -> std::io::Result<Vec<(String, Vec<u8>)>> {
+    fn walk(command: clap::Command, out: &mut Vec<(String, Vec<u8>)>) -> std::io::Result<()> {
+        for sub in command.get_subcommands().filter(|s| !s.is_hide_set()).cloned() {
+            walk(sub, out)?;
+        }
+        let man = clap_mangen::Man::new(command);
+        let mut roff = Vec::new();
+        man.render(&mut roff)?;
+        out.push((man.get_filename(), roff));
+        Ok(())
+    }
+    // Built once from the top, so that each subcommand's page is named
+    // for its whole path (`rhino-robot-show`), as clap displays it.
+    let mut command = command.disable_help_subcommand(true);
+    command.build();
+    let mut out = Vec::new();
+    walk(command, &mut out)?;
+    Ok(out)
+}
+
+pub fn run(rhino: clap::Command, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
+    let dir = output.unwrap_or_else(|| PathBuf::from("."));
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        eprintln!("error: cannot make the folder `{}`: {e}", dir.display());
+        return Err(super::io_failure());
+    }
+    let mut all = Vec::new();
+    for command in [rhino, rhino_play::command()] {
+        all.extend(pages(command).map_err(|e| {
+            eprintln!("error: cannot render a man page: {e}");
+            super::io_failure()
+        })?);
+    }
+    for (name, roff) in &all {
+        let path = Path::new(&dir).join(name);
+        if let Err(e) = super::files::write(&path, roff) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return Err(super::io_failure());
+        }
+    }
+    super::out(&format!("wrote {} in {}\n", rhino_drive::counted(all.len() as u64, "man page"), dir.display()));
+    Ok(ExitCode::SUCCESS)
+}
