@@ -22,6 +22,9 @@
 //!   [`plot`], static pictures of it (SVG, PNG) for a report;
 //!   [`tui`], the terminal's screen of it ([`tui::render`] into any
 //!   ratatui backend, [`tui::State`] and its keys).
+//! - [`urdf`]: the profile as a URDF for ROS, and the joint names and
+//!   finger positions a trace's `JointTrajectory` gives.
+//! - [`lsp`]: the language server ([`lsp::serve`] on any connection).
 //!
 //! Everything else is `pub(crate)`: the drive-file builder (`emit`), the
 //! suggestions, number formatting, and each stage's helpers.
@@ -33,6 +36,7 @@ pub mod diag;
 pub(crate) mod emit;
 pub mod kin;
 pub mod lower;
+pub mod lsp;
 pub mod motion;
 pub mod name;
 pub mod pipeline;

@@ -165,6 +165,9 @@ enum Command {
         #[arg(short, long, value_name = "DIR")]
         output: Option<PathBuf>,
     },
+    /// A language server for .rpl programs and world files, on standard
+    /// input and output (for editors).
+    Lsp,
 }
 
 #[derive(Subcommand)]
@@ -208,6 +211,7 @@ fn main() -> ExitCode {
         Command::Robot { command: RobotCommand::Urdf { robot, output } } => cli::robot::urdf(robot, output),
         Command::Completions { shell } => cli::completions::run(shell, &mut Cli::command()),
         Command::Man { output } => cli::man::run(Cli::command(), output),
+        Command::Lsp => cli::lsp::run(),
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
         Command::Trace { inputs, format, output } => cli::trace::run(&inputs, format, output),
         Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),

@@ -80,7 +80,7 @@ fn origin(t: &Isometry3<f64>) -> String {
 /// digits there. Here the pitch is an `atan2`, and the roll is taken from
 /// what is left once yaw and pitch are undone, so that whatever the yaw
 /// (ill-defined near the lock), the three give back the matrix.
-fn rpy(m: &Rotation3<f64>) -> [f64; 3] {
+pub(crate) fn rpy(m: &Rotation3<f64>) -> [f64; 3] {
     // At the lock itself any yaw will do: 0, for a file people read.
     let locked = m[(0, 0)].hypot(m[(1, 0)]) < f64::EPSILON;
     let yaw = if locked { 0.0 } else { m[(1, 0)].atan2(m[(0, 0)]) };

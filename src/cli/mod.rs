@@ -7,6 +7,7 @@ pub mod diff;
 pub mod dump;
 pub mod dump_json;
 pub mod files;
+pub mod lsp;
 pub mod man;
 pub mod plot;
 pub mod robot;

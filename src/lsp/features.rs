@@ -1,0 +1,176 @@
+//! What the server says about a program: the compiler's diagnostics in
+//! the protocol's form, and hover, definition and completion of frame
+//! names from the program's world file.
+
+use std::path::Path;
+
+use lsp_types::{
+    CompletionItem, CompletionItemKind, Diagnostic, DiagnosticRelatedInformation, DiagnosticSeverity, Hover,
+    HoverContents, Location, MarkupContent, MarkupKind, NumberOrString, Position, Range, Uri,
+};
+
+use super::text::{self, uri_of};
+use crate::diag::{self, Severity};
+use crate::source::SourceMap;
+use crate::span::Span;
+use crate::syntax::token::{self, Token};
+use crate::world::{self, Frame, World};
+
+/// One of the run's diagnostics, for the document it points into.
+pub(crate) struct Placed {
+    /// The file its primary span is in (`None`: no span).
+    pub file: Option<String>,
+    pub diagnostic: Diagnostic,
+}
+
+fn range_of(map: &SourceMap, span: Span) -> Range {
+    text::range(&map.get(span.file).text, span.range())
+}
+
+/// The run's diagnostic as the protocol has it: code, range, message (with
+/// its primary label, notes and help, which the protocol has no place
+/// for), and each other label as related information in its own file.
+pub(crate) fn diagnostic(map: &SourceMap, d: &diag::Diagnostic) -> Placed {
+    let primary = d.labels.first();
+    let mut message = d.message.clone();
+    if let Some(label) = primary.filter(|l| !l.message.is_empty()) {
+        message.push_str(&format!(" ({})", label.message));
+    }
+    for note in &d.notes {
+        message.push_str(&format!("\nnote: {note}"));
+    }
+    if let Some(help) = &d.help {
+        message.push_str(&format!("\nhelp: {help}"));
+    }
+    let related: Vec<DiagnosticRelatedInformation> = d
+        .labels
+        .iter()
+        .skip(1)
+        .filter_map(|l| {
+            let uri = uri_of(Path::new(&map.get(l.span.file).name))?;
+            Some(DiagnosticRelatedInformation {
+                location: Location { uri, range: range_of(map, l.span) },
+                message: if l.message.is_empty() { "here".into() } else { l.message.clone() },
+            })
+        })
+        .collect();
+    let diagnostic = Diagnostic {
+        range: primary.map_or_else(Range::default, |l| range_of(map, l.span)),
+        severity: Some(match d.severity {
+            Severity::Error => DiagnosticSeverity::ERROR,
+            Severity::Warning => DiagnosticSeverity::WARNING,
+        }),
+        code: Some(NumberOrString::String(d.code.to_string())),
+        source: Some("rhino".into()),
+        message,
+        related_information: (!related.is_empty()).then_some(related),
+        ..Diagnostic::default()
+    };
+    Placed { file: primary.map(|l| map.get(l.span.file).name.clone()), diagnostic }
+}
+
+/// A diagnostic of a file that is not open, shown at the top of the
+/// program that read it, pointing there.
+pub(crate) fn elsewhere(file: &str, mut d: Diagnostic) -> Diagnostic {
+    if let Some(uri) = uri_of(Path::new(file)) {
+        let here = DiagnosticRelatedInformation { location: Location { uri, range: d.range }, message: "here".into() };
+        d.related_information.get_or_insert_with(Vec::new).insert(0, here);
+    }
+    d.message = format!("in `{file}`: {}", d.message);
+    d.range = Range::default();
+    d
+}
+
+/// The world file as the frame features read it: loaded alone (no program
+/// needed), `None` when it has errors (its diagnostics say why).
+pub(crate) struct WorldText {
+    pub uri: Uri,
+    pub text: String,
+}
+
+fn load(w: &WorldText) -> Option<(SourceMap, World)> {
+    let mut map = SourceMap::new();
+    let (file, bad) = map.add("world", w.text.as_bytes().to_vec());
+    if bad.is_some() {
+        return None;
+    }
+    let world = world::load(&map, file).0?;
+    Some((map, world))
+}
+
+/// The name under (or just before) the cursor in a program.
+fn name_at(program: &str, at: Position) -> Option<(&str, Span)> {
+    let offset = text::offset(program, at);
+    // The lexer wants a file for its spans; only their offsets are used.
+    let (file, _) = SourceMap::new().add("program", Vec::new());
+    token::lex(file, program).into_iter().find_map(|(tok, span)| match tok {
+        Token::Ident(name) if span.range().contains(&offset) || span.end as usize == offset => Some((name, span)),
+        _ => None,
+    })
+}
+
+fn frame_at<'w>(world: &'w World, program: &str, at: Position) -> Option<(&'w Frame, Range)> {
+    let (name, span) = name_at(program, at)?;
+    Some((world.get(name)?, text::range(program, span.range())))
+}
+
+fn number(x: f64) -> String {
+    let r = format!("{x:.3}");
+    let r = r.trim_end_matches('0').trim_end_matches('.');
+    if r == "-0" { "0".into() } else { r.to_string() }
+}
+
+/// The frame's 4×4 transform, and its position and roll-pitch-yaw as the
+/// world file's `position`/`rpy` form would give it.
+pub(crate) fn hover(program: &str, at: Position, w: &WorldText) -> Option<Hover> {
+    let (_, world) = load(w)?;
+    let (frame, range) = frame_at(&world, program, at)?;
+    let m = frame.transform.to_homogeneous();
+    let rows: Vec<String> =
+        (0..4).map(|r| (0..4).map(|c| format!("{:>9}", number(m[(r, c)]))).collect::<Vec<_>>().join(" ")).collect();
+    let p = frame.transform.translation.vector;
+    let rpy = crate::urdf::rpy(&frame.transform.rotation.to_rotation_matrix()).map(f64::to_degrees);
+    let kind = if frame.offset { "an offset (a bare `translate`), composed with a place" } else { "a place" };
+    let value = format!(
+        "**{}**: {kind}\n\n```text\n{}\n```\n\nposition = [{}, {}, {}] mm  \nrpy = [{}, {}, {}]°",
+        frame.name,
+        rows.join("\n"),
+        number(p.x),
+        number(p.y),
+        number(p.z),
+        number(rpy[0]),
+        number(rpy[1]),
+        number(rpy[2]),
+    );
+    Some(Hover {
+        contents: HoverContents::Markup(MarkupContent { kind: MarkupKind::Markdown, value }),
+        range: Some(range),
+    })
+}
+
+/// Where the frame under the cursor is defined: its `[frames.NAME]`.
+pub(crate) fn definition(program: &str, at: Position, w: &WorldText) -> Option<Location> {
+    let (map, world) = load(w)?;
+    let (frame, _) = frame_at(&world, program, at)?;
+    Some(Location { uri: w.uri.clone(), range: range_of(&map, frame.span) })
+}
+
+/// The keywords, and the world's frames (with their positions).
+pub(crate) fn completion(w: Option<&WorldText>) -> Vec<CompletionItem> {
+    let mut items: Vec<CompletionItem> = token::KEYWORDS
+        .iter()
+        .map(|k| CompletionItem { label: k.to_string(), kind: Some(CompletionItemKind::KEYWORD), ..Default::default() })
+        .collect();
+    if let Some((_, world)) = w.and_then(load) {
+        items.extend(world.frames.iter().map(|f| {
+            let p = f.transform.translation.vector;
+            CompletionItem {
+                label: f.name.clone(),
+                kind: Some(CompletionItemKind::CONSTANT),
+                detail: Some(format!("frame at [{}, {}, {}] mm", number(p.x), number(p.y), number(p.z))),
+                ..Default::default()
+            }
+        }));
+    }
+    items
+}
