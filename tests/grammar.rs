@@ -64,3 +64,21 @@ fn a_name_is_one_name_token_and_nothing_else() {
         assert!(!is_name(bad), "{bad:?}");
     }
 }
+
+/// The editor's TextMate grammar colours the same keywords (its `keyword`
+/// and `mid` rules), so a new statement cannot be left uncoloured.
+#[test]
+fn the_editor_grammar_names_the_same_keywords() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/editors/syntaxes/rpl.tmLanguage.json")).unwrap();
+    let grammar: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let words = |rule: &str| -> BTreeSet<String> {
+        let pattern = grammar["repository"][rule]["match"].as_str().unwrap();
+        let inner = pattern.trim_start_matches("(?i)\\b").trim_start_matches('(').split(')').next().unwrap();
+        inner.split('|').map(|w| w.trim_end_matches("\\b").to_ascii_uppercase()).collect()
+    };
+    let mut colored = words("keyword");
+    colored.extend(words("mid"));
+    let lexer: BTreeSet<String> = KEYWORDS.iter().map(|k| k.to_string()).collect();
+    assert_eq!(colored, lexer);
+}
