@@ -33,6 +33,7 @@ pub mod diag;
 pub(crate) mod emit;
 pub mod kin;
 pub mod lower;
+pub mod monitor;
 pub mod motion;
 pub mod name;
 pub mod pipeline;

@@ -127,6 +127,9 @@ enum Command {
     /// Run a virtual Mark III controller on a pseudo-terminal (prints its path).
     #[command(name = "virtual-mark3")]
     VirtualMark3(cli::virtual_mark3::Mark3Args),
+    /// The monitor (the paper's ROS): world, edit and run modes at a prompt,
+    /// on the program and world held in memory; or a script of its commands.
+    Ros(cli::ros::RosArgs),
     /// Robot profiles.
     Robot {
         #[command(subcommand)]
@@ -163,6 +166,7 @@ fn main() -> ExitCode {
         Command::Diff { a, b } => cli::dump::diff(&a, &b),
         Command::Robot { command: RobotCommand::Show { robot } } => cli::robot::show(robot),
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
+        Command::Ros(args) => cli::ros::run(&args),
         Command::Trace { inputs, format, output } => cli::trace::run(&inputs, format, output),
         Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),
         Command::Plot { inputs, output, counts, view, width, height } => {

@@ -8,6 +8,8 @@ pub mod dump_json;
 pub mod files;
 pub mod plot;
 pub mod robot;
+pub mod ros;
+pub mod ros_complete;
 pub mod sim_terminal;
 pub mod trace;
 pub mod virtual_mark3;

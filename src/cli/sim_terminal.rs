@@ -68,6 +68,22 @@ fn viewport() -> io::Result<Viewport> {
 
 pub fn run(inputs: &Inputs) -> Result<ExitCode, ExitCode> {
     let (trace, code) = super::trace::load(inputs)?;
+    show(&trace, code)
+}
+
+/// A signal from elsewhere stops the simulator (for a process whose
+/// handler is someone else's: the monitor's).
+pub fn request_stop() {
+    STOP.store(true, Ordering::SeqCst);
+}
+
+pub fn stop_requested() -> bool {
+    STOP.load(Ordering::SeqCst)
+}
+
+/// The simulator on `trace` until a key or a signal ends it; `code` is
+/// the status to leave with.
+pub fn show(trace: &Trace, code: u8) -> Result<ExitCode, ExitCode> {
     let mut state = State::new(&trace);
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {

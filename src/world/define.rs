@@ -35,12 +35,23 @@ pub(super) fn parse(file: FileId, v: &Spanned<DeValue<'_>>) -> Result<Form, Diag
         let s = if plain { Span::new(file, inner_start + at..inner_start + at + word.len()) } else { whole };
         names.push((word.to_string(), s));
     }
+    // `a mid b`: halfway between two frames, as a MOVE's MID.
+    let mids = names.iter().filter(|(n, _)| n.eq_ignore_ascii_case("mid")).count();
+    let mid = mids > 0;
+    if mid {
+        if mids > 1 || names.len() != 3 || !names[1].0.eq_ignore_ascii_case("mid") {
+            return Err(Diagnostic::error(codes::BAD_VALUE, "`mid` in a define goes between two frames")
+                .with_label(whole, "expected \"a mid b\"")
+                .with_help("halfway between two frames: define = \"pin1 mid hole1\""));
+        }
+        names.remove(1);
+    }
     if names.is_empty() {
         return Err(Diagnostic::error(codes::BAD_VALUE, "`define` names no frame")
             .with_label(whole, "empty")
             .with_help("write the frames to compose, left to right: define = \"table pin1\""));
     }
-    Ok(Form::Define(names, whole))
+    Ok(Form::Define(names, whole, mid))
 }
 
 /// Resolves `define`s in any order, without recursion: repeated passes
@@ -53,7 +64,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
         match &p.form {
             Some(Form::Direct(t)) => done[i] = Some(*t),
             None => broken[i] = true,
-            Some(Form::Define(names, _)) => {
+            Some(Form::Define(names, ..)) => {
                 for (n, s) in names {
                     if !index.contains_key(&key(n)) {
                         let help = did_you_mean(n, pending.iter().map(|p| p.name.as_str()));
@@ -74,7 +85,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
     }
     let deps = |i: usize| -> Vec<usize> {
         match &pending[i].form {
-            Some(Form::Define(names, _)) => names.iter().filter_map(|(n, _)| index.get(&key(n)).copied()).collect(),
+            Some(Form::Define(names, ..)) => names.iter().filter_map(|(n, _)| index.get(&key(n)).copied()).collect(),
             _ => Vec::new(),
         }
     };
@@ -105,13 +116,25 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             if waiting[u] > 0 {
                 continue;
             }
-            let t = deps(u).iter().fold(Isometry3::identity(), |acc, &d| acc * done[d].expect("settled before"));
+            let parts: Vec<Isometry3<f64>> = deps(u).iter().map(|&d| done[d].expect("settled before")).collect();
+            let t = match &pending[u].form {
+                Some(Form::Define(names, whole, true)) => match crate::resolve::midpoint(&parts[0], &parts[1]) {
+                    Some(t) => t,
+                    None => {
+                        diags.push(mid_ambiguous(&pending[u].name, names, *whole));
+                        broken[u] = true;
+                        settled.push(u);
+                        continue;
+                    }
+                },
+                _ => parts.iter().fold(Isometry3::identity(), |acc, t| acc * t),
+            };
             // Checked here, so that no chain of defines can double its way
             // to an overflow.
             if bound::within(&t) {
                 done[u] = Some(t);
             } else {
-                if let Some(Form::Define(names, whole)) = &pending[u].form {
+                if let Some(Form::Define(names, whole, _)) = &pending[u].form {
                     diags.push(bound::define_beyond(&pending[u].name, names, *whole, &t));
                 }
                 broken[u] = true;
@@ -157,7 +180,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
         let mut d =
             Diagnostic::error(codes::DEFINE_CYCLE, format!("frames are defined in a cycle: {}", names.join(" -> ")));
         for &c in &cycle {
-            if let Some(Form::Define(_, s)) = &pending[c].form {
+            if let Some(Form::Define(_, s, _)) = &pending[c].form {
                 d = d.with_label(*s, format!("`{}` is defined from this", pending[c].name));
             }
         }
@@ -170,4 +193,16 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             t.map(|transform| Frame { name: p.name, key: p.key, span: p.span, transform, offset: p.offset })
         })
         .collect()
+}
+
+fn mid_ambiguous(name: &str, names: &[(String, Span)], whole: Span) -> Diagnostic {
+    Diagnostic::error(
+        codes::MID_AMBIGUOUS,
+        format!(
+            "frame `{name}` is halfway between `{}` and `{}`, whose rotations are 180° apart",
+            names[0].0, names[1].0
+        ),
+    )
+    .with_label(whole, "no unique halfway rotation")
+    .with_help("turn one of the two frames a little, or give the frame directly")
 }

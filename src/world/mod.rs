@@ -69,6 +69,13 @@ impl FormKind {
     }
 }
 
+/// The keys of the form `key` belongs to (`"rpy"` → `["position", "rpy"]`),
+/// or `None` when no form has it: what an editor of the file needs to
+/// replace one form by another.
+pub fn form_keys(key: &str) -> Option<&'static [&'static str]> {
+    FormKind::ALL.into_iter().map(FormKind::keys).find(|keys| keys.contains(&key))
+}
+
 #[derive(Clone, Debug)]
 pub struct Frame {
     /// As written in the file.
@@ -105,8 +112,9 @@ impl World {
 /// A frame before defines are resolved.
 enum Form {
     Direct(Isometry3<f64>),
-    /// The names composed, each with its span, and the whole value's span.
-    Define(Vec<(String, Span)>, Span),
+    /// The names composed, each with its span, and the whole value's span;
+    /// `true`: halfway between the two names (`a mid b`), not composed.
+    Define(Vec<(String, Span)>, Span, bool),
 }
 
 struct Pending {

@@ -1,0 +1,307 @@
+//! `rhino ros`: the monitor at a terminal (rustyline: history, Tab
+//! completion, a line edited in place) or reading a script. The monitor
+//! itself, its modes and commands, is `rhino::monitor`'s; here are the
+//! questions it asks, the simulator and the arm it hands over to, and the
+//! exit status.
+
+use std::io::{self, BufRead, IsTerminal};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rhino::monitor::{Config, Disk, Effect, Monitor, Reply};
+use rhino::render::Format;
+use rustyline::error::ReadlineError;
+use rustyline::history::FileHistory;
+use rustyline::{CompletionType, Editor};
+
+use super::ros_complete::Helper;
+use super::{files, out};
+
+#[derive(clap::Args)]
+pub struct RosArgs {
+    /// The program to start with: NAME.rpl and NAME.world.toml (a new program if there is none).
+    pub name: Option<PathBuf>,
+    /// The world file to start with; default: NAME.world.toml.
+    #[arg(long)]
+    pub world: Option<PathBuf>,
+    /// A robot profile file (default: the world's `robot`, else the XR-2).
+    #[arg(long)]
+    pub robot: Option<PathBuf>,
+    /// Read the commands from this file (as from a pipe: echoed, nothing asked).
+    #[arg(long)]
+    pub script: Option<PathBuf>,
+    /// In a script: go on after a command fails (the exit status is still 1).
+    #[arg(long)]
+    pub keep_going: bool,
+}
+
+/// A `rhino-play` is running: Ctrl-C is its to handle (it ends the
+/// sample in flight), not the monitor's.
+static PLAYING: AtomicBool = AtomicBool::new(false);
+/// The simulator is on the screen: a signal stops it first.
+static SIMULATING: AtomicBool = AtomicBool::new(false);
+
+/// The disk, as the monitor sees it: bounded reads of regular files,
+/// atomic writes through `files::write` (which refuses directories and
+/// special files).
+struct DiskFiles;
+
+impl Disk for DiskFiles {
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>> {
+        // Not `files::read`: a file the monitor read is one it may save.
+        rhino_drive::read_regular(path, files::MAX_SOURCE_BYTES)
+    }
+
+    fn write(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()> {
+        files::write(path, bytes)
+    }
+
+    fn exists(&mut self, path: &Path) -> bool {
+        path.exists()
+    }
+
+    fn list(&mut self, dir: &Path) -> io::Result<Vec<String>> {
+        std::fs::read_dir(dir)?.map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned())).collect()
+    }
+}
+
+/// `$XDG_DATA_HOME/rhino/history`, else `~/.local/share/rhino/history`.
+fn history_path() -> Option<PathBuf> {
+    let data = std::env::var_os("XDG_DATA_HOME")
+        .filter(|d| !d.is_empty())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")))?;
+    Some(data.join("rhino").join("history"))
+}
+
+pub fn run(args: &RosArgs) -> Result<ExitCode, ExitCode> {
+    let interactive = args.script.is_none() && io::stdin().is_terminal();
+    let tty = io::stdout().is_terminal();
+    let config = Config {
+        interactive,
+        robot: args.robot.clone(),
+        format: Format::Human { color: tty && std::env::var_os("NO_COLOR").is_none(), ascii: !tty },
+        ..Config::default()
+    };
+    let mut monitor = Monitor::new(config, Box::new(DiskFiles));
+    // One handler for the process (the simulator's own is then not set).
+    let _ = ctrlc::set_handler(|| {
+        if SIMULATING.load(Ordering::SeqCst) {
+            super::sim_terminal::request_stop();
+        } else if !PLAYING.load(Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    let opened = match (&args.name, &args.world) {
+        (Some(name), world) => Some(monitor.open(name, world.as_deref())),
+        (None, Some(world)) => Some(monitor.open_world(world)),
+        (None, None) => None,
+    };
+    if let Some(reply) = opened {
+        out(&reply.text);
+        if !reply.ok {
+            return Err(super::io_failure());
+        }
+    }
+    if interactive { terminal(&mut monitor) } else { script(&mut monitor, args) }
+}
+
+/// Commands from a file or a pipe: each echoed after its prompt, nothing
+/// asked; exit 1 at the first that fails (or at the end, with
+/// `--keep-going`).
+fn script(monitor: &mut Monitor, args: &RosArgs) -> Result<ExitCode, ExitCode> {
+    let input: Box<dyn BufRead> = match &args.script {
+        Some(path) => match std::fs::File::open(path) {
+            Ok(f) => Box::new(io::BufReader::new(f)),
+            Err(e) => {
+                eprintln!("error: cannot read the script `{}`: {e}", path.display());
+                return Err(super::io_failure());
+            }
+        },
+        None => Box::new(io::stdin().lock()),
+    };
+    let mut failed = false;
+    for line in input.lines() {
+        let line = line.map_err(|e| {
+            eprintln!("error: reading the script: {e}");
+            super::io_failure()
+        })?;
+        // A script's own comments, shown as they are.
+        if line.trim_start().starts_with('#') {
+            out(&format!("{line}\n"));
+            continue;
+        }
+        out(&format!("{}{line}\n", monitor.mode().prompt()));
+        let reply = monitor.execute(&line);
+        out(&reply.text);
+        let (ok, quit) = match reply.effect {
+            Effect::Quit => (reply.ok, true),
+            effect => (reply.ok && carry_out(effect, false), false),
+        };
+        if !ok {
+            failed = true;
+            if !args.keep_going {
+                return Ok(ExitCode::from(1));
+            }
+        }
+        if quit {
+            break;
+        }
+    }
+    Ok(ExitCode::from(u8::from(failed)))
+}
+
+/// The simulator and the arm; `false` when they failed.
+fn carry_out(effect: Effect, interactive: bool) -> bool {
+    match effect {
+        Effect::Sim(trace) => {
+            if !io::stdout().is_terminal() {
+                out("error: the simulator needs a terminal: run `rhino sim --html OUT.html` for a page\n");
+                return false;
+            }
+            SIMULATING.store(true, Ordering::SeqCst);
+            let shown = super::sim_terminal::show(&trace, 0);
+            SIMULATING.store(false, Ordering::SeqCst);
+            if super::sim_terminal::stop_requested() {
+                std::process::exit(130);
+            }
+            shown.is_ok()
+        }
+        Effect::Robot { drive, args } => play(&drive, &args, interactive),
+        // Questions are asked only at a terminal (see `terminal`).
+        _ => true,
+    }
+}
+
+/// `rhino-play DRIVE ARGS`, the binary beside this one: its checks, its
+/// typed confirmation, its journal and its Ctrl-C handling are the
+/// player's own, unchanged.
+fn play(drive: &Path, args: &[String], interactive: bool) -> bool {
+    let player = match std::env::current_exe() {
+        Ok(exe) => exe.with_file_name("rhino-play"),
+        Err(e) => {
+            out(&format!("error: cannot find rhino-play: {e}\n"));
+            return false;
+        }
+    };
+    let mut command = Command::new(&player);
+    command.arg(drive).args(args);
+    if !interactive {
+        // Never the script: rhino-play asks for `yes` only on a terminal.
+        command.stdin(Stdio::null());
+    }
+    PLAYING.store(true, Ordering::SeqCst);
+    let status = command.status();
+    PLAYING.store(false, Ordering::SeqCst);
+    match status {
+        Ok(s) if s.success() => true,
+        Ok(s) => {
+            out(&format!(
+                "error: rhino-play ended with {}\n",
+                s.code().map_or("a signal".into(), |c| format!("status {c}"))
+            ));
+            false
+        }
+        Err(e) => {
+            out(&format!("error: cannot run {}: {e} (it is installed beside rhino)\n", player.display()));
+            false
+        }
+    }
+}
+
+fn terminal(monitor: &mut Monitor) -> Result<ExitCode, ExitCode> {
+    let config = rustyline::Config::builder().completion_type(CompletionType::List).auto_add_history(false).build();
+    let mut editor: Editor<Helper, FileHistory> = Editor::with_config(config).map_err(|e| {
+        eprintln!("error: the terminal: {e}");
+        super::io_failure()
+    })?;
+    editor.set_helper(Some(Helper::default()));
+    let history = history_path();
+    if let Some(h) = &history {
+        if let Some(dir) = h.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        let _ = editor.load_history(h);
+    }
+    out("RHINO robot operating system: WORLD, EDIT, RUN; HELP lists the commands\n");
+    loop {
+        if let Some(h) = editor.helper_mut() {
+            h.update(monitor.mode(), monitor.frame_names());
+        }
+        let reply = match editor.readline(&monitor.mode().prompt()) {
+            Ok(line) => {
+                if !line.trim().is_empty() {
+                    let _ = editor.add_history_entry(line.as_str());
+                    if let Some(h) = &history {
+                        let _ = editor.append_history(h);
+                    }
+                }
+                monitor.execute(&line)
+            }
+            // Ctrl-C drops the line being typed, as in a shell.
+            Err(ReadlineError::Interrupted) => continue,
+            Err(ReadlineError::Eof) => monitor.execute("QUIT"),
+            Err(e) => {
+                eprintln!("error: the terminal: {e}");
+                return Err(super::io_failure());
+            }
+        };
+        if handle(monitor, &mut editor, reply) {
+            return Ok(ExitCode::SUCCESS);
+        }
+    }
+}
+
+/// Prints a reply and does what it asks; `true` to leave.
+fn handle(monitor: &mut Monitor, editor: &mut Editor<Helper, FileHistory>, reply: Reply) -> bool {
+    out(&reply.text);
+    let next = match reply.effect {
+        Effect::Quit => return true,
+        Effect::Confirm { question, then } => match editor.readline(&format!("{question} [y/N] ")) {
+            Ok(a) if a.trim().to_ascii_lowercase().starts_with('y') => monitor.execute_confirmed(&then),
+            _ => {
+                out("not done\n");
+                return false;
+            }
+        },
+        Effect::AskFrame { name } => match ask_frame(editor) {
+            Some(form) => monitor.execute(&format!("NEW {name} {form}")),
+            None => {
+                out("NEW cancelled\n");
+                return false;
+            }
+        },
+        Effect::EditLine { n, text } => match editor.readline_with_initial(&format!("{n:>4} "), (&text, "")) {
+            Ok(edited) if !edited.trim().is_empty() && edited.trim() != text => {
+                monitor.execute(&format!("MODIFY {n} {edited}"))
+            }
+            Ok(_) => {
+                out(&format!("line {n} unchanged\n"));
+                return false;
+            }
+            Err(_) => {
+                out(&format!("MODIFY cancelled: line {n} unchanged\n"));
+                return false;
+            }
+        },
+        effect => {
+            carry_out(effect, true);
+            return false;
+        }
+    };
+    handle(monitor, editor, next)
+}
+
+/// N, O, A and P asked in turn, as the paper's world mode asks them:
+/// `n = [..], o = [..], a = [..], p = [..]`; `None` on Ctrl-C or Ctrl-D.
+fn ask_frame(editor: &mut Editor<Helper, FileHistory>) -> Option<String> {
+    out("the frame's n, o, a vectors and its position p, three numbers each (Ctrl-C cancels)\n");
+    let mut parts = Vec::new();
+    for key in ["n", "o", "a", "p"] {
+        let answer = editor.readline(&format!("  {} = ", key.to_ascii_uppercase())).ok()?;
+        let inner = answer.trim().trim_start_matches('[').trim_end_matches(']');
+        parts.push(format!("{key} = [{inner}]"));
+    }
+    Some(parts.join(", "))
+}

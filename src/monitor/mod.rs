@@ -1,0 +1,311 @@
+//! The monitor (the paper's ROS): modes, commands, the program and the
+//! world held in memory. Entry: [`Monitor::execute`], a typed line in, a
+//! [`Reply`] out. No terminal here: what needs one (a question, a line to
+//! edit in place, the simulator, the arm) comes back as an [`Effect`] for
+//! the caller (`rhino ros`) to carry out, so every command is testable
+//! with plain strings. Files go through a [`Disk`].
+
+mod check;
+mod commands;
+mod doc;
+mod edit;
+mod program;
+mod session;
+mod world;
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use crate::render::Format;
+use crate::trace::Trace;
+
+pub use check::{Checked, Finding};
+pub use commands::{STATEMENTS, completions};
+pub use doc::WorldDoc;
+pub use program::Program;
+
+use commands::{Cmd, Lookup};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Monitor,
+    World,
+    Edit,
+    Run,
+}
+
+impl Mode {
+    /// As the prompt and messages name it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Monitor => "ROS",
+            Mode::World => "WORLD",
+            Mode::Edit => "EDIT",
+            Mode::Run => "RUN",
+        }
+    }
+
+    pub fn prompt(self) -> String {
+        format!("{}> ", self.name())
+    }
+}
+
+/// Where the monitor's files are read and written: the disk for `rhino
+/// ros` (atomic writes, bounded reads), memory for tests.
+pub trait Disk {
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>>;
+    fn write(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()>;
+    fn exists(&mut self, path: &Path) -> bool;
+    /// The names of the files in a folder.
+    fn list(&mut self, dir: &Path) -> io::Result<Vec<String>>;
+}
+
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// A person at a terminal: questions are asked. Off a terminal (a
+    /// script) every confirmation is taken as yes and nothing is asked.
+    pub interactive: bool,
+    /// `--robot FILE`.
+    pub robot: Option<PathBuf>,
+    pub format: Format,
+    pub max_ops: usize,
+    pub allow_robot_path: bool,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            interactive: false,
+            robot: None,
+            format: Format::Human { color: false, ascii: true },
+            max_ops: crate::lower::DEFAULT_MAX_OPS,
+            allow_robot_path: false,
+        }
+    }
+}
+
+/// What the caller must do after printing a reply.
+pub enum Effect {
+    None,
+    Quit,
+    /// Ask `question` (yes or no); on yes, [`Monitor::execute_confirmed`]
+    /// with `then`.
+    Confirm {
+        question: String,
+        then: String,
+    },
+    /// Ask for the frame's n, o, a and p, then execute the `NEW` they make.
+    AskFrame {
+        name: String,
+    },
+    /// Put line `n` into the line editor with `text`, then execute
+    /// `MODIFY n EDITED`.
+    EditLine {
+        n: u32,
+        text: String,
+    },
+    /// Show the terminal simulator on this trace.
+    Sim(Box<Trace>),
+    /// Play this drive file with `rhino-play`, with these arguments.
+    Robot {
+        drive: PathBuf,
+        args: Vec<String>,
+    },
+}
+
+pub struct Reply {
+    pub text: String,
+    /// `false`: the command failed (a script stops, its exit status is 1).
+    pub ok: bool,
+    pub effect: Effect,
+}
+
+impl Reply {
+    pub(crate) fn ok(text: impl Into<String>) -> Reply {
+        Reply { text: text.into(), ok: true, effect: Effect::None }
+    }
+
+    pub(crate) fn fail(text: impl AsRef<str>) -> Reply {
+        Reply { text: format!("error: {}\n", text.as_ref()), ok: false, effect: Effect::None }
+    }
+
+    pub(crate) fn with(mut self, effect: Effect) -> Reply {
+        self.effect = effect;
+        self
+    }
+}
+
+/// `examples/pins` + `rpl` → `examples/pins.rpl`.
+pub(crate) fn with_ext(name: &Path, ext: &str) -> PathBuf {
+    PathBuf::from(format!("{}.{ext}", name.display()))
+}
+
+pub struct Monitor {
+    mode: Mode,
+    program: Program,
+    world: WorldDoc,
+    /// The program's name: its path without `.rpl` (`examples/pins`).
+    name: Option<PathBuf>,
+    /// Changes since the last SAVE or LOAD.
+    dirty: bool,
+    config: Config,
+    disk: Box<dyn Disk>,
+}
+
+impl Monitor {
+    /// An empty program and world.
+    pub fn new(config: Config, disk: Box<dyn Disk>) -> Monitor {
+        Monitor {
+            mode: Mode::Monitor,
+            program: Program::default(),
+            world: WorldDoc::empty(PathBuf::from("untitled.world.toml")),
+            name: None,
+            dirty: false,
+            config,
+            disk,
+        }
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    pub fn world(&self) -> &WorldDoc {
+        &self.world
+    }
+
+    pub fn name(&self) -> Option<&Path> {
+        self.name.as_deref()
+    }
+
+    pub fn unsaved(&self) -> bool {
+        self.dirty
+    }
+
+    /// The frame names, for completion.
+    pub fn frame_names(&self) -> Vec<String> {
+        self.world.names()
+    }
+
+    /// Runs one typed line.
+    pub fn execute(&mut self, line: &str) -> Reply {
+        self.dispatch(line, false)
+    }
+
+    /// Runs a line whose confirmation the user has given.
+    pub fn execute_confirmed(&mut self, line: &str) -> Reply {
+        self.dispatch(line, true)
+    }
+
+    fn dispatch(&mut self, line: &str, confirmed: bool) -> Reply {
+        let line = line.trim();
+        if line.is_empty() {
+            self.mode = Mode::Monitor;
+            return Reply::ok("");
+        }
+        if self.mode == Mode::Edit
+            && let Some(reply) = self.statement(line)
+        {
+            return reply;
+        }
+        let (word, rest) = line.split_once(char::is_whitespace).unwrap_or((line, ""));
+        let rest = rest.trim();
+        match commands::lookup(word, self.mode) {
+            Lookup::Found(spec) => self.command(spec.cmd, rest, confirmed),
+            Lookup::Ambiguous(names) => Reply::fail(format!("`{word}` could be {}: type more of it", names.join(", "))),
+            Lookup::Unknown(why) => Reply::fail(why),
+        }
+    }
+
+    /// Asks `question` first when a person is there to answer it.
+    pub(crate) fn confirm(&self, confirmed: bool, question: String, then: String) -> Option<Reply> {
+        (self.config.interactive && !confirmed).then(|| Reply::ok("").with(Effect::Confirm { question, then }))
+    }
+
+    fn switch(&mut self, mode: Mode, rest: &str, confirmed: bool) -> Reply {
+        self.mode = mode;
+        if rest.is_empty() { Reply::ok("") } else { self.dispatch(rest, confirmed) }
+    }
+
+    fn command(&mut self, cmd: Cmd, rest: &str, confirmed: bool) -> Reply {
+        let arg = (!rest.is_empty()).then_some(rest);
+        match cmd {
+            Cmd::Help => match commands::help(self.mode, arg) {
+                Ok(text) => Reply::ok(text),
+                Err(why) => Reply::fail(why),
+            },
+            Cmd::Quit => {
+                if self.dirty
+                    && let Some(ask) =
+                        self.confirm(confirmed, "unsaved changes will be lost: quit anyway?".into(), "QUIT".into())
+                {
+                    return ask;
+                }
+                Reply::ok("").with(Effect::Quit)
+            }
+            Cmd::Monitor => self.switch(Mode::Monitor, rest, confirmed),
+            Cmd::World => self.switch(Mode::World, rest, confirmed),
+            Cmd::Edit => self.switch(Mode::Edit, rest, confirmed),
+            Cmd::Run => self.switch(Mode::Run, rest, confirmed),
+            Cmd::List => self.list(arg),
+            Cmd::Save => self.save(arg, confirmed),
+            Cmd::Load => self.load(arg, confirmed),
+            Cmd::New => self.new_frame(rest),
+            Cmd::Adjust => self.adjust(rest),
+            Cmd::Define => self.define(rest),
+            Cmd::DeleteFrame => self.delete_frame(rest),
+            Cmd::Show => self.show(rest),
+            Cmd::Frames => self.frames(),
+            Cmd::Read => self.read_world(rest),
+            Cmd::Store => self.store(arg),
+            Cmd::Here => self.here(rest),
+            Cmd::Modify => self.modify(rest),
+            Cmd::DeleteLines => self.delete_lines(rest),
+            Cmd::Renumber => self.renumber(rest),
+            Cmd::Clear => self.clear(confirmed),
+            Cmd::Check => self.check_command(),
+            Cmd::Sim => self.sim(),
+            Cmd::Compile => self.compile(arg),
+            Cmd::Robot => self.robot(rest),
+            Cmd::Dry => self.dry(),
+        }
+    }
+
+    /// Starts with a program file (and its world) already loaded.
+    pub fn open(&mut self, name: &Path, world: Option<&Path>) -> Reply {
+        let reply = self.load_files(name, world);
+        if !reply.ok && !self.disk.exists(&with_ext(name, "rpl")) {
+            // A name that is not there yet: a new program of that name.
+            self.name = Some(name.to_path_buf());
+            let note = match world {
+                Some(w) => return self.open_world(w),
+                None => {
+                    self.world = WorldDoc::empty(with_ext(name, "world.toml"));
+                    String::new()
+                }
+            };
+            return Reply::ok(format!("new program {}{note}\n", with_ext(name, "rpl").display()));
+        }
+        reply
+    }
+
+    /// Starts with a world file and no program.
+    pub fn open_world(&mut self, world: &Path) -> Reply {
+        match self.read_doc(world) {
+            Ok(doc) => {
+                let frames = rhino_drive::counted(doc.names().len() as u64, "frame");
+                self.world = doc;
+                Reply::ok(format!(
+                    "new program {}; world {} ({frames})\n",
+                    self.program_path().display(),
+                    world.display()
+                ))
+            }
+            Err(e) => Reply::fail(e),
+        }
+    }
+}
