@@ -110,3 +110,21 @@ fn a_long_define_chain_resolves_in_either_order() {
         assert!((last.transform.translation.vector.x - 300.0).abs() < 1e-9);
     }
 }
+
+/// `define = "a mid b"` is a MOVE's `a MID b`: halfway between two frames,
+/// in any file order; opposite rotations have no halfway one (E0402).
+#[test]
+fn a_define_with_mid_is_the_midpoint_of_its_two_frames() {
+    let w = world(
+        "[frames.half]\ndefine = \"a MID b\"\n[frames.a]\nposition = [300, -80, 40]\nrpy = [180, 0, 0]\n\
+         [frames.b]\nposition = [220, 100, 30]\nrpy = [180, 0, 90]\n",
+    );
+    let (a, b) = (w.get("a").unwrap().transform, w.get("b").unwrap().transform);
+    assert!(close(&w.get("half").unwrap().transform, &midpoint(&a, &b).unwrap()));
+    let mut map = SourceMap::new();
+    let text = "[frames.h]\ndefine = \"a mid b\"\n[frames.a]\nidentity = true\n[frames.b]\nposition = [0, 0, 0]\nrpy = [180, 0, 0]\n";
+    let (file, _) = map.add("w.toml", text.as_bytes().to_vec());
+    let (w, diags) = load(&map, file);
+    assert!(w.is_none());
+    assert_eq!(diags.0.iter().map(|d| d.code).collect::<Vec<_>>(), ["E0402"]);
+}

@@ -84,7 +84,7 @@ pub fn stop_requested() -> bool {
 /// The simulator on `trace` until a key or a signal ends it; `code` is
 /// the status to leave with.
 pub fn show(trace: &Trace, code: u8) -> Result<ExitCode, ExitCode> {
-    let mut state = State::new(&trace);
+    let mut state = State::new(trace);
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         leave();
@@ -102,7 +102,7 @@ pub fn show(trace: &Trace, code: u8) -> Result<ExitCode, ExitCode> {
     enter().map_err(failed)?;
     let mut terminal =
         Terminal::with_options(CrosstermBackend::new(io::stdout()), TerminalOptions { viewport }).map_err(failed)?;
-    play(&mut terminal, &trace, &mut state).map_err(failed)?;
+    play(&mut terminal, trace, &mut state).map_err(failed)?;
     // Stopped by a signal: the shell's status for an interrupted command.
     if STOP.load(Ordering::SeqCst) {
         return Ok(ExitCode::from(130));

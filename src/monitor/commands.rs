@@ -186,9 +186,9 @@ pub(crate) fn lookup(word: &str, mode: Mode) -> Lookup {
             .iter()
             .filter_map(|s| if let In(m) = s.scope { Some(m.name().to_string()) } else { None })
             .collect();
+        let what = if upper == first.name { String::new() } else { format!(" {},", first.name) };
         return Lookup::Unknown(format!(
-            "`{word}` is {}, a command of {}: type {} first",
-            first.name,
+            "`{word}` is{what} a command of {}: type {} first",
             modes.join(" and "),
             switch.join(" or ")
         ));
@@ -237,7 +237,8 @@ pub(crate) fn help(mode: Mode, word: Option<&str>) -> Result<String, String> {
         };
     };
     if matches.iter().any(|s| s.name != first.name) {
-        let names: Vec<&str> = matches.iter().map(|s| s.name).collect();
+        let mut names: Vec<&str> = matches.iter().map(|s| s.name).collect();
+        names.dedup();
         return Err(format!("`{word}` could be {}: type more of it", names.join(", ")));
     }
     let mut text = String::new();

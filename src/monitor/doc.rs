@@ -126,7 +126,11 @@ impl WorldDoc {
         let Some(written) = self.find(name) else { return };
         let Some(t) = self.frames_mut().get_mut(&written).and_then(Item::as_table_like_mut) else { return };
         let old: Vec<String> = t.iter().map(|(k, _)| k.to_string()).collect();
-        for k in old.iter().filter(|k| !keep.contains(&k.as_str()) && form.get(k).is_none()) {
+        let doomed: Vec<&String> =
+            old.iter().filter(|k| !keep.contains(&k.as_str()) && form.get(k).is_none()).collect();
+        // A comment above the form replaced stays above the form that replaces it.
+        let comment = doomed.first().and_then(|k| t.key(k)).map(|k| k.leaf_decor().clone());
+        for k in &doomed {
             t.remove(k);
         }
         for (k, v) in form.iter() {
@@ -141,6 +145,11 @@ impl WorldDoc {
                     t.insert(k, Item::Value(plain(v)));
                 }
             }
+        }
+        if let (Some(decor), Some((first, _))) = (comment, form.iter().next())
+            && let Some(mut key) = t.key_mut(first)
+        {
+            *key.leaf_decor_mut() = decor;
         }
     }
 

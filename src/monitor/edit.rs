@@ -100,7 +100,7 @@ impl Monitor {
             Err(e) => return Reply::fail(e),
         };
         let label =
-            if range.start() == range.end() { format!("line {}", range.start()) } else { format!("lines {rest}") };
+            if range.start() == range.end() { format!("line {}", range.start()) } else { format!("line in {rest}") };
         match self.program.remove(range) {
             0 => Reply::fail(format!("there is no {label}; LIST shows the lines")),
             k => {

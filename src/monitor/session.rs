@@ -36,7 +36,11 @@ impl Monitor {
         if self.program.is_empty() {
             return Reply::ok("(no program lines: type them in EDIT mode)\n");
         }
-        Reply::ok(self.program.listing(range))
+        let listing = self.program.listing(range);
+        if listing.is_empty() {
+            return Reply::ok(format!("(no lines in {})\n", arg.unwrap_or_default()));
+        }
+        Reply::ok(listing)
     }
 
     fn list_files(&mut self, dir: &Path) -> Reply {

@@ -1,0 +1,304 @@
+//! `rhino ros`, the monitor. Transcripts: every `tests/ros/NAME.ros` is
+//! fed to the binary on standard input (not a terminal: echoed, nothing
+//! asked) in a fresh folder holding copies of `examples/`, and what it
+//! prints, with its exit status, is compared with `NAME.out` beside it
+//! (`RHINO_BLESS=1` rewrites them). A first line `# args: ...` gives the
+//! arguments after `ros`. The monitor without a terminal (its questions as
+//! effects), and the binary on a pseudo-terminal (`ros/terminal.rs`).
+
+mod common;
+#[path = "ros/terminal.rs"]
+mod terminal;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use rhino::monitor::{Config, Disk, Effect, Monitor};
+
+/// A folder with the examples in it, as a user's working folder.
+fn workdir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/examples")).unwrap() {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, dir.path().join(path.file_name().unwrap())).unwrap();
+    }
+    dir
+}
+
+/// `rhino ros ARGS < script` in `dir`: everything it printed, and its status.
+fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(dir)
+        .arg("ros")
+        .args(args)
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(script.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let mut text = String::from_utf8_lossy(&out.stdout).into_owned();
+    if !out.stderr.is_empty() {
+        text.push_str("--- stderr\n");
+        text.push_str(&String::from_utf8_lossy(&out.stderr));
+    }
+    (text, out.status.code().unwrap_or(-1))
+}
+
+#[test]
+fn transcripts() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut scripts: Vec<PathBuf> = std::fs::read_dir(root.join("tests/ros"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ros"))
+        .collect();
+    scripts.sort();
+    assert!(scripts.len() >= 6, "expected the transcripts, found {}", scripts.len());
+    let mut failures = Vec::new();
+    for script in &scripts {
+        let text = std::fs::read_to_string(script).unwrap();
+        let args: Vec<&str> = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# args:"))
+            .map(|a| a.split_whitespace().collect())
+            .unwrap_or_default();
+        let dir = workdir();
+        let (out, code) = ros(dir.path(), &args, &text);
+        let actual = format!("{out}--- exit {code}\n");
+        if let Some(f) = common::compare(&script.with_extension("out"), &actual) {
+            failures.push(f);
+        }
+    }
+    assert!(failures.is_empty(), "{} transcript(s) differ:\n\n{}", failures.len(), failures.join("\n"));
+}
+
+/// The paper's Table 3 typed in line by line, its frames made with NEW,
+/// then SAVE: the files compile to the drive file `examples/pins.rpl` does.
+#[test]
+fn table3_typed_in_compiles_to_the_examples_drive_file() {
+    let dir = workdir();
+    let script = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/ros/table3.ros")).unwrap();
+    let (out, code) = ros(dir.path(), &[], &script);
+    assert_eq!(code, 0, "{out}");
+    let saved = std::fs::read_to_string(dir.path().join("table3.rpl")).unwrap();
+    let example = std::fs::read_to_string(dir.path().join("pins.rpl")).unwrap();
+    assert_eq!(saved, example, "numbered as the paper's Table 3");
+    let rhino =
+        |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_rhino")).current_dir(dir.path()).args(args).output().unwrap();
+    for (program, drive) in [("table3.rpl", "table3.rhd"), ("pins.rpl", "pins.rhd")] {
+        let o = rhino(&["compile", program, "-o", drive]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let diff = rhino(&["diff", "pins.rhd", "table3.rhd"]);
+    assert_eq!(diff.status.code(), Some(0), "{}", String::from_utf8_lossy(&diff.stdout));
+}
+
+/// `--script FILE` reads the file as a pipe is read; a failing command
+/// stops it with status 1 unless `--keep-going`.
+#[test]
+fn script_flag_stops_at_the_first_failure_unless_keep_going() {
+    let dir = workdir();
+    std::fs::write(dir.path().join("s.ros"), "WORLD\nSHOW nothing\nFRAMES\n").unwrap();
+    let (out, code) = ros(dir.path(), &["pins", "--script", "s.ros"], "");
+    assert_eq!(code, 1, "{out}");
+    assert!(!out.contains("WORLD> FRAMES"), "stopped at the failure:\n{out}");
+    let (out, code) = ros(dir.path(), &["pins", "--script", "s.ros", "--keep-going"], "");
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("WORLD> FRAMES") && out.contains("pin1"), "{out}");
+    let (out, code) = ros(dir.path(), &["--script", "missing.ros"], "");
+    assert_eq!(code, 2, "{out}");
+}
+
+/// Files in memory, for the monitor without a terminal.
+#[derive(Default)]
+struct Memory(std::collections::BTreeMap<PathBuf, Vec<u8>>);
+
+impl Disk for Memory {
+    fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>> {
+        self.0.get(path).cloned().ok_or_else(|| std::io::ErrorKind::NotFound.into())
+    }
+    fn write(&mut self, path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+        self.0.insert(path.to_path_buf(), bytes.to_vec());
+        Ok(())
+    }
+    fn exists(&mut self, path: &Path) -> bool {
+        self.0.contains_key(path)
+    }
+    fn list(&mut self, _: &Path) -> std::io::Result<Vec<String>> {
+        Ok(self.0.keys().map(|p| p.display().to_string()).collect())
+    }
+}
+
+fn pins_monitor(interactive: bool) -> Monitor {
+    let mut disk = Memory::default();
+    for name in ["pins.rpl", "pins.world.toml"] {
+        let bytes = std::fs::read(format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        disk.0.insert(name.into(), bytes);
+    }
+    let mut m = Monitor::new(Config { interactive, ..Config::default() }, Box::new(disk));
+    assert!(m.open(Path::new("pins"), None).ok);
+    m
+}
+
+/// At a terminal, what needs the person comes back as an effect: the
+/// question before destroying work, the line to edit in place, the frame
+/// to ask for; the state is unchanged until the answer.
+#[test]
+fn questions_are_effects_and_change_nothing_until_answered() {
+    let mut m = pins_monitor(true);
+    assert!(m.execute("EDIT").ok);
+    let r = m.execute("MODIFY 3");
+    assert!(matches!(&r.effect, Effect::EditLine { n: 3, text } if text == "CLOSE 30"));
+    let r = m.execute("CLEAR");
+    let Effect::Confirm { then, .. } = r.effect else { panic!("CLEAR asks first") };
+    assert_eq!(m.program().len(), 17, "nothing erased before the answer");
+    assert!(m.execute_confirmed(&then).ok);
+    assert!(m.program().is_empty());
+    assert!(matches!(m.execute("QUIT").effect, Effect::Confirm { .. }), "unsaved changes: asks");
+    assert!(matches!(m.execute("WORLD NEW spot").effect, Effect::AskFrame { .. }));
+    // Off a terminal the same commands act, or fail, without asking.
+    let mut m = pins_monitor(false);
+    assert!(!m.execute("WORLD NEW spot").ok);
+    assert!(m.execute("EDIT CLEAR").ok);
+    assert!(matches!(m.execute("QUIT").effect, Effect::Quit));
+}
+
+/// No line panics the monitor or loses the program: every prefix of a
+/// set of commands, and bytes that mean nothing.
+#[test]
+fn no_input_panics_or_loses_the_program() {
+    let mut m = pins_monitor(false);
+    let lines = [
+        "NEW",
+        "NEW x = ",
+        "NEW x {",
+        "NEW x position = [1e400, 0, 0], rpy = [0,0,0]",
+        "ADJUST pin1 position = \"a\"",
+        "DEFINE = ",
+        "DEFINE x = a mid",
+        "DELETE",
+        "DELETE 5-",
+        "DELETE 9-1",
+        "RENUMBER 4294967295 2",
+        "RENUMBER 1 0",
+        "LIST 99999999999",
+        "MODIFY",
+        "MODIFY x",
+        "99999999999 MOVE",
+        "READ",
+        "READ /",
+        "STORE /",
+        "SAVE /",
+        "LOAD /",
+        "HERE",
+        "SHOW",
+        "\u{0}",
+        "é",
+        "HELP xyz",
+        "COMPILE /",
+    ];
+    for mode in ["WORLD", "EDIT", "RUN", "MONITOR"] {
+        m.execute(mode);
+        for line in lines {
+            m.execute(line);
+        }
+    }
+    assert_eq!(m.program().len(), 17, "{}", m.program().text());
+}
+
+/// The prompt names the mode; Tab completes a command, then a frame.
+#[test]
+fn at_a_terminal_tab_completes_commands_and_frames() {
+    let dir = workdir();
+    let mut t = terminal::Session::start(dir.path(), &["pins"]);
+    t.expect("ROS> ");
+    t.send("wo\t\r");
+    t.expect("WORLD> ");
+    t.send("SH\tpin\t\t");
+    // Two frames start so: both listed, the line kept for more.
+    let listed = t.expect("pin2");
+    assert!(listed.contains("pin1"), "{listed}");
+    t.send("1\r");
+    t.expect("position [300, -80, 40] mm, rpy [180, 0, 0]°");
+    t.send("QUIT\r");
+    assert_eq!(t.finish(), Some(0));
+    let history = std::fs::read_to_string(dir.path().join("data/rhino/history")).unwrap();
+    assert!(history.contains("SHOW pin1"), "{history}");
+}
+
+/// MODIFY n puts line n into the editor, to be changed in place.
+#[test]
+fn at_a_terminal_modify_prefills_the_line() {
+    let dir = workdir();
+    let mut t = terminal::Session::start(dir.path(), &["pins"]);
+    t.expect("ROS> ");
+    t.send("EDIT\r");
+    t.expect("EDIT> ");
+    t.send("MODIFY 3\r");
+    t.expect("   3 CLOSE 30");
+    // Two backspaces take off `30`.
+    t.send("\x7f\x7f25\r");
+    t.expect("replaced line 3 (was: CLOSE 30)");
+    t.send("LIST 3\r");
+    t.expect("   3 CLOSE 25");
+    // Unsaved: QUIT asks; no keeps the monitor, Ctrl-D asks again, yes leaves.
+    t.send("QUIT\r");
+    t.expect("quit anyway? [y/N] ");
+    t.send("n\r");
+    t.expect("not done");
+    t.expect("EDIT> ");
+    t.send("\x04");
+    t.expect("quit anyway? [y/N] ");
+    t.send("y\r");
+    assert_eq!(t.finish(), Some(0));
+}
+
+/// Ctrl-C drops the line being typed; NEW without a form asks for N, O, A, P.
+#[test]
+fn at_a_terminal_ctrl_c_drops_the_line_and_new_asks_for_the_vectors() {
+    let dir = workdir();
+    let mut t = terminal::Session::start(dir.path(), &[]);
+    t.expect("ROS> ");
+    t.send("WORLD\x03");
+    t.expect("ROS> ");
+    t.send("HELP\r");
+    t.expect("ROS mode commands");
+    t.send("WORLD\r");
+    t.expect("WORLD> ");
+    t.send("NEW hole9\r");
+    t.expect("N = ");
+    t.send("1, 0, 0\r");
+    t.expect("O = ");
+    t.send("[0, -1, 0]\r");
+    t.expect("A = ");
+    t.send("0 , 0, -1\r");
+    t.expect("P = ");
+    t.send("220, 100, 30\r");
+    t.expect("new frame hole9: position [220, 100, 30] mm, rpy [180, 0, 0]°");
+    t.send("\x04");
+    t.expect("quit anyway? [y/N] ");
+    t.send("yes\r");
+    assert_eq!(t.finish(), Some(0));
+}
+
+/// ROBOT compiles to NAME.rhd and hands it to the `rhino-play` beside
+/// `rhino`, whose own checks refuse a port that is not there.
+#[test]
+fn robot_plays_through_rhino_play_and_fails_with_it() {
+    let player = Path::new(env!("CARGO_BIN_EXE_rhino")).with_file_name("rhino-play");
+    if !player.exists() {
+        eprintln!("skipped: {} is not built (cargo build -p rhino-play)", player.display());
+        return;
+    }
+    let dir = workdir();
+    let (out, code) = ros(dir.path(), &["pins"], "RUN\nROBOT --port /nonexistent/tty --yes\n");
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("compiled pins.rpl -> pins.rhd"), "{out}");
+    assert!(out.contains("error: rhino-play ended with status 1"), "{out}");
+    assert!(dir.path().join("pins.rhd").exists());
+}

@@ -1,0 +1,151 @@
+//! `rhino ros` on a pseudo-terminal that is its controlling terminal: the
+//! prompt, Tab completion, MODIFY's line put into the editor, questions,
+//! NEW asking for N, O, A and P, Ctrl-C and Ctrl-D, the history file.
+
+use std::fs::File;
+use std::io::{self, Read, Write};
+use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
+use std::os::unix::process::CommandExt;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc::{self, Receiver};
+use std::time::{Duration, Instant};
+
+const PATIENCE: Duration = Duration::from_secs(30);
+
+fn check(rc: libc::c_int, what: &str) -> libc::c_int {
+    assert!(rc >= 0, "{what}: {}", io::Error::last_os_error());
+    rc
+}
+
+/// A new pseudo-terminal, 100 × 30: its master and its slave.
+fn open_pty() -> (OwnedFd, OwnedFd) {
+    let flags = libc::O_RDWR | libc::O_NOCTTY | libc::O_CLOEXEC;
+    // SAFETY: plain calls on descriptors owned here; the name buffer is
+    // NUL-terminated by ptsname_r, which is checked.
+    unsafe {
+        let master = OwnedFd::from_raw_fd(check(libc::posix_openpt(flags), "posix_openpt"));
+        check(libc::grantpt(master.as_raw_fd()), "grantpt");
+        check(libc::unlockpt(master.as_raw_fd()), "unlockpt");
+        let mut name = [0 as libc::c_char; 256];
+        assert_eq!(libc::ptsname_r(master.as_raw_fd(), name.as_mut_ptr(), name.len()), 0, "ptsname_r");
+        let slave = OwnedFd::from_raw_fd(check(libc::open(name.as_ptr(), flags), "open the slave"));
+        let size = libc::winsize { ws_row: 30, ws_col: 100, ws_xpixel: 0, ws_ypixel: 0 };
+        check(libc::ioctl(master.as_raw_fd(), libc::TIOCSWINSZ, &size), "TIOCSWINSZ");
+        (master, slave)
+    }
+}
+
+/// What was written, without escape sequences: the text as it went by.
+fn plain(bytes: &[u8]) -> String {
+    let text = String::from_utf8_lossy(bytes);
+    let mut out = String::new();
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '\x1b' {
+            if chars.next_if_eq(&'[').is_some() {
+                for p in chars.by_ref() {
+                    if ('\x40'..='\x7e').contains(&p) {
+                        break;
+                    }
+                }
+            } else {
+                chars.next();
+            }
+        } else if c != '\r' {
+            out.push(c);
+        }
+    }
+    out
+}
+
+pub struct Session {
+    child: Child,
+    master: File,
+    output: Receiver<Vec<u8>>,
+    written: Vec<u8>,
+    /// Where the text looked at so far ends.
+    seen: usize,
+}
+
+impl Session {
+    /// `rhino ros ARGS` in `dir`, with its history under `dir/data`.
+    pub fn start(dir: &Path, args: &[&str]) -> Session {
+        let (master, slave) = open_pty();
+        let master = File::from(master);
+        let mut command = Command::new(env!("CARGO_BIN_EXE_rhino"));
+        command
+            .current_dir(dir)
+            .arg("ros")
+            .args(args)
+            .env("TERM", "xterm")
+            .env("NO_COLOR", "1")
+            .env("XDG_DATA_HOME", dir.join("data"))
+            .stdin(Stdio::from(slave.try_clone().unwrap()))
+            .stdout(Stdio::from(slave.try_clone().unwrap()))
+            .stderr(Stdio::from(slave));
+        // SAFETY: only async-signal-safe calls between fork and exec.
+        unsafe {
+            command.pre_exec(|| {
+                if libc::setsid() < 0 || libc::ioctl(0, libc::TIOCSCTTY, 0) < 0 {
+                    return Err(io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = command.spawn().unwrap();
+        drop(command);
+        let mut reader = master.try_clone().unwrap();
+        let (tx, output) = mpsc::channel();
+        std::thread::spawn(move || {
+            let mut buf = [0u8; 1 << 16];
+            while let Ok(n @ 1..) = reader.read(&mut buf) {
+                if tx.send(buf[..n].to_vec()).is_err() {
+                    break;
+                }
+            }
+        });
+        Session { child, master, output, written: Vec::new(), seen: 0 }
+    }
+
+    pub fn send(&mut self, keys: &str) {
+        self.master.write_all(keys.as_bytes()).unwrap();
+    }
+
+    /// Waits until `text` appears after what was waited for last; the text
+    /// up to and including it.
+    pub fn expect(&mut self, text: &str) -> String {
+        let deadline = Instant::now() + PATIENCE;
+        loop {
+            let all = plain(&self.written);
+            if let Some(at) = all.get(self.seen..).and_then(|rest| rest.find(text)) {
+                let upto = self.seen + at + text.len();
+                let got = all[self.seen..upto].to_string();
+                self.seen = upto;
+                return got;
+            }
+            assert!(Instant::now() < deadline, "no {text:?} after:\n{}", all.get(self.seen..).unwrap_or(""));
+            if let Ok(bytes) = self.output.recv_timeout(Duration::from_millis(50)) {
+                self.written.extend(bytes);
+            }
+        }
+    }
+
+    pub fn finish(&mut self) -> Option<i32> {
+        let deadline = Instant::now() + PATIENCE;
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status.code();
+            }
+            assert!(Instant::now() < deadline, "the monitor did not end:\n{}", plain(&self.written));
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
