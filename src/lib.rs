@@ -25,6 +25,8 @@
 //! - [`urdf`]: the profile as a URDF for ROS, and the joint names and
 //!   finger positions a trace's `JointTrajectory` gives.
 //! - [`lsp`]: the language server ([`lsp::serve`] on any connection).
+//! - [`monitor`]: the interactive system's state machine
+//!   ([`monitor::Monitor::execute`]), which reads no terminal.
 //!
 //! Everything else is `pub(crate)`: the drive-file builder (`emit`), the
 //! suggestions, number formatting, and each stage's helpers.
@@ -37,6 +39,7 @@ pub(crate) mod emit;
 pub mod kin;
 pub mod lower;
 pub mod lsp;
+pub mod monitor;
 pub mod motion;
 pub mod name;
 pub mod pipeline;

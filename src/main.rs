@@ -147,6 +147,9 @@ enum Command {
     /// Run a virtual Mark III controller on a pseudo-terminal (prints its path).
     #[command(name = "virtual-mark3")]
     VirtualMark3(cli::virtual_mark3::Mark3Args),
+    /// The monitor (the paper's ROS): world, edit and run modes at a prompt,
+    /// on the program and world held in memory; or a script of its commands.
+    Ros(cli::ros::RosArgs),
     /// Robot profiles.
     Robot {
         #[command(subcommand)]
@@ -213,6 +216,7 @@ fn main() -> ExitCode {
         Command::Man { output } => cli::man::run(Cli::command(), output),
         Command::Lsp => cli::lsp::run(),
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
+        Command::Ros(args) => cli::ros::run(&args),
         Command::Trace { inputs, format, output } => cli::trace::run(&inputs, format, output),
         Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),
         Command::Plot { inputs, output, counts, view, width, height } => {

@@ -11,6 +11,8 @@ pub mod lsp;
 pub mod man;
 pub mod plot;
 pub mod robot;
+pub mod ros;
+pub mod ros_complete;
 pub mod sim_terminal;
 pub mod trace;
 pub mod virtual_mark3;
