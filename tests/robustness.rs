@@ -28,6 +28,7 @@ fn soup() -> impl Strategy<Value = String> {
     let word = prop::sample::select(vec![
         "MOVE",
         "move",
+        "MOVES",
         "OPEN",
         "CLOSE",
         "JUMP",
@@ -89,7 +90,7 @@ proptest! {
         "identity = false", "n = [1, 0, 0]", "o = [0, 1, 0]", "a = [0, 0, 1]", "p = [0, 0, 0]", "robot = \"xr2\"",
         "x = 1", "[frames]", "position = [1e400, 0, 0]", "[[frames.c]]",
     ]), 0..20)) {
-        run(b"MOVE a b\nMOVE a MID b\nEND\n".to_vec(), Some(lines.join("\n").into_bytes()));
+        run(b"MOVE a b\nMOVE a MID b\nMOVES b\nMOVES a MID b\nEND\n".to_vec(), Some(lines.join("\n").into_bytes()));
     }
 }
 

@@ -32,9 +32,21 @@ pub struct LoopIter {
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum OpKind {
     Move(PoseId),
+    /// A straight-line move of the tip to the pose.
+    Moves(PoseId),
     Open,
     Close(u32),
     Reset,
+}
+
+impl OpKind {
+    /// The pose a MOVE or MOVES goes to.
+    pub fn pose(&self) -> Option<PoseId> {
+        match self {
+            OpKind::Move(p) | OpKind::Moves(p) => Some(*p),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -132,7 +144,7 @@ impl Ir {
     }
 
     pub fn motions(&self) -> usize {
-        self.ops.iter().filter(|op| matches!(op.kind, OpKind::Move(_))).count()
+        self.ops.iter().filter(|op| op.kind.pose().is_some()).count()
     }
 }
 
@@ -143,6 +155,7 @@ pub(crate) fn dump(ir: &Ir, map: &SourceMap) -> String {
     for (i, op) in ir.ops.iter().enumerate() {
         let what = match &op.kind {
             OpKind::Move(p) => format!("MOVE {}", ir.pose(*p)),
+            OpKind::Moves(p) => format!("MOVES {}", ir.pose(*p)),
             OpKind::Open => "OPEN".to_string(),
             OpKind::Close(n) => format!("CLOSE {n}"),
             OpKind::Reset => "RESET".to_string(),

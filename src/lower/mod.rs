@@ -19,7 +19,7 @@ pub fn poses(program: &Program) -> Vec<ir::Pose> {
         .stmts
         .iter()
         .filter_map(|s| match &s.kind {
-            crate::syntax::ast::StmtKind::Move(expr) => Some(run::pose(expr)),
+            StmtKind::Move(expr) | StmtKind::Moves(expr) => Some(run::pose(expr)),
             _ => None,
         })
         .collect()

@@ -36,7 +36,7 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
     let mut pose_of = vec![None; stmts.len()];
     let mut poses = Vec::new();
     for (i, stmt) in stmts.iter().enumerate() {
-        if let StmtKind::Move(expr) = &stmt.kind {
+        if let StmtKind::Move(expr) | StmtKind::Moves(expr) = &stmt.kind {
             pose_of[i] = Some(PoseId(poses.len() as u32));
             poses.push(pose(expr));
         }
@@ -103,6 +103,7 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
         visited[pc] = true;
         let kind = match &stmt.kind {
             StmtKind::Move(_) => Some(OpKind::Move(pose_of[pc].expect("every MOVE has a pose"))),
+            StmtKind::Moves(_) => Some(OpKind::Moves(pose_of[pc].expect("every MOVES has a pose"))),
             StmtKind::Open => Some(OpKind::Open),
             StmtKind::Close(c) => Some(OpKind::Close(c.value)),
             StmtKind::Reset => Some(OpKind::Reset),

@@ -252,7 +252,9 @@ impl Run {
                 Some(Some((w?, path, sha)))
             }
             inputs::World::Missing { looked } => {
-                if let Some(first) = ast.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_))) {
+                if let Some(first) =
+                    ast.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_) | ast::StmtKind::Moves(_)))
+                {
                     let looked = looked.display();
                     self.out.diags.push(
                         Diagnostic::error(

@@ -37,6 +37,8 @@ impl Target {
 #[derive(Clone, Debug, PartialEq)]
 pub enum StmtKind {
     Move(PoseExpr),
+    /// A straight-line move of the tip.
+    Moves(PoseExpr),
     Open,
     Close(Count),
     Jump(Target),
@@ -50,6 +52,7 @@ impl StmtKind {
     pub fn keyword(&self) -> &'static str {
         match self {
             StmtKind::Move(_) => "MOVE",
+            StmtKind::Moves(_) => "MOVES",
             StmtKind::Open => "OPEN",
             StmtKind::Close(_) => "CLOSE",
             StmtKind::Jump(_) => "JUMP",
@@ -94,7 +97,7 @@ impl std::fmt::Display for StmtKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}", self.keyword())?;
         match self {
-            StmtKind::Move(p) => write!(f, " {p}"),
+            StmtKind::Move(p) | StmtKind::Moves(p) => write!(f, " {p}"),
             StmtKind::Close(c) | StmtKind::Repeat(c) => write!(f, " {}", c.value),
             StmtKind::Jump(Target::Number(c)) => write!(f, " {}", c.value),
             StmtKind::Jump(Target::Label(n)) => write!(f, " {}", n.key),

@@ -23,6 +23,7 @@ struct RawLine<'s> {
 #[derive(Clone, Debug)]
 enum RawKind<'s> {
     Move(RawPose<'s>),
+    Moves(RawPose<'s>),
     Open,
     Close((&'s str, SimpleSpan)),
     Jump(RawTarget<'s>),
@@ -61,7 +62,8 @@ where
         .map(RawPose::Compose));
 
     let stmt = choice((
-        just(Token::Move).ignore_then(pose).map(RawKind::Move),
+        just(Token::Move).ignore_then(pose.clone()).map(RawKind::Move),
+        just(Token::Moves).ignore_then(pose).map(RawKind::Moves),
         just(Token::Open).to(RawKind::Open),
         just(Token::Close).ignore_then(int.labelled("the closing amount (a number)")).map(RawKind::Close),
         just(Token::Jump)
@@ -149,7 +151,7 @@ fn unknown_statement(line: &[(Token<'_>, Span)]) -> Option<Diagnostic> {
         return None;
     }
     let help = did_you_mean(word, KEYWORDS.iter().copied())
-        .unwrap_or_else(|| format!("a statement starts with one of {}", KEYWORDS[..8].join(", ")));
+        .unwrap_or_else(|| format!("a statement starts with one of {}", KEYWORDS[..9].join(", ")));
     Some(
         Diagnostic::error(codes::UNEXPECTED_TOKEN, format!("`{word}` is not a statement"))
             .with_label(*span, "expected a statement keyword here")
@@ -249,6 +251,10 @@ fn build(
             StmtKind::Move(PoseExpr::Compose(names.into_iter().map(name).collect()))
         }
         RawKind::Move(RawPose::Mid(a, b)) => StmtKind::Move(PoseExpr::Mid(name(a), name(b))),
+        RawKind::Moves(RawPose::Compose(names)) => {
+            StmtKind::Moves(PoseExpr::Compose(names.into_iter().map(name).collect()))
+        }
+        RawKind::Moves(RawPose::Mid(a, b)) => StmtKind::Moves(PoseExpr::Mid(name(a), name(b))),
         RawKind::Open => StmtKind::Open,
         RawKind::Close(n) => StmtKind::Close(count(file, n, "the closing amount", diags)),
         RawKind::Jump(RawTarget::Number(n)) => {

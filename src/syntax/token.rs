@@ -11,6 +11,9 @@ use crate::span::{FileId, Span};
 pub enum Token<'s> {
     #[token("move", ignore(case))]
     Move,
+    /// A straight-line move; longest match keeps `MOVE` its own keyword.
+    #[token("moves", ignore(case))]
+    Moves,
     #[token("open", ignore(case))]
     Open,
     #[token("close", ignore(case))]
@@ -41,7 +44,7 @@ pub enum Token<'s> {
 
 /// The keywords, as `grammar/rpl.ebnf` spells them. A test keeps the
 /// grammar, this list and the lexer in step.
-pub const KEYWORDS: &[&str] = &["MOVE", "OPEN", "CLOSE", "JUMP", "REPEAT", "AGAIN", "RESET", "END", "MID"];
+pub const KEYWORDS: &[&str] = &["MOVE", "MOVES", "OPEN", "CLOSE", "JUMP", "REPEAT", "AGAIN", "RESET", "END", "MID"];
 
 pub fn is_keyword(word: &str) -> bool {
     KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(word))
@@ -59,6 +62,7 @@ impl std::fmt::Display for Token<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Token::Move => write!(f, "MOVE"),
+            Token::Moves => write!(f, "MOVES"),
             Token::Open => write!(f, "OPEN"),
             Token::Close => write!(f, "CLOSE"),
             Token::Jump => write!(f, "JUMP"),
