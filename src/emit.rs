@@ -1,7 +1,7 @@
 //! The last stage: checked motion to a drive file (the `rhino-drive`
 //! crate's types). Playback never calls it.
 
-use crate::lower::ir::{Ir, OpKind};
+use crate::lower::ir::Ir;
 use crate::motion::Motion;
 use crate::resolve::Target;
 use crate::robot::Profile;
@@ -39,13 +39,10 @@ pub(crate) fn build(
                     step
                 })
                 .collect();
-            let target = match op.kind {
-                OpKind::Move(pid) => {
-                    let m = targets[pid.0 as usize].transform.to_homogeneous();
-                    Some(std::array::from_fn(|k| m[(k / 4, k % 4)]))
-                }
-                _ => None,
-            };
+            let target = op.kind.pose().map(|pid| {
+                let m = targets[pid.0 as usize].transform.to_homogeneous();
+                std::array::from_fn(|k| m[(k / 4, k % 4)])
+            });
             Segment {
                 line: map.line_col(op.span.file, op.span.start as usize).0 as u32,
                 text: map.slice(op.span).to_string(),

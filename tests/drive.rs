@@ -97,7 +97,7 @@ fn segment() -> impl Strategy<Value = Segment> {
     (
         any::<u32>(),
         ".{0,20}",
-        prop::sample::select(vec![SegmentKind::Move, SegmentKind::Gripper, SegmentKind::Reset]),
+        prop::sample::select(vec![SegmentKind::Move, SegmentKind::Gripper, SegmentKind::Reset, SegmentKind::Moves]),
         prop::array::uniform5(-1e3..1e3f64),
         prop::array::uniform6(any::<i32>()),
         prop::option::of(prop::array::uniform16(-1e3..1e3f64)),

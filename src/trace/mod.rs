@@ -128,11 +128,7 @@ pub fn pose(t: &Isometry3<f64>) -> Pose {
 }
 
 fn kind(k: SegmentKind) -> &'static str {
-    match k {
-        SegmentKind::Move => "move",
-        SegmentKind::Gripper => "gripper",
-        SegmentKind::Reset => "reset",
-    }
+    k.name()
 }
 
 fn by_letter<T: Copy>(values: &[T; MOTORS]) -> BTreeMap<String, T> {

@@ -5,8 +5,8 @@
 use super::{Builder, Error, FailedTarget, Frame, Note, Parts, Segment, SourceText, Trace, kind, pose};
 use crate::diag::{Diagnostic, Severity};
 use crate::kin::Arm;
-use crate::lower::ir::{Ir, OpKind};
-use crate::motion::{Motion, interp};
+use crate::lower::ir::Ir;
+use crate::motion::Motion;
 use crate::resolve::Target;
 use crate::robot::Profile;
 use crate::source::SourceMap;
@@ -50,10 +50,7 @@ impl Trace {
         let first = motion.failures.first();
         let line_of = |op: usize| map.line_col(ir.ops[op].span.file, ir.ops[op].span.start as usize).0 as u32;
         let text_of = |op: usize| map.slice(ir.ops[op].span).to_string();
-        let target_of = |op: usize| match ir.ops[op].kind {
-            OpKind::Move(pid) => Some(pose(&run.targets[pid.0 as usize].transform)),
-            _ => None,
-        };
+        let target_of = |op: usize| ir.ops[op].kind.pose().map(|pid| pose(&run.targets[pid.0 as usize].transform));
         // Where each failure's sample falls in the trace, for the notes.
         let mut at: Option<usize> = None;
         let unplanned = |parts: &mut Parts, b: &mut Builder, f: &crate::motion::Failure| {
@@ -90,7 +87,7 @@ impl Trace {
             let error = failing.map(|f| Error { code: f.code, message: f.message.clone() });
             let (line, first_sample) = (line_of(seg.op), b.next_index());
             for (k, counts) in seg.samples.iter().enumerate() {
-                let q = interp::lerp(&seg.start_links, &seg.end_links, seg.fractions[k]);
+                let q = seg.links_at(k);
                 let flag =
                     failing.filter(|f| f.sample.is_some_and(|s| k >= s)).map(|_| error.clone().expect("failing"));
                 if failing.is_some_and(|f| f.sample == Some(k)) {

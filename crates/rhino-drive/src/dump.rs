@@ -76,11 +76,7 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
         if h.cycle_start == Some(i as u32) {
             writeln!(out, "\n# cycle: from here to the end, repeated until stopped")?;
         }
-        let kind = match seg.kind {
-            SegmentKind::Move => "move",
-            SegmentKind::Gripper => "gripper",
-            SegmentKind::Reset => "reset",
-        };
+        let kind = seg.kind.name();
         writeln!(out, "\n# segment {i}, line {}: {} ({kind})", seg.line, seg.text)?;
         for steps in &seg.steps {
             writeln!(out, "{}", sample_commands(steps).join(" "))?;

@@ -37,6 +37,21 @@ pub enum SegmentKind {
     Move,
     Gripper,
     Reset,
+    /// A MOVES: the tip along a straight line (index 3, after the others,
+    /// so files without one keep their bytes).
+    Moves,
+}
+
+impl SegmentKind {
+    /// How dumps, traces and messages name the kind.
+    pub fn name(self) -> &'static str {
+        match self {
+            SegmentKind::Move => "move",
+            SegmentKind::Gripper => "gripper",
+            SegmentKind::Reset => "reset",
+            SegmentKind::Moves => "moves",
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
