@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Rotation3, Translation3};
 use toml::Spanned;
 
-use super::schema::{ControllerSpec, GripperSpec, JointSpec, MotorSpec, ProfileFile, ToolSpec};
+use super::schema::{ControllerSpec, GripperSpec, JointSpec, MotionSpec, MotorSpec, ProfileFile, ToolSpec};
 use rhino_drive as drive;
 
 pub(super) fn tool(t: &drive::Tool) -> Isometry3<f64> {
@@ -14,7 +14,7 @@ pub(super) fn tool(t: &drive::Tool) -> Isometry3<f64> {
 
 /// The profile re-serialized from its checked values: the same text for
 /// files that differ only in comments, layout or key order.
-pub(super) fn canonical(p: &drive::Profile) -> String {
+pub(super) fn canonical(p: &drive::Profile, line_tolerance_mm: f64) -> String {
     let s = |v| Spanned::new(0..0, v);
     let c = &p.controller;
     let parity = match c.parity {
@@ -83,6 +83,7 @@ pub(super) fn canonical(p: &drive::Profile) -> String {
                 counts_per_second: Spanned::new(0..0, c.counts_per_second),
             },
         ),
+        motion: MotionSpec { line_tolerance_mm: Spanned::new(0..0, line_tolerance_mm) },
     };
     toml::to_string(&spec).unwrap_or_default()
 }
@@ -98,5 +99,6 @@ mod tests {
         assert_eq!(back.drive, p.drive);
         assert_eq!(back.tool, p.tool);
         assert_eq!(back.canonical, p.canonical);
+        assert_eq!(back.line_tolerance_mm, p.line_tolerance_mm);
     }
 }

@@ -162,6 +162,18 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
         );
     }
     let controller = controller(file, spec.controller.get_ref(), diags);
+    let tol = &spec.motion.line_tolerance_mm;
+    if !super::LINE_TOLERANCE_RANGE.contains(tol.get_ref()) {
+        let (lo, hi) = (super::LINE_TOLERANCE_RANGE.start(), super::LINE_TOLERANCE_RANGE.end());
+        diags.push(
+            Diagnostic::error(
+                codes::PROFILE_POSITIVE,
+                format!("the motion's line_tolerance_mm is {}; it must be within {lo}..={hi} mm", tol.get_ref()),
+            )
+            .with_label(span(file, tol), "out of range")
+            .with_note("how far a MOVES may let the tip stray from its straight line between two samples"),
+        );
+    }
     if diags.has_errors() {
         return None;
     }

@@ -46,13 +46,34 @@ pub struct Profile {
     /// The profile re-serialized: the same for files that differ only in
     /// comments, layout or key order. What `rhino robot show` prints.
     pub canonical: String,
+    /// How far (mm) the tip of a MOVES may stray from its line between
+    /// samples (`[motion] line_tolerance_mm`; compiler-side only).
+    pub line_tolerance_mm: f64,
 }
+
+/// The default `[motion] line_tolerance_mm`.
+pub const LINE_TOLERANCE_MM: f64 = 0.5;
+
+/// The range `line_tolerance_mm` must be within: finer than 0.01 mm is
+/// below what a motor count resolves many times over; coarser than 10 mm
+/// is no longer a straight line.
+pub const LINE_TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 0.01..=10.0;
 
 impl Profile {
     /// The profile of checked numbers: one a drive file carries (its
     /// reader has checked it), or one [`load`] has checked.
+    /// A drive file's profile has the default motion settings.
     pub fn from_drive(drive: drive::Profile) -> Profile {
-        Profile { tool: canonical::tool(&drive.tool), canonical: canonical::canonical(&drive), drive }
+        Profile::with_motion(drive, LINE_TOLERANCE_MM)
+    }
+
+    fn with_motion(drive: drive::Profile, line_tolerance_mm: f64) -> Profile {
+        Profile {
+            tool: canonical::tool(&drive.tool),
+            canonical: canonical::canonical(&drive, line_tolerance_mm),
+            drive,
+            line_tolerance_mm,
+        }
     }
 
     pub fn name(&self) -> &str {
@@ -75,5 +96,6 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<Profile>, Diagnostics) {
     if diags.has_errors() {
         return (None, diags);
     }
-    (profile.map(Profile::from_drive), diags)
+    let tolerance = *spec.motion.line_tolerance_mm.get_ref();
+    (profile.map(|p| Profile::with_motion(p, tolerance)), diags)
 }

@@ -16,6 +16,29 @@ pub(super) struct ProfileFile {
     pub tool: ToolSpec,
     pub gripper: Spanned<GripperSpec>,
     pub controller: Spanned<ControllerSpec>,
+    /// The compiler's motion settings; not carried in a drive file (the
+    /// player does not need them).
+    #[serde(default)]
+    pub motion: MotionSpec,
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MotionSpec {
+    /// How far (mm) a MOVES may let the tip stray from its line between
+    /// two samples.
+    #[serde(default = "default_line_tolerance")]
+    pub line_tolerance_mm: Spanned<f64>,
+}
+
+impl Default for MotionSpec {
+    fn default() -> Self {
+        MotionSpec { line_tolerance_mm: default_line_tolerance() }
+    }
+}
+
+fn default_line_tolerance() -> Spanned<f64> {
+    Spanned::new(0..0, super::LINE_TOLERANCE_MM)
 }
 
 #[derive(Debug, Deserialize, Serialize)]
