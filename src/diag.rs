@@ -154,6 +154,11 @@ pub mod codes {
         BELOW_TABLE = "E0605": "a point of the arm goes below the table (z < 0)";
         CLOSE_TOO_FAR = "E0606": "CLOSE beyond the gripper's largest close amount";
         CYCLE_UNSETTLED = "E0607": "a cycling program's motion does not repeat";
+        LINE_REACH = "E0608": "a MOVES line leaves the arm's reach";
+        LINE_ORIENTATION = "E0609": "a MOVES line's orientations leave the five-axis arm's vertical plane";
+        LINE_LIMIT = "E0610": "a MOVES line needs a link angle or motor count outside its range";
+        LINE_CONFIG = "E0611": "a MOVES line would change the arm's configuration or spin its waist";
+        LINE_HALF_TURN = "E0612": "a MOVES between orientations half a turn apart";
         MISSING_END = "W0201": "the program runs off its end without END";
         UNREACHABLE = "W0202": "statements that never run";
         ROBOT_MISMATCH = "W0501": "the world file names another robot than the profile in use";

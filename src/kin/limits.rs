@@ -55,6 +55,13 @@ impl Limits {
     }
 }
 
+impl Limits {
+    /// Joint `i`'s link range, radians (without the rounding allowance).
+    pub(super) fn range(&self, i: usize) -> (f64, f64) {
+        (self.lo[i] + LINK_EPS, self.hi[i] - LINK_EPS)
+    }
+}
+
 impl Arm {
     /// The first limit link angles `q` break, if any. A motor's counts are
     /// rounded as the samples round them, unless clearly inside.

@@ -7,6 +7,7 @@ mod ik;
 mod limits;
 mod verify;
 
+pub(crate) use ik::distance2 as ik_distance2;
 pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Refused, Solution, Solutions};
 pub use limits::Violation;
 pub use verify::{Miss, POSITION_TOL_MM};
@@ -122,6 +123,18 @@ impl Arm {
         let t = self.tool.translation.vector;
         let tcp: [f64; 3] = std::array::from_fn(|k| p[k] + r[k][0] * t.x + r[k][1] * t.y + r[k][2] * t.z);
         ArmPoints { elbow: c[1].1.into(), wrist: c[2].1.into(), tcp: tcp.into() }
+    }
+
+    /// The point whose direction from the base axis sets the waist angle
+    /// (d5 back from the flange along the approach vector), for tip pose `t`.
+    pub fn waist_point(&self, t: &Isometry3<f64>) -> Point3<f64> {
+        let flange = if self.tool_is_identity { *t } else { t * self.tool_inv };
+        (flange.translation.vector - flange.rotation * Vector3::z() * self.d[4]).into()
+    }
+
+    /// Joint `joint`'s link range, radians.
+    pub fn link_range(&self, joint: usize) -> (f64, f64) {
+        self.limits.range(joint)
     }
 
     /// Real-valued counts of each joint's motor (joint order) at `q`.

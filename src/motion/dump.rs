@@ -1,9 +1,9 @@
 //! `--emit motion`: per sample the link angles, the motor counts, the tip
 //! position and the source line, in a stable text form.
 
-use rhino_drive::{Motor, SegmentKind};
+use rhino_drive::Motor;
 
-use super::{Motion, interp};
+use super::Motion;
 use crate::kin::Arm;
 use crate::lower::ir::Ir;
 use crate::robot::Profile;
@@ -26,15 +26,11 @@ pub(crate) fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: 
         }
         let op = &ir.ops[seg.op];
         let line = map.line_col(op.span.file, op.span.start as usize).0;
-        let kind = match seg.kind {
-            SegmentKind::Move => "move",
-            SegmentKind::Gripper => "gripper",
-            SegmentKind::Reset => "reset",
-        };
+        let kind = seg.kind.name();
         s.push_str(&format!("# segment {i}: line {line}, {kind}: {}\n", map.slice(op.span)));
-        for (counts, f) in seg.samples.iter().zip(&seg.fractions) {
+        for (k, counts) in seg.samples.iter().enumerate() {
             n += 1;
-            let q = interp::lerp(&seg.start_links, &seg.end_links, *f);
+            let q = seg.links_at(k);
             let tip = arm.points(&q).tcp;
             let angles: Vec<String> = q.iter().map(|x| num(x.to_degrees(), 3, 9)).collect();
             let c: Vec<String> = motors.iter().map(|m| format!("{m}{}", counts[m.index()])).collect();

@@ -4,6 +4,8 @@
 
 pub(crate) mod dump;
 pub mod interp;
+pub mod line;
+mod straight;
 mod table;
 mod unsolved;
 
@@ -29,11 +31,22 @@ pub struct Segment {
     /// Absolute counts after each sample; the last is the segment's end.
     pub samples: Vec<Counts>,
     /// Per sample, how far along the links are (1.0 from the first gripper
-    /// sample on).
+    /// sample on); for a MOVES, how far along its line.
     pub fractions: Vec<f64>,
+    /// For a MOVES, the link angles of each sample (its links are not a
+    /// linear function of the fraction); empty for the other kinds.
+    pub links: Vec<Links>,
 }
 
 impl Segment {
+    /// The link angles at sample `k`.
+    pub fn links_at(&self, k: usize) -> Links {
+        match self.links.get(k) {
+            Some(q) => *q,
+            None => interp::lerp(&self.start_links, &self.end_links, self.fractions[k]),
+        }
+    }
+
     pub fn end_counts(&self) -> Counts {
         *self.samples.last().expect("a segment has samples")
     }
@@ -237,6 +250,7 @@ impl Planner<'_> {
     fn plan_op(&mut self, index: usize, op: &Op, state: State) -> State {
         match &op.kind {
             OpKind::Move(pid) => self.move_to(index, op, &self.targets[pid.0 as usize], state),
+            OpKind::Moves(pid) => self.moves_to(index, op, &self.targets[pid.0 as usize], state),
             OpKind::Open => self.gripper(index, self.open, state),
             OpKind::Close(n) => {
                 let max = i64::from(self.profile.drive.gripper.max_close_counts);
@@ -281,6 +295,7 @@ impl Planner<'_> {
             start_links: state.links,
             end_links: state.links,
             fractions: vec![1.0; samples.len()],
+            links: Vec::new(),
             samples,
         });
         State { counts, ..state }
@@ -309,6 +324,7 @@ impl Planner<'_> {
             start_links: state.links,
             end_links: *to,
             fractions: samples.iter().map(|s| s.fraction).collect(),
+            links: Vec::new(),
             samples: samples.into_iter().map(|s| s.counts).collect(),
         }
     }
@@ -471,6 +487,8 @@ mod tests {
             "REPEAT 4\nMOVE a\nCLOSE 20\nMOVE b\nOPEN\nAGAIN\nEND\n",
             "REPEAT 3\nMOVE a\nMOVE far\nMOVE b\nRESET\nAGAIN\nEND\n",
             "L: MOVE a\nMOVE b\nJUMP L\n",
+            "REPEAT 3\nMOVE a\nMOVES b\nMOVES a\nMOVES far\nAGAIN\nEND\n",
+            "L: MOVES a\nMOVES b\nRESET\nJUMP L\n",
         ] {
             let [(cached, n1), (fresh, n2)] = both(program, world);
             assert_eq!(n1, n2, "{program}");

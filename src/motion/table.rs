@@ -24,9 +24,15 @@ pub(super) struct Dip {
 /// The lowest point of the arm over the move from `from` to `to`: where it
 /// dips deepest, not merely where it first dips, says what to change.
 pub(super) fn lowest(arm: &Arm, from: &Links, to: &Links, samples: &[ArmSample]) -> Option<Dip> {
+    lowest_of(arm, samples.iter().enumerate().map(|(k, s)| (k, interp::lerp(from, to, s.fraction))))
+}
+
+/// The lowest point of the arm at the link angles given, each with the
+/// sample it belongs to.
+pub(super) fn lowest_of(arm: &Arm, at: impl Iterator<Item = (usize, Links)>) -> Option<Dip> {
     let mut lowest: Option<Dip> = None;
-    for (k, s) in samples.iter().enumerate() {
-        let points = arm.points(&interp::lerp(from, to, s.fraction));
+    for (k, q) in at {
+        let points = arm.points(&q);
         for (what, p) in [("gripper tip", points.tcp), ("wrist", points.wrist), ("elbow", points.elbow)] {
             if p.z < 0.0 && lowest.as_ref().is_none_or(|d| p.z < d.z) {
                 lowest = Some(Dip { z: p.z, sample: k, what, tip: points.tcp });
