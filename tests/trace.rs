@@ -30,7 +30,7 @@ fn trace_of(program: &str, world: &str, drive: bool) -> (Option<Trace>, Option<r
 fn every_example_matches_its_golden_trace() {
     let root = env!("CARGO_MANIFEST_DIR");
     let mut failures = Vec::new();
-    for name in ["pins", "pins_mid", "shuttle", "cell"] {
+    for name in ["pins", "pins_mid", "pins_straight", "shuttle", "cell"] {
         let o = common::rhino(&["trace", &format!("examples/{name}.rpl"), "--format", "csv"]);
         assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
         let golden = std::path::PathBuf::from(format!("{root}/golden/{name}.trace.csv"));
