@@ -62,7 +62,7 @@ fn poses(trace: &Trace) -> Vec<Pose> {
     if let Some(s) = trace.samples.first() {
         out.push(Pose { figure: figure(&arm, &trace.robot, &s.links_deg), label: "start".into(), failed: false });
     }
-    for seg in trace.segments.iter().filter(|s| s.kind == "move" && s.samples > 0) {
+    for seg in trace.segments.iter().filter(|s| (s.kind == "move" || s.kind == "moves") && s.samples > 0) {
         let Some(s) = trace.samples.get(seg.first_sample + seg.samples - 1) else { continue };
         out.push(Pose {
             figure: figure(&arm, &trace.robot, &s.links_deg),

@@ -171,13 +171,13 @@
   function segFirst(k) { var g = SEG[k]; return clamp(num(g.first_sample, 0), 0, NS - 1); }
   function segLast(k) { var g = SEG[k]; return clamp(num(g.first_sample, 0) + Math.max(num(g.samples, 0), 1) - 1, 0, NS - 1); }
 
-  // Ghosts: the arm at each MOVE's end, one per distinct pose (FK done when first drawn).
+  // Ghosts: the arm at each MOVE's (and MOVES') end, one per distinct pose (FK done when first drawn).
   var ghosts = [];
   (function () {
     var seen = new Map();
     for (var k = 0; k < SEG.length; k++) {
       var g = SEG[k];
-      if (g.kind !== 'move' || !(g.samples > 0)) continue;
+      if ((g.kind !== 'move' && g.kind !== 'moves') || !(g.samples > 0)) continue;
       var last = segLast(k);
       var L = S[last].links_deg || [];
       var key = Math.round(num(S[last].gripper, 0));
