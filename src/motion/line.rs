@@ -309,10 +309,10 @@ fn scan(arm: &Arm, line: &Line, start: &Links, config: (bool, bool), tol: f64) -
         let solved = solve(arm, line, s, &prev.q, config);
         // A turn no point this near can need: the arm would jump here
         // (across the waist axis, the waist by half a turn).
-        if let Ok(q) | Err(Miss::Limit(_, q)) = solved {
-            if (0..JOINTS).any(|i| (q[i] - prev.q[i]).abs() > JUMP_RAD) {
-                return Err(jump(arm, line, &prev, &Point { s, q }));
-            }
+        if let Ok(q) | Err(Miss::Limit(_, q)) = solved
+            && (0..JOINTS).any(|i| (q[i] - prev.q[i]).abs() > JUMP_RAD)
+        {
+            return Err(jump(arm, line, &prev, &Point { s, q }));
         }
         match solved {
             Ok(q) => grid.push(Point { s, q }),

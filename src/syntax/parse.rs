@@ -62,7 +62,7 @@ where
         .map(RawPose::Compose));
 
     let stmt = choice((
-        just(Token::Move).ignore_then(pose.clone()).map(RawKind::Move),
+        just(Token::Move).ignore_then(pose).map(RawKind::Move),
         just(Token::Moves).ignore_then(pose).map(RawKind::Moves),
         just(Token::Open).to(RawKind::Open),
         just(Token::Close).ignore_then(int.labelled("the closing amount (a number)")).map(RawKind::Close),
