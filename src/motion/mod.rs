@@ -4,7 +4,9 @@
 
 pub(crate) mod dump;
 pub mod interp;
+pub mod line;
 mod report;
+mod straight;
 use report::frame_labels;
 mod table;
 mod unsolved;
@@ -31,11 +33,22 @@ pub struct Segment {
     /// Absolute counts after each sample; the last is the segment's end.
     pub samples: Vec<Counts>,
     /// Per sample, how far along the links are (1.0 from the first gripper
-    /// sample on).
+    /// sample on); for a MOVES, how far along its line.
     pub fractions: Vec<f64>,
+    /// For a MOVES, the link angles of each sample (its links are not a
+    /// linear function of the fraction); empty for the other kinds.
+    pub links: Vec<Links>,
 }
 
 impl Segment {
+    /// The link angles at sample `k`.
+    pub fn links_at(&self, k: usize) -> Links {
+        match self.links.get(k) {
+            Some(q) => *q,
+            None => interp::lerp(&self.start_links, &self.end_links, self.fractions[k]),
+        }
+    }
+
     pub fn end_counts(&self) -> Counts {
         *self.samples.last().expect("a segment has samples")
     }
@@ -239,6 +252,7 @@ impl Planner<'_> {
     fn plan_op(&mut self, index: usize, op: &Op, state: State) -> State {
         match &op.kind {
             OpKind::Move(pid) => self.move_to(index, op, &self.targets[pid.0 as usize], state),
+            OpKind::Moves(pid) => self.moves_to(index, op, &self.targets[pid.0 as usize], state),
             OpKind::Open => self.gripper(index, self.open, state),
             OpKind::Close(n) => {
                 let max = i64::from(self.profile.drive.gripper.max_close_counts);
@@ -283,6 +297,7 @@ impl Planner<'_> {
             start_links: state.links,
             end_links: state.links,
             fractions: vec![1.0; samples.len()],
+            links: Vec::new(),
             samples,
         });
         State { counts, ..state }
@@ -311,6 +326,7 @@ impl Planner<'_> {
             start_links: state.links,
             end_links: *to,
             fractions: samples.iter().map(|s| s.fraction).collect(),
+            links: Vec::new(),
             samples: samples.into_iter().map(|s| s.counts).collect(),
         }
     }

@@ -32,6 +32,8 @@ fn reusing_plans_changes_nothing_planned_or_reported() {
         "REPEAT 4\nMOVE a\nCLOSE 20\nMOVE b\nOPEN\nAGAIN\nEND\n",
         "REPEAT 3\nMOVE a\nMOVE far\nMOVE b\nRESET\nAGAIN\nEND\n",
         "L: MOVE a\nMOVE b\nJUMP L\n",
+        "REPEAT 3\nMOVE a\nMOVES b\nMOVES a\nMOVES far\nAGAIN\nEND\n",
+        "L: MOVES a\nMOVES b\nRESET\nJUMP L\n",
     ] {
         let [(cached, n1), (fresh, n2)] = both(program, world);
         assert_eq!(n1, n2, "{program}");
