@@ -119,3 +119,12 @@ fn inputs_that_are_not_regular_files_are_refused_at_once() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("E0509") && stderr(&o).contains("not a regular file"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_drive_file_to_standard_output_is_the_file_alone() {
+    let (_keep, dir) = pins();
+    let o = rhino_in(&dir, &["compile", "pins.rpl", "-o", "/dev/stdout"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(rhino_drive::read(&o.stdout).is_ok(), "standard output is not just the drive file");
+    assert!(stderr(&o).contains("compiled pins.rpl -> /dev/stdout"), "{}", stderr(&o));
+}

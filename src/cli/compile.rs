@@ -42,6 +42,13 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         drive::duration_text(drive::estimate_seconds(file)),
         drive::dump::cycle_text(file).map_or(String::new(), |c| format!(" a pass, cycling from {c}")),
     );
-    super::emit(&outcome, format, &summary, true);
+    // Written to standard output (`-o /dev/stdout`): the summary must not
+    // run into the file's bytes.
+    if super::files::is_stdout(&out) {
+        super::emit(&outcome, format, "", true);
+        eprint!("{summary}");
+    } else {
+        super::emit(&outcome, format, &summary, true);
+    }
     Ok(ExitCode::SUCCESS)
 }

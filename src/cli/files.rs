@@ -75,3 +75,10 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         rhino_drive::write_atomically(path, bytes)
     }
 }
+
+/// Is `path` this process's standard output (`/dev/stdout`, `/proc/self/fd/1`,
+/// or the terminal or pipe it is)?
+pub fn is_stdout(path: &Path) -> bool {
+    let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
+    id(path).is_some_and(|a| Some(a) == id(Path::new("/dev/stdout")))
+}
