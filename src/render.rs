@@ -47,7 +47,7 @@ pub fn render(out: &mut dyn Write, map: &SourceMap, diags: &[Diagnostic], format
         Format::Human { color, ascii } => {
             // One cache of the sources for all reports, not a copy of every
             // file for each.
-            let mut cache = ariadne::sources(map.files().map(|(_, f)| (f.name.clone(), f.text.clone())));
+            let mut cache = ariadne::sources(map.files().map(|(_, f)| (f.name.clone(), printable(&f.text))));
             for d in diags {
                 human(out, map, &mut cache, d, color, ascii)?;
             }
@@ -59,6 +59,19 @@ pub fn render(out: &mut dyn Write, map: &SourceMap, diags: &[Diagnostic], format
         }
     }
     Ok(())
+}
+
+/// `text` as it may be shown on a terminal: control characters (an escape
+/// sequence in a binary file would drive the terminal) become `?`, one a
+/// byte, so every byte offset still points where it did.
+fn printable(text: &str) -> String {
+    text.chars()
+        .flat_map(|c| {
+            let control = c.is_control() && !matches!(c, '\n' | '\t' | '\r');
+            let (shown, n) = if control { ('?', c.len_utf8()) } else { (c, 1) };
+            std::iter::repeat_n(shown, n)
+        })
+        .collect()
 }
 
 /// Clamps a span into its file and onto character boundaries, so that no
@@ -171,4 +184,15 @@ pub(crate) fn to_json(map: &SourceMap, d: &Diagnostic) -> serde_json::Value {
         }
     }
     v
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn control_characters_are_shown_as_one_question_mark_a_byte() {
+        let text = "MOVE a\x1b[2J\u{9b}x\tend\n";
+        let shown = super::printable(text);
+        assert_eq!(shown, "MOVE a?[2J??x\tend\n");
+        assert_eq!(shown.len(), text.len());
+    }
 }
