@@ -1,6 +1,6 @@
 //! `rhino ros`, the monitor. Transcripts: every `tests/ros/NAME.ros` is
 //! fed to the binary on standard input (not a terminal: echoed, nothing
-//! asked) in a fresh folder holding copies of `examples/`, and what it
+//! asked) in a fresh folder holding copies of four of `examples/`, and what it
 //! prints, with its exit status, is compared with `NAME.out` beside it
 //! (`RHINO_BLESS=1` rewrites them). A first line `# args: ...` gives the
 //! arguments after `ros`. The monitor without a terminal (its questions as
@@ -16,12 +16,16 @@ use std::process::{Command, Stdio};
 
 use rhino::monitor::{Config, Disk, Effect, Monitor};
 
-/// A folder with the examples in it, as a user's working folder.
+/// A folder with some of the examples in it, as a user's working folder:
+/// a fixed set, so that a new example does not change every `LIST FILES`.
 fn workdir() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
-    for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/examples")).unwrap() {
-        let path = entry.unwrap().path();
-        std::fs::copy(&path, dir.path().join(path.file_name().unwrap())).unwrap();
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for name in ["cell", "pins", "pins_mid", "shuttle"] {
+        for ext in ["rpl", "world.toml"] {
+            let file = format!("{name}.{ext}");
+            std::fs::copy(examples.join(&file), dir.path().join(&file)).unwrap();
+        }
     }
     dir
 }
@@ -264,6 +268,10 @@ fn at_a_terminal_ctrl_c_drops_the_line_and_new_asks_for_the_vectors() {
     let dir = workdir();
     let mut t = terminal::Session::start(dir.path(), &[]);
     t.expect("ROS> ");
+    // The prompt can be on the screen a moment before the line editor
+    // takes the terminal raw; a Ctrl-C in that moment is the kernel's
+    // SIGINT, not a key. A person cannot type that fast; the test waits.
+    std::thread::sleep(std::time::Duration::from_millis(300));
     t.send("WORLD\x03");
     t.expect("ROS> ");
     t.send("HELP\r");
