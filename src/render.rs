@@ -21,16 +21,38 @@ pub enum Format {
 /// and the output grow with their number times the file's length.
 pub const SHOWN: usize = 100;
 
-/// The diagnostics to print, and `... and 4900 more errors and 2 more
-/// warnings, not shown (...)` when any are cut.
-pub fn cap(diags: &[Diagnostic]) -> (&[Diagnostic], Option<String>) {
-    (&diags[..diags.len().min(SHOWN)], more_text(diags))
+/// The diagnostics to print, in their order, and `... and 4900 more errors
+/// and 2 more warnings, not shown (...)` when any are cut. Errors come
+/// first in the choice: warnings early in a file never hide an error.
+pub fn cap(diags: &[Diagnostic]) -> (Vec<&Diagnostic>, Option<String>) {
+    if diags.len() <= SHOWN {
+        return (diags.iter().collect(), None);
+    }
+    let is_error = |d: &&Diagnostic| d.severity == Severity::Error;
+    let errors = diags.iter().filter(is_error).count();
+    let warnings = SHOWN.saturating_sub(errors);
+    let (mut e, mut w) = (0, 0);
+    let shown: Vec<&Diagnostic> = diags
+        .iter()
+        .filter(|d| {
+            let take = if is_error(d) { e < SHOWN } else { w < warnings };
+            if is_error(d) {
+                e += 1
+            } else {
+                w += 1
+            }
+            take
+        })
+        .collect();
+    let more = more_text(diags, &shown);
+    (shown, more)
 }
 
-fn more_text(diags: &[Diagnostic]) -> Option<String> {
-    let rest = diags.get(SHOWN..).filter(|r| !r.is_empty())?;
-    let errors = rest.iter().filter(|d| d.severity == Severity::Error).count();
-    let parts: Vec<String> = [(errors, "more error"), (rest.len() - errors, "more warning")]
+fn more_text(diags: &[Diagnostic], shown: &[&Diagnostic]) -> Option<String> {
+    let count = |ds: &mut dyn Iterator<Item = &Diagnostic>| ds.filter(|d| d.severity == Severity::Error).count();
+    let errors = count(&mut diags.iter()) - count(&mut shown.iter().copied());
+    let rest = diags.len() - shown.len();
+    let parts: Vec<String> = [(errors, "more error"), (rest - errors, "more warning")]
         .into_iter()
         .filter(|(n, _)| *n > 0)
         .map(|(n, what)| rhino_drive::counted(n as u64, what))
@@ -42,7 +64,12 @@ fn more_text(diags: &[Diagnostic]) -> Option<String> {
     ))
 }
 
-pub fn render(out: &mut dyn Write, map: &SourceMap, diags: &[Diagnostic], format: Format) -> io::Result<()> {
+pub fn render<'a>(
+    out: &mut dyn Write,
+    map: &SourceMap,
+    diags: impl IntoIterator<Item = &'a Diagnostic>,
+    format: Format,
+) -> io::Result<()> {
     match format {
         Format::Human { color, ascii } => {
             // One cache of the sources for all reports, not a copy of every
@@ -194,5 +221,16 @@ mod tests {
         let shown = super::printable(text);
         assert_eq!(shown, "MOVE a?[2J??x\tend\n");
         assert_eq!(shown.len(), text.len());
+    }
+
+    #[test]
+    fn warnings_early_in_a_file_never_hide_an_error() {
+        use crate::diag::Diagnostic;
+        let mut diags: Vec<Diagnostic> = (0..150).map(|_| Diagnostic::warning("W0202", "w")).collect();
+        diags.push(Diagnostic::error("E0401", "e"));
+        let (shown, more) = super::cap(&diags);
+        assert_eq!(shown.len(), super::SHOWN);
+        assert!(shown.iter().any(|d| d.is_error()), "the error is shown");
+        assert_eq!(more.unwrap(), "... and 51 more warnings, not shown (the first 100 of 151 problems are)");
     }
 }

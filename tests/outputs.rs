@@ -115,7 +115,8 @@ fn inputs_that_are_not_regular_files_are_refused_at_once() {
     std::os::unix::fs::symlink("/dev/zero", dir.join("arm.toml")).unwrap();
     let world = std::fs::read_to_string(dir.join("pins.world.toml")).unwrap();
     std::fs::write(dir.join("pins.world.toml"), format!("robot = \"arm.toml\"\n{world}")).unwrap();
-    let o = rhino_in(&dir, &["check", "pins.rpl"]);
+    // (Allowed out of the folder: the link leads to /dev.)
+    let o = rhino_in(&dir, &["check", "pins.rpl", "--allow-robot-path"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("E0509") && stderr(&o).contains("not a regular file"), "{}", stderr(&o));
 }
@@ -127,4 +128,64 @@ fn a_drive_file_to_standard_output_is_the_file_alone() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(rhino_drive::read(&o.stdout).is_ok(), "standard output is not just the drive file");
     assert!(stderr(&o).contains("compiled pins.rpl -> /dev/stdout"), "{}", stderr(&o));
+}
+
+#[test]
+fn with_json_diagnostics_the_drive_file_is_still_alone_on_standard_output() {
+    let (_keep, dir) = pins();
+    // A program with a warning (W0603): its JSON line must not follow the bytes.
+    std::fs::write(dir.join("idle.rpl"), "MOVE pin1 approach\nL: CLOSE 50\nJUMP L\n").unwrap();
+    std::fs::copy(dir.join("pins.world.toml"), dir.join("idle.world.toml")).unwrap();
+    let o = rhino_in(&dir, &["compile", "idle.rpl", "--message-format", "json", "-o", "/dev/stdout"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(rhino_drive::read(&o.stdout).is_ok(), "standard output is not just the drive file");
+    assert!(stderr(&o).contains("\"W0603\""), "{}", stderr(&o));
+}
+
+#[test]
+fn a_program_on_standard_input_is_an_input_too() {
+    let (_keep, dir) = pins();
+    let before = std::fs::read(dir.join("pins.rpl")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(&dir)
+        .args(["compile", "-", "--world", "pins.world.toml", "-o", "pins.rpl"])
+        .stdin(std::fs::File::open(dir.join("pins.rpl")).unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("it is the program this run reads"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(dir.join("pins.rpl")).unwrap(), before);
+}
+
+#[test]
+fn a_pipe_as_an_input_is_refused_without_waiting_for_a_writer() {
+    let (_keep, dir) = pins();
+    assert!(Command::new("mkfifo").arg(dir.join("pipe.rpl")).status().unwrap().success());
+    // `timeout` ends a hang, which is then a failure here, not a stuck test.
+    let o = Command::new("timeout")
+        .current_dir(&dir)
+        .args(["20", env!("CARGO_BIN_EXE_rhino"), "check", "pipe.rpl"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not a regular file"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_profile_linked_from_outside_the_world_files_folder_is_refused() {
+    let (_keep, dir) = pins();
+    let elsewhere = tempfile::tempdir().unwrap();
+    let secret = elsewhere.path().join("secret.toml");
+    std::fs::write(&secret, "password = 1\n").unwrap();
+    std::os::unix::fs::symlink(&secret, dir.join("arm.toml")).unwrap();
+    let world = std::fs::read_to_string(dir.join("pins.world.toml")).unwrap();
+    std::fs::write(dir.join("pins.world.toml"), format!("robot = \"arm.toml\"\n{world}")).unwrap();
+    let o = rhino_in(&dir, &["check", "pins.rpl"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("E0509") && err.contains("leads outside the world file's folder"), "{err}");
+    assert!(!err.contains("password"), "the file's content is not shown: {err}");
+    // Allowed, it is read (and is not a profile).
+    let o = rhino_in(&dir, &["check", "pins.rpl", "--allow-robot-path"]);
+    assert!(stderr(&o).contains("E0501"), "{}", stderr(&o));
 }

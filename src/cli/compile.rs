@@ -45,7 +45,8 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
     // Written to standard output (`-o /dev/stdout`): the summary must not
     // run into the file's bytes.
     if super::files::is_stdout(&out) {
-        super::emit(&outcome, format, "", true);
+        // Diagnostics to standard error too, even as JSON.
+        super::emit(&outcome, format, "", false);
         eprint!("{summary}");
     } else {
         super::emit(&outcome, format, &summary, true);

@@ -28,11 +28,36 @@ static INPUTS: Mutex<Vec<Input>> = Mutex::new(Vec::new());
 /// `max_bytes`, and remembers it as an input.
 pub fn read(path: &Path, what: &'static str, max_bytes: u64) -> std::io::Result<Vec<u8>> {
     let bytes = rhino_drive::read_regular(path, max_bytes)?;
+    remember_input(path, what);
+    Ok(bytes)
+}
+
+/// Remembers `path` (e.g. `/dev/stdin`, whatever it is) as an input.
+pub fn remember_input(path: &Path, what: &'static str) {
     if let Ok(m) = std::fs::metadata(path) {
         let input = Input { id: (m.dev(), m.ino()), path: path.to_path_buf(), what };
         INPUTS.lock().unwrap_or_else(|e| e.into_inner()).push(input);
     }
-    Ok(bytes)
+}
+
+/// Refuses `path` if the file it leads to (through any link) is outside
+/// the folder `dir`.
+pub fn within(path: &Path, dir: &Path) -> std::io::Result<()> {
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    let (Ok(file), Ok(dir)) = (std::fs::canonicalize(path), std::fs::canonicalize(dir)) else {
+        return Ok(()); // a missing file: reading it says so
+    };
+    if file.starts_with(&dir) {
+        Ok(())
+    } else {
+        Err(Error::new(
+            ErrorKind::PermissionDenied,
+            format!(
+                "it leads outside the world file's folder, to `{}` (allow it with --allow-robot-path)",
+                file.display()
+            ),
+        ))
+    }
 }
 
 /// Writes `bytes` to `path`: atomically over a regular file (through a

@@ -54,9 +54,11 @@ pub fn read(path: &Path, what: &'static str) -> Result<Vec<u8>, ExitCode> {
     })
 }
 
-/// The program from standard input (`-`), bounded as a file is.
+/// The program from standard input (`-`), bounded as a file is; a file
+/// redirected there (`< p.rpl`) is an input like any other.
 fn read_stdin() -> Result<Vec<u8>, ExitCode> {
     use std::io::Read;
+    files::remember_input(Path::new("/dev/stdin"), "program");
     let mut bytes = Vec::new();
     let read = std::io::stdin().lock().take(files::MAX_SOURCE_BYTES + 1).read_to_end(&mut bytes);
     match read {
@@ -91,8 +93,15 @@ pub fn run_with(inputs: &Inputs, opts: Options) -> Result<Outcome, ExitCode> {
     };
     // The pipeline reads the world file and the robot profile through this.
     let world = inputs.world.clone().unwrap_or_else(|| pipeline::beside(&program, "world.toml"));
+    // A profile the world file names must stay in its folder: the
+    // pipeline checks the key's text, this the file it leads to (a link).
+    let world_dir = world.parent().map(Path::to_path_buf).unwrap_or_default();
+    let named_by_world = inputs.robot.is_none() && !inputs.allow_robot_path;
     let mut disk = |path: &Path| {
         let what = if path == world { "world file" } else { "robot profile" };
+        if what == "robot profile" && named_by_world {
+            files::within(path, &world_dir)?;
+        }
         files::read(path, what, files::MAX_SOURCE_BYTES)
     };
     pipeline::run(Source { path: program, bytes }, &mut disk, &opts).map_err(|e| {

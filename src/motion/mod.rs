@@ -316,7 +316,7 @@ impl Planner<'_> {
         let samples = interp::arm(self.arm, &self.motors, &state.links, to, &state.counts, self.max_step);
         if let Some(dip) = table::lowest(self.arm, &state.links, to, &samples) {
             let reached: Vec<Counts> = samples[..=dip.sample].iter().map(|s| s.counts).collect();
-            let t = self.time_before() + self.time_of(&state.counts, &reached);
+            let t = self.time_if_shown(op, codes::BELOW_TABLE, &state.counts, &reached);
             let d = frame_labels(target, table::diagnostic(&dip, samples.len(), t, op.span));
             self.report(index, op, d, Some(dip.sample));
         }

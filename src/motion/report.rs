@@ -8,6 +8,14 @@ use crate::lower::ir::Op;
 use crate::resolve::Target;
 
 impl Planner<'_> {
+    /// The playback time after `samples` from `from` in the op being
+    /// planned, for a diagnostic `code` at `op`: 0 when one is already
+    /// shown for the statement (a repeat is only counted), so that a loop
+    /// full of the same error costs no walk over the segments each time.
+    pub(super) fn time_if_shown(&self, op: &Op, code: &'static str, from: &Counts, samples: &[Counts]) -> f64 {
+        if self.seen.contains_key(&(op.stmt, code)) { 0.0 } else { self.time_before() + self.time_of(from, samples) }
+    }
+
     /// The playback time of every segment planned so far (the clock of
     /// `rhino-play --dry-run`).
     pub(super) fn time_before(&self) -> f64 {

@@ -65,7 +65,7 @@ impl Planner<'_> {
         let at = planned.links.iter().chain(&planned.midpoints).enumerate();
         let n = planned.links.len();
         if let Some(dip) = table::lowest_of(self.arm, at.map(|(k, q)| (k % n, *q))) {
-            let t = self.time_before() + self.time_of(&state.counts, &planned.counts[..=dip.sample]);
+            let t = self.time_if_shown(op, codes::BELOW_TABLE, &state.counts, &planned.counts[..=dip.sample]);
             let mut d = table::diagnostic(&dip, n, t, op.span);
             if dip.sample + 1 < n {
                 let along = line.mm(planned.fractions[dip.sample]);

@@ -99,11 +99,21 @@ pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// read, not only on what the file claimed when it was opened.
 pub fn read_regular(path: &std::path::Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
     use std::io::{Error, ErrorKind, Read};
+    let refuse = |meta: &std::fs::Metadata| {
+        let what = if meta.is_dir() { "a directory" } else { "not a regular file (a device or a pipe)" };
+        Err(Error::new(ErrorKind::InvalidInput, format!("it is {what}")))
+    };
+    // Looked at before it is opened: opening a pipe waits for a writer, and
+    // opening a device can act on it. Looked at again once open, in case it
+    // was replaced in between.
+    let before = std::fs::metadata(path)?;
+    if !before.is_file() {
+        return refuse(&before);
+    }
     let file = std::fs::File::open(path)?;
     let meta = file.metadata()?;
     if !meta.is_file() {
-        let what = if meta.is_dir() { "a directory" } else { "not a regular file (a device or a pipe)" };
-        return Err(Error::new(ErrorKind::InvalidInput, format!("it is {what}")));
+        return refuse(&meta);
     }
     let too_big = || Error::new(ErrorKind::InvalidData, format!("it is larger than {}", size_text(max_bytes)));
     if meta.len() > max_bytes {
@@ -138,8 +148,15 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result
         std::io::Error::new(std::io::ErrorKind::InvalidInput, "the output has no file name (it ends in `..`)")
     })?;
     // `.NAME.PID.XXXXXX.rhino-tmp`: a run killed before its rename leaves
-    // one, which the next write of NAME removes once its PID is gone.
-    let prefix = format!(".{}.", name.to_string_lossy());
+    // one, which a later write of NAME removes once its PID is gone. NAME
+    // is cut to 100 bytes, so the temporary's name is never too long where
+    // the output's is not.
+    let name = name.to_string_lossy();
+    let mut cut = name.len().min(100);
+    while !name.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    let prefix = format!(".{}.", &name[..cut]);
     remove_stale_temporaries(dir, &prefix);
     // As a plain create would make it (0666 less the umask), or as the file
     // it replaces was: a temporary file's private 0600 is not the user's.
@@ -159,10 +176,16 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result
 
 const TEMPORARY: &str = ".rhino-tmp";
 
+/// A temporary younger than this is never removed: its writer may be alive
+/// where `/proc` does not show it (another PID namespace, another host on
+/// a shared folder, `hidepid`).
+const STALE_AFTER_SECONDS: u64 = 600;
+
 /// Removes `dir`'s temporaries of [`write_atomically`] for the file whose
-/// names start with `prefix`, left by runs that no longer exist (where
-/// `/proc` says which processes do; elsewhere, those a day old).
-/// Best effort: a temporary that cannot be removed stays.
+/// names start with `prefix`, left by runs that no longer exist: older
+/// than [`STALE_AFTER_SECONDS`], and (where `/proc` says which processes
+/// exist) of a process that is gone; elsewhere, a day old. Best effort: a
+/// temporary that cannot be removed stays.
 fn remove_stale_temporaries(dir: &std::path::Path, prefix: &str) {
     let Ok(entries) = std::fs::read_dir(dir) else { return };
     let proc = std::path::Path::new("/proc/self").exists();
@@ -173,15 +196,20 @@ fn remove_stale_temporaries(dir: &std::path::Path, prefix: &str) {
             .and_then(|n| n.strip_prefix(prefix))
             .and_then(|rest| rest.strip_suffix(TEMPORARY))
             .and_then(|rest| rest.split_once('.'))
+            // `PID.XXXXXX` exactly: `.pins.2.PID.XXXXXX` is `pins.2`'s.
+            .filter(|(_, random)| !random.is_empty() && random.chars().all(|c| c.is_ascii_alphanumeric()))
             .and_then(|(pid, _)| pid.parse::<u32>().ok())
         else {
             continue;
         };
         let Ok(meta) = entry.path().symlink_metadata() else { continue };
+        let age = meta.modified().ok().and_then(|t| t.elapsed().ok()).map_or(0, |a| a.as_secs());
         let gone = if proc {
-            pid != std::process::id() && !std::path::Path::new("/proc").join(pid.to_string()).exists()
+            age > STALE_AFTER_SECONDS
+                && pid != std::process::id()
+                && !std::path::Path::new("/proc").join(pid.to_string()).exists()
         } else {
-            meta.modified().ok().and_then(|t| t.elapsed().ok()).is_some_and(|age| age.as_secs() > 86_400)
+            age > 86_400
         };
         if meta.is_file() && gone {
             let _ = std::fs::remove_file(entry.path());
@@ -244,15 +272,26 @@ mod tests {
         let stale = dir.path().join(".pins.rhd.4194399.AbC123.rhino-tmp");
         let live = dir.path().join(format!(".pins.rhd.{}.XyZ.rhino-tmp", std::process::id()));
         let other = dir.path().join(".pins.rhd.notes");
-        for p in [&stale, &live, &other] {
+        let young = dir.path().join(".pins.rhd.4194398.DeF456.rhino-tmp");
+        let longer_name = dir.path().join(".pins.rhd.2.4194397.GhI789.rhino-tmp");
+        let old = std::time::SystemTime::now() - std::time::Duration::from_secs(STALE_AFTER_SECONDS + 60);
+        for p in [&stale, &live, &other, &young, &longer_name] {
             std::fs::write(p, "x").unwrap();
+            if p != &young {
+                std::fs::File::options().write(true).open(p).unwrap().set_modified(old).unwrap();
+            }
         }
         write_atomically(&out, b"new").unwrap();
         assert_eq!(std::fs::read(&out).unwrap(), b"new");
         assert!(!stale.exists(), "the dead run's temporary is removed");
         assert!(live.exists() && other.exists(), "a live run's temporary and other files stay");
+        assert!(young.exists(), "a young temporary stays: its writer may be alive elsewhere");
+        assert!(longer_name.exists(), "`pins.rhd.2`'s temporary is not `pins.rhd`'s");
         let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name()).collect();
-        assert_eq!(left.len(), 3, "{left:?}");
+        assert_eq!(left.len(), 5, "{left:?}");
+        // An output name near the file system's limit still has room.
+        let long = dir.path().join(format!("{}.rhd", "p".repeat(240)));
+        write_atomically(&long, b"x").unwrap();
     }
 
     #[test]
