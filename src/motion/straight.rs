@@ -41,6 +41,15 @@ impl Planner<'_> {
             return state;
         };
         let Some(config) = state.config.or_else(|| self.config_of(&state.links)) else {
+            // Never skipped in silence: the arm would not be where the
+            // program says.
+            let d = Diagnostic::error(
+                codes::LINE_CONFIG,
+                "this MOVES starts where the arm has no configuration to hold along a line",
+            )
+            .with_label(op.span, "the pose before this line does not solve back to its own link angles")
+            .with_help("reach a pose off the base axis with MOVE first, then go on with MOVES");
+            self.report(index, op, frame_labels(Some(target), d), None);
             return state;
         };
         let setup = line::Setup {
