@@ -123,15 +123,17 @@ fn human(
         Severity::Warning => (ReportKind::Warning, Color::Yellow),
     };
     let Some(primary) = d.primary_span() else {
-        writeln!(out, "[{}] {}: {}", d.code, kind, d.message)?;
+        writeln!(out, "[{}] {}: {}", d.code, kind, printable(&d.message))?;
         for note in &d.notes {
-            writeln!(out, "    Note: {note}")?;
+            writeln!(out, "    Note: {}", printable(note))?;
         }
         if let Some(help) = &d.help {
-            writeln!(out, "    Help: {help}")?;
+            writeln!(out, "    Help: {}", printable(help))?;
         }
         return Ok(());
     };
+    // Messages quote the user's text (a key, a name): shown as the
+    // snippets are, without control characters.
     let name = |s: Span| map.get(s.file).name.clone();
     let primary = clamp(map, primary);
     let config = Config::default().with_index_type(IndexType::Byte).with_color(color).with_char_set(if ascii {
@@ -142,7 +144,7 @@ fn human(
     let mut report = Report::build(kind, (name(primary), primary.range()))
         .with_config(config)
         .with_code(d.code)
-        .with_message(&d.message);
+        .with_message(printable(&d.message));
     // ariadne starts a new snippet whenever a label's line goes backwards,
     // so labels are ordered by place: the primary's file first, then by line.
     let mut by_place: Vec<usize> = (0..d.labels.len()).collect();
@@ -153,7 +155,8 @@ fn human(
     for (i, label) in d.labels.iter().enumerate() {
         let span = clamp(map, label.span);
         let order = by_place.iter().position(|&j| j == i).unwrap_or(i);
-        let mut l = Label::new((name(span), span.range())).with_message(&label.message).with_order(order as i32);
+        let mut l =
+            Label::new((name(span), span.range())).with_message(printable(&label.message)).with_order(order as i32);
         if i == 0 {
             l = l.with_color(tint).with_priority(1);
         } else {
@@ -162,10 +165,10 @@ fn human(
         report.add_label(l);
     }
     for note in &d.notes {
-        report.add_note(note);
+        report.add_note(printable(note));
     }
     if let Some(help) = &d.help {
-        report.add_help(help);
+        report.add_help(printable(help));
     }
     let mut buf = Vec::new();
     report.finish().write(cache, &mut buf)?;
