@@ -88,6 +88,26 @@ pub fn render<'a>(
     Ok(())
 }
 
+/// `checked pins.rpl: 17 statements, 12 motions, 59 samples for xr2, 0
+/// warnings`, and where a cycle starts: the line `rhino check` and the
+/// monitor's CHECK end with.
+pub fn summary(program: &str, s: &crate::pipeline::Summary) -> String {
+    let plural = |n: usize, what: &str| rhino_drive::counted(n as u64, what);
+    let mut text = format!(
+        "checked {program}: {}, {}, {} for {}, {}",
+        plural(s.statements, "statement"),
+        plural(s.motions, "motion"),
+        plural(s.samples, "sample"),
+        s.robot,
+        plural(s.warnings, "warning"),
+    );
+    if let Some((line, stmt)) = &s.cycle_from {
+        text.push_str(&format!("; cycles forever from line {line}: {stmt}"));
+    }
+    text.push('\n');
+    text
+}
+
 /// `text` as it may be shown on a terminal: control characters (an escape
 /// sequence in a binary file would drive the terminal) become `?`, one a
 /// byte, so every byte offset still points where it did.

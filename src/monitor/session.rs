@@ -9,6 +9,7 @@ use rhino_drive as drive;
 use super::doc::WorldDoc;
 use super::program::{Program, parse_range};
 use super::{Effect, Monitor, Reply, with_ext};
+use crate::render;
 
 /// `pins.rpl` → `pins`: a program is named without its extension.
 fn program_name(arg: &str) -> PathBuf {
@@ -176,26 +177,14 @@ impl Monitor {
             Err(e) => return Reply::fail(e),
         };
         let mut out = self.rendered(&checked);
-        let plural = |n: usize, what: &str| drive::counted(n as u64, what);
         let program = self.program_path().display().to_string();
         match &checked.outcome.summary {
             Some(s) => {
-                out.push_str(&format!(
-                    "checked {program}: {}, {}, {} for {}, {}",
-                    plural(s.statements, "statement"),
-                    plural(s.motions, "motion"),
-                    plural(s.samples, "sample"),
-                    s.robot,
-                    plural(s.warnings, "warning"),
-                ));
-                if let Some((line, stmt)) = &s.cycle_from {
-                    out.push_str(&format!("; cycles forever from line {line}: {stmt}"));
-                }
-                out.push('\n');
+                out.push_str(&render::summary(&program, s));
                 Reply::ok(out)
             }
             None => {
-                out.push_str(&format!("error: {program}: {}\n", plural(checked.errors(), "error")));
+                out.push_str(&format!("error: {program}: {}\n", drive::counted(checked.errors() as u64, "error")));
                 Reply { text: out, ok: false, effect: Effect::None }
             }
         }
