@@ -4,7 +4,6 @@
 
 use std::fs::File;
 use std::io::{self, Read, Write};
-use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -13,28 +12,9 @@ use std::time::{Duration, Instant};
 
 const PATIENCE: Duration = Duration::from_secs(30);
 
-fn check(rc: libc::c_int, what: &str) -> libc::c_int {
-    assert!(rc >= 0, "{what}: {}", io::Error::last_os_error());
-    rc
-}
-
-/// A new pseudo-terminal, 100 × 30: its master and its slave.
-fn open_pty() -> (OwnedFd, OwnedFd) {
-    let flags = libc::O_RDWR | libc::O_NOCTTY | libc::O_CLOEXEC;
-    // SAFETY: plain calls on descriptors owned here; the name buffer is
-    // NUL-terminated by ptsname_r, which is checked.
-    unsafe {
-        let master = OwnedFd::from_raw_fd(check(libc::posix_openpt(flags), "posix_openpt"));
-        check(libc::grantpt(master.as_raw_fd()), "grantpt");
-        check(libc::unlockpt(master.as_raw_fd()), "unlockpt");
-        let mut name = [0 as libc::c_char; 256];
-        assert_eq!(libc::ptsname_r(master.as_raw_fd(), name.as_mut_ptr(), name.len()), 0, "ptsname_r");
-        let slave = OwnedFd::from_raw_fd(check(libc::open(name.as_ptr(), flags), "open the slave"));
-        let size = libc::winsize { ws_row: 30, ws_col: 100, ws_xpixel: 0, ws_ypixel: 0 };
-        check(libc::ioctl(master.as_raw_fd(), libc::TIOCSWINSZ, &size), "TIOCSWINSZ");
-        (master, slave)
-    }
-}
+#[path = "../common/pty.rs"]
+mod pty;
+use pty::open_pty;
 
 /// What was written, without escape sequences: the text as it went by.
 fn plain(bytes: &[u8]) -> String {
@@ -71,7 +51,7 @@ pub struct Session {
 impl Session {
     /// `rhino ros ARGS` in `dir`, with its history under `dir/data`.
     pub fn start(dir: &Path, args: &[&str]) -> Session {
-        let (master, slave) = open_pty();
+        let (master, slave) = open_pty(100, 30);
         let master = File::from(master);
         let mut command = Command::new(env!("CARGO_BIN_EXE_rhino"));
         command

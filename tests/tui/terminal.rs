@@ -5,7 +5,7 @@
 
 use std::fs::File;
 use std::io::{self, Read, Write};
-use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
+use std::os::fd::AsRawFd;
 use std::os::unix::process::CommandExt;
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
@@ -15,29 +15,9 @@ use std::time::{Duration, Instant};
 const SIZE: (u16, u16) = (100, 30);
 const PATIENCE: Duration = Duration::from_secs(30);
 
-fn check(rc: libc::c_int, what: &str) -> libc::c_int {
-    assert!(rc >= 0, "{what}: {}", io::Error::last_os_error());
-    rc
-}
-
-/// A new pseudo-terminal of `SIZE`: its master and its slave, neither
-/// inherited by any other child the tests start meanwhile.
-fn open_pty() -> (OwnedFd, OwnedFd) {
-    let flags = libc::O_RDWR | libc::O_NOCTTY | libc::O_CLOEXEC;
-    // SAFETY: plain calls on descriptors owned here; the name buffer is
-    // NUL-terminated by ptsname_r, which is checked.
-    unsafe {
-        let master = OwnedFd::from_raw_fd(check(libc::posix_openpt(flags), "posix_openpt"));
-        check(libc::grantpt(master.as_raw_fd()), "grantpt");
-        check(libc::unlockpt(master.as_raw_fd()), "unlockpt");
-        let mut name = [0 as libc::c_char; 256];
-        assert_eq!(libc::ptsname_r(master.as_raw_fd(), name.as_mut_ptr(), name.len()), 0, "ptsname_r");
-        let slave = OwnedFd::from_raw_fd(check(libc::open(name.as_ptr(), flags), "open the slave"));
-        let size = libc::winsize { ws_row: SIZE.1, ws_col: SIZE.0, ws_xpixel: 0, ws_ypixel: 0 };
-        check(libc::ioctl(master.as_raw_fd(), libc::TIOCSWINSZ, &size), "TIOCSWINSZ");
-        (master, slave)
-    }
-}
+#[path = "../common/pty.rs"]
+mod pty;
+use pty::{check, open_pty};
 
 /// The terminal's modes: on Linux the master's are its slave's.
 fn modes(master: &File) -> libc::termios {
@@ -65,7 +45,7 @@ struct Session {
 
 impl Session {
     fn start(args: &[&str]) -> Session {
-        let (master, slave) = open_pty();
+        let (master, slave) = open_pty(SIZE.0, SIZE.1);
         let master = File::from(master);
         let cooked = modes(&master);
         assert!(canonical(&cooked), "a new terminal is in canonical mode");
