@@ -10,9 +10,8 @@ mod common;
 #[path = "ros/terminal.rs"]
 mod terminal;
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 use rhino::monitor::{Config, Disk, Effect, Monitor};
 
@@ -32,18 +31,8 @@ fn workdir() -> tempfile::TempDir {
 
 /// `rhino ros ARGS < script` in `dir`: everything it printed, and its status.
 fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
-        .current_dir(dir)
-        .arg("ros")
-        .args(args)
-        .env("NO_COLOR", "1")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(script.as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
+    let args: Vec<&str> = std::iter::once("ros").chain(args.iter().copied()).collect();
+    let out = common::rhino_with_stdin(dir, &args, script.as_bytes());
     let mut text = String::from_utf8_lossy(&out.stdout).into_owned();
     if !out.stderr.is_empty() {
         text.push_str("--- stderr\n");

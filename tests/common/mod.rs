@@ -81,6 +81,24 @@ pub fn rhino(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// `rhino ARGS` in `dir` with `input` on its standard input.
+#[allow(dead_code)]
+pub fn rhino_with_stdin(dir: &Path, args: &[&str], input: &[u8]) -> std::process::Output {
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(dir)
+        .args(args)
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
 /// Link angles (radians) within the XR-2's link ranges; the wrist roll
 /// within ±`roll_deg`.
 #[allow(dead_code)]
