@@ -133,6 +133,11 @@ pub mod codes {
         BAD_FRAME_NAME = "E0311": "a frame name is not a valid program name";
         INCOMPLETE_FORM = "E0312": "a frame form is missing one of its keys";
         WORLD_BOUND = "E0313": "a world number is not finite, or a frame's position is beyond the workspace bound";
+        OBJECT_SHAPE = "E0314": "an object's shape is unknown, lacks a key it needs or has one it does not take";
+        OBJECT_SIZE = "E0315": "an object's size, or a cell setting, is not a positive finite number";
+        OBJECT_FRAME = "E0316": "an object is placed, or grasped, at a frame the world file does not define";
+        OBJECT_OVERLAP = "E0317": "two objects overlap where they start, or one is sunk into the table";
+        OBJECT_HOLE = "E0318": "a hole that does not fit its box";
         UNKNOWN_FRAME = "E0401": "a MOVE names a frame the world file does not define";
         MID_AMBIGUOUS = "E0402": "the halfway orientation of MID is not unique";
         POSE_BOUND = "E0403": "a MOVE's pose is not finite or lies beyond the workspace bound";
@@ -147,6 +152,7 @@ pub mod codes {
         UNKNOWN_ROBOT = "E0509": "the world file names a robot profile that does not exist or cannot be read";
         PROFILE_REFERENCE = "E0510": "the reference position lies outside a limit";
         PROFILE_SHAPE = "E0511": "the arm is not of the shape the closed-form IK solves";
+        PROFILE_LINK_FRAME = "E0512": "a link's shape moves with a frame the arm does not have";
         OUT_OF_REACH = "E0601": "a MOVE's pose is beyond the arm's reach";
         ORIENTATION = "E0602": "a MOVE's orientation is one the five-axis arm cannot take";
         LINK_LIMIT = "E0603": "a MOVE needs a link angle outside the link's range";
@@ -159,11 +165,15 @@ pub mod codes {
         LINE_LIMIT = "E0610": "a MOVES line needs a link angle or motor count outside its range";
         LINE_CONFIG = "E0611": "a MOVES line would change the arm's configuration or spin its waist";
         LINE_HALF_TURN = "E0612": "a MOVES between orientations half a turn apart";
+        COLLISION = "E0613": "a link, a finger or a carried part touches an object or the table during a motion";
         MISSING_END = "W0201": "the program runs off its end without END";
         UNREACHABLE = "W0202": "statements that never run";
         ROBOT_MISMATCH = "W0501": "the world file names another robot than the profile in use";
         SINGULAR = "W0601": "the wrist is on the base axis: the waist angle is kept";
         CONFIG_CHANGE = "W0602": "the arm changes configuration between two moves";
         IDLE_CYCLE = "W0603": "a cycle that moves nothing after its first pass";
+        CLEARANCE = "W0604": "a link passes an object nearer than the cell's clearance";
+        GRIPS_NOTHING = "W0605": "a CLOSE takes no movable object";
+        FLOATING = "W0606": "a part released where nothing holds it up";
     }
 }

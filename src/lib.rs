@@ -34,6 +34,7 @@
 #![forbid(unsafe_code)]
 #![warn(unreachable_pub)]
 
+pub mod cell;
 pub mod diag;
 pub(crate) mod emit;
 pub mod kin;

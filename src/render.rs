@@ -105,6 +105,32 @@ pub fn summary(program: &str, s: &crate::pipeline::Summary) -> String {
         text.push_str(&format!("; cycles forever from line {line}: {stmt}"));
     }
     text.push('\n');
+    text.push_str(&moved(s));
+    text
+}
+
+/// A line per object the program moved: where it ends.
+pub fn moved(s: &crate::pipeline::Summary) -> String {
+    let mut text = String::new();
+    let f = |x: f64| crate::text::fixed(x, 1);
+    for o in &s.moved {
+        let p = o.pose.translation.vector;
+        let (r, pi, y) = o.pose.rotation.euler_angles();
+        text.push_str(&format!(
+            "  `{}` ends at [{}, {}, {}] mm, rpy [{}, {}, {}]",
+            o.name,
+            f(p.x),
+            f(p.y),
+            f(p.z),
+            f(r.to_degrees()),
+            f(pi.to_degrees()),
+            f(y.to_degrees())
+        ));
+        if let Some((frame, off)) = &o.nearest {
+            text.push_str(&format!(": `{frame}` + [{}, {}, {}] mm", f(off[0]), f(off[1]), f(off[2])));
+        }
+        text.push('\n');
+    }
     text
 }
 

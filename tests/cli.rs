@@ -11,7 +11,9 @@ fn the_papers_program_checks_clean_with_a_summary() {
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(
         String::from_utf8_lossy(&out.stdout),
-        "checked examples/pins.rpl: 17 statements, 12 motions, 59 samples for xr2, 0 warnings\n"
+        "checked examples/pins.rpl: 17 statements, 12 motions, 59 samples for xr2, 0 warnings\n\
+         \x20 `pin1` ends at [220.0, -100.0, 50.2] mm, rpy [180.0, 0.0, 0.0]: `hole1` + [0.0, 0.0, -20.2] mm\n\
+         \x20 `pin2` ends at [220.0, 100.0, 50.2] mm, rpy [180.0, 0.0, 0.0]: `hole2` + [0.0, 0.0, -20.2] mm\n"
     );
 }
 

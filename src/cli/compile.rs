@@ -41,7 +41,7 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         drive::counted(h.sample_count, "sample"),
         drive::duration_text(drive::estimate_seconds(file)),
         drive::dump::cycle_text(file).map_or(String::new(), |c| format!(" a pass, cycling from {c}")),
-    );
+    ) + &outcome.summary.as_ref().map(rhino::render::moved).unwrap_or_default();
     // Written to standard output (`-o /dev/stdout`): the summary must not
     // run into the file's bytes.
     if super::files::is_stdout(&out) {

@@ -78,7 +78,7 @@ impl Arm {
     /// The frame of each DH link, chained: (rotation, origin) after link i.
     /// Written out on plain arrays: T(i) = Rz(θ) Tz(d) Tx(a) Rx(α) has a
     /// fixed sparse form, and the arithmetic is most of what FK costs.
-    fn chain(&self, q: &Links) -> [([[f64; 3]; 3], [f64; 3]); JOINTS] {
+    pub(crate) fn chain(&self, q: &Links) -> [([[f64; 3]; 3], [f64; 3]); JOINTS] {
         let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         let mut p = [0.0; 3];
         let mut out = [(r, p); JOINTS];
@@ -195,4 +195,36 @@ pub fn wrap(mut x: f64) -> f64 {
 #[inline(never)]
 fn turns_off(x: f64) -> f64 {
     x.rem_euclid(std::f64::consts::TAU)
+}
+
+/// Link angles from motor counts: motor angle = coupling · links and
+/// counts = angle · counts per degree, solved for the links.
+#[derive(Clone, Debug)]
+pub struct CountsToLinks {
+    inverse: nalgebra::Matrix5<f64>,
+    /// Per joint: its motor's place in the counts and counts per degree.
+    motors: [(usize, f64); JOINTS],
+}
+
+impl CountsToLinks {
+    /// `None` when the coupling cannot be inverted (no profile the
+    /// compiler accepts has such a coupling).
+    pub fn new(profile: &Profile) -> Option<CountsToLinks> {
+        let d = &profile.drive;
+        let coupling = nalgebra::Matrix5::from_fn(|r, c| d.motors[r].coupling[c]);
+        let motors = std::array::from_fn(|i| (d.motors[i].motor.index(), d.motors[i].counts_per_deg));
+        Some(CountsToLinks { inverse: coupling.try_inverse()?, motors })
+    }
+
+    /// Link angles (radians) at `counts` (every motor's, by index; real
+    /// valued, for points between samples).
+    pub fn links_f(&self, counts: &[f64; rhino_drive::MOTORS]) -> Links {
+        let angles = nalgebra::Vector5::from_fn(|i, _| counts[self.motors[i].0] / self.motors[i].1);
+        let q = self.inverse * angles;
+        std::array::from_fn(|i| q[i].to_radians())
+    }
+
+    pub fn links(&self, counts: &[i64; rhino_drive::MOTORS]) -> Links {
+        self.links_f(&counts.map(|c| c as f64))
+    }
 }

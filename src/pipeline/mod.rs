@@ -21,7 +21,7 @@ use crate::source::SourceMap;
 use crate::span::FileId;
 use crate::syntax::{ast, parse, token};
 use crate::trace::{ProgramRun, Trace};
-use crate::{emit, kin, motion, resolve, world};
+use crate::{cell, emit, kin, motion, resolve, world};
 use rhino_drive::{self as drive, DriveFile};
 
 /// Where the run's other files come from: the disk for the command line,
@@ -133,7 +133,7 @@ pub enum Status {
 }
 
 /// What a run that passed every stage checked.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     pub statements: usize,
     /// MOVEs executed.
@@ -145,6 +145,17 @@ pub struct Summary {
     /// For a program that cycles forever: the statement the cycle repeats
     /// from, as its line and text.
     pub cycle_from: Option<(u32, String)>,
+    /// The work cell's objects the program moved, where they end.
+    pub moved: Vec<ObjectEnd>,
+}
+
+/// Where a moved object ends: its pose, and the nearest place frame of the
+/// world file with the object's offset from it in that frame's axes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectEnd {
+    pub name: String,
+    pub pose: nalgebra::Isometry3<f64>,
+    pub nearest: Option<(String, [f64; 3])>,
 }
 
 pub struct Outcome {
@@ -339,8 +350,18 @@ impl Run {
             self.profile(inputs.robot, world.as_ref().map(|(w, p)| (w, p.as_path())), files, opts.allow_robot_path)?;
         let arm = kin::Arm::new(&profile);
         let (motion, diags) = motion::plan(&ir, &targets, &profile, &arm);
-        let unplayable = diags.has_errors();
+        let mut unplayable = diags.has_errors();
         self.out.diags.extend(diags.0);
+        // The cell is checked along a motion that was planned whole.
+        let cell_run = match &world {
+            Some((w, _)) if !unplayable => {
+                let (run, diags) = cell::check(&ir, &motion, w, &profile, &arm);
+                unplayable |= diags.has_errors();
+                self.out.diags.extend(diags.0);
+                Some(run)
+            }
+            _ => None,
+        };
         if opts.trace {
             let run = ProgramRun {
                 map: &self.out.map,
@@ -351,6 +372,7 @@ impl Run {
                 profile: &profile,
                 arm: &arm,
                 motion: &motion,
+                cell: cell_run.as_ref(),
                 diags: &self.out.diags,
             };
             self.out.trace = Some(Trace::from_motion(&run));
@@ -380,6 +402,32 @@ impl Run {
                 }),
                 _ => None,
             },
+            moved: match (&cell_run, &world) {
+                (Some(run), Some((w, _))) => ends(run, w),
+                _ => Vec::new(),
+            },
         })
     }
+}
+
+/// Where each moved object ends, and the place frame nearest it.
+fn ends(run: &cell::CellRun, world: &world::World) -> Vec<ObjectEnd> {
+    run.moved()
+        .map(|(i, pose)| {
+            let at = pose.translation.vector;
+            let nearest = world
+                .frames
+                .iter()
+                .filter(|f| !f.offset)
+                .min_by(|a, b| {
+                    let d = |f: &world::Frame| (f.transform.translation.vector - at).norm();
+                    d(a).total_cmp(&d(b))
+                })
+                .map(|f| {
+                    let off = f.transform.inverse() * nalgebra::Point3::from(at);
+                    (f.name.clone(), [off.x, off.y, off.z])
+                });
+            ObjectEnd { name: world.objects[i].name.clone(), pose: *pose, nearest }
+        })
+        .collect()
 }

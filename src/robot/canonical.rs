@@ -14,7 +14,9 @@ pub(super) fn tool(t: &drive::Tool) -> Isometry3<f64> {
 
 /// The profile re-serialized from its checked values: the same text for
 /// files that differ only in comments, layout or key order.
-pub(super) fn canonical(p: &drive::Profile, line_tolerance_mm: f64) -> String {
+pub(super) fn canonical(p: &drive::Profile, line_tolerance_mm: f64, body: &super::body::Body) -> String {
+    let joints: Vec<String> = p.joints.iter().map(|j| j.name.clone()).collect();
+    let (links, fingers) = super::body::specs(body, &joints);
     let s = |v| Spanned::new(0..0, v);
     let c = &p.controller;
     let parity = match c.parity {
@@ -84,6 +86,8 @@ pub(super) fn canonical(p: &drive::Profile, line_tolerance_mm: f64) -> String {
             },
         ),
         motion: MotionSpec { line_tolerance_mm: Spanned::new(0..0, line_tolerance_mm) },
+        links: Some(Spanned::new(0..0, links)),
+        fingers: Some(Spanned::new(0..0, fingers)),
     };
     toml::to_string(&spec).unwrap_or_default()
 }

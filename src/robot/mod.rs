@@ -3,6 +3,7 @@
 //! built-in ones. A checked profile is the form a drive file carries
 //! ([`rhino_drive::Profile`]) and what the compiler derives from it.
 
+pub mod body;
 mod canonical;
 mod check;
 mod schema;
@@ -49,6 +50,8 @@ pub struct Profile {
     /// How far (mm) the tip of a MOVES may stray from its line between
     /// samples (`[motion] line_tolerance_mm`; compiler-side only).
     pub line_tolerance_mm: f64,
+    /// The arm's shape for the work cell's checks (compiler-side only).
+    pub body: body::Body,
 }
 
 /// The default `[motion] line_tolerance_mm`.
@@ -63,16 +66,19 @@ impl Profile {
     /// The profile of checked numbers: one a drive file carries (its
     /// reader has checked it), or one [`load`] has checked.
     /// A drive file's profile has the default motion settings.
+    /// A drive file's profile has the default motion settings and the
+    /// XR-2's shape.
     pub fn from_drive(drive: drive::Profile) -> Profile {
-        Profile::with_motion(drive, LINE_TOLERANCE_MM)
+        Profile::with_motion(drive, LINE_TOLERANCE_MM, body::Body::xr2().clone())
     }
 
-    fn with_motion(drive: drive::Profile, line_tolerance_mm: f64) -> Profile {
+    fn with_motion(drive: drive::Profile, line_tolerance_mm: f64, body: body::Body) -> Profile {
         Profile {
             tool: canonical::tool(&drive.tool),
-            canonical: canonical::canonical(&drive, line_tolerance_mm),
+            canonical: canonical::canonical(&drive, line_tolerance_mm, &body),
             drive,
             line_tolerance_mm,
+            body,
         }
     }
 
@@ -93,9 +99,10 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<Profile>, Diagnostics) {
         }
     };
     let profile = check::check(file, &spec, &mut diags);
+    let body = body::check(file, &spec, &mut diags);
     if diags.has_errors() {
         return (None, diags);
     }
     let tolerance = *spec.motion.line_tolerance_mm.get_ref();
-    (profile.map(|p| Profile::with_motion(p, tolerance)), diags)
+    (profile.zip(body).map(|(p, b)| Profile::with_motion(p, tolerance, b)), diags)
 }

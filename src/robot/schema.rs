@@ -20,6 +20,12 @@ pub(super) struct ProfileFile {
     /// player does not need them).
     #[serde(default)]
     pub motion: MotionSpec,
+    /// The arm's shape for the work cell's collision checks; the
+    /// compiler's alone. Absent: the XR-2's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub links: Option<Spanned<Vec<Spanned<LinkSpec>>>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fingers: Option<Spanned<FingerSpec>>,
 }
 
 #[derive(Debug, Deserialize, Serialize)]
@@ -101,4 +107,29 @@ pub(super) struct ControllerSpec {
     #[serde(default = "default_max_counts")]
     pub max_counts_per_command: Spanned<i64>,
     pub counts_per_second: Spanned<f64>,
+}
+
+/// A link's capsule: a segment between two points of the frame it moves
+/// with, and a radius.
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LinkSpec {
+    pub name: String,
+    /// `base`, a joint's name (the frame after that joint) or `tool`.
+    pub frame: Spanned<String>,
+    pub from: [f64; 3],
+    pub to: [f64; 3],
+    pub radius_mm: Spanned<f64>,
+}
+
+/// The gripper's two fingers: boxes on the tool frame, across its y axis.
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FingerSpec {
+    /// Width (x), thickness (y) and length back from the tip (z), mm.
+    pub size_mm: Spanned<[f64; 3]>,
+    /// The gap between the fingers' inner faces when open, mm.
+    pub open_gap_mm: Spanned<f64>,
+    /// How far each finger closes a gripper count, mm.
+    pub mm_per_count: Spanned<f64>,
 }

@@ -2,21 +2,10 @@
 //! Link angles come from the counts, the profile's coupling inverted, and
 //! the tip from the file's own profile's forward kinematics.
 
-use nalgebra::{Matrix5, Vector5};
-
 use super::{Builder, Parts, Segment, SourceText, Trace, kind};
-use crate::kin::{Arm, Links};
+use crate::kin::{Arm, CountsToLinks};
 use crate::robot::Profile;
-use rhino_drive::{DriveFile, MOTORS};
-
-/// Link angles (radians) from motor counts: motor angle = coupling · links
-/// and counts = angle · counts per degree, solved for the links.
-fn links(profile: &Profile, inverse: &Matrix5<f64>, counts: &[i64; MOTORS]) -> Links {
-    let d = &profile.drive;
-    let angles = Vector5::from_fn(|i, _| counts[d.motors[i].motor.index()] as f64 / d.motors[i].counts_per_deg);
-    let q = inverse * angles;
-    std::array::from_fn(|i| q[i].to_radians())
-}
+use rhino_drive::DriveFile;
 
 impl Trace {
     /// `None` when the file's coupling cannot be inverted (no profile the
@@ -24,8 +13,7 @@ impl Trace {
     pub fn from_drive(name: &str, file: &DriveFile) -> Option<Trace> {
         let profile = Profile::from_drive(file.header.profile.clone());
         let arm = Arm::new(&profile);
-        let coupling = Matrix5::from_fn(|r, c| profile.drive.motors[r].coupling[c]);
-        let inverse = coupling.try_inverse()?;
+        let to_links = CountsToLinks::new(&profile)?;
         let start = file.header.start_counts.map(i64::from);
         let mut b = Builder::new(&profile, &arm, start);
         let mut parts = Parts::default();
@@ -37,7 +25,7 @@ impl Trace {
                 for (c, s) in counts.iter_mut().zip(steps) {
                     *c += i64::from(*s);
                 }
-                b.sample(Some(si), Some(seg.line), &links(&profile, &inverse, &counts), counts, None);
+                b.sample(Some(si), Some(seg.line), &to_links.links(&counts), counts, None);
             }
             let target = seg.target.map(|m| std::array::from_fn(|r| std::array::from_fn(|c| m[r * 4 + c])));
             parts.segments.push(Segment {

@@ -11,6 +11,7 @@
 mod csv;
 mod drive_file;
 mod joint_trajectory;
+mod objects;
 mod program;
 
 use std::collections::BTreeMap;
@@ -24,6 +25,7 @@ use rhino_drive::{self as drive, JOINTS, Limit, MOTORS, Motor, SegmentKind};
 
 pub use csv::csv;
 pub use joint_trajectory::{JointTrajectory, joint_trajectory};
+pub use objects::{Object, Part, Placement};
 pub(crate) use program::ProgramRun;
 
 /// The format's name and version, first in every trace.
@@ -48,6 +50,8 @@ pub struct Trace {
     pub failed_target: Option<FailedTarget>,
     /// For a program that cycles: the segment its cycle starts at.
     pub cycle_start: Option<usize>,
+    /// The work cell's objects and where they are (see [`objects`]).
+    pub objects: Vec<Object>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -216,6 +220,7 @@ impl<'a> Builder<'a> {
             diagnostics: parts.diagnostics,
             failed_target: parts.failed_target,
             cycle_start: parts.cycle_start,
+            objects: parts.objects,
         }
     }
 }
@@ -227,4 +232,5 @@ pub(crate) struct Parts {
     pub diagnostics: Vec<Note>,
     pub failed_target: Option<FailedTarget>,
     pub cycle_start: Option<usize>,
+    pub objects: Vec<Object>,
 }

@@ -23,6 +23,8 @@ pub(crate) struct ProgramRun<'a> {
     pub profile: &'a Profile,
     pub arm: &'a Arm,
     pub motion: &'a Motion,
+    /// The work cell's check, when it ran: where the objects are.
+    pub cell: Option<&'a crate::cell::CellRun>,
     pub diags: &'a [Diagnostic],
 }
 
@@ -133,6 +135,7 @@ impl Trace {
             lines: map.get(program_file).text.lines().map(String::from).collect(),
         };
         let frames = run.world.map(|w| places(w, run.targets)).unwrap_or_default();
+        parts.objects = run.world.map(|w| super::objects::objects(w, run.cell)).unwrap_or_default();
         b.finish(source, frames, parts)
     }
 }

@@ -65,6 +65,7 @@
   var LINES = Array.isArray(SRC.lines) ? SRC.lines : [];
   var LIMITS = T.limits || {};
   var GRIP = robot.gripper || null;
+  var OBJECTS = Array.isArray(T.objects) ? T.objects : [];
 
   function num(v, d) { return typeof v === 'number' && isFinite(v) ? v : d; }
   function tOf(i) { return num(S[i].t, i); }
@@ -584,6 +585,7 @@
     if (show.ghosts) ghostOverlays(put, ctx);
     currentTargetOverlay(put, ctx);
     failedOverlay(put, ctx);
+    objectOverlays(put, ctx, ch.tip);
     put(org(ch.tip), function () { drawTipDrop(ctx, ch); });
     var pathB = show.path ? pathBuckets(bucket, n) : null;
     if (pathB) ghosts.forEach(function (gh) {
@@ -652,6 +654,63 @@
     ctx.beginPath(); seg3(ctx, [0, 0, 0.5], [Math.min(g.x1, 160), 0, 0.5]); ctx.stroke();
     ctx.strokeStyle = 'rgba(31,157,74,0.8)';
     ctx.beginPath(); seg3(ctx, [0, 0, 0.5], [0, Math.min(g.y1, 160), 0.5]); ctx.stroke();
+  }
+
+  // ---------------------------------------------------------------- the cell's objects
+  // An object's pose at sample k: its last placement from k or before; a
+  // carried one's is in the tip's frame (`tip`: the displayed tip).
+  function objectPose(o, k, tip) {
+    var path = Array.isArray(o.path) ? o.path : [], at = path[0] || null;
+    for (var i = 0; i < path.length; i++) if (num(path[i].from_sample, 0) <= k) at = path[i];
+    var m = at && flat(at.pose);
+    if (!m) return null;
+    return at.carried ? mul(tip, m) : m;
+  }
+  // Each solid as its edges: a box's twelve, a cylinder's rims and four
+  // sides, a sphere's three great circles.
+  function drawObject(ctx, o, m, carried) {
+    ctx.strokeStyle = carried ? COL.accent : (o.movable ? '#b5651d' : '#5b6b7c');
+    ctx.lineWidth = carried ? 2 : 1.6;
+    ctx.lineCap = 'round';
+    (Array.isArray(o.parts) ? o.parts : []).forEach(function (part) {
+      var pm = flat(part.pose);
+      if (!pm) return;
+      var w = mul(m, pm), sz = part.size || [0, 0, 0];
+      var hx = num(sz[0], 0) / 2, hy = num(sz[1], 0) / 2, hz = num(sz[2], 0) / 2;
+      function at(x, y, z) { return [w[0] * x + w[1] * y + w[2] * z + w[3], w[4] * x + w[5] * y + w[6] * z + w[7], w[8] * x + w[9] * y + w[10] * z + w[11]]; }
+      ctx.beginPath();
+      if (part.shape === 'box') {
+        var c = [];
+        for (var k = 0; k < 8; k++) c.push(at(k & 1 ? hx : -hx, k & 2 ? hy : -hy, k & 4 ? hz : -hz));
+        [[0, 1], [2, 3], [4, 5], [6, 7], [0, 2], [1, 3], [4, 6], [5, 7], [0, 4], [1, 5], [2, 6], [3, 7]].forEach(function (e) { seg3(ctx, c[e[0]], c[e[1]]); });
+      } else {
+        var n = 24, rings = part.shape === 'cylinder' ? [[-hz, 'z'], [hz, 'z']] : [[0, 'z'], [0, 'x'], [0, 'y']];
+        rings.forEach(function (r) {
+          for (var i = 0; i < n; i++) {
+            var a0 = i / n * 2 * Math.PI, a1 = (i + 1) / n * 2 * Math.PI;
+            var p = function (a) {
+              var u = hx * Math.cos(a), v = hx * Math.sin(a);
+              return r[1] === 'z' ? at(u, v, r[0]) : r[1] === 'x' ? at(r[0], u, v) : at(u, r[0], v);
+            };
+            seg3(ctx, p(a0), p(a1));
+          }
+        });
+        if (part.shape === 'cylinder') for (var q = 0; q < 4; q++) {
+          var a = q * Math.PI / 2;
+          seg3(ctx, at(hx * Math.cos(a), hx * Math.sin(a), -hz), at(hx * Math.cos(a), hx * Math.sin(a), hz));
+        }
+      }
+      ctx.stroke();
+    });
+  }
+  function objectOverlays(put, ctx, tip) {
+    OBJECTS.forEach(function (o) {
+      var m = objectPose(o, cur, tip);
+      if (!m) return;
+      var path = Array.isArray(o.path) ? o.path : [], carried = false;
+      for (var i = 0; i < path.length; i++) if (num(path[i].from_sample, 0) <= cur) carried = !!path[i].carried;
+      put(org(m), function () { drawObject(ctx, o, m, carried); });
+    });
   }
 
   function drawFrame(ctx, m) {
@@ -1489,6 +1548,7 @@
       line: s.line == null ? null : s.line,
       links_deg: s.links_deg || [],
       tip_mm: [r4(tip[3]), r4(tip[7]), r4(tip[11])],
+      objects_mm: OBJECTS.map(function (o) { var m = objectPose(o, cur, tip); return m ? [r4(m[3]), r4(m[7]), r4(m[11])] : null; }),
       error: e ? { code: e.code == null ? null : e.code, message: e.message == null ? null : e.message } : null
     });
     if (json !== lastState) { stateEl.textContent = json; lastState = json; }

@@ -4,6 +4,7 @@
 
 pub(crate) mod bound;
 mod define;
+pub mod object;
 mod value;
 
 use std::collections::HashMap;
@@ -25,7 +26,7 @@ pub use bound::WORKSPACE_MM;
 /// a wrong sign or a swapped component is not.
 pub(crate) const ORTHONORMAL_TOL: f64 = 1e-3;
 
-const TOP_KEYS: &[&str] = &["robot", "frames"];
+const TOP_KEYS: &[&str] = &["robot", "frames", "objects", "cell"];
 
 /// The forms a frame can take. A frame gives exactly one, by its keys.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -97,6 +98,9 @@ pub struct World {
     /// In file order.
     pub frames: Vec<Frame>,
     index: HashMap<String, usize>,
+    /// The work cell's objects, in file order.
+    pub objects: Vec<object::Object>,
+    pub cell: object::CellSettings,
 }
 
 impl World {
@@ -140,6 +144,8 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
     }
     let mut robot = None;
     let mut pending = Vec::new();
+    let mut objects = Vec::new();
+    let mut cell = object::CellSettings::default();
     for (k, v) in root.get_ref().iter() {
         match k.get_ref().as_ref() {
             "robot" => match value::string(file, v, "robot") {
@@ -150,15 +156,24 @@ pub fn load(map: &SourceMap, file: FileId) -> (Option<World>, Diagnostics) {
                 Ok(t) => pending = frames(file, t, &mut diags),
                 Err(d) => diags.push(d),
             },
+            "objects" => match value::table(file, v, "objects") {
+                Ok(t) => objects = object::pending(file, t, &mut diags),
+                Err(d) => diags.push(d),
+            },
+            "cell" => match value::table(file, v, "cell") {
+                Ok(t) => cell = object::settings(file, t, &mut diags),
+                Err(d) => diags.push(d),
+            },
             other => diags.push(unknown_key(file, k, other, TOP_KEYS, "at the top level of the world file")),
         }
     }
     let frames = define::resolve(pending, &mut diags);
+    let objects = object::resolve(file, objects, &frames, &mut diags);
     if diags.has_errors() {
         return (None, diags);
     }
     let index = frames.iter().enumerate().map(|(i, f)| (f.key.clone(), i)).collect();
-    (Some(World { file, robot, frames, index }), diags)
+    (Some(World { file, robot, frames, index, objects, cell }), diags)
 }
 
 fn unknown_key(

@@ -1,0 +1,45 @@
+//! The work cell's share of `rhino check`: the pins program (12 MOVEs)
+//! checked in full, in its world with its objects (two pins, the block,
+//! and the table) and in the same world with its frames alone. Target:
+//! the objects add under 20%.
+
+use std::hint::black_box;
+use std::io;
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rhino::pipeline::{self, Options, Source, Status};
+
+fn examples(name: &str) -> Vec<u8> {
+    std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)).expect("an example")
+}
+
+/// The world file's text up to its first object: its frames alone.
+fn frames_only(world: &[u8]) -> Vec<u8> {
+    let text = String::from_utf8(world.to_vec()).expect("UTF-8");
+    let cut = text.find("[objects.").unwrap_or(text.len());
+    text.as_bytes()[..cut].to_vec()
+}
+
+fn check(program: &[u8], world: &[u8]) -> pipeline::Outcome {
+    let world = world.to_vec();
+    let mut files = |_: &Path| -> io::Result<Vec<u8>> { Ok(world.clone()) };
+    let opts = Options { world: Some("pins.world.toml".into()), ..Options::default() };
+    let src = Source { path: "pins.rpl".into(), bytes: program.to_vec() };
+    pipeline::run(src, &mut files, &opts).expect("reads from memory")
+}
+
+fn cell(c: &mut Criterion) {
+    let program = examples("pins.rpl");
+    let world = examples("pins.world.toml");
+    let bare = frames_only(&world);
+    assert!(bare.len() < world.len(), "the pins world has objects");
+    for (name, w) in [("check pins: frames only", &bare), ("check pins: with its objects", &world)] {
+        let out = check(&program, w);
+        assert_eq!(out.status, Status::Clean, "{name}");
+        c.bench_function(name, |b| b.iter(|| check(black_box(&program), black_box(w))));
+    }
+}
+
+criterion_group!(benches, cell);
+criterion_main!(benches);

@@ -1,0 +1,189 @@
+//! The arm as solids at one configuration: the profile's link capsules,
+//! the two fingers at the gripper's opening, and the part it carries; and
+//! how far any point of each can move when the links turn, for the
+//! conservative advancement of the check.
+
+use super::geom::{self, Pose, Shape, Solid, V};
+use crate::kin::{Arm, Links};
+use crate::robot::Profile;
+use crate::robot::body::{BodyFrame, joints_moving};
+use crate::world::object::Object;
+use rhino_drive::JOINTS;
+
+/// What a body is, for the rules of what it may touch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Kind {
+    /// A link of the profile (`index` into its links); the gripper's own
+    /// housing holds a carried part, so `gripper` ones are not checked
+    /// against it. A base link stands on the table.
+    Link {
+        index: usize,
+        gripper: bool,
+        base: bool,
+    },
+    Finger,
+    /// The carried object (index into the world's objects).
+    Carried(usize),
+}
+
+pub(super) struct Body {
+    pub kind: Kind,
+    pub name: String,
+    /// The solids, world, at the configuration last set.
+    pub solids: Vec<Solid>,
+    /// The farthest any point of the body is from each joint's axis:
+    /// turning joint j by Δ moves no point of it more than Δ · reach[j].
+    pub reach: [f64; JOINTS],
+    /// The body's own solids in the frame it moves with.
+    local: Vec<Solid>,
+    frame: BodyFrame,
+}
+
+/// A capsule from `a` to `b`, radius `r`, as a solid (z along the axis).
+fn capsule(a: V, b: V, r: f64) -> Solid {
+    let d = geom::sub(b, a);
+    let len = geom::norm(d);
+    let z = if len > 0.0 { geom::scale(d, 1.0 / len) } else { [0.0, 0.0, 1.0] };
+    let helper = if z[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+    let x = cross(helper, z);
+    let x = geom::scale(x, 1.0 / geom::norm(x));
+    let y = cross(z, x);
+    let r_rows = [[x[0], y[0], z[0]], [x[1], y[1], z[1]], [x[2], y[2], z[2]]];
+    let pose = Pose { r: r_rows, t: geom::scale(geom::add(a, b), 0.5) };
+    Solid { shape: Shape::Capsule { half_length: len / 2.0, radius: r }, pose }
+}
+
+fn cross(a: V, b: V) -> V {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+/// The arm's bodies and where their frames are.
+pub(super) struct Arm3d<'a> {
+    arm: &'a Arm,
+    tool: Pose,
+    /// Per joint, the length its link adds to the chain (√(a² + d²)).
+    link_len: [f64; JOINTS],
+    tool_len: f64,
+    fingers: crate::robot::body::Fingers,
+    pub bodies: Vec<Body>,
+}
+
+impl<'a> Arm3d<'a> {
+    pub(super) fn new(profile: &Profile, arm: &'a Arm) -> Arm3d<'a> {
+        let tool = Pose::from_isometry(&profile.tool);
+        let link_len = std::array::from_fn(|i| profile.drive.joints[i].a_mm.hypot(profile.drive.joints[i].d_mm));
+        let tool_len = geom::norm(tool.t);
+        let mut a = Arm3d { arm, tool, link_len, tool_len, fingers: profile.body.fingers, bodies: Vec::new() };
+        for (index, l) in profile.body.links.iter().enumerate() {
+            let local = vec![capsule(l.from, l.to, l.radius_mm)];
+            let kind = Kind::Link { index, gripper: l.is_gripper(), base: l.frame == BodyFrame::Base };
+            a.add(kind, l.name.replace('_', " "), l.frame, local);
+        }
+        let f = profile.body.fingers;
+        for side in ["left", "right"] {
+            let half = f.size_mm.map(|x| x / 2.0);
+            // Placed by `set` at each opening; here only their size.
+            let local = vec![Solid { shape: Shape::Box { half }, pose: Pose::IDENTITY }];
+            a.add(Kind::Finger, format!("{side} finger"), BodyFrame::Tool, local);
+        }
+        a
+    }
+
+    fn add(&mut self, kind: Kind, name: String, frame: BodyFrame, local: Vec<Solid>) {
+        let extent = local.iter().map(|s| geom::norm(s.pose.t) + s.shape.bounding_radius()).fold(0.0, f64::max);
+        let moving = joints_moving(frame);
+        let mut reach = [0.0; JOINTS];
+        for (j, r) in reach.iter_mut().enumerate().take(moving) {
+            let chain: f64 = self.link_len[j..moving].iter().sum();
+            let tool = if frame == BodyFrame::Tool { self.tool_len } else { 0.0 };
+            *r = chain + tool + extent;
+        }
+        self.bodies.push(Body { kind, name, solids: local.clone(), reach, local, frame });
+    }
+
+    /// The carried part joins the arm (its solids in the tool frame).
+    pub(super) fn carry(&mut self, index: usize, object: &Object, offset: &Pose) {
+        let local: Vec<Solid> = object.solids_at(offset).collect();
+        self.add(Kind::Carried(index), format!("carried `{}`", object.name), BodyFrame::Tool, local);
+    }
+
+    pub(super) fn release(&mut self) {
+        self.bodies.retain(|b| !matches!(b.kind, Kind::Carried(_)));
+    }
+
+    /// Places every body at link angles `q` with the gripper `closed`
+    /// counts closed from open; returns the tip's pose.
+    pub(super) fn set(&mut self, q: &Links, closed: f64) -> Pose {
+        let (chain, tip) = self.frames(q);
+        for i in 0..self.bodies.len() {
+            self.place(i, &chain, &tip, closed);
+        }
+        tip
+    }
+
+    /// Places body `i` alone (the others keep their places).
+    pub(super) fn set_one(&mut self, i: usize, q: &Links, closed: f64) -> Pose {
+        let (chain, tip) = self.frames(q);
+        self.place(i, &chain, &tip, closed);
+        tip
+    }
+
+    fn frames(&self, q: &Links) -> ([Pose; JOINTS], Pose) {
+        let chain = self.arm.chain(q);
+        let frames: [Pose; JOINTS] = std::array::from_fn(|i| Pose { r: chain[i].0, t: chain[i].1 });
+        let tip = frames[JOINTS - 1].then(&self.tool);
+        (frames, tip)
+    }
+
+    fn place(&mut self, i: usize, frames: &[Pose; JOINTS], tip: &Pose, closed: f64) {
+        let gap = self.fingers.half_gap(closed);
+        let [_, thick, length] = self.fingers.size_mm;
+        let b = &mut self.bodies[i];
+        let at = match b.frame {
+            BodyFrame::Base => Pose::IDENTITY,
+            BodyFrame::Joint(j) => frames[j],
+            BodyFrame::Tool => *tip,
+        };
+        if b.kind == Kind::Finger {
+            let side = if b.name.starts_with("left") { 1.0 } else { -1.0 };
+            let place = Pose { t: [0.0, side * (gap + thick / 2.0), -length / 2.0], ..Pose::IDENTITY };
+            b.solids[0] = Solid { shape: b.local[0].shape, pose: at.then(&place) };
+            return;
+        }
+        for (s, l) in b.solids.iter_mut().zip(&b.local) {
+            *s = Solid { shape: l.shape, pose: at.then(&l.pose) };
+        }
+    }
+
+    /// Per body: how far at most any point of it moves over a step that
+    /// turns the links from `q` by `dq` (magnitudes) and the fingers by
+    /// `dg` mm. The bodies are where `q` puts them. Each joint's lever is
+    /// the body's distance from a point of the joint's axis now, plus how
+    /// far the body can move in the step by the profile's chain alone.
+    pub(super) fn rates(&self, q: &Links, dq: &[f64; JOINTS], dg: f64) -> Vec<f64> {
+        let chain = self.arm.chain(q);
+        let axis = |j: usize| if j == 0 { [0.0; 3] } else { chain[j - 1].1 };
+        self.bodies
+            .iter()
+            .map(|b| {
+                let whole: f64 = dq.iter().zip(&b.reach).map(|(d, r)| d * r).sum();
+                let turn: f64 = (0..JOINTS)
+                    .map(|j| {
+                        let lever = b
+                            .solids
+                            .iter()
+                            .map(|s| geom::norm(geom::sub(s.centre(), axis(j))) + s.shape.bounding_radius())
+                            .fold(0.0, f64::max);
+                        dq[j] * b.reach[j].min(lever + whole)
+                    })
+                    .sum();
+                turn + if b.kind == Kind::Finger { dg } else { 0.0 }
+            })
+            .collect()
+    }
+
+    /// How far the fingers move per gripper count.
+    pub(super) fn finger_rate(&self) -> f64 {
+        self.fingers.mm_per_count
+    }
+}

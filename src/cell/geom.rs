@@ -1,0 +1,361 @@
+//! The work cell's geometry: convex solids placed in space, their exact
+//! signed distance functions and support points, and the distance between
+//! two of them. Plain `[f64; 3]` arithmetic: it runs in the inner loop of
+//! the collision check, debug builds (the tests) included.
+//!
+//! Every solid is centred on its own origin: a box by its half extents, a
+//! cylinder and a capsule along their z axis by half their height.
+//! [`distance`] is exact for solids apart (the gap, in mm); for solids that
+//! overlap it is negative, and its magnitude is how deep the deepest
+//! corner, edge or surface point of one is inside the other: what the
+//! collision check reports as the penetration depth.
+
+pub(crate) type V = [f64; 3];
+
+pub(crate) fn add(a: V, b: V) -> V {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+pub(crate) fn sub(a: V, b: V) -> V {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+pub(crate) fn scale(a: V, k: f64) -> V {
+    [a[0] * k, a[1] * k, a[2] * k]
+}
+pub(crate) fn dot(a: V, b: V) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+pub(crate) fn norm(a: V) -> f64 {
+    dot(a, a).sqrt()
+}
+fn lerp(a: V, b: V, t: f64) -> V {
+    add(a, scale(sub(b, a), t))
+}
+
+/// A rigid placement: `p_world = r · p_local + t`; `r`'s rows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Pose {
+    pub r: [V; 3],
+    pub t: V,
+}
+
+impl Pose {
+    pub(crate) const IDENTITY: Pose = Pose { r: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], t: [0.0; 3] };
+
+    pub(crate) fn from_isometry(iso: &nalgebra::Isometry3<f64>) -> Pose {
+        let m = iso.rotation.to_rotation_matrix();
+        let r = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
+        let v = iso.translation.vector;
+        Pose { r, t: [v.x, v.y, v.z] }
+    }
+
+    pub(crate) fn to_isometry(self) -> nalgebra::Isometry3<f64> {
+        let m = nalgebra::Matrix3::from_fn(|i, j| self.r[i][j]);
+        let rot = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m));
+        nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(self.t[0], self.t[1], self.t[2]), rot)
+    }
+
+    /// A direction from local to world.
+    pub(crate) fn rotate(&self, v: V) -> V {
+        [dot(self.r[0], v), dot(self.r[1], v), dot(self.r[2], v)]
+    }
+    /// A direction from world to local.
+    pub(crate) fn unrotate(&self, v: V) -> V {
+        let c = |j: usize| self.r[0][j] * v[0] + self.r[1][j] * v[1] + self.r[2][j] * v[2];
+        [c(0), c(1), c(2)]
+    }
+    pub(crate) fn apply(&self, p: V) -> V {
+        add(self.rotate(p), self.t)
+    }
+    pub(crate) fn local(&self, p: V) -> V {
+        self.unrotate(sub(p, self.t))
+    }
+    /// `self ∘ other`: `other` given in this pose's frame.
+    pub(crate) fn then(&self, other: &Pose) -> Pose {
+        let cols: [V; 3] = std::array::from_fn(|j| self.rotate([other.r[0][j], other.r[1][j], other.r[2][j]]));
+        let r = std::array::from_fn(|i| [cols[0][i], cols[1][i], cols[2][i]]);
+        Pose { r, t: self.apply(other.t) }
+    }
+    pub(crate) fn inverse(&self) -> Pose {
+        let r = std::array::from_fn(|i| std::array::from_fn(|j| self.r[j][i]));
+        let inv = Pose { r, t: [0.0; 3] };
+        Pose { t: scale(inv.rotate(self.t), -1.0), ..inv }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Shape {
+    Box { half: V },
+    Cylinder { radius: f64, half_height: f64 },
+    Sphere { radius: f64 },
+    Capsule { half_length: f64, radius: f64 },
+}
+
+impl Shape {
+    /// The radius of the smallest sphere about the origin that holds it.
+    pub(crate) fn bounding_radius(&self) -> f64 {
+        match *self {
+            Shape::Box { half } => norm(half),
+            Shape::Cylinder { radius, half_height } => (radius * radius + half_height * half_height).sqrt(),
+            Shape::Sphere { radius } => radius,
+            Shape::Capsule { half_length, radius } => half_length + radius,
+        }
+    }
+
+    /// The exact signed distance from local point `p` to the surface.
+    pub(crate) fn sdf(&self, p: V) -> f64 {
+        match *self {
+            Shape::Box { half } => {
+                let q: V = std::array::from_fn(|i| p[i].abs() - half[i]);
+                let out = norm(q.map(|x| x.max(0.0)));
+                out + q[0].max(q[1]).max(q[2]).min(0.0)
+            }
+            Shape::Cylinder { radius, half_height } => {
+                // `sqrt` of the sum, not `hypot`: no overflow is possible
+                // within the workspace bound, and it is several times faster.
+                let d = [(p[0] * p[0] + p[1] * p[1]).sqrt() - radius, p[2].abs() - half_height];
+                let (x, y) = (d[0].max(0.0), d[1].max(0.0));
+                (x * x + y * y).sqrt() + d[0].max(d[1]).min(0.0)
+            }
+            Shape::Sphere { radius } => norm(p) - radius,
+            Shape::Capsule { half_length, radius } => {
+                norm([p[0], p[1], p[2] - p[2].clamp(-half_length, half_length)]) - radius
+            }
+        }
+    }
+
+    /// A point of the solid farthest along local direction `d`.
+    pub(crate) fn support(&self, d: V) -> V {
+        let sign = |x: f64| if x < 0.0 { -1.0 } else { 1.0 };
+        let round = |r: f64| {
+            let n = norm(d);
+            if n > 0.0 { scale(d, r / n) } else { [0.0; 3] }
+        };
+        match *self {
+            Shape::Box { half } => std::array::from_fn(|i| sign(d[i]) * half[i]),
+            Shape::Cylinder { radius, half_height } => {
+                let n = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                let (x, y) = if n > 0.0 { (d[0] / n * radius, d[1] / n * radius) } else { (0.0, 0.0) };
+                [x, y, sign(d[2]) * half_height]
+            }
+            Shape::Sphere { radius } => round(radius),
+            Shape::Capsule { half_length, radius } => add([0.0, 0.0, sign(d[2]) * half_length], round(radius)),
+        }
+    }
+}
+
+/// A solid where it is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Solid {
+    pub shape: Shape,
+    pub pose: Pose,
+}
+
+impl Solid {
+    pub(crate) fn sdf(&self, p: V) -> f64 {
+        self.shape.sdf(self.pose.local(p))
+    }
+    pub(crate) fn support(&self, d: V) -> V {
+        self.pose.apply(self.shape.support(self.pose.unrotate(d)))
+    }
+    pub(crate) fn centre(&self) -> V {
+        self.pose.t
+    }
+    /// The lowest z of the solid: its signed distance to the table.
+    pub(crate) fn height(&self) -> f64 {
+        self.support([0.0, 0.0, -1.0])[2]
+    }
+    /// A capsule's or cylinder's axis ends, world.
+    fn axis(&self, half: f64) -> (V, V) {
+        (self.pose.apply([0.0, 0.0, -half]), self.pose.apply([0.0, 0.0, half]))
+    }
+}
+
+/// The minimum of a convex function on [0, 1], and where: golden-section
+/// search, to an interval of `tol`.
+fn min_convex_to(f: impl Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+    const G: f64 = 0.618_033_988_749_895;
+    let (mut a, mut b) = (0.0, 1.0);
+    let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    while b - a > tol {
+        if f1 <= f2 {
+            b = x2;
+            (x2, f2) = (x1, f1);
+            x1 = b - G * (b - a);
+            f1 = f(x1);
+        } else {
+            a = x1;
+            (x1, f1) = (x2, f2);
+            x2 = a + G * (b - a);
+            f2 = f(x2);
+        }
+    }
+    // The ends too: a function least at an end is found there exactly.
+    [(f(0.0), 0.0), (f(1.0), 1.0), (f1, x1), (f2, x2)]
+        .into_iter()
+        .fold((f64::INFINITY, 0.0), |m, c| if c.0 < m.0 { c } else { m })
+}
+
+/// The least signed distance to `s` of the points of segment `a`–`b`.
+/// To 1e-8 of the segment: the distance is smooth at its minimum, or least
+/// at an end (both ends are looked at), so the gap is exact to far below a
+/// micrometre.
+fn segment_sdf(s: &Solid, a: V, b: V) -> f64 {
+    min_convex_to(|t| s.sdf(lerp(a, b, t)), 1e-8).0
+}
+
+/// The distance from point `p` to segment `a`–`b`.
+pub(crate) fn point_segment(p: V, a: V, b: V) -> f64 {
+    let ab = sub(b, a);
+    let len2 = dot(ab, ab);
+    let t = if len2 > 0.0 { (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    norm(sub(p, lerp(a, b, t)))
+}
+
+/// A cheap lower bound of [`distance`]: the solids' bounding spheres, a
+/// capsule's axis against the other's sphere, or the capsule about a
+/// cylinder against the other (a search along the axis: for the pair that
+/// is costliest to measure exactly, and tight beside it).
+pub(crate) fn lower_bound(a: &Solid, b: &Solid) -> f64 {
+    let (ra, rb) = (a.shape.bounding_radius(), b.shape.bounding_radius());
+    match (a.shape, b.shape) {
+        (Shape::Capsule { half_length, radius }, _) => {
+            let (p, q) = a.axis(half_length);
+            point_segment(b.centre(), p, q) - radius - rb
+        }
+        (_, Shape::Capsule { half_length, radius }) => {
+            let (p, q) = b.axis(half_length);
+            point_segment(a.centre(), p, q) - radius - ra
+        }
+        (Shape::Cylinder { radius, half_height }, _) => {
+            // The capsule about the cylinder's axis holds it.
+            let (p, q) = a.axis(half_height);
+            segment_sdf(b, p, q) - radius
+        }
+        (_, Shape::Cylinder { radius, half_height }) => {
+            let (p, q) = b.axis(half_height);
+            segment_sdf(a, p, q) - radius
+        }
+        _ => {
+            // The gap along the line of centres, from the support points:
+            // a separating axis, tight for boxes and cylinders side by side.
+            let d = sub(b.centre(), a.centre());
+            let n = norm(d);
+            let spheres = n - ra - rb;
+            if n <= 0.0 {
+                return spheres;
+            }
+            let u = scale(d, 1.0 / n);
+            let gap = dot(b.support(scale(u, -1.0)), u) - dot(a.support(u), u);
+            spheres.max(gap)
+        }
+    }
+}
+
+/// The signed distance between two solids (see the module's note).
+pub(crate) fn distance(a: &Solid, b: &Solid) -> f64 {
+    use Shape::*;
+    match (a.shape, b.shape) {
+        (Sphere { radius }, _) => b.sdf(a.centre()) - radius,
+        (_, Sphere { radius }) => a.sdf(b.centre()) - radius,
+        (Capsule { half_length, radius }, _) => {
+            let (p, q) = a.axis(half_length);
+            segment_sdf(b, p, q) - radius
+        }
+        (_, Capsule { half_length, radius }) => {
+            let (p, q) = b.axis(half_length);
+            segment_sdf(a, p, q) - radius
+        }
+        (Box { half: ha }, Box { half: hb }) => box_distance(a, ha, b).min(box_distance(b, hb, a)),
+        (Box { half }, Cylinder { half_height, .. }) => box_cylinder(a, half, b, half_height),
+        (Cylinder { half_height, .. }, Box { half }) => box_cylinder(b, half, a, half_height),
+        (Cylinder { .. }, Cylinder { .. }) => solid_min_sdf(a, b),
+    }
+}
+
+/// A box and a cylinder: [`box_distance`], and, for a cylinder that runs
+/// through the box between two faces touching no edge of it, its axis
+/// inside the box.
+fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64) -> f64 {
+    let d = box_distance(bx, half, cyl);
+    if d < 0.0 {
+        return d;
+    }
+    let (p, q) = cyl.axis(half_height);
+    let axis = segment_sdf(bx, p, q);
+    if axis < 0.0 { axis } else { d }
+}
+
+/// A box against any convex solid with an exact SDF and support: the
+/// nearest points of two convex solids apart lie on an edge of the box or
+/// in a face of it, facing the other's support point. Within a face the
+/// support point counts only when it lies in the box's slab, so a solid
+/// beyond the far face is not taken for one inside. Exact for solids
+/// apart; negative for every overlap but one that runs through the box
+/// touching none of its edges, which the callers rule out (a box's own
+/// edges, a cylinder's axis).
+fn box_distance(bx: &Solid, half: V, other: &Solid) -> f64 {
+    let corner = |s: [f64; 3]| bx.pose.apply(std::array::from_fn(|i| s[i] * half[i]));
+    let mut best = f64::INFINITY;
+    for axis in 0..3 {
+        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+        for (su, sv) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let mut lo = [0.0; 3];
+            lo[u] = su;
+            lo[v] = sv;
+            let mut hi = lo;
+            lo[axis] = -1.0;
+            hi[axis] = 1.0;
+            best = best.min(segment_sdf(other, corner(lo), corner(hi)));
+        }
+        for side in [-1.0, 1.0] {
+            let mut n_local = [0.0; 3];
+            n_local[axis] = side;
+            let n = bx.pose.rotate(n_local);
+            let s = bx.pose.local(other.support(scale(n, -1.0)));
+            let depth = side * s[axis] - half[axis];
+            let inside = s[u].abs() <= half[u] && s[v].abs() <= half[v] && depth >= -2.0 * half[axis];
+            if inside {
+                best = best.min(depth);
+            }
+        }
+    }
+    best
+}
+
+/// The least SDF of `b` over the whole of `a` (a cylinder): the SDF is
+/// convex, so its minimum over slices of a convex solid is convex in the
+/// slice, and nested golden-section searches find it. Slow (tens of
+/// thousands of SDF calls), exact: for the rare pair no faster rule covers.
+pub(crate) fn solid_min_sdf(a: &Solid, b: &Solid) -> f64 {
+    // 1e-9 of a solid's size: far below a micrometre, in a third fewer calls.
+    fn min_convex(f: impl Fn(f64) -> f64) -> (f64, f64) {
+        min_convex_to(f, 1e-9)
+    }
+    match a.shape {
+        Shape::Cylinder { radius, half_height } => {
+            min_convex(|tz| {
+                let z = (2.0 * tz - 1.0) * half_height;
+                min_convex(|tu| {
+                    let x = (2.0 * tu - 1.0) * radius;
+                    let w = (radius * radius - x * x).max(0.0).sqrt();
+                    min_convex(|tv| b.sdf(a.pose.apply([x, (2.0 * tv - 1.0) * w, z]))).0
+                })
+                .0
+            })
+            .0
+        }
+        Shape::Box { half } => {
+            min_convex(|tz| {
+                let z = (2.0 * tz - 1.0) * half[2];
+                min_convex(|tx| {
+                    let x = (2.0 * tx - 1.0) * half[0];
+                    min_convex(|ty| b.sdf(a.pose.apply([x, (2.0 * ty - 1.0) * half[1], z]))).0
+                })
+                .0
+            })
+            .0
+        }
+        _ => distance(a, b),
+    }
+}

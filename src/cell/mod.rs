@@ -1,0 +1,507 @@
+//! The work cell along the whole motion: every link, the fingers and the
+//! carried part against every object and the table, between samples too;
+//! what CLOSE takes and where OPEN leaves it. Entry: [`check`].
+//!
+//! Between two samples the motors' counts move on a straight line (as the
+//! simulator draws them). Each step is walked by conservative advancement:
+//! from a checked point, the next is as far on as no point of any body can
+//! close its gap to anything (less the clearance, for a link) before it,
+//! and never more than 1 mm of motion once a gap is under that. So no
+//! contact deeper than [`CONTACT_MM`] can fall between two checks.
+//!
+//! What may touch (everything else is an error):
+//! - the base link and the table (it stands on it);
+//! - the fingers and the object a CLOSE takes, during that CLOSE and the
+//!   motion just before it (the last approach);
+//! - the fingers and the gripper's housing and the part they carry;
+//! - the fingers and the part an OPEN releases, during that OPEN.
+
+mod bodies;
+pub mod geom;
+#[cfg(test)]
+mod geom_tests;
+mod report;
+#[cfg(test)]
+mod tests;
+
+use nalgebra::Isometry3;
+
+use crate::diag::Diagnostics;
+use crate::kin::{Arm, CountsToLinks, Links};
+use crate::lower::ir::{Ir, OpKind};
+use crate::motion::Motion;
+use crate::robot::Profile;
+use crate::world::World;
+use crate::world::object::{CellSettings, Object};
+use bodies::{Arm3d, Kind};
+use geom::{Pose, Solid};
+use rhino_drive::{JOINTS, MOTORS};
+
+/// How deep two solids may overlap and still only touch: what a count's
+/// rounding and the arithmetic leave.
+pub const CONTACT_MM: f64 = 0.1;
+
+/// How far below a released part something must be to hold it up.
+pub const REST_MM: f64 = 2.0;
+
+/// Where an object is from a sample on: resting at `pose` (base frame), or
+/// carried, `pose` then being its place in the tip's frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Placement {
+    pub from_sample: usize,
+    pub pose: Isometry3<f64>,
+    pub carried: bool,
+}
+
+/// What the check found besides its diagnostics.
+#[derive(Clone, Debug, Default)]
+pub struct CellRun {
+    /// Per object of the world, in order: where it is over the motion.
+    pub paths: Vec<Vec<Placement>>,
+}
+
+impl CellRun {
+    /// The objects that moved, with where they end.
+    pub fn moved(&self) -> impl Iterator<Item = (usize, &Isometry3<f64>)> {
+        self.paths.iter().enumerate().filter(|(_, p)| p.len() > 1).filter_map(|(i, p)| {
+            let last = p.last()?;
+            (!last.carried).then_some((i, &last.pose))
+        })
+    }
+}
+
+/// A contact or near pass found in one op.
+#[derive(Clone, Debug)]
+struct Hit {
+    body: String,
+    /// `None`: the table.
+    object: Option<usize>,
+    /// The sample the step ends at (in the segment), the fraction of the
+    /// step, and the playback time.
+    sample: usize,
+    samples: usize,
+    fraction: f64,
+    t: f64,
+    /// Negative: how deep; positive: the gap (a near pass).
+    distance: f64,
+    /// A finger touching a movable object: allowed if a CLOSE takes it next.
+    grasp: Option<usize>,
+    /// For a contact with an object: the two bodies' solids then, for its
+    /// exact depth, measured only if it is reported.
+    solids: Option<(Vec<Solid>, Vec<Solid>)>,
+}
+
+impl Hit {
+    /// How deep the deepest point of the body is inside the object (the
+    /// fast rule only tells that they overlap).
+    fn depth(&self) -> f64 {
+        match &self.solids {
+            None => -self.distance,
+            Some((a, b)) => {
+                let mut deepest: f64 = 0.0;
+                for s in a {
+                    for t in b {
+                        if geom::distance(s, t) < 0.0 {
+                            deepest = deepest.max(-geom::solid_min_sdf(s, t));
+                        }
+                    }
+                }
+                deepest
+            }
+        }
+    }
+}
+
+/// What one op met.
+#[derive(Default)]
+struct OpHits {
+    op: usize,
+    contacts: Vec<Hit>,
+    near: Option<Hit>,
+    /// The part this op (an OPEN) let go: the fingers may touch it.
+    released: Option<usize>,
+}
+
+struct Checker<'a> {
+    ir: &'a Ir,
+    objects: &'a [Object],
+    settings: CellSettings,
+    profile: &'a Profile,
+    to_links: CountsToLinks,
+    arm3d: Arm3d<'a>,
+    /// Every object's pose now (a carried one's as of its attaching).
+    poses: Vec<Pose>,
+    /// Every object's solids now (a carried one's are empty).
+    placed: Vec<Vec<Solid>>,
+    carried: Option<(usize, Pose)>,
+    paths: Vec<Vec<Placement>>,
+    /// The distances of each body when last checked.
+    last: Vec<f64>,
+    /// Per body and object solid (flattened, table excluded): a bound.
+    bounds: Vec<Bound>,
+    /// Per body: how far it has travelled at most, from the bounds' start.
+    travel: Vec<f64>,
+    t: f64,
+    sample: usize,
+    gripper: usize,
+    open: f64,
+    report: report::Reporter<'a>,
+    /// Checks between samples; else at the samples alone.
+    between: bool,
+}
+
+/// Checks `motion` (planned without errors) in `world`'s cell.
+pub fn check(ir: &Ir, motion: &Motion, world: &World, profile: &Profile, arm: &Arm) -> (CellRun, Diagnostics) {
+    check_walk(ir, motion, world, profile, arm, true)
+}
+
+/// [`check`], between samples (`between`) or at the samples alone (what
+/// a check without sub-sampling would see, for the tests).
+pub(crate) fn check_walk(
+    ir: &Ir,
+    motion: &Motion,
+    world: &World,
+    profile: &Profile,
+    arm: &Arm,
+    between: bool,
+) -> (CellRun, Diagnostics) {
+    let Some(to_links) = CountsToLinks::new(profile) else { return (CellRun::default(), Diagnostics::default()) };
+    let objects = &world.objects;
+    let poses: Vec<Pose> = objects.iter().map(|o| Pose::from_isometry(&o.pose)).collect();
+    let mut c = Checker {
+        ir,
+        objects,
+        settings: world.cell,
+        profile,
+        to_links,
+        arm3d: Arm3d::new(profile, arm),
+        placed: objects.iter().zip(&poses).map(|(o, p)| o.solids_at(p).collect()).collect(),
+        poses,
+        carried: None,
+        paths: objects.iter().map(|o| vec![Placement { from_sample: 0, pose: o.pose, carried: false }]).collect(),
+        last: Vec::new(),
+        bounds: Vec::new(),
+        travel: Vec::new(),
+        t: 0.0,
+        sample: 0,
+        gripper: profile.drive.gripper.motor.index(),
+        open: f64::from(profile.drive.gripper.open_counts),
+        report: report::Reporter::new(ir, objects, world.cell),
+        between,
+    };
+    c.run(motion);
+
+    (CellRun { paths: c.paths }, c.report.finish())
+}
+
+impl Checker<'_> {
+    fn run(&mut self, motion: &Motion) {
+        let mut counts = motion.start;
+        self.evaluate(&counts.map(|c| c as f64), None);
+        let mut pending: Option<OpHits> = None;
+        let mut current = OpHits::default();
+        for (si, seg) in motion.segments.iter().enumerate() {
+            let new_op = si == 0 || motion.segments[si - 1].op != seg.op;
+            if new_op && si > 0 {
+                self.finish_op(&mut pending, std::mem::take(&mut current), None);
+            }
+            current.op = seg.op;
+            let samples = seg.samples.len();
+            for (k, next) in seg.samples.iter().enumerate() {
+                if self.opens(&counts, next)
+                    && let Some(i) = self.release(seg.op)
+                {
+                    current.released = Some(i);
+                }
+                self.step(&counts, next, (k, samples), &mut current);
+                counts = *next;
+            }
+            let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
+            if last_of_op && matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) && self.carried.is_none() {
+                let taken = self.grasp(&counts, seg.op);
+                let done = std::mem::take(&mut current);
+                self.finish_op(&mut pending, done, taken);
+            }
+        }
+        if let Some(p) = pending.take() {
+            self.report.op(p, None);
+        }
+        self.report.op(current, None);
+    }
+
+    /// An op's hits are reported once the next op is known: finger contacts
+    /// with the part a CLOSE takes next are its last approach. `taken`: what
+    /// the op just finished (a CLOSE) took.
+    fn finish_op(&mut self, pending: &mut Option<OpHits>, done: OpHits, taken: Option<usize>) {
+        if let Some(p) = pending.take() {
+            self.report.op(p, taken);
+        }
+        if taken.is_some() {
+            self.report.op(done, taken);
+        } else {
+            *pending = Some(done);
+        }
+    }
+
+    /// Whether the gripper opens on this step (a carried part is let go).
+    fn opens(&self, from: &[i64; MOTORS], to: &[i64; MOTORS]) -> bool {
+        let g = self.gripper;
+        (to[g] as f64 - self.open).abs() < (from[g] as f64 - self.open).abs()
+    }
+
+    fn links(&self, counts: &[f64; MOTORS]) -> (Links, f64) {
+        (self.to_links.links_f(counts), (counts[self.gripper] - self.open).abs())
+    }
+
+    /// One step between samples, walked by conservative advancement.
+    fn step(&mut self, from: &[i64; MOTORS], to: &[i64; MOTORS], at: (usize, usize), hits: &mut OpHits) {
+        let c = &self.profile.drive.controller;
+        let steps = std::array::from_fn(|m| (to[m] - from[m]).clamp(-128, 127) as i8);
+        let t0 = self.t;
+        let dt = rhino_drive::sample_seconds(&steps, c, c.baud);
+        self.t += dt;
+        self.sample += 1;
+        let (fa, fb) = (from.map(|x| x as f64), to.map(|x| x as f64));
+        let (qa, ga) = self.links(&fa);
+        let (qb, gb) = self.links(&fb);
+        let dq: [f64; JOINTS] = std::array::from_fn(|j| (qb[j] - qa[j]).abs());
+        let dg = (gb - ga).abs() * self.arm3d.finger_rate();
+        let rates = self.arm3d.rates(&qa, &dq, dg);
+        self.fit();
+        // Each body is walked on its own: one far from everything takes a
+        // long stride while one near something takes short ones.
+        for (bi, rate) in rates.iter().enumerate() {
+            if *rate <= 0.0 {
+                continue;
+            }
+            let margin =
+                if matches!(self.arm3d.bodies[bi].kind, Kind::Link { .. }) { self.settings.clearance_mm } else { 0.0 };
+            let mut lam = 0.0;
+            while lam < 1.0 {
+                let gap = self.last.get(bi).copied().unwrap_or(0.0) - margin;
+                let before = lam;
+                lam = if self.between { (lam + gap.max(1.0) / rate).min(1.0) } else { 1.0 };
+                self.travel[bi] += rate * (lam - before);
+                let counts: [f64; MOTORS] = std::array::from_fn(|m| fa[m] + (fb[m] - fa[m]) * lam);
+                let when = Where { sample: at.0, samples: at.1, fraction: lam, t: t0 + dt * lam };
+                self.evaluate_one(bi, &counts, when, hits);
+            }
+        }
+        // Every body where the step ends, the carried part's pose with it.
+        let (q, closed) = self.links(&fb);
+        let tip = self.arm3d.set(&q, closed);
+        if let Some((i, offset)) = self.carried {
+            self.poses[i] = tip.then(&offset);
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Where {
+    sample: usize,
+    samples: usize,
+    fraction: f64,
+    t: f64,
+}
+
+/// A lower bound of a body's distance to one solid, and how far the body
+/// had travelled (at most) when it was taken: it stays a lower bound less
+/// whatever the body has travelled since.
+#[derive(Clone, Copy)]
+struct Bound {
+    gap: f64,
+    travel: f64,
+}
+
+impl Checker<'_> {
+    /// Forgets every bound (the objects' solids changed).
+    fn forget(&mut self) {
+        self.bounds.clear();
+        self.travel.clear();
+    }
+
+    /// Places the arm at `counts` and measures every body (at the start, and
+    /// after the cell changed).
+    fn evaluate(&mut self, counts: &[f64; MOTORS], _record: Option<(Where, &mut OpHits)>) {
+        let (q, closed) = self.links(counts);
+        let tip = self.arm3d.set(&q, closed);
+        if let Some((i, offset)) = self.carried {
+            self.poses[i] = tip.then(&offset);
+        }
+        self.fit();
+        self.last = (0..self.arm3d.bodies.len()).map(|bi| self.measure(bi).0).collect();
+    }
+
+    /// Sizes the bounds to the bodies and the objects' solids.
+    fn fit(&mut self) {
+        let parts: usize = self.placed.iter().map(Vec::len).sum();
+        let bodies = self.arm3d.bodies.len();
+        if self.bounds.len() != bodies * parts || self.travel.len() != bodies {
+            self.bounds = vec![Bound { gap: f64::NEG_INFINITY, travel: 0.0 }; bodies * parts];
+            self.travel = vec![0.0; bodies];
+            self.last.resize(bodies, 0.0);
+        }
+    }
+
+    /// Body `bi` placed at `counts`, measured, its contacts and near pass
+    /// recorded.
+    fn evaluate_one(&mut self, bi: usize, counts: &[f64; MOTORS], w: Where, hits: &mut OpHits) {
+        let (q, closed) = self.links(counts);
+        self.arm3d.set_one(bi, &q, closed);
+        self.fit();
+        let (gap, found, near) = self.measure(bi);
+        self.last[bi] = gap;
+        for mut h in found {
+            (h.sample, h.samples, h.fraction, h.t) = (w.sample, w.samples, w.fraction, w.t);
+            hits.contacts.push(h);
+        }
+        if let Some(mut n) = near
+            && hits.near.as_ref().is_none_or(|x| n.distance < x.distance)
+        {
+            (n.sample, n.samples, n.fraction, n.t) = (w.sample, w.samples, w.fraction, w.t);
+            hits.near = Some(n);
+        }
+    }
+
+    /// Body `bi` where it is against the table and every object: its gap
+    /// (a lower bound), its contacts, its nearest pass within the clearance.
+    fn measure(&mut self, bi: usize) -> (f64, Vec<Hit>, Option<Hit>) {
+        let clearance = self.settings.clearance_mm;
+        let parts: usize = self.placed.iter().map(Vec::len).sum();
+        let b = &self.arm3d.bodies[bi];
+        let is_link = matches!(b.kind, Kind::Link { .. });
+        let mut found: Vec<Hit> = Vec::new();
+        let mut near: Option<Hit> = None;
+        let mut gap = f64::INFINITY;
+        if !matches!(b.kind, Kind::Link { base: true, .. }) {
+            let low = b.solids.iter().map(Solid::height).fold(f64::INFINITY, f64::min);
+            gap = gap.min(low);
+            if low < -CONTACT_MM {
+                found.push(hit(b, None, low, None));
+            }
+        }
+        let need = if is_link { clearance } else { 0.0 } + 1.0;
+        let travel = self.travel[bi];
+        let mut k = bi * parts;
+        for (oi, solids) in self.placed.iter().enumerate() {
+            if solids.is_empty() {
+                continue;
+            }
+            let mut d = f64::INFINITY;
+            for t in solids {
+                let known = &mut self.bounds[k];
+                k += 1;
+                let now = known.gap - (travel - known.travel);
+                // A bound that still says "far", and has not shrunk to half
+                // of what was measured, stands.
+                if now > need && now > known.gap / 2.0 {
+                    d = d.min(now);
+                    continue;
+                }
+                let fresh = body_distance(&b.solids, std::slice::from_ref(t), need);
+                *known = Bound { gap: fresh, travel };
+                d = d.min(fresh);
+            }
+            gap = gap.min(d);
+            if d < -CONTACT_MM {
+                let grasp = (b.kind == Kind::Finger && self.objects[oi].movable).then_some(oi);
+                let mut h = hit(b, Some(oi), d, grasp);
+                h.solids = Some((b.solids.clone(), solids.clone()));
+                found.push(h);
+            } else if is_link && d < clearance && near.as_ref().is_none_or(|n| d < n.distance) {
+                near = Some(hit(b, Some(oi), d, None));
+            }
+        }
+        (gap, found, near)
+    }
+
+    /// At the end of a CLOSE: the movable object whose grasp frame is at
+    /// the tip, within the cell's tolerance, is taken.
+    fn grasp(&mut self, counts: &[i64; MOTORS], op: usize) -> Option<usize> {
+        let (q, closed) = self.links(&counts.map(|c| c as f64));
+        let tip = self.arm3d.set(&q, closed);
+        let tip_iso = tip.to_isometry();
+        let mut best: Option<(usize, f64, f64)> = None;
+        for (i, o) in self.objects.iter().enumerate() {
+            let Some(g) = o.grasp.filter(|_| o.movable) else { continue };
+            let at = self.poses[i].to_isometry() * g;
+            let off = tip_iso.inverse() * at;
+            let (mm, deg) = (off.translation.vector.norm(), off.rotation.angle().to_degrees());
+            if best.is_none_or(|b| mm < b.1) {
+                best = Some((i, mm, deg));
+            }
+        }
+        match best {
+            Some((i, mm, deg)) if mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg => {
+                let offset = tip.inverse().then(&self.poses[i]);
+                self.carried = Some((i, offset));
+                self.placed[i].clear();
+                self.arm3d.carry(i, &self.objects[i], &offset);
+                self.forget();
+                self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
+                Some(i)
+            }
+            // A world without objects models no cell: nothing to grip, and
+            // nothing to warn about.
+            _ if self.objects.is_empty() => None,
+            other => {
+                self.report.grips_nothing(op, other);
+                None
+            }
+        }
+    }
+
+    /// The carried part is let go where it is, by op `op`; a part with
+    /// nothing under it is left there, and warned about (no physics).
+    fn release(&mut self, op: usize) -> Option<usize> {
+        let (i, _) = self.carried.take()?;
+        let pose = self.poses[i];
+        self.arm3d.release();
+        self.placed[i] = self.objects[i].solids_at(&pose).collect();
+        self.forget();
+        self.paths[i].push(Placement { from_sample: self.sample, pose: pose.to_isometry(), carried: false });
+        let lowered: Vec<Solid> = self.placed[i]
+            .iter()
+            .map(|s| Solid { pose: Pose { t: geom::sub(s.pose.t, [0.0, 0.0, REST_MM]), ..s.pose }, ..*s })
+            .collect();
+        let low = self.placed[i].iter().map(Solid::height).fold(f64::INFINITY, f64::min);
+        let on_object =
+            self.placed.iter().enumerate().any(|(j, other)| j != i && body_distance(&lowered, other, 0.0) <= 0.0);
+        if low > REST_MM && !on_object {
+            self.report.floating(op, i, low);
+        }
+        Some(i)
+    }
+}
+
+fn hit(b: &bodies::Body, object: Option<usize>, distance: f64, grasp: Option<usize>) -> Hit {
+    Hit { body: b.name.clone(), object, sample: 0, samples: 0, fraction: 0.0, t: 0.0, distance, grasp, solids: None }
+}
+
+/// The least distance between two sets of solids, exact where it is under
+/// `exact_within`: a pair farther apart counts by a lower bound, which is
+/// all the advancement needs (it steps at least 1 mm, and a link's
+/// clearance is all a warning needs).
+fn body_distance(a: &[Solid], b: &[Solid], exact_within: f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for s in a {
+        for t in b {
+            let cut = exact_within.min(best);
+            // The bounding spheres first, then the SDF at either's centre
+            // (a call each), then the solids' own bound, then exactly.
+            let r = (s.shape.bounding_radius(), t.shape.bounding_radius());
+            let mut d = geom::norm(geom::sub(s.centre(), t.centre())) - r.0 - r.1;
+            if d <= cut {
+                d = d.max(t.sdf(s.centre()) - r.0).max(s.sdf(t.centre()) - r.1);
+            }
+            if d <= cut {
+                d = d.max(geom::lower_bound(s, t));
+            }
+            if d <= cut {
+                d = geom::distance(s, t);
+            }
+            best = best.min(d);
+        }
+    }
+    best
+}

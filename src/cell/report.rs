@@ -1,0 +1,207 @@
+//! What the cell check says: per op, its first contact (an error) or its
+//! nearest pass within the clearance (a warning); a CLOSE that takes
+//! nothing; a part left with nothing under it. Once per statement and
+//! code, with a count of repeats, as the planner's.
+
+use std::collections::HashMap;
+
+use super::{CONTACT_MM, Hit, OpHits, REST_MM};
+use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::lower::ir::{Ir, StmtId};
+use crate::world::object::{CellSettings, Object};
+
+/// How many of one op's contacts are measured exactly: the first ones and
+/// as many of the deepest.
+const MEASURED: usize = 16;
+
+pub(super) struct Reporter<'a> {
+    ir: &'a Ir,
+    objects: &'a [Object],
+    settings: CellSettings,
+    seen: HashMap<(StmtId, &'static str), (usize, usize)>,
+    diags: Vec<Diagnostic>,
+}
+
+impl<'a> Reporter<'a> {
+    pub(super) fn new(ir: &'a Ir, objects: &'a [Object], settings: CellSettings) -> Reporter<'a> {
+        Reporter { ir, objects, settings, seen: HashMap::new(), diags: Vec::new() }
+    }
+
+    fn name(&self, object: Option<usize>) -> String {
+        match object {
+            Some(i) => format!("`{}`", self.objects[i].name),
+            None => "the table".to_string(),
+        }
+    }
+
+    fn at(h: &Hit) -> String {
+        let place = if h.fraction >= 1.0 {
+            format!("at sample {} of {}", h.sample + 1, h.samples)
+        } else if h.sample == 0 {
+            format!("before sample 1 of {}", h.samples)
+        } else {
+            format!("between samples {} and {} of {}", h.sample, h.sample + 1, h.samples)
+        };
+        format!("{place} (t = {:.2} s)", h.t)
+    }
+
+    /// The hits of one op; finger contacts with `taken` (the part a CLOSE
+    /// took next or there) are the grasp, not a collision.
+    pub(super) fn op(&mut self, mut hits: OpHits, taken: Option<usize>) {
+        if hits.contacts.is_empty() && hits.near.is_none() {
+            return;
+        }
+        // In the order they happened (each body is walked on its own).
+        hits.contacts.sort_by(|a, b| {
+            (a.sample, a.fraction).partial_cmp(&(b.sample, b.fraction)).unwrap_or(std::cmp::Ordering::Equal)
+        });
+        let allowed = |h: &&Hit| h.grasp.is_some() && (h.grasp == taken || h.grasp == hits.released);
+        // Each contact's exact depth (a costly search): a touch within the
+        // tolerance is none. Measured for the first contacts, which find
+        // the first that counts, and for contacts spread evenly over the
+        // rest (the last one among them), which find how deep it goes.
+        let candidates: Vec<&Hit> = hits.contacts.iter().filter(|h| !allowed(h)).collect();
+        let n = candidates.len();
+        let spread = (0..MEASURED).map(|k| if MEASURED > 1 { k * (n.saturating_sub(1)) / (MEASURED - 1) } else { 0 });
+        let mut chosen: Vec<usize> = (0..n.min(MEASURED)).chain(spread.filter(|&i| i < n)).collect();
+        chosen.sort_unstable();
+        chosen.dedup();
+        let contacts: Vec<(&Hit, f64)> = chosen
+            .into_iter()
+            .map(|i| (candidates[i], candidates[i].depth()))
+            .filter(|(_, depth)| *depth > CONTACT_MM)
+            .collect();
+        let op = &self.ir.ops[hits.op];
+        if let Some(&(first, _)) = contacts.first() {
+            let same = |h: &&(&Hit, f64)| h.0.body == first.body && h.0.object == first.object;
+            let depth = contacts.iter().filter(same).map(|h| h.1).fold(0.0, f64::max);
+            let (what, into) = (first.body.as_str(), self.name(first.object));
+            let mut d = Diagnostic::error(
+                codes::COLLISION,
+                format!("the {what} runs into {into} during this motion, {depth:.1} mm deep"),
+            )
+            .with_label(op.span, format!("first touches {}", Self::at(first)));
+            if let Some(i) = first.object {
+                d = d.with_label(self.objects[i].span, format!("`{}` is here in the world file", self.objects[i].name));
+            } else {
+                d = d.with_note("the table is the plane z = 0 of the base frame");
+            }
+            let mut others: Vec<String> = Vec::new();
+            for (h, _) in &contacts {
+                let pair = format!("the {} and {}", h.body, self.name(h.object));
+                let is_first = h.body == first.body && h.object == first.object;
+                if !is_first && !others.contains(&pair) {
+                    others.push(pair);
+                }
+            }
+            if !others.is_empty() {
+                d = d.with_note(format!("in the same motion also: {}", others.join("; ")));
+            }
+            let help = match first.object {
+                Some(i) => format!(
+                    "add a MOVE that takes the arm around or above `{}` first, or move it in the world file",
+                    self.objects[i].name
+                ),
+                None => "add a MOVE before this one to a pose higher above the table".to_string(),
+            };
+            self.push(
+                hits.op,
+                d.with_help(help).with_note(format!("solids may touch, or overlap by up to {CONTACT_MM} mm")),
+            );
+        } else if let Some(n) = &hits.near {
+            let into = self.name(n.object);
+            let mut d = Diagnostic::warning(
+                codes::CLEARANCE,
+                format!(
+                    "the {} passes {:.1} mm from {into}, within the cell's clearance of {} mm",
+                    n.body, n.distance, self.settings.clearance_mm
+                ),
+            )
+            .with_label(op.span, format!("nearest {}", Self::at(n)));
+            if let Some(i) = n.object {
+                d = d.with_label(self.objects[i].span, format!("`{}` is here", self.objects[i].name));
+            }
+            self.push(hits.op, d.with_note("`[cell] clearance_mm` in the world file sets the clearance"));
+        }
+    }
+
+    /// A CLOSE at `op` that took nothing; `nearest`: the movable object
+    /// with a grasp frame nearest the tip, how far and how turned.
+    pub(super) fn grips_nothing(&mut self, op: usize, nearest: Option<(usize, f64, f64)>) {
+        let span = self.ir.ops[op].span;
+        let s = self.settings;
+        let d = Diagnostic::warning(
+            codes::GRIPS_NOTHING,
+            "this CLOSE grips nothing: no part's grasp frame is at the gripper",
+        );
+        let d = match nearest {
+            Some((i, mm, deg)) => d
+                .with_label(
+                    span,
+                    format!(
+                        "the nearest, `{}`'s grasp frame, is {mm:.1} mm from the tip and turned {deg:.1}° from it",
+                        self.objects[i].name
+                    ),
+                )
+                .with_label(self.objects[i].span, "this part")
+                .with_note(format!(
+                    "a CLOSE takes a part within {} mm and {}° of its grasp frame",
+                    s.grasp_mm, s.grasp_deg
+                )),
+            None => d.with_label(span, "the world file has no movable object with a grasp frame"),
+        };
+        self.push(
+            op,
+            d.with_help("MOVE to the part's grasp frame before CLOSE, or give the part `grasp` and `movable = true`"),
+        );
+    }
+
+    /// A part released at `op` with its lowest point `low` mm above the
+    /// table and nothing within [`REST_MM`] under it.
+    pub(super) fn floating(&mut self, op: usize, object: usize, low: f64) {
+        let o = &self.objects[object];
+        let d = Diagnostic::warning(
+            codes::FLOATING,
+            format!(
+                "`{}` is released with nothing under it: it is left where it is, {low:.1} mm above the table",
+                o.name
+            ),
+        )
+        .with_label(self.ir.ops[op].span, "released here")
+        .with_label(o.span, "this part")
+        .with_note(format!("a part rests on the table or an object within {REST_MM} mm below it; there is no physics"))
+        .with_help("lower the part onto what should hold it before OPEN");
+        self.push(op, d);
+    }
+
+    fn push(&mut self, op: usize, mut d: Diagnostic) {
+        let op = &self.ir.ops[op];
+        let key = (op.stmt, d.code);
+        if let Some((_, count)) = self.seen.get_mut(&key) {
+            *count += 1;
+            return;
+        }
+        for l in op.loop_iters() {
+            d = d.with_note(format!(
+                "in iteration {} of {} of the REPEAT on line {}",
+                l.iteration, l.count, l.repeat_line
+            ));
+        }
+        self.seen.insert(key, (self.diags.len(), 1));
+        self.diags.push(d);
+    }
+
+    pub(super) fn finish(mut self) -> Diagnostics {
+        for (index, count) in self.seen.values() {
+            if *count > 1 {
+                self.diags[*index].notes.push(format!(
+                    "the same happens {} at this statement; the first is shown",
+                    rhino_drive::counted(*count as u64 - 1, "more time")
+                ));
+            }
+        }
+        let mut out = Diagnostics::default();
+        out.extend(self.diags);
+        out
+    }
+}

@@ -1,0 +1,85 @@
+//! The cell check on whole programs: what only the check between samples
+//! finds, and where the paper's program leaves its pins.
+
+use std::path::Path;
+
+use crate::diag::codes;
+use crate::lower::ir::Ir;
+use crate::motion::Motion;
+use crate::robot::{self, Profile};
+use crate::source::SourceMap;
+use crate::syntax::{parse, token};
+use crate::world::World;
+use crate::{kin, lower, motion, resolve, world};
+
+/// A program, its world and a profile (a file, or the XR-2), planned.
+fn planned(program: &str, world_file: &str, profile: Option<&str>) -> (Ir, Motion, World, Profile, kin::Arm) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut map = SourceMap::new();
+    let (file, _) = map.add("program.rpl".to_string(), program.as_bytes().to_vec());
+    let text = map.get(file).text.clone();
+    let (ast, d) = parse::parse(file, &token::lex(file, &text));
+    assert!(!d.has_errors(), "{d:?}");
+    let ir = lower::lower(&ast, 10_000).0.expect("lowers");
+    let (wfile, _) = map.add(world_file.to_string(), std::fs::read(root.join(world_file)).unwrap());
+    let w = world::load(&map, wfile).0.expect("a valid world");
+    let targets = resolve::resolve(&ir, &w).0.expect("resolves");
+    let profile = match profile {
+        Some(p) => {
+            let (pf, _) = map.add(p.to_string(), std::fs::read(root.join(p)).unwrap());
+            robot::load(&map, pf).0.expect("a valid profile")
+        }
+        None => robot::load_builtin("xr2").unwrap(),
+    };
+    let arm = kin::Arm::new(&profile);
+    let (m, d) = motion::plan(&ir, &targets, &profile, &arm);
+    assert!(!d.has_errors(), "{d:?}");
+    (ir, m, w, profile, arm)
+}
+
+#[test]
+fn only_the_check_between_samples_finds_the_fence() {
+    let program = "MOVE UPLEFT\nMOVE LEFT\nMOVE RIGHT\nEND\n";
+    let (ir, m, w, p, arm) =
+        planned(program, "tests/ui/cell_between_samples.world.toml", Some("tests/ui/coarse_xr2.toml"));
+    let (_, at_samples) = super::check_walk(&ir, &m, &w, &p, &arm, false);
+    // At the samples the forearm only passes near (4.3 mm: a warning).
+    assert!(!at_samples.has_errors(), "every sample is clear: {:?}", at_samples.0);
+    let (_, between) = super::check(&ir, &m, &w, &p, &arm);
+    let errors: Vec<_> = between.0.iter().filter(|d| d.is_error()).collect();
+    assert_eq!(errors.len(), 1, "{:?}", between.0);
+    assert_eq!(errors[0].code, codes::COLLISION);
+    assert!(errors[0].message.starts_with("the forearm runs into `fence`"), "{}", errors[0].message);
+    assert!(errors[0].labels[0].message.contains("between samples"), "{:?}", errors[0].labels);
+}
+
+/// The distance from `p` to the line through `at` along `dir`.
+fn off_axis(p: nalgebra::Vector3<f64>, at: nalgebra::Vector3<f64>, dir: nalgebra::Vector3<f64>) -> f64 {
+    let v = p - at;
+    (v - dir * v.dot(&dir)).norm()
+}
+
+#[test]
+fn the_papers_program_puts_each_pin_in_its_hole() {
+    let program = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/pins.rpl")).unwrap();
+    let (ir, m, w, p, arm) = planned(&program, "examples/pins.world.toml", None);
+    let (run, diags) = super::check(&ir, &m, &w, &p, &arm);
+    assert!(diags.0.is_empty(), "{:?}", diags.0);
+    let moved: Vec<_> = run.moved().collect();
+    assert_eq!(moved.len(), 2);
+    for (pin, hole) in [("pin1", "hole1"), ("pin2", "hole2")] {
+        let i = w.objects.iter().position(|o| o.name == pin).unwrap();
+        let (_, end) = moved.iter().find(|(k, _)| *k == i).expect("moved");
+        let hole = w.get(hole).unwrap().transform;
+        let axis = hole.rotation * nalgebra::Vector3::z();
+        let d = off_axis(end.translation.vector, hole.translation.vector, axis);
+        assert!(d <= 0.5, "{pin} ends {d:.3} mm from the axis of its hole");
+        // Upright in it: its own axis along the hole's.
+        let own = end.rotation * nalgebra::Vector3::z();
+        assert!(own.dot(&axis) > (1.0f64).to_radians().cos(), "{pin} is tilted");
+        // Down in it: its bottom 20 mm below the hole's mouth.
+        let bottom = **end * nalgebra::Point3::new(0.0, 0.0, 40.0);
+        let depth = (bottom.coords - hole.translation.vector).dot(&axis);
+        assert!((depth - 20.0).abs() < 1.0, "{pin} is {depth:.2} mm into its hole");
+    }
+}
