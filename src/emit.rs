@@ -29,7 +29,7 @@ pub(crate) fn build(
         .map(|seg| {
             let op = &ir.ops[seg.op];
             let steps = seg
-                .samples
+                .samples()
                 .iter()
                 .map(|s| {
                     let step = std::array::from_fn(|m| {

@@ -36,6 +36,7 @@
 
 pub mod diag;
 pub(crate) mod emit;
+pub(crate) mod hash;
 pub mod kin;
 pub mod lower;
 pub mod lsp;

@@ -28,7 +28,7 @@ pub(crate) fn dump(motion: &Motion, ir: &Ir, arm: &Arm, profile: &Profile, map: 
         let line = map.line_col(op.span.file, op.span.start as usize).0;
         let kind = seg.kind.name();
         s.push_str(&format!("# segment {i}: line {line}, {kind}: {}\n", map.slice(op.span)));
-        for (k, counts) in seg.samples.iter().enumerate() {
+        for (k, counts) in seg.samples().iter().enumerate() {
             n += 1;
             let q = seg.links_at(k);
             let tip = arm.points(&q).tcp;

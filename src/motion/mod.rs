@@ -12,10 +12,12 @@ mod table;
 mod unsolved;
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::hash::FastMap;
 use crate::kin::{Arm, Links};
 use crate::lower::ir::{End, Ir, Op, OpKind, StmtId};
 use crate::resolve::Target;
@@ -30,27 +32,65 @@ pub struct Segment {
     pub kind: SegmentKind,
     pub start_links: Links,
     pub end_links: Links,
-    /// Absolute counts after each sample; the last is the segment's end.
-    pub samples: Vec<Counts>,
-    /// Per sample, how far along the links are (1.0 from the first gripper
-    /// sample on); for a MOVES, how far along its line.
-    pub fractions: Vec<f64>,
-    /// For a MOVES, the link angles of each sample (its links are not a
-    /// linear function of the fraction); empty for the other kinds.
-    pub links: Vec<Links>,
+    /// The samples, shared by every segment copied from the same plan (a
+    /// loop's passes), so a copy costs no allocation and no sample's
+    /// memory is held twice.
+    path: Arc<Path>,
+}
+
+/// A segment's samples.
+#[derive(Debug)]
+struct Path {
+    samples: Vec<Counts>,
+    fractions: Vec<f64>,
+    links: Vec<Links>,
 }
 
 impl Segment {
+    /// A segment of `samples` (absolute counts after each; the last is
+    /// the segment's end), each `fractions` of the way from `start_links`
+    /// to `end_links`; for a MOVES, `links` holds each sample's link
+    /// angles (empty for the other kinds).
+    pub fn new(
+        op: usize,
+        kind: SegmentKind,
+        start_links: Links,
+        end_links: Links,
+        samples: Vec<Counts>,
+        fractions: Vec<f64>,
+        links: Vec<Links>,
+    ) -> Segment {
+        debug_assert_eq!(samples.len(), fractions.len());
+        Segment { op, kind, start_links, end_links, path: Arc::new(Path { samples, fractions, links }) }
+    }
+
+    /// Absolute counts after each sample; the last is the segment's end.
+    pub fn samples(&self) -> &[Counts] {
+        &self.path.samples
+    }
+
+    /// Per sample, how far along the links are (1.0 from the first gripper
+    /// sample on); for a MOVES, how far along its line.
+    pub fn fractions(&self) -> &[f64] {
+        &self.path.fractions
+    }
+
     /// The link angles at sample `k`.
     pub fn links_at(&self, k: usize) -> Links {
-        match self.links.get(k) {
+        match self.path.links.get(k) {
             Some(q) => *q,
-            None => interp::lerp(&self.start_links, &self.end_links, self.fractions[k]),
+            None => interp::lerp(&self.start_links, &self.end_links, self.path.fractions[k]),
         }
     }
 
     pub fn end_counts(&self) -> Counts {
-        *self.samples.last().expect("a segment has samples")
+        *self.samples().last().expect("a segment has samples")
+    }
+
+    /// Whether the two segments hold the very same samples (one was copied
+    /// from the other's plan): then they are equal without comparing them.
+    pub fn shares_samples(&self, other: &Segment) -> bool {
+        Arc::ptr_eq(&self.path, &other.path)
     }
 }
 
@@ -84,7 +124,7 @@ pub struct Failure {
 
 impl Motion {
     pub fn samples(&self) -> usize {
-        self.segments.iter().map(|s| s.samples.len()).sum()
+        self.segments.iter().map(|s| s.samples().len()).sum()
     }
 }
 
@@ -119,7 +159,7 @@ struct Planner<'a> {
     /// (a range of `segments`) and the state after. Planning is a function
     /// of the op and the state alone, so a loop whose passes start alike
     /// is planned once and copied: exact, not an approximation.
-    planned: HashMap<(OpKind, StateKey), (std::ops::Range<usize>, State)>,
+    planned: FastMap<(OpKind, StateKey), (std::ops::Range<usize>, State)>,
     reuse: bool,
     /// Diagnostics reported so far, repeats included.
     reports: usize,
@@ -153,7 +193,7 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
         max_step: i64::from(d.controller.max_counts_per_command),
         segments: Vec::new(),
         seen: HashMap::new(),
-        planned: HashMap::new(),
+        planned: FastMap::default(),
         reuse,
         reports: 0,
         diags: Vec::new(),
@@ -273,14 +313,16 @@ impl Planner<'_> {
             }
             OpKind::Reset => {
                 let home = [0.0; JOINTS];
-                let mut seg = self.arm_segment(index, op, None, SegmentKind::Reset, &state, &home);
-                let after = seg.samples.last().copied().unwrap_or(state.counts);
+                let (mut samples, mut fractions) = self.arm_samples(index, op, None, &state, &home);
+                let after = samples.last().copied().unwrap_or(state.counts);
                 for c in interp::single(self.gripper, self.open, &after, self.max_step) {
-                    seg.samples.push(c);
-                    seg.fractions.push(1.0);
+                    samples.push(c);
+                    fractions.push(1.0);
                 }
-                let counts = seg.samples.last().copied().unwrap_or(state.counts);
-                if !seg.samples.is_empty() {
+                let counts = samples.last().copied().unwrap_or(state.counts);
+                if !samples.is_empty() {
+                    let seg =
+                        Segment::new(index, SegmentKind::Reset, state.links, home, samples, fractions, Vec::new());
                     self.segments.push(seg);
                 }
                 State { links: home, counts, config: None }
@@ -291,28 +333,22 @@ impl Planner<'_> {
     fn gripper(&mut self, index: usize, target: i64, state: State) -> State {
         let samples = interp::single(self.gripper, target, &state.counts, self.max_step);
         let Some(&counts) = samples.last() else { return state };
-        self.segments.push(Segment {
-            op: index,
-            kind: SegmentKind::Gripper,
-            start_links: state.links,
-            end_links: state.links,
-            fractions: vec![1.0; samples.len()],
-            links: Vec::new(),
-            samples,
-        });
+        let fractions = vec![1.0; samples.len()];
+        let seg = Segment::new(index, SegmentKind::Gripper, state.links, state.links, samples, fractions, Vec::new());
+        self.segments.push(seg);
         State { counts, ..state }
     }
 
-    /// Samples of the arm from `state` to `to`, checked against the table.
-    fn arm_segment(
+    /// Samples of the arm from `state` to `to`, checked against the table:
+    /// their counts and fractions.
+    fn arm_samples(
         &mut self,
         index: usize,
         op: &Op,
         target: Option<&Target>,
-        kind: SegmentKind,
         state: &State,
         to: &Links,
-    ) -> Segment {
+    ) -> (Vec<Counts>, Vec<f64>) {
         let samples = interp::arm(self.arm, &self.motors, &state.links, to, &state.counts, self.max_step);
         if let Some(dip) = table::lowest(self.arm, &state.links, to, &samples) {
             let reached: Vec<Counts> = samples[..=dip.sample].iter().map(|s| s.counts).collect();
@@ -320,15 +356,7 @@ impl Planner<'_> {
             let d = frame_labels(target, table::diagnostic(&dip, samples.len(), t, op.span));
             self.report(index, op, d, Some(dip.sample));
         }
-        Segment {
-            op: index,
-            kind,
-            start_links: state.links,
-            end_links: *to,
-            fractions: samples.iter().map(|s| s.fraction).collect(),
-            links: Vec::new(),
-            samples: samples.into_iter().map(|s| s.counts).collect(),
-        }
+        samples.into_iter().map(|s| (s.counts, s.fraction)).unzip()
     }
 
     fn move_to(&mut self, index: usize, op: &Op, target: &Target, state: State) -> State {
@@ -380,9 +408,10 @@ impl Planner<'_> {
             .with_help("check the path in the simulator: a flip sweeps the arm through a wide arc");
             self.report(index, op, d, None);
         }
-        let seg = self.arm_segment(index, op, Some(target), SegmentKind::Move, &state, &best.links);
-        let counts = seg.samples.last().copied().unwrap_or(state.counts);
-        if !seg.samples.is_empty() {
+        let (samples, fractions) = self.arm_samples(index, op, Some(target), &state, &best.links);
+        let counts = samples.last().copied().unwrap_or(state.counts);
+        if !samples.is_empty() {
+            let seg = Segment::new(index, SegmentKind::Move, state.links, best.links, samples, fractions, Vec::new());
             self.segments.push(seg);
         }
         State { links: best.links, counts, config: Some((best.elbow_up, best.flipped)) }

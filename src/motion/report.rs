@@ -23,11 +23,11 @@ impl Planner<'_> {
         let mut t = 0.0;
         for seg in &self.segments {
             let (from, rest) = match at {
-                Some(c) => (c, &seg.samples[..]),
-                None => (seg.samples[0], &seg.samples[1..]),
+                Some(c) => (c, seg.samples()),
+                None => (seg.samples()[0], &seg.samples()[1..]),
             };
             t += self.time_of(&from, rest);
-            at = seg.samples.last().copied();
+            at = seg.samples().last().copied();
         }
         t
     }

@@ -86,15 +86,9 @@ impl Planner<'_> {
             self.report(index, op, frame_labels(Some(target), d), Some(dip.sample));
         }
         let counts = *planned.counts.last().expect("as many counts as links");
-        self.segments.push(Segment {
-            op: index,
-            kind: SegmentKind::Moves,
-            start_links: state.links,
-            end_links: end,
-            samples: planned.counts,
-            fractions: planned.fractions,
-            links: planned.links,
-        });
+        let (samples, fractions, links) = (planned.counts, planned.fractions, planned.links);
+        let seg = Segment::new(index, SegmentKind::Moves, state.links, end, samples, fractions, links);
+        self.segments.push(seg);
         State { links: end, counts, config: Some(config) }
     }
 

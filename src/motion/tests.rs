@@ -40,7 +40,7 @@ fn reusing_plans_changes_nothing_planned_or_reported() {
         assert_eq!(cached.failures, fresh.failures, "{program}");
         assert_eq!(cached.cycle_from, fresh.cycle_from, "{program}");
         let key = |m: &crate::motion::Motion| {
-            m.segments.iter().map(|s| (s.op, s.kind, s.samples.clone(), s.end_links)).collect::<Vec<_>>()
+            m.segments.iter().map(|s| (s.op, s.kind, s.samples().to_vec(), s.end_links)).collect::<Vec<_>>()
         };
         assert_eq!(key(&cached), key(&fresh), "{program}");
     }

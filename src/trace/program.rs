@@ -86,7 +86,7 @@ impl Trace {
             let failing = first.filter(|f| f.segment == si && f.sample.is_some());
             let error = failing.map(|f| Error { code: f.code, message: f.message.clone() });
             let (line, first_sample) = (line_of(seg.op), b.next_index());
-            for (k, counts) in seg.samples.iter().enumerate() {
+            for (k, counts) in seg.samples().iter().enumerate() {
                 let q = seg.links_at(k);
                 let flag =
                     failing.filter(|f| f.sample.is_some_and(|s| k >= s)).map(|_| error.clone().expect("failing"));
@@ -101,7 +101,7 @@ impl Trace {
                 text: text_of(seg.op),
                 kind: kind(seg.kind),
                 first_sample,
-                samples: seg.samples.len(),
+                samples: seg.samples().len(),
                 target: target_of(seg.op),
                 error,
             });
