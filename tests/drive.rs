@@ -15,6 +15,42 @@ fn a_compiled_file_reads_back_equal() {
     assert_eq!(drive::read(&drive::encode(&file)).unwrap(), file);
 }
 
+/// The bytes as DRIVE_FORMAT.md defines them: postcard of the header and
+/// of each segment after the magic and version, then the CRC-32 of all.
+fn reference_bytes(file: &DriveFile) -> Vec<u8> {
+    let mut out = drive::MAGIC.to_vec();
+    out.extend_from_slice(&drive::VERSION.to_le_bytes());
+    out = postcard::to_extend(&file.header, out).unwrap();
+    for s in &file.segments {
+        out = postcard::to_extend(s, out).unwrap();
+    }
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
+    out
+}
+
+#[test]
+fn the_encoder_writes_the_formats_bytes_a_segment_at_a_time() {
+    // Pins many times over: larger than the encoder's buffer.
+    let mut file = pins();
+    let one = file.segments.clone();
+    for _ in 0..400 {
+        file.segments.extend(one.iter().cloned());
+    }
+    file.header.segment_count = file.segments.len() as u32;
+    file.header.sample_count = file.segments.iter().map(|s| s.steps.len() as u64).sum();
+    let expected = reference_bytes(&file);
+    assert!(expected.len() > 1 << 20, "{}", expected.len());
+    assert_eq!(drive::encode(&file), expected);
+    // Segments encoded once and written again give the same bytes.
+    let encoded: Vec<drive::EncodedSegment> = one.iter().map(|s| drive::EncodedSegment::new(&s.view())).collect();
+    let mut e = drive::Encoder::new(Vec::new(), &file.header).unwrap();
+    for (i, s) in file.segments.iter().enumerate() {
+        if i % 3 == 0 { e.segment(&s.view()).unwrap() } else { e.encoded(&encoded[i % one.len()]).unwrap() }
+    }
+    assert_eq!(e.finish().unwrap(), expected);
+}
+
 #[test]
 fn compiling_twice_gives_the_same_bytes() {
     assert_eq!(drive::encode(&pins()), drive::encode(&pins()));
@@ -133,6 +169,7 @@ proptest! {
         file.header.segment_count = segments.len() as u32;
         file.segments = segments;
         let bytes = drive::encode(&file);
+        prop_assert_eq!(&bytes, &reference_bytes(&file));
         prop_assert_eq!(drive::verify::decode_unchecked(&bytes).unwrap(), file);
     }
 

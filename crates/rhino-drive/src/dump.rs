@@ -22,9 +22,14 @@ pub fn counts_text(counts: &[i32; MOTORS]) -> String {
 /// Where a cycling file's cycle starts, as a person finds it: `segment 8
 /// (line 5: MOVE feeder approach)`.
 pub fn cycle_text(file: &DriveFile) -> Option<String> {
-    let k = file.header.cycle_start? as usize;
-    let seg = file.segments.get(k)?;
-    Some(format!("segment {k} (line {}: {})", seg.line, seg.text))
+    let k = file.header.cycle_start?;
+    let seg = file.segments.get(k as usize)?;
+    Some(cycle_segment_text(k, seg.line, &seg.text))
+}
+
+/// [`cycle_text`] of a cycle from segment `k`, of statement `text` on `line`.
+pub fn cycle_segment_text(k: u32, line: u32, text: &str) -> String {
+    format!("segment {k} (line {line}: {text})")
 }
 
 /// [`write_text`] into a string (the golden files, `--dry-run`'s tests).

@@ -70,6 +70,35 @@ pub struct Segment {
     pub steps: Vec<[i8; MOTORS]>,
 }
 
+impl Segment {
+    /// The segment as it is encoded.
+    pub fn view(&self) -> SegmentView<'_> {
+        SegmentView {
+            line: self.line,
+            text: &self.text,
+            kind: self.kind,
+            end_links_deg: self.end_links_deg,
+            end_counts: self.end_counts,
+            target: self.target,
+            steps: &self.steps,
+        }
+    }
+}
+
+/// A [`Segment`]'s fields, borrowed: what a segment's bytes are made from
+/// (a `&str` and a slice encode as a `String` and a `Vec` do), so a
+/// writer encodes from its own data without building a `Segment`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SegmentView<'a> {
+    pub line: u32,
+    pub text: &'a str,
+    pub kind: SegmentKind,
+    pub end_links_deg: [f64; JOINTS],
+    pub end_counts: [i32; MOTORS],
+    pub target: Option<[f64; 16]>,
+    pub steps: &'a [[i8; MOTORS]],
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct DriveFile {
     pub header: Header,

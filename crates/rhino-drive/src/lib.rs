@@ -17,8 +17,11 @@
 //! - views: [`dump::text`] (the golden files),
 //!   [`estimate_seconds`], [`command`], [`duration_text`], [`counted`],
 //!   [`sha256`];
-//! - [`write_atomically`], how every output of the toolchain is written,
-//!   and [`read_regular`], how every input is read.
+//! - [`Encoder`], which writes a file as it is made (what [`encode`] does
+//!   into memory), a segment at a time ([`SegmentView`], [`EncodedSegment`]);
+//! - [`write_atomically`] (and [`write_atomically_with`], for a writer),
+//!   how every output of the toolchain is written, and [`read_regular`],
+//!   how every input is read.
 
 #![forbid(unsafe_code)]
 
@@ -34,16 +37,98 @@ pub use verify::{ReadError, read};
 
 /// The bytes of a drive file: magic, version, body, CRC-32 of all before.
 pub fn encode(file: &DriveFile) -> Vec<u8> {
-    let mut out = Vec::with_capacity(64 + file.segments.iter().map(|s| 96 + s.steps.len() * MOTORS).sum::<usize>());
-    out.extend_from_slice(&MAGIC);
-    out.extend_from_slice(&VERSION.to_le_bytes());
-    let mut body = postcard::to_extend(&file.header, out).expect("postcard writes to a Vec");
+    let size = 64 + file.segments.iter().map(|s| 96 + s.steps.len() * MOTORS).sum::<usize>();
+    let mut e = Encoder::new(Vec::with_capacity(size), &file.header).expect("writing to memory does not fail");
     for s in &file.segments {
-        body = postcard::to_extend(s, body).expect("postcard writes to a Vec");
+        e.segment(&s.view()).expect("writing to memory does not fail");
     }
-    let crc = crc32fast::hash(&body);
-    body.extend_from_slice(&crc.to_le_bytes());
-    body
+    e.finish().expect("writing to memory does not fail")
+}
+
+/// Writes a drive file as it is made, the same bytes as [`encode`]: the
+/// magic, the version and the header at [`Encoder::new`], then each
+/// segment in order, then at [`Encoder::finish`] the CRC-32, computed on
+/// the way. Through a buffer of fixed size: a file of any length takes no
+/// more memory to write, and a segment that recurs (a loop's) can be
+/// encoded once and written again ([`EncodedSegment`]).
+///
+/// The header's counts are written as given: that they match the segments
+/// is for the caller to ensure (the reader refuses a file where they do not).
+pub struct Encoder<W: std::io::Write> {
+    out: W,
+    buf: Vec<u8>,
+    crc: crc32fast::Hasher,
+}
+
+/// How much an [`Encoder`] holds before it writes.
+const ENCODER_BUFFER: usize = 256 << 10;
+
+impl<W: std::io::Write> Encoder<W> {
+    pub fn new(out: W, header: &Header) -> std::io::Result<Encoder<W>> {
+        let mut buf = Vec::with_capacity(ENCODER_BUFFER + 4096);
+        buf.extend_from_slice(&MAGIC);
+        buf.extend_from_slice(&VERSION.to_le_bytes());
+        let buf = postcard::to_extend(header, buf).expect("postcard writes to a Vec");
+        let mut e = Encoder { out, buf, crc: crc32fast::Hasher::new() };
+        e.spill()?;
+        Ok(e)
+    }
+
+    /// Encodes the next segment.
+    pub fn segment(&mut self, segment: &SegmentView<'_>) -> std::io::Result<()> {
+        self.buf = postcard::to_extend(segment, std::mem::take(&mut self.buf)).expect("postcard writes to a Vec");
+        self.spill()
+    }
+
+    /// Writes the next segment, encoded before.
+    pub fn encoded(&mut self, segment: &EncodedSegment) -> std::io::Result<()> {
+        self.buf.extend_from_slice(&segment.bytes);
+        self.spill()
+    }
+
+    /// Writes out the buffer once it is full.
+    fn spill(&mut self) -> std::io::Result<()> {
+        if self.buf.len() >= ENCODER_BUFFER { self.flush_buffer() } else { Ok(()) }
+    }
+
+    fn flush_buffer(&mut self) -> std::io::Result<()> {
+        self.crc.update(&self.buf);
+        self.out.write_all(&self.buf)?;
+        self.buf.clear();
+        Ok(())
+    }
+
+    /// Writes the rest and the CRC-32, flushes, and gives back the writer.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        self.flush_buffer()?;
+        let crc = self.crc.clone().finalize();
+        self.out.write_all(&crc.to_le_bytes())?;
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+/// One segment's bytes, for an [`Encoder`] to write as often as the
+/// segment recurs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EncodedSegment {
+    bytes: Vec<u8>,
+}
+
+impl EncodedSegment {
+    pub fn new(segment: &SegmentView<'_>) -> EncodedSegment {
+        EncodedSegment { bytes: postcard::to_allocvec(segment).expect("postcard writes to a Vec") }
+    }
+
+    /// Its length in the file, bytes.
+    pub fn len(&self) -> usize {
+        self.bytes.len()
+    }
+
+    /// Never true: a segment's encoding has at least its line and kind.
+    pub fn is_empty(&self) -> bool {
+        self.bytes.is_empty()
+    }
 }
 
 /// The estimated run time, seconds: per sample, the longer of the motion
@@ -142,6 +227,17 @@ fn size_text(bytes: u64) -> String {
 /// temporary file is removed if anything fails before the rename.
 pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
+    write_atomically_with(path, |file| file.write_all(bytes))
+}
+
+/// [`write_atomically`], the content written by `write` into the
+/// temporary file (a drive file encoded straight into it, never whole in
+/// memory). When `write` fails, the temporary is removed and `path` is
+/// left as it was.
+pub fn write_atomically_with(
+    path: &std::path::Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     use std::os::unix::fs::PermissionsExt;
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
     let name = path.file_name().ok_or_else(|| {
@@ -168,7 +264,7 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result
     if let Ok(old) = std::fs::metadata(path) {
         tmp.as_file().set_permissions(old.permissions())?;
     }
-    tmp.write_all(bytes)?;
+    write(tmp.as_file_mut())?;
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     std::fs::File::open(dir)?.sync_all()
@@ -292,6 +388,23 @@ mod tests {
         // An output name near the file system's limit still has room.
         let long = dir.path().join(format!("{}.rhd", "p".repeat(240)));
         write_atomically(&long, b"x").unwrap();
+    }
+
+    #[test]
+    fn a_failed_write_leaves_the_old_file_and_no_temporary() {
+        use std::io::Write;
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("pins.rhd");
+        std::fs::write(&out, "old").unwrap();
+        let failed = write_atomically_with(&out, |f| {
+            f.write_all(b"part of the new")?;
+            Err(std::io::Error::other("the disk is full"))
+        });
+        assert_eq!(failed.unwrap_err().to_string(), "the disk is full");
+        assert_eq!(std::fs::read(&out).unwrap(), b"old");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "the temporary is removed");
+        write_atomically_with(&out, |f| f.write_all(b"new")).unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), b"new");
     }
 
     #[test]
