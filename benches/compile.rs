@@ -6,7 +6,6 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::path::Path;
 
 use rhino::pipeline::{self, Options, Source};
-use rhino_drive as drive;
 
 const PASSES: usize = 10_000;
 
@@ -26,11 +25,11 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10).throughput(Throughput::Elements(moves as u64));
     group.bench_function("pins_x10000", |b| {
         b.iter(|| {
-            let opts = Options { drive: true, ..Options::default() };
+            let opts = Options { encode: true, ..Options::default() };
             let mut files = |_: &Path| Ok(world.to_vec());
             let source = Source { path: "big.rpl".into(), bytes: program.clone().into_bytes() };
             let outcome = pipeline::run(source, &mut files, &opts).expect("the world is in memory");
-            drive::encode(outcome.drive.as_ref().expect("compiles"))
+            outcome.encoded.as_ref().expect("compiles").to_bytes()
         })
     });
     group.finish();

@@ -16,6 +16,8 @@
 //!   [`kin`] (`Arm`: `fk`, `ik`, `nearest`, `violation`), [`motion`]
 //!   (`plan`, `Motion`, the interpolation in `motion::interp`); and
 //!   [`name`], the names they share.
+//! - [`emit`]: the drive file as `rhino compile` writes it,
+//!   [`emit::Encoded`] (from the pipeline with [`pipeline::Options::encode`]).
 //! - [`trace`]: every sample of a motion (from a program, through the
 //!   pipeline with [`pipeline::Options::trace`], or from a drive file),
 //!   what the simulator's views draw; [`viewer`], the page that shows it;
@@ -28,14 +30,14 @@
 //! - [`monitor`]: the interactive system's state machine
 //!   ([`monitor::Monitor::execute`]), which reads no terminal.
 //!
-//! Everything else is `pub(crate)`: the drive-file builder (`emit`), the
+//! Everything else is `pub(crate)`: the drive-file builders (in `emit`), the
 //! suggestions, number formatting, and each stage's helpers.
 
 #![forbid(unsafe_code)]
 #![warn(unreachable_pub)]
 
 pub mod diag;
-pub(crate) mod emit;
+pub mod emit;
 pub(crate) mod hash;
 pub mod kin;
 pub mod lower;

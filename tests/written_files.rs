@@ -42,6 +42,11 @@ fn program() -> impl Strategy<Value = String> {
 }
 
 fn compile(program: &str) -> Option<rhino_drive::DriveFile> {
+    compile_both(program).map(|(file, _)| file)
+}
+
+/// The drive file as tools get it, and as `rhino compile` writes it.
+fn compile_both(program: &str) -> Option<(rhino_drive::DriveFile, rhino::emit::Encoded)> {
     let mut files = |p: &Path| {
         if p.ends_with("task.world.toml") {
             Ok(WORLD.as_bytes().to_vec())
@@ -50,8 +55,20 @@ fn compile(program: &str) -> Option<rhino_drive::DriveFile> {
         }
     };
     let source = Source { path: "task.rpl".into(), bytes: program.as_bytes().to_vec() };
-    let opts = Options { drive: true, ..Options::default() };
-    pipeline::run(source, &mut files, &opts).unwrap().drive
+    let opts = Options { drive: true, encode: true, ..Options::default() };
+    let outcome = pipeline::run(source, &mut files, &opts).unwrap();
+    assert_eq!(outcome.drive.is_some(), outcome.encoded.is_some());
+    Some((outcome.drive?, outcome.encoded?))
+}
+
+/// What `rhino compile` writes is the drive file's encoding, and what it
+/// says of it is what the file's readers say.
+fn same_file(file: &rhino_drive::DriveFile, encoded: &rhino::emit::Encoded) -> Result<(), TestCaseError> {
+    prop_assert_eq!(&encoded.header(), &&file.header);
+    prop_assert!(encoded.to_bytes() == rhino_drive::encode(file), "the bytes differ");
+    prop_assert_eq!(encoded.estimate_seconds().to_bits(), rhino_drive::estimate_seconds(file).to_bits());
+    prop_assert_eq!(encoded.cycle_text(), rhino_drive::dump::cycle_text(file));
+    Ok(())
 }
 
 proptest! {
@@ -59,7 +76,8 @@ proptest! {
 
     #[test]
     fn every_file_the_compiler_writes_its_reader_accepts(text in program()) {
-        if let Some(file) = compile(&text) {
+        if let Some((file, encoded)) = compile_both(&text) {
+            same_file(&file, &encoded)?;
             let bytes = rhino_drive::encode(&file);
             let read = rhino_drive::read(&bytes);
             prop_assert!(read.is_ok(), "the reader refuses the file of\n{text}: {}", read.unwrap_err());
@@ -73,5 +91,20 @@ fn cycles_that_move_only_once_are_files_that_end() {
         let file = compile(text).unwrap_or_else(|| panic!("{text} compiles"));
         let file = rhino_drive::read(&rhino_drive::encode(&file)).unwrap();
         assert_eq!(file.header.cycle_start, None, "{text}");
+    }
+}
+
+#[test]
+fn the_examples_are_written_as_they_encode() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    for name in ["pins", "pins_mid", "pins_straight", "cell", "shuttle"] {
+        let program = std::fs::read(format!("{root}/examples/{name}.rpl")).unwrap();
+        let world = std::fs::read(format!("{root}/examples/{name}.world.toml")).unwrap();
+        let mut files = |_: &Path| Ok(world.clone());
+        let source = Source { path: format!("{name}.rpl").into(), bytes: program };
+        let opts = Options { drive: true, encode: true, ..Options::default() };
+        let outcome = pipeline::run(source, &mut files, &opts).unwrap();
+        let (file, encoded) = (outcome.drive.unwrap(), outcome.encoded.unwrap());
+        same_file(&file, &encoded).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
 }

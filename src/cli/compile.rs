@@ -3,15 +3,15 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use rhino::pipeline::beside;
+use rhino::pipeline::{Options, beside};
 use rhino_drive as drive;
 
 use crate::Inputs;
 
 pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
-    let outcome = super::run(inputs, None, true)?;
+    let outcome = super::run_with(inputs, Options { encode: true, ..Options::default() })?;
     let format = super::format(inputs.message_format);
-    let Some(file) = &outcome.drive else {
+    let Some(file) = &outcome.encoded else {
         super::emit(&outcome, format, "", true);
         // Whatever stopped the drive file, it is not a success.
         return Ok(ExitCode::from(super::exit_code(&outcome).max(1)));
@@ -27,20 +27,21 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         }
         None => beside(&inputs.program, "rhd"),
     };
-    if let Err(e) = super::files::write(&out, &drive::encode(file)) {
+    // Encoded straight into the file: never whole in memory.
+    if let Err(e) = super::files::write_with(&out, |f| file.write_to(f).map(drop)) {
         super::emit(&outcome, format, "", true);
         eprintln!("error: cannot write the drive file `{}`: {e}", out.display());
         return Err(super::io_failure());
     }
-    let h = &file.header;
+    let h = file.header();
     let summary = format!(
         "compiled {} -> {}: {}, {}, estimated run time {}{}\n",
         inputs.program_name().display(),
         out.display(),
         drive::counted(h.segment_count, "segment"),
         drive::counted(h.sample_count, "sample"),
-        drive::duration_text(drive::estimate_seconds(file)),
-        drive::dump::cycle_text(file).map_or(String::new(), |c| format!(" a pass, cycling from {c}")),
+        drive::duration_text(file.estimate_seconds()),
+        file.cycle_text().map_or(String::new(), |c| format!(" a pass, cycling from {c}")),
     );
     // Written to standard output (`-o /dev/stdout`): the summary must not
     // run into the file's bytes.

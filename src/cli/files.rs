@@ -64,6 +64,12 @@ pub fn within(path: &Path, dir: &Path) -> std::io::Result<()> {
 /// symbolic link, to the file it names) or to a new one; straight into a
 /// character device or a pipe. Whatever is refused is left as it was.
 pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_with(path, |file| file.write_all(bytes))
+}
+
+/// [`write`], the content written by `write` (a drive file encoded as it
+/// goes): into the temporary file, or into the device or pipe.
+pub fn write_with(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>) -> std::io::Result<()> {
     let refuse = |why: String| Err(Error::new(ErrorKind::InvalidInput, why));
     let meta = match std::fs::metadata(path) {
         Ok(m) => m,
@@ -74,7 +80,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
             if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {
                 return refuse(format!("the folder `{}` does not exist", dir.display()));
             }
-            return rhino_drive::write_atomically(path, bytes);
+            return rhino_drive::write_atomically_with(path, write);
         }
         Err(e) => return Err(e),
     };
@@ -91,13 +97,13 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     if kind.is_dir() {
         refuse("it is a directory: name a file in it".into())
     } else if kind.is_char_device() || kind.is_fifo() {
-        std::fs::OpenOptions::new().write(true).open(path)?.write_all(bytes)
+        write(&mut std::fs::OpenOptions::new().write(true).open(path)?)
     } else if !kind.is_file() {
         refuse("it is not a regular file (a block device or a socket): name a file".into())
     } else if path.symlink_metadata()?.file_type().is_symlink() {
-        rhino_drive::write_atomically(&std::fs::canonicalize(path)?, bytes)
+        rhino_drive::write_atomically_with(&std::fs::canonicalize(path)?, write)
     } else {
-        rhino_drive::write_atomically(path, bytes)
+        rhino_drive::write_atomically_with(path, write)
     }
 }
 

@@ -92,6 +92,12 @@ impl Segment {
     pub fn shares_samples(&self, other: &Segment) -> bool {
         Arc::ptr_eq(&self.path, &other.path)
     }
+
+    /// Identifies the samples held, while the segment lives: equal for
+    /// segments that [share them](Segment::shares_samples).
+    pub(crate) fn samples_id(&self) -> usize {
+        Arc::as_ptr(&self.path) as usize
+    }
 }
 
 #[derive(Clone, Debug)]

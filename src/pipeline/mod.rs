@@ -86,6 +86,10 @@ pub struct Options {
     pub robot: Option<PathBuf>,
     /// Build the drive file when every check passes.
     pub drive: bool,
+    /// Encode the drive file when every check passes, for writing (what
+    /// `rhino compile` writes): [`Outcome::encoded`], which holds each
+    /// distinct segment once however long the file.
+    pub encode: bool,
     /// Build the trace of the motion, errors and all, when the run gets
     /// as far as planning it.
     pub trace: bool,
@@ -102,6 +106,7 @@ impl Default for Options {
             world: None,
             robot: None,
             drive: false,
+            encode: false,
             trace: false,
             allow_robot_path: false,
         }
@@ -159,6 +164,8 @@ pub struct Outcome {
     pub summary: Option<Summary>,
     /// With [`Options::drive`], when every stage ran without errors.
     pub drive: Option<DriveFile>,
+    /// With [`Options::encode`], when every stage ran without errors.
+    pub encoded: Option<emit::Encoded>,
     /// With [`Options::trace`], when the run got as far as the motion.
     pub trace: Option<Trace>,
 }
@@ -187,6 +194,7 @@ pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Out
             dump: None,
             summary: None,
             drive: None,
+            encoded: None,
             trace: None,
         },
         no_world: false,
@@ -198,6 +206,7 @@ pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Out
     }
     if out.summary.is_none() {
         out.drive = None;
+        out.encoded = None;
     }
     out.status = if run.no_world {
         Status::NoWorld
@@ -361,9 +370,12 @@ impl Run {
         if self.emitted(opts, Stage::Motion, |map| motion::dump::dump(&motion, &ir, &arm, &profile, map)) {
             return None;
         }
+        let src = emit::Sources { program_name: &program_name, program_sha256, world_sha256 };
         if opts.drive {
-            let src = emit::Sources { program_name: &program_name, program_sha256, world_sha256 };
             self.out.drive = Some(emit::build(&src, &ir, &targets, &motion, &profile, &self.out.map));
+        }
+        if opts.encode {
+            self.out.encoded = Some(emit::encode(&src, &ir, &targets, &motion, &profile, &self.out.map));
         }
         Some(Summary {
             statements: ast.stmts.len(),
