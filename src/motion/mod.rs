@@ -197,7 +197,9 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
         gripper: d.gripper.motor,
         open,
         max_step: i64::from(d.controller.max_counts_per_command),
-        segments: Vec::new(),
+        // An op makes at most one segment each time it runs (a cycle's
+        // passes run some again): the list rarely grows and is copied.
+        segments: Vec::with_capacity(ir.ops.len()),
         seen: HashMap::new(),
         planned: FastMap::default(),
         reuse,
