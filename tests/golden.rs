@@ -50,3 +50,34 @@ fn the_pins_drive_file_is_the_same_to_the_byte() {
         panic!("the bytes of pins.rhd changed (RHINO_BLESS=1 cargo test rewrites the hash):\n{f}");
     }
 }
+
+/// What `rhino compile` writes (encoded straight into the file, each
+/// distinct segment once) is the file's encoding to the byte: every
+/// example, and pins in a loop, whose passes are copies of one plan.
+#[test]
+fn rhino_compile_writes_the_files_bytes() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["pins", "pins_mid", "pins_straight", "cell", "shuttle"] {
+        let out = dir.path().join(format!("{name}.rhd"));
+        let o = common::rhino(&["compile", &format!("examples/{name}.rpl"), "-o", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(std::fs::read(&out).unwrap() == drive::encode(&compile_example(name)), "{name}: the bytes differ");
+    }
+    let pins = std::fs::read_to_string(format!("{root}/examples/pins.rpl")).unwrap();
+    let body: Vec<&str> =
+        pins.lines().filter_map(|l| l.split_once(' ').map(|(_, s)| s)).filter(|s| *s != "END").collect();
+    let program = format!("REPEAT 300\n{}\nAGAIN\nEND\n", body.join("\n"));
+    let world = std::fs::read(format!("{root}/examples/pins.world.toml")).unwrap();
+    std::fs::write(dir.path().join("loop.rpl"), &program).unwrap();
+    std::fs::write(dir.path().join("loop.world.toml"), &world).unwrap();
+    let out = dir.path().join("loop.rhd");
+    let o = common::rhino(&["compile", dir.path().join("loop.rpl").to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut files = common::in_memory(vec![("loop.world.toml", world)]);
+    let source = rhino::pipeline::Source { path: "loop.rpl".into(), bytes: program.into_bytes() };
+    let opts = rhino::pipeline::Options { drive: true, ..rhino::pipeline::Options::default() };
+    let file = rhino::pipeline::run(source, &mut files, &opts).unwrap().drive.unwrap();
+    assert_eq!(file.header.segment_count, 300 * 16);
+    assert!(std::fs::read(&out).unwrap() == drive::encode(&file), "the loop's bytes differ");
+}
