@@ -45,3 +45,18 @@ fn reusing_plans_changes_nothing_planned_or_reported() {
         assert_eq!(key(&cached), key(&fresh), "{program}");
     }
 }
+
+#[test]
+fn a_loops_passes_share_the_samples_of_one_plan() {
+    let world = "[frames.a]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n\
+                 [frames.b]\nposition = [200, 150, 60]\nrpy = [180, 0, 0]\n";
+    let [(cached, _), (fresh, _)] = both("REPEAT 5\nMOVE a\nCLOSE 20\nMOVE b\nOPEN\nAGAIN\nEND\n", world);
+    let (one, n) = (4, cached.segments.len());
+    assert_eq!(n, 5 * one);
+    // The first pass starts from the reference position, the second from
+    // the first's end; from the second on, every pass is the second's.
+    for (k, seg) in cached.segments.iter().enumerate().skip(2 * one) {
+        assert!(seg.shares_samples(&cached.segments[one + k % one]), "segment {k}");
+    }
+    assert!(!fresh.segments[2 * one].shares_samples(&fresh.segments[one]));
+}
