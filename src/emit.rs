@@ -79,7 +79,25 @@ struct Distinct {
 /// text and target), the samples and the counts they start from (the
 /// steps), the kind and the end. The samples are known by identity: the
 /// segments of a reused plan share them.
-type DistinctKey = (Span, Option<PoseId>, usize, Counts, SegmentKind, [u64; JOINTS]);
+#[derive(PartialEq, Eq)]
+struct DistinctKey {
+    span: Span,
+    pose: Option<PoseId>,
+    samples: usize,
+    start: Counts,
+    kind: SegmentKind,
+    end_links: [u64; JOINTS],
+}
+
+/// By the samples and the statement alone: the rest follows from them
+/// (a plan is reused only from the same start, and its copies keep its
+/// kind and end), so it is compared, not hashed.
+impl std::hash::Hash for DistinctKey {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.samples.hash(state);
+        self.span.hash(state);
+    }
+}
 
 pub(crate) fn encode(
     src: &Sources<'_>,
@@ -97,7 +115,14 @@ pub(crate) fn encode(
     let mut prev = motion.start;
     for seg in &motion.segments {
         let op = &ir.ops[seg.op];
-        let key = (op.span, op.kind.pose(), seg.samples_id(), prev, seg.kind, seg.end_links.map(f64::to_bits));
+        let key = DistinctKey {
+            span: op.span,
+            pose: op.kind.pose(),
+            samples: seg.samples_id(),
+            start: prev,
+            kind: seg.kind,
+            end_links: seg.end_links.map(f64::to_bits),
+        };
         let i = *index.entry(key).or_insert_with(|| {
             let steps = steps(seg.samples(), &prev);
             let (line, text) = (line_of(map, op), map.slice(op.span));
