@@ -14,11 +14,11 @@ fn examples(name: &str) -> Vec<u8> {
     std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)).expect("an example")
 }
 
-/// The world file's text up to its first object: its frames alone.
+/// The world file without its objects: its frames alone.
 fn frames_only(world: &[u8]) -> Vec<u8> {
-    let text = String::from_utf8(world.to_vec()).expect("UTF-8");
-    let cut = text.find("[objects.").unwrap_or(text.len());
-    text.as_bytes()[..cut].to_vec()
+    let mut doc: toml_edit::DocumentMut = std::str::from_utf8(world).expect("UTF-8").parse().expect("TOML");
+    doc.remove("objects");
+    doc.to_string().into_bytes()
 }
 
 fn check(program: &[u8], world: &[u8]) -> pipeline::Outcome {

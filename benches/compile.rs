@@ -6,7 +6,6 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::path::Path;
 
 use rhino::pipeline::{self, Options, Source};
-use rhino_drive as drive;
 
 const PASSES: usize = 10_000;
 
@@ -20,17 +19,23 @@ pub fn big_program() -> String {
 
 fn bench(c: &mut Criterion) {
     let program = big_program();
-    let world = include_bytes!("../examples/pins.world.toml");
+    // The frames alone: the pins body run again and again is the compiler's
+    // load, not a program for the modelled cell (after the first pass its
+    // pins are in their holes; `benches/cell.rs` measures the cell's check).
+    let mut world: toml_edit::DocumentMut =
+        include_str!("../examples/pins.world.toml").parse().expect("the example world is TOML");
+    world.remove("objects");
+    let world = world.to_string().into_bytes();
     let moves = program.lines().filter(|l| l.trim_start().starts_with("MOVE")).count() * PASSES;
     let mut group = c.benchmark_group("compile");
     group.sample_size(10).throughput(Throughput::Elements(moves as u64));
     group.bench_function("pins_x10000", |b| {
         b.iter(|| {
-            let opts = Options { drive: true, ..Options::default() };
+            let opts = Options { encode: true, ..Options::default() };
             let mut files = |_: &Path| Ok(world.to_vec());
             let source = Source { path: "big.rpl".into(), bytes: program.clone().into_bytes() };
             let outcome = pipeline::run(source, &mut files, &opts).expect("the world is in memory");
-            drive::encode(outcome.drive.as_ref().expect("compiles"))
+            outcome.encoded.as_ref().expect("compiles").to_bytes()
         })
     });
     group.finish();

@@ -148,7 +148,17 @@ struct Checker<'a> {
     report: report::Reporter<'a>,
     /// Checks between samples; else at the samples alone.
     between: bool,
+    /// Segments checked clean: how long they took and the bodies' gaps at
+    /// their end (a loop's passes that start alike are checked once).
+    clean: crate::hash::FastMap<CleanKey, (f64, Vec<f64>)>,
+    /// Counts every change of the objects' places (a part taken or left).
+    version: u64,
+    /// The bodies are not where the counts reached put them (a segment
+    /// was skipped).
+    stale: bool,
 }
+
+type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, u64);
 
 /// Checks `motion` (planned without errors) in `world`'s cell.
 pub fn check(ir: &Ir, motion: &Motion, world: &World, profile: &Profile, arm: &Arm) -> (CellRun, Diagnostics) {
@@ -188,6 +198,9 @@ pub(crate) fn check_walk(
         open: f64::from(profile.drive.gripper.open_counts),
         report: report::Reporter::new(ir, objects, world.cell),
         between,
+        clean: Default::default(),
+        version: 0,
+        stale: false,
     };
     c.run(motion);
 
@@ -206,15 +219,25 @@ impl Checker<'_> {
                 self.finish_op(&mut pending, std::mem::take(&mut current), None);
             }
             current.op = seg.op;
-            let samples = seg.samples.len();
-            for (k, next) in seg.samples.iter().enumerate() {
-                if self.opens(&counts, next)
-                    && let Some(i) = self.release(seg.op)
-                {
-                    current.released = Some(i);
+            let key = self.clean_key(seg, &counts);
+            if let Some((dt, last)) = self.clean.get(&key) {
+                // Checked clean before from the same start in the same cell:
+                // the same samples meet the same nothing.
+                self.t += dt;
+                self.sample += seg.samples().len();
+                self.last.clone_from(last);
+                counts = seg.end_counts();
+                // The bodies are placed at the end only when next needed.
+                self.stale = true;
+                self.forget();
+            } else {
+                let (t0, found, near) = (self.t, current.contacts.len(), current.near.is_some());
+                let version = self.version;
+                self.walk(seg, &mut counts, &mut current);
+                let clean = current.contacts.len() == found && current.near.is_some() == near && !near;
+                if clean && self.version == version {
+                    self.clean.insert(key, (self.t - t0, self.last.clone()));
                 }
-                self.step(&counts, next, (k, samples), &mut current);
-                counts = *next;
             }
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
             if last_of_op && matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) && self.carried.is_none() {
@@ -227,6 +250,45 @@ impl Checker<'_> {
             self.report.op(p, None);
         }
         self.report.op(current, None);
+    }
+
+    /// Every step of `seg` from `counts`.
+    fn walk(&mut self, seg: &crate::motion::Segment, counts: &mut [i64; MOTORS], current: &mut OpHits) {
+        if std::mem::take(&mut self.stale) {
+            self.place_all(counts);
+        }
+        let samples = seg.samples().len();
+        for (k, next) in seg.samples().iter().enumerate() {
+            if self.opens(counts, next)
+                && let Some(i) = self.release(seg.op)
+            {
+                current.released = Some(i);
+            }
+            self.step(counts, next, (k, samples), current);
+            *counts = *next;
+        }
+    }
+
+    /// Every body, and a carried part, where `counts` put them.
+    fn place_all(&mut self, counts: &[i64; MOTORS]) {
+        let (q, closed) = self.links(&counts.map(|c| c as f64));
+        let tip = self.arm3d.set(&q, closed);
+        if let Some((i, offset)) = self.carried {
+            self.poses[i] = tip.then(&offset);
+        }
+    }
+
+    /// What a segment's check depends on: its samples, where it starts, what
+    /// is carried and how, and where the objects are (by their version).
+    fn clean_key(&self, seg: &crate::motion::Segment, start: &[i64; MOTORS]) -> CleanKey {
+        let carried = self.carried.map(|(i, o)| {
+            let mut bits = [0u64; 12];
+            for (b, x) in bits.iter_mut().zip(o.r.iter().flatten().chain(&o.t)) {
+                *b = x.to_bits();
+            }
+            (i, bits)
+        });
+        (seg.samples_id(), *start, carried, self.version)
     }
 
     /// An op's hits are reported once the next op is known: finger contacts
@@ -314,10 +376,11 @@ struct Bound {
 }
 
 impl Checker<'_> {
-    /// Forgets every bound (the objects' solids changed).
+    /// Forgets every bound (the objects' solids changed, or a segment was
+    /// skipped).
     fn forget(&mut self) {
-        self.bounds.clear();
-        self.travel.clear();
+        self.bounds.fill(Bound { gap: f64::NEG_INFINITY, travel: 0.0 });
+        self.travel.fill(0.0);
     }
 
     /// Places the arm at `counts` and measures every body (at the start, and
@@ -438,6 +501,7 @@ impl Checker<'_> {
                 self.placed[i].clear();
                 self.arm3d.carry(i, &self.objects[i], &offset);
                 self.forget();
+                self.version += 1;
                 self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
                 Some(i)
             }
@@ -459,6 +523,7 @@ impl Checker<'_> {
         self.arm3d.release();
         self.placed[i] = self.objects[i].solids_at(&pose).collect();
         self.forget();
+        self.version += 1;
         self.paths[i].push(Placement { from_sample: self.sample, pose: pose.to_isometry(), carried: false });
         let lowered: Vec<Solid> = self.placed[i]
             .iter()

@@ -108,3 +108,13 @@ pub fn links_within_limits(roll_deg: f64) -> impl proptest::strategy::Strategy<V
     (-135.0..135.0f64, -45.0..135.0f64, -135.0..135.0f64, -135.0..135.0f64, -roll_deg..roll_deg)
         .prop_map(move |(a, b, c, e, f)| [d(a), d(b), d(c), d(e), d(f)])
 }
+
+/// A world file without its `[objects]`: its frames alone. The pins body
+/// run again and again is not a program for a modelled cell (after the
+/// first pass its pins are in their holes), but it is the compiler's load.
+#[allow(dead_code)]
+pub fn frames_only(world: &[u8]) -> Vec<u8> {
+    let mut doc: toml_edit::DocumentMut = std::str::from_utf8(world).unwrap().parse().unwrap();
+    doc.remove("objects");
+    doc.to_string().into_bytes()
+}
