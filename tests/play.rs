@@ -132,8 +132,9 @@ fn late_replies_are_waited_out_never_taken_for_the_next_answer() {
 #[test]
 fn a_dropped_query_byte_is_recovered() {
     let _serial = serial();
-    // Byte 1 is the probe `I`; 2..6 are `F-12` CR, 7 and 8 `F?`: drop the
-    // `?`, and ask again before the 12 counts (120 ms here) are done.
+    // Byte 1 is the probe `I`; sample 1 (`F-12 E+40 D+48 B-21`) goes out
+    // largest step first: 2..6 are `D+48` CR, 7 and 8 `D?`. Drop the `?`,
+    // and ask again before the 48 counts (480 ms here) are done.
     let mut rig = Rig::new("drop-query", "pins", 100.0);
     let vc = rig.controller(&["--drop-byte", "8"]);
     rig.at_start();
@@ -146,14 +147,16 @@ fn a_dropped_query_byte_is_recovered() {
 fn a_lost_carriage_return_stops_and_the_operators_word_finishes_exactly() {
     let _serial = serial();
     let mut rig = Rig::new("drop-cr", "pins", 1000.0);
-    // Byte 6 is the carriage return of the first command, `F-12`.
-    let vc = rig.controller(&["--drop-byte", "6"]);
+    // Sample 1 goes out `D+48` CR `D?` (bytes 2..8, after the probe `I`),
+    // `E+40` CR `E?` (9..15), `B-21` CR `B?` (16..22), `F-12` CR `F?`:
+    // byte 27 is the carriage return of `F-12`.
+    let vc = rig.controller(&["--drop-byte", "27"]);
     rig.at_start();
     let o = rig.play(&["--reply-limit", "200"]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let msg = text(&o);
     assert!(msg.contains("may have executed `F-1` or `F-2` or nothing") || msg.contains("executed nothing"), "{msg}");
-    assert!(moves(&vc.log).is_empty(), "nothing was executed: {:?}", moves(&vc.log));
+    assert_eq!(moves(&vc.log), ["D+48", "E+40", "B-21"], "nothing of `F-12` was executed");
     // Without the operator's word, resume refuses to guess.
     let o = rig.play(&["--reply-limit", "200", "--resume"]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
@@ -168,17 +171,18 @@ fn a_lost_carriage_return_stops_and_the_operators_word_finishes_exactly() {
 fn a_lost_digit_is_caught_and_resume_waits_for_the_operator() {
     let _serial = serial();
     let mut rig = Rig::new("digit", "pins", 150.0);
-    // Byte 5 is the `2` of `F-12`: the controller executes `F-1`.
-    let vc = rig.controller(&["--drop-byte", "5"]);
+    // Byte 26 is the `2` of `F-12`, the last command of sample 1 (see
+    // above): the controller executes `F-1`.
+    let vc = rig.controller(&["--drop-byte", "26"]);
     rig.at_start();
     let o = rig.play(&["--reply-limit", "200"]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("`F-12`") && text(&o).contains("home it and start over"), "{}", text(&o));
-    assert_eq!(moves(&vc.log), vec!["F-1"]);
+    assert_eq!(moves(&vc.log), ["D+48", "E+40", "B-21", "F-1"]);
     let o = rig.play(&["--reply-limit", "200", "--resume"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(text(&o).contains("whether motor F moved, and by how much, is not known"), "{}", text(&o));
-    assert_eq!(moves(&vc.log), vec!["F-1"], "nothing more is sent");
+    assert_eq!(moves(&vc.log), ["D+48", "E+40", "B-21", "F-1"], "nothing more is sent");
     vc.finish();
 }
 

@@ -178,25 +178,101 @@ fn on_a_terminal_playback_waits_for_a_typed_yes() {
     rig.assert_exact(vec![], vc);
 }
 
-/// The README's figure: playback against the line-rate-enforcing virtual
-/// controller at the XR-2's speed, as a ratio to the lower bound. Run with
-/// `cargo test --release --test play_checks -- --ignored --nocapture`.
+/// pins × `times`: the task in `REPEAT times`, compiled for `robot`.
+fn pins_times(rig: &Rig, times: u32, robot: &std::path::Path) -> std::path::PathBuf {
+    let body: String = std::fs::read_to_string(format!("{}/examples/pins.rpl", rig::ROOT))
+        .unwrap()
+        .lines()
+        .map(|l| l.trim_start_matches(|c: char| c.is_ascii_digit()).trim())
+        .filter(|l| *l != "END")
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let program = rig.dir.join(format!("pins{times}.rpl"));
+    std::fs::write(&program, format!("REPEAT {times}\n{body}AGAIN\nEND\n")).unwrap();
+    std::fs::copy(format!("{}/examples/pins.world.toml", rig::ROOT), rig.dir.join(format!("pins{times}.world.toml")))
+        .unwrap();
+    let file = rig.dir.join(format!("pins{times}.rhd"));
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .arg("compile")
+        .arg(&program)
+        .arg("--robot")
+        .arg(robot)
+        .arg("-o")
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    file
+}
+
+/// What no schedule can beat on a line that confirms each sample's end
+/// before the next starts, as a ratio to the lower bound: per sample, the
+/// reply that its last motor is done (one character) and the slowest
+/// motor's next command (its characters) on top of its motion.
+fn protocol_bound(rig: &Rig, file: &std::path::Path) -> f64 {
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(file).output().unwrap();
+    let dump = String::from_utf8(o.stdout).unwrap();
+    let char_time = 11.0 / 9600.0;
+    let (mut floor, mut bound) = (0.0, 0.0);
+    for line in dump.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
+        let steps: Vec<&str> = line.split(' ').collect();
+        let largest = steps.iter().map(|c| c[1..].parse::<i32>().unwrap().abs()).max().unwrap();
+        let chars: usize = steps.iter().map(|c| c.len() + 1).sum();
+        let f = (f64::from(largest) / rig.speed).max(chars as f64 * char_time);
+        floor += f;
+        bound += f.max(f64::from(largest) / rig.speed + (1 + largest.to_string().len() + 3) as f64 * char_time);
+    }
+    bound / floor
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2.0 }
+}
+
+/// The benchmark of playback speed (the README's figures): `pins.rhd`
+/// and pins × 20 played on the virtual controller with the line rate
+/// enforced at the profile's 9600 baud, the motors and the profile at
+/// 150 and at 400 counts/s, as the ratio of the playback time to the
+/// lower bound the player prints. Run with `cargo test --release --test
+/// play_checks -- --ignored --nocapture`; `RHINO_PLAY_BENCH_RUNS` runs of
+/// pins (default 5) and `RHINO_PLAY_BENCH_LONG_RUNS` of pins × 20
+/// (default 1) at each speed, medians printed. No time is asserted.
 #[test]
 #[ignore]
 fn playback_time_against_the_lower_bound() {
     let _serial = serial();
-    let file = rig::compile(&scratch("timing"), "pins", None);
-    let mut rig = Rig::new("timing", "pins", 150.0);
-    rig.file = file;
-    // At the profile's own 9600 baud, enforced.
-    rig.line_rate = 9600;
-    let vc = rig.controller(&[]);
-    rig.at_start();
-    let o = rig.play(&[]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let out = String::from_utf8_lossy(&o.stdout).to_string();
-    let num = |after: &str| -> f64 { out.split(after).nth(1).unwrap().split(' ').next().unwrap().parse().unwrap() };
-    let (took, bound) = (num(" samples in "), num("(lower bound "));
-    eprintln!("playback {took} s, lower bound {bound} s, ratio {:.3}", took / bound);
-    rig.assert_exact(vec![], vc);
+    let runs = |var: &str, default: usize| std::env::var(var).ok().and_then(|s| s.parse().ok()).unwrap_or(default);
+    let (short, long) = (runs("RHINO_PLAY_BENCH_RUNS", 5), runs("RHINO_PLAY_BENCH_LONG_RUNS", 1));
+    for speed in [150.0, 400.0] {
+        // The XR-2 profile at this speed and its own 9600 baud.
+        let mut rig = Rig::with_profile(&format!("timing-{speed}"), "pins", speed, &|t| {
+            t.replace("baud = 115200", "baud = 9600")
+        });
+        rig.line_rate = 9600;
+        let robot = rig.dir.join("test-robot.toml");
+        for (name, file, n) in [("pins", rig.file.clone(), short), ("pins x 20", pins_times(&rig, 20, &robot), long)] {
+            let mut ratios = Vec::new();
+            for _ in 0..n {
+                let vc = rig.controller(&[]);
+                rig.file = file.clone();
+                rig.at_start();
+                let o = rig.play(&[]);
+                assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+                let out = String::from_utf8_lossy(&o.stdout).to_string();
+                let line = out.lines().find(|l| l.starts_with("completed: ")).unwrap().to_string();
+                let ratio: f64 =
+                    line.split("× the lower bound").next().unwrap().rsplit('(').next().unwrap().parse().unwrap();
+                eprintln!("{name} at {speed} counts/s: {line}");
+                ratios.push(ratio);
+                rig.assert_exact(vec![], vc);
+            }
+            eprintln!(
+                "{name} at {speed} counts/s: median {:.3} × the lower bound over {n} runs (with each sample's end heard before the next starts, at best {:.3})",
+                median(ratios),
+                protocol_bound(&rig, &file)
+            );
+        }
+    }
 }

@@ -189,17 +189,12 @@ impl Rig {
         std::fs::write(dir.join(key), format!("rhino-play arm 1\nport {}\ncounts {start}\n", self.port)).unwrap();
     }
 
-    /// The commands `rhino dump` lists, in order, the file's final counts
-    /// and its start counts.
+    /// The commands `rhino dump` lists, each sample's in the order the
+    /// player sends them, the file's final counts and its start counts.
     pub fn dump(&self) -> (Vec<String>, String, String) {
         let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(&self.file).output().unwrap();
         let dump = String::from_utf8(o.stdout).unwrap();
-        let commands = dump
-            .lines()
-            .filter(|l| !l.starts_with('#') && !l.is_empty())
-            .flat_map(|l| l.split(' '))
-            .map(String::from)
-            .collect();
+        let commands = dump.lines().filter(|l| !l.starts_with('#') && !l.is_empty()).flat_map(sent_order).collect();
         let last = dump.lines().rfind(|l| l.starts_with("# end ")).unwrap()["# end ".len()..].to_string();
         let start = dump.lines().find(|l| l.starts_with("# start ")).unwrap()["# start ".len()..].trim().to_string();
         (commands, last, start)
@@ -215,6 +210,17 @@ impl Rig {
         assert_eq!(all, commands, "every command exactly once, in order");
         assert_eq!(vc.finish(), last);
     }
+}
+
+/// A dumped sample's commands (`F-12 E+40 D+48 B-21`) in the order the
+/// player sends them (`D+48 E+40 B-21 F-12`).
+pub fn sent_order(line: &str) -> Vec<String> {
+    let mut steps = [0i8; rhino_drive::MOTORS];
+    for c in line.split(' ') {
+        let m = rhino_drive::Motor::from_letter(c.chars().next().unwrap()).unwrap();
+        steps[m.index()] = c[1..].parse().unwrap();
+    }
+    rhino_play::schedule::order(&steps).into_iter().map(|m| rhino_drive::command(m, steps[m.index()])).collect()
 }
 
 pub fn text(o: &Output) -> String {

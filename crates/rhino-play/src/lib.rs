@@ -15,6 +15,8 @@
 //! - what a run plays and why it stopped: [`Plan`], [`Player`],
 //!   [`Outcome`], [`Failure`];
 //! - [`journal`], the write-ahead journal's format, reader and writer;
+//! - [`schedule`], the order of a sample's commands and the timing of its
+//!   polls, and the least time a sample can take;
 //! - [`sim`], a virtual Mark III: the controller's side of the line;
 //! - [`Args`] and [`command`]: the `rhino-play` command line.
 
@@ -30,6 +32,7 @@ mod link;
 mod log;
 mod plan;
 mod report;
+pub mod schedule;
 mod session;
 pub mod sim;
 mod state;
@@ -49,10 +52,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use host::HostError;
+use host::{HostError, Sent};
 use journal::{Journal, Record};
-use rhino_drive::dump::SEND_ORDER;
 use rhino_drive::{MOTORS, Motor};
+use schedule::Polling;
 use verdict::Verdict;
 
 pub enum Outcome {
@@ -119,7 +122,7 @@ impl Player<'_, '_> {
     }
 
     /// Sends one command, announced first; returns when it is confirmed.
-    fn send(&mut self, g: u64, m: Motor, step: i8) -> Result<Instant, Failure> {
+    fn send(&mut self, g: u64, m: Motor, step: i8) -> Result<Sent, Failure> {
         let journal_failure = |e: std::io::Error, in_flight, unrecorded| Failure::Journal {
             sample: g,
             error: e.to_string(),
@@ -146,7 +149,7 @@ impl Player<'_, '_> {
                 self.journal
                     .record(Record::Sent { sample: g, motor: m, step })
                     .map_err(|e| journal_failure(e, InFlight::None, Some((m, step))))?;
-                Ok(sent.at)
+                Ok(sent)
             }
             Verdict::NotExecuted => {
                 self.journal
@@ -162,42 +165,50 @@ impl Player<'_, '_> {
         }
     }
 
-    /// Plays sample `g`: its commands, then polls until every motor is done.
+    /// Plays sample `g` on the schedule of [`schedule`]: its commands,
+    /// largest step first, each confirmed before the next; then each motor
+    /// polled when it is due to be done, the one due first first, until
+    /// every one has reported 0.
     fn sample(&mut self, g: u64, steps: &[i8; MOTORS], sent: &[Motor]) -> Result<(), Failure> {
-        let mut moving: Vec<(Motor, u8, Instant)> = Vec::new();
-        for m in SEND_ORDER.map(|i| Motor::from_index(i).expect("A..F")) {
+        let timing = Polling::of(self.host);
+        let mut moving: Vec<Running> = Vec::new();
+        // Motors sent before a restart are already under way: asked first,
+        // their deadline counted from now.
+        for &m in sent.iter().filter(|m| steps[m.index()] != 0) {
+            let (n, now) = (steps[m.index()].unsigned_abs(), Instant::now());
+            moving.push(Running { motor: m, n, deadline: now + self.host.timing.deadline(n), poll_at: now });
+        }
+        for m in schedule::order(steps).into_iter().filter(|m| !sent.contains(m)) {
             let step = steps[m.index()];
-            if step == 0 {
-                continue;
-            }
             let n = step.unsigned_abs();
-            let from = if sent.contains(&m) { Instant::now() } else { self.send(g, m, step)? };
-            moving.push((m, n, from + self.host.timing.deadline(n)));
+            let s = self.send(g, m, step)?;
+            let deadline = s.at + self.host.timing.deadline(n);
+            moving.push(Running { motor: m, n, deadline, poll_at: timing.first_poll(s.written, step) });
         }
         let mut last: Option<Motor> = None;
         let (polled, since) = (self.host.line_queries(), Instant::now());
-        while !moving.is_empty() {
-            let mut still = Vec::with_capacity(moving.len());
-            for (m, n, deadline) in moving {
-                let again = last == Some(m);
-                last = Some(m);
-                let answer = self.host.remaining(m, again).map_err(on_line(g, InFlight::None, m))?;
-                let remaining = answer.value;
-                if remaining == 0 {
-                    continue;
-                }
-                if remaining > n {
-                    let what = format!("{remaining} counts remaining of a move of {n}: another command is moving it");
-                    return Err(Failure::Inconsistent { motor: m, sample: g, what });
-                }
-                // A stall only on word from after the deadline: a late reply
-                // tells of the motor when it was asked.
-                if answer.asked > deadline {
-                    return Err(Failure::Stall { motor: m, sample: g, remaining });
-                }
-                still.push((m, n, deadline));
+        while let Some(i) = (0..moving.len()).min_by_key(|&i| moving[i].poll_at) {
+            let Running { motor: m, n, deadline, poll_at } = moving[i];
+            // The line is quiet until then: nothing else is owed an answer.
+            std::thread::sleep(poll_at.saturating_duration_since(Instant::now()));
+            let again = last == Some(m);
+            last = Some(m);
+            let answer = self.host.remaining(m, again).map_err(on_line(g, InFlight::None, m))?;
+            let remaining = answer.value;
+            if remaining == 0 {
+                moving.swap_remove(i);
+                continue;
             }
-            moving = still;
+            if remaining > n {
+                let what = format!("{remaining} counts remaining of a move of {n}: another command is moving it");
+                return Err(Failure::Inconsistent { motor: m, sample: g, what });
+            }
+            // A stall only on word from after the deadline: a late reply
+            // tells of the motor when it was asked.
+            if answer.asked > deadline {
+                return Err(Failure::Stall { motor: m, sample: g, remaining });
+            }
+            moving[i].poll_at = timing.next_poll(answer.asked, remaining).max(poll_at);
         }
         let polls = self.host.line_queries() - polled;
         self.host.log.info(format_args!(
@@ -207,4 +218,14 @@ impl Player<'_, '_> {
         ));
         Ok(())
     }
+}
+
+/// A motor of the sample under way: its counts, the stall deadline, and
+/// when to ask it next.
+#[derive(Clone, Copy)]
+struct Running {
+    motor: Motor,
+    n: u8,
+    deadline: Instant,
+    poll_at: Instant,
 }

@@ -156,7 +156,8 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
     let mut progress = |g: u64| bar.set_position(g + 1);
     let report = ready.run(&mut host, stop, &mut progress).map_err(|e| fail(1, e))?;
     bar.finish_and_clear();
-    let elapsed = drive::duration_text(started.elapsed().as_secs_f64());
+    let took = started.elapsed().as_secs_f64();
+    let elapsed = drive::duration_text(took);
     let (code, first) = match &report.outcome {
         Ok(Outcome::Completed) => {
             let n = report.played - report.to_start;
@@ -166,7 +167,12 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
                 k => format!(", after {k} sample{} to reach the file's start", plural(k)),
             };
             let bound = drive::duration_text(report.lower_bound_seconds);
-            (0, format!("completed: {n} sample{} in {elapsed} (lower bound {bound}){before}", plural(n)))
+            // To three places: the figure playback's speed is judged by.
+            let ratio = match report.lower_bound_seconds {
+                b if b > 0.0 => format!("{:.3}× ", took / b),
+                _ => String::new(),
+            };
+            (0, format!("completed: {n} sample{} in {elapsed} ({ratio}the lower bound {bound}){before}", plural(n)))
         }
         Ok(Outcome::Stopped { .. }) => (130, String::new()),
         Err(f) => (1, format!("error: {f}")),

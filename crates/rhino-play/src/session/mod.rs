@@ -15,6 +15,7 @@ use super::host::{Host, SPEED_MARGIN};
 use super::journal::{self, Journal, JournalError, Loaded, Record, Standing};
 use super::plan::{Counts, Plan, PlanError};
 use super::report::{self, Report};
+use super::schedule::floor_seconds;
 use super::state::{ArmState, StateError, Store, counts_text};
 use super::verdict::lost_digit_max;
 use super::{Outcome, Player};
@@ -345,7 +346,7 @@ impl Ready {
             player.play(self.from, &self.sent)
         };
         let c = &p.file.header.profile.controller;
-        let lower_bound_seconds = (self.from..done).map(|g| drive::sample_seconds(&plan.steps(g), c, p.baud)).sum();
+        let lower_bound_seconds = (self.from..done).map(|g| floor_seconds(&plan.steps(g), c, p.baud)).sum();
         let (arm, mut lines) = report::after(&plan, &outcome, &p.journal, &p.command_line());
         let completed = matches!(outcome, Ok(Outcome::Completed));
         // The report stands even if the state cannot be written: the
