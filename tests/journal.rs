@@ -247,3 +247,26 @@ mod fuzz {
         }
     }
 }
+
+#[test]
+fn a_deferred_done_goes_to_disk_with_the_next_record_or_on_flush_and_only_once() {
+    let (file, path) = (common::compile_example("pins"), scratch("deferred"));
+    let plan = Plan::new(&file, header(&file, None).base, None).unwrap();
+    let mut j = Journal::create(&path, &header(&file, None)).unwrap();
+    for g in 0..2 {
+        let steps = plan.steps(g);
+        for m in Motor::driven().filter(|m| steps[m.index()] != 0) {
+            let step = steps[m.index()];
+            j.record(Record::Intent { sample: g, motor: m, step }).unwrap();
+            j.record(Record::Sent { sample: g, motor: m, step }).unwrap();
+        }
+        j.defer(Record::Done { sample: g });
+    }
+    // Sample 0's `done` went out with sample 1's first intent; sample 1's
+    // is still held.
+    assert_eq!(standing(&path, &file, None).unwrap().next, 1);
+    j.flush().unwrap();
+    assert_eq!(standing(&path, &file, None).unwrap().next, 2);
+    j.flush().unwrap();
+    assert_eq!(standing(&path, &file, None).unwrap().next, 2, "nothing written twice");
+}

@@ -84,8 +84,6 @@ impl From<LineError> for HostError {
 pub struct Sent {
     pub verdict: Verdict,
     pub remaining: u8,
-    /// When the command was written.
-    pub written: Instant,
     /// When the reply came: a deadline for the move counts from here.
     pub at: Instant,
 }
@@ -181,7 +179,7 @@ impl Host<'_> {
         let moved = (at - sent_at).as_secs_f64() * self.timing.counts_per_second * SPEED_MARGIN;
         let verdict = judge(step.unsigned_abs(), remaining, moved.ceil() as u32);
         self.log.info(format_args!("  {m}? -> {remaining}: {verdict:?}"));
-        Ok(Sent { verdict, remaining, written: sent_at, at })
+        Ok(Sent { verdict, remaining, at })
     }
 }
 

@@ -83,6 +83,9 @@ fn unseal(line: &str) -> Option<&str> {
 pub struct Journal {
     file: File,
     pub path: PathBuf,
+    /// Sealed lines of records that announce nothing, written with the
+    /// next record (see [`Journal::defer`]).
+    deferred: String,
 }
 
 impl Journal {
@@ -103,7 +106,7 @@ impl Journal {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             File::open(dir)?.sync_all()?;
         }
-        Ok(Journal { file, path: path.to_path_buf() })
+        Ok(Journal { file, path: path.to_path_buf(), deferred: String::new() })
     }
 
     /// Continues a journal after its last whole line (`valid_len`, from
@@ -114,15 +117,40 @@ impl Journal {
         file.sync_all()?;
         let mut file = OpenOptions::new().append(true).open(path)?;
         file.flush()?;
-        Ok(Journal { file, path: path.to_path_buf() })
+        Ok(Journal { file, path: path.to_path_buf(), deferred: String::new() })
     }
 
-    /// Writes one record whole and waits until it is on disk.
+    /// Writes one record whole, after any deferred ones, and waits until
+    /// it is on disk.
     pub fn record(&mut self, r: Record) -> io::Result<()> {
-        let line = sealed(&r.text());
-        let n = self.file.write(line.as_bytes())?;
-        if n != line.len() {
-            return Err(io::Error::new(io::ErrorKind::WriteZero, format!("only {n} of {} bytes written", line.len())));
+        let mut text = std::mem::take(&mut self.deferred);
+        text.push_str(&sealed(&r.text()));
+        self.write_synced(&text)
+    }
+
+    /// Keeps a record of something already done (a sample's `done`) to be
+    /// written with the next one: the next sample's first `intent`, which
+    /// must be on disk before its command goes out anyway, so one sync
+    /// does for both. Nothing waits on a deferred record: a run that
+    /// stops before writing it leaves a journal that says the sample's
+    /// commands were sent and not that it was done, which resume settles
+    /// by asking the motors, as after a kill between the two.
+    pub fn defer(&mut self, r: Record) {
+        self.deferred.push_str(&sealed(&r.text()));
+    }
+
+    /// Writes the deferred records, if any. Each is tried once: a failed
+    /// write is not repeated, so no record is ever written twice.
+    pub fn flush(&mut self) -> io::Result<()> {
+        let text = std::mem::take(&mut self.deferred);
+        if text.is_empty() { Ok(()) } else { self.write_synced(&text) }
+    }
+
+    /// One write of whole lines, then a sync.
+    fn write_synced(&mut self, text: &str) -> io::Result<()> {
+        let n = self.file.write(text.as_bytes())?;
+        if n != text.len() {
+            return Err(io::Error::new(io::ErrorKind::WriteZero, format!("only {n} of {} bytes written", text.len())));
         }
         self.file.sync_data()
     }

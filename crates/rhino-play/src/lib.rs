@@ -87,6 +87,17 @@ impl Player<'_, '_> {
     /// `sent` were executed before a restart: those are waited for, not
     /// sent again.
     pub fn play(&mut self, from: u64, sent: &[Motor]) -> Result<Outcome, Failure> {
+        let outcome = self.play_samples(from, sent);
+        // A sample's `done` waits for the next record; whatever ended the
+        // run, it goes to disk now (a failure here only leaves the journal
+        // short of it: see `Journal::defer`).
+        if let Err(e) = self.journal.flush() {
+            self.host.log.info(format_args!("could not record the last sample's end in the journal: {e}"));
+        }
+        outcome
+    }
+
+    fn play_samples(&mut self, from: u64, sent: &[Motor]) -> Result<Outcome, Failure> {
         let limits = self.plan.file.limits();
         let mut pos = self.plan.position_after(from);
         let mut g = from;
@@ -103,12 +114,9 @@ impl Player<'_, '_> {
                 }
             }
             self.sample(g, &steps, if g == from { sent } else { &[] })?;
-            self.journal.record(Record::Done { sample: g }).map_err(|e| Failure::Journal {
-                sample: g,
-                error: e.to_string(),
-                in_flight: InFlight::None,
-                unrecorded: None,
-            })?;
+            // Written with the next sample's first announcement: one sync
+            // less between this sample's end and the next one's start.
+            self.journal.defer(Record::Done { sample: g });
             plan::add(&mut pos, &steps);
             (self.progress)(g);
             g += 1;
@@ -183,7 +191,7 @@ impl Player<'_, '_> {
             let n = step.unsigned_abs();
             let s = self.send(g, m, step)?;
             let deadline = s.at + self.host.timing.deadline(n);
-            moving.push(Running { motor: m, n, deadline, poll_at: timing.first_poll(s.written, step) });
+            moving.push(Running { motor: m, n, deadline, poll_at: timing.first_poll(s.at, step) });
         }
         let mut last: Option<Motor> = None;
         let (polled, since) = (self.host.line_queries(), Instant::now());

@@ -13,12 +13,17 @@
 //!   still ends before it, and the sample takes its slowest motor's time
 //!   (Jackson's rule: longest tail first minimises the latest end).
 //! - **Polls are timed, not spun.** Each motor is first asked when, at the
-//!   profile's speed, it is due to be done: its command's bytes on the line,
-//!   then its counts, with the query written so that its last byte reaches
-//!   the controller just after that. A motor that still has `r` counts to
-//!   go is asked again `r` counts' time after that query was written. The
-//!   motor due first is asked first. Between polls the line is quiet, so a
-//!   poll never queues behind another's.
+//!   profile's speed, it is due to be done: it started when its command's
+//!   carriage return reached the controller, which is its confirming
+//!   query's characters and the reply's before that reply came, and runs
+//!   its counts; the query is written so that its last byte reaches the
+//!   controller just after. A motor that still has `r` counts to go (a
+//!   count is reported until travelled in full: somewhere above `r - 1`)
+//!   is asked again `r - 1` counts' time after that query was written: at
+//!   once for the last count, since a poll timed to the motor's end that
+//!   finds it short finds it only just short. The motor due first is asked
+//!   first. Between polls the line is quiet, so a poll never queues behind
+//!   another's.
 //!
 //! None of this is trusted for safety: a poll too early only reads a count
 //! still to go and is asked again; a motor is done only on its own reply of
@@ -84,20 +89,22 @@ impl Polling {
     }
 
     /// When to write the first query of a motor whose command of `step`
-    /// was written at `written` (on an idle line): its bytes reach the
-    /// controller, the motor runs its counts, and the query's last byte
-    /// arrives [`POLL_MARGIN`] after that.
-    pub fn first_poll(&self, written: Instant, step: i8) -> Instant {
-        let chars = self.protocol.step_chars(step) as u32;
-        let lead = self.char_time * chars + self.counts_time(step.unsigned_abs()) + POLL_MARGIN;
-        (written + lead).checked_sub(self.char_time * self.protocol.query_tail_chars() as u32).unwrap_or(written)
+    /// was confirmed by a reply that came at `confirmed`: the motor started
+    /// the confirming query's and the reply's characters before that (the
+    /// reply's own latency only makes this later, never early), runs its
+    /// counts, and the query's last byte arrives [`POLL_MARGIN`] after.
+    pub fn first_poll(&self, confirmed: Instant, step: i8) -> Instant {
+        let before = self.char_time * (self.protocol.query_chars() + self.protocol.query_tail_chars()) as u32;
+        let at = confirmed + self.counts_time(step.unsigned_abs()) + POLL_MARGIN;
+        at.checked_sub(before).unwrap_or(confirmed).max(confirmed)
     }
 
     /// When to ask again a motor that had `remaining` counts to go when a
-    /// query written at `asked` reached it: those counts' time later (the
-    /// new query then reaches it as long after the old one did).
+    /// query written at `asked` reached it: all but one of those counts'
+    /// time later (the new query then reaches it as long after the old one
+    /// did), at once for the last.
     pub fn next_poll(&self, asked: Instant, remaining: u8) -> Instant {
-        asked + self.counts_time(remaining) + POLL_MARGIN
+        asked + self.counts_time(remaining.saturating_sub(1)) + POLL_MARGIN
     }
 }
 
@@ -125,10 +132,14 @@ mod tests {
             protocol: rhino_drive::controller::ControllerKind::Mark3.protocol(),
         };
         let t = Instant::now();
-        // `D+48` CR: 5 characters, then 480 ms; the query's 2 characters
-        // are written that much before.
-        assert_eq!(p.first_poll(t, 48), t + Duration::from_millis(5 + 480 - 2) + POLL_MARGIN);
-        assert_eq!(p.first_poll(t, -7), t + Duration::from_millis(4 + 70 - 2) + POLL_MARGIN);
-        assert_eq!(p.next_poll(t, 3), t + Duration::from_millis(30) + POLL_MARGIN);
+        // `D+48` CR `D?`, confirmed at t: D started at the carriage return,
+        // 3 characters before (`D?` and the reply), runs 480 ms; the next
+        // query's 2 characters are written that much before its end.
+        assert_eq!(p.first_poll(t, 48), t + Duration::from_millis(480 - 3 - 2) + POLL_MARGIN);
+        assert_eq!(p.first_poll(t, -7), t + Duration::from_millis(70 - 3 - 2) + POLL_MARGIN);
+        // Never before the confirmation itself.
+        assert_eq!(p.first_poll(t, 0), t);
+        assert_eq!(p.next_poll(t, 3), t + Duration::from_millis(20) + POLL_MARGIN);
+        assert_eq!(p.next_poll(t, 1), t + POLL_MARGIN, "the last count: at once");
     }
 }
