@@ -2,7 +2,8 @@
 //! `write`) with a CRC-32 of its text and flushed to disk *before* the
 //! action it announces: an `intent` before a command's bytes go to the
 //! port, its `sent` (or `unsent`) once the controller's reply settles it,
-//! `done` once every motor of the sample reports 0.
+//! `done` once every motor of the sample reports 0 (in the same write as the
+//! next sample's first `intent`: [`Journal::defer`]).
 //!
 //! ```text
 //! rhino-play journal 2 #…
