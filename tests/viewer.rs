@@ -113,6 +113,54 @@ fn the_page_of_pins_agrees_with_the_rust_kinematics() {
     assert!(std::fs::metadata(&html).unwrap().len() < 300_000);
 }
 
+/// The cell's objects on the page: where each is, by the page's own
+/// kinematics for a carried one, is where the trace (the Rust side) puts
+/// it: pin 1 travels with the gripper and ends in hole 1.
+#[test]
+fn the_page_draws_the_pins_where_the_trace_puts_them() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("objects");
+    let (html, trace) = page(&dir, &["examples/pins.rpl"]);
+    let objects = trace["objects"].as_array().unwrap();
+    let names: Vec<&str> = objects.iter().map(|o| o["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["pin1", "pin2", "block"]);
+    let n = trace["samples"].as_array().unwrap().len();
+    // Sample 15: pin 1 in the gripper, on its way from its place.
+    for k in [0, 15, n - 1] {
+        let s = state(&chromium, &dir, &html, k);
+        for (i, o) in objects.iter().enumerate() {
+            let path = o["path"].as_array().unwrap();
+            let at = path.iter().rev().find(|p| p["from_sample"].as_u64().unwrap() <= k as u64).unwrap();
+            let place = &at["pose"];
+            let want: Vec<f64> = if at["carried"].as_bool().unwrap() {
+                let tip = &trace["samples"][k]["tip"];
+                (0..3)
+                    .map(|r| {
+                        (0..3).map(|c| tip[r][c].as_f64().unwrap() * place[c][3].as_f64().unwrap()).sum::<f64>()
+                            + tip[r][3].as_f64().unwrap()
+                    })
+                    .collect()
+            } else {
+                (0..3).map(|r| place[r][3].as_f64().unwrap()).collect()
+            };
+            for axis in 0..3 {
+                let page = s["objects_mm"][i][axis].as_f64().unwrap();
+                assert!((page - want[axis]).abs() < 0.01, "sample {k}, {}: {page} vs {}", names[i], want[axis]);
+            }
+        }
+        if k == 15 {
+            let (pin, start) = (&s["objects_mm"][0], [300.0, -80.0, 40.0]);
+            assert!((pin[2].as_f64().unwrap() - start[2]).abs() > 20.0, "pin 1 is lifted at sample 15: {pin}");
+        }
+    }
+    let end = state(&chromium, &dir, &html, n - 1);
+    let pin1 = &end["objects_mm"][0];
+    assert!(
+        (pin1[0].as_f64().unwrap() - 220.0).abs() < 0.5 && (pin1[1].as_f64().unwrap() + 100.0).abs() < 0.5,
+        "{pin1}"
+    );
+}
+
 #[test]
 fn the_page_of_a_drive_file_agrees_too() {
     let Some(chromium) = chromium() else { return };

@@ -37,6 +37,8 @@ pub(super) struct Body {
     /// The body's own solids in the frame it moves with.
     local: Vec<Solid>,
     frame: BodyFrame,
+    /// A point of each joint's axis where the body was last placed.
+    axes: [V; JOINTS],
 }
 
 /// A capsule from `a` to `b`, radius `r`, as a solid (z along the axis).
@@ -98,7 +100,7 @@ impl<'a> Arm3d<'a> {
             let tool = if frame == BodyFrame::Tool { self.tool_len } else { 0.0 };
             *r = chain + tool + extent;
         }
-        self.bodies.push(Body { kind, name, solids: local.clone(), reach, local, frame });
+        self.bodies.push(Body { kind, name, solids: local.clone(), reach, local, frame, axes: [[0.0; 3]; JOINTS] });
     }
 
     /// The carried part joins the arm (its solids in the tool frame).
@@ -139,6 +141,7 @@ impl<'a> Arm3d<'a> {
         let gap = self.fingers.half_gap(closed);
         let [_, thick, length] = self.fingers.size_mm;
         let b = &mut self.bodies[i];
+        b.axes = std::array::from_fn(|j| if j == 0 { [0.0; 3] } else { frames[j - 1].t });
         let at = match b.frame {
             BodyFrame::Base => Pose::IDENTITY,
             BodyFrame::Joint(j) => frames[j],
@@ -155,31 +158,27 @@ impl<'a> Arm3d<'a> {
         }
     }
 
-    /// Per body: how far at most any point of it moves over a step that
-    /// turns the links from `q` by `dq` (magnitudes) and the fingers by
-    /// `dg` mm. The bodies are where `q` puts them. Each joint's lever is
-    /// the body's distance from a point of the joint's axis now, plus how
-    /// far the body can move in the step by the profile's chain alone.
-    pub(super) fn rates(&self, q: &Links, dq: &[f64; JOINTS], dg: f64) -> Vec<f64> {
-        let chain = self.arm.chain(q);
-        let axis = |j: usize| if j == 0 { [0.0; 3] } else { chain[j - 1].1 };
-        self.bodies
-            .iter()
-            .map(|b| {
-                let whole: f64 = dq.iter().zip(&b.reach).map(|(d, r)| d * r).sum();
-                let turn: f64 = (0..JOINTS)
-                    .map(|j| {
-                        let lever = b
-                            .solids
-                            .iter()
-                            .map(|s| geom::norm(geom::sub(s.centre(), axis(j))) + s.shape.bounding_radius())
-                            .fold(0.0, f64::max);
-                        dq[j] * b.reach[j].min(lever + whole)
-                    })
-                    .sum();
-                turn + if b.kind == Kind::Finger { dg } else { 0.0 }
+    /// How far at most any point of body `i` moves per unit of a step that
+    /// turns the links by `dq` (magnitudes) and the fingers by `dg` mm, over
+    /// an advance in which it moves at most `stride` mm. Each joint's lever
+    /// is the body's distance from a point of the joint's axis where the
+    /// body was last placed, plus the stride: the joint's own turn keeps that
+    /// distance, the joints before it move both alike, and those after it
+    /// move the body by no more than the stride. Never more than the
+    /// profile's chain allows.
+    pub(super) fn rate(&self, i: usize, dq: &[f64; JOINTS], dg: f64, stride: f64) -> f64 {
+        let b = &self.bodies[i];
+        let turn: f64 = (0..JOINTS)
+            .map(|j| {
+                let lever = b
+                    .solids
+                    .iter()
+                    .map(|s| geom::norm(geom::sub(s.centre(), b.axes[j])) + s.shape.bounding_radius())
+                    .fold(0.0, f64::max);
+                dq[j] * b.reach[j].min(lever + stride)
             })
-            .collect()
+            .sum();
+        turn + if b.kind == Kind::Finger { dg } else { 0.0 }
     }
 
     /// How far the fingers move per gripper count.

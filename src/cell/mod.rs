@@ -328,21 +328,21 @@ impl Checker<'_> {
         let (qb, gb) = self.links(&fb);
         let dq: [f64; JOINTS] = std::array::from_fn(|j| (qb[j] - qa[j]).abs());
         let dg = (gb - ga).abs() * self.arm3d.finger_rate();
-        let rates = self.arm3d.rates(&qa, &dq, dg);
         self.fit();
         // Each body is walked on its own: one far from everything takes a
         // long stride while one near something takes short ones.
-        for (bi, rate) in rates.iter().enumerate() {
-            if *rate <= 0.0 {
+        for bi in 0..self.arm3d.bodies.len() {
+            if self.arm3d.rate(bi, &dq, dg, 0.0) <= 0.0 {
                 continue;
             }
             let margin =
                 if matches!(self.arm3d.bodies[bi].kind, Kind::Link { .. }) { self.settings.clearance_mm } else { 0.0 };
             let mut lam = 0.0;
             while lam < 1.0 {
-                let gap = self.last.get(bi).copied().unwrap_or(0.0) - margin;
+                let stride = (self.last.get(bi).copied().unwrap_or(0.0) - margin).max(1.0);
+                let rate = self.arm3d.rate(bi, &dq, dg, stride);
                 let before = lam;
-                lam = if self.between { (lam + gap.max(1.0) / rate).min(1.0) } else { 1.0 };
+                lam = if self.between { (lam + stride / rate).min(1.0) } else { 1.0 };
                 self.travel[bi] += rate * (lam - before);
                 let counts: [f64; MOTORS] = std::array::from_fn(|m| fa[m] + (fb[m] - fa[m]) * lam);
                 let when = Where { sample: at.0, samples: at.1, fraction: lam, t: t0 + dt * lam };

@@ -9,7 +9,7 @@ use nalgebra::Isometry3;
 use serde::Serialize;
 
 use super::{Pose, Trace, pose};
-use crate::cell::geom::Shape;
+use crate::cell::geom::{Shape, Solid};
 use crate::cell::{CellRun, Placement as CellPlacement};
 use crate::world::World;
 
@@ -17,6 +17,11 @@ use crate::world::World;
 pub struct Object {
     pub name: String,
     pub movable: bool,
+    /// The solid the world file gives, as drawn.
+    pub outline: Part,
+    /// A box's holes, as the openings cut from it.
+    pub openings: Vec<Part>,
+    /// The solids checked: the outline, or the boxes around the openings.
     pub parts: Vec<Part>,
     pub path: Vec<Placement>,
 }
@@ -47,29 +52,27 @@ pub(crate) fn objects(world: &World, run: Option<&CellRun>) -> Vec<Object> {
         .iter()
         .enumerate()
         .map(|(i, o)| {
-            let parts = o
-                .parts
-                .iter()
-                .map(|s| {
-                    let (shape, size) = match s.shape {
-                        Shape::Box { half } => ("box", half.map(|h| 2.0 * h)),
-                        Shape::Cylinder { radius, half_height } => {
-                            ("cylinder", [2.0 * radius, 2.0 * radius, 2.0 * half_height])
-                        }
-                        Shape::Sphere { radius } | Shape::Capsule { radius, .. } => ("sphere", [2.0 * radius; 3]),
-                    };
-                    Part { shape, size, pose: pose(&s.pose.to_isometry()) }
-                })
-                .collect();
+            let parts = o.parts.iter().map(part).collect();
+            let openings = o.openings.iter().map(part).collect();
+            let outline = part(&crate::world::object::outline(o));
             let start = [CellPlacement { from_sample: 0, pose: o.pose, carried: false }];
             let path = run.and_then(|r| r.paths.get(i)).map_or(&start[..], |p| &p[..]);
             let path = path
                 .iter()
                 .map(|p| Placement { from_sample: p.from_sample, pose: pose(&p.pose), carried: p.carried })
                 .collect();
-            Object { name: o.name.clone(), movable: o.movable, parts, path }
+            Object { name: o.name.clone(), movable: o.movable, outline, openings, parts, path }
         })
         .collect()
+}
+
+fn part(s: &Solid) -> Part {
+    let (shape, size) = match s.shape {
+        Shape::Box { half } => ("box", half.map(|h| 2.0 * h)),
+        Shape::Cylinder { radius, half_height } => ("cylinder", [2.0 * radius, 2.0 * radius, 2.0 * half_height]),
+        Shape::Sphere { radius } | Shape::Capsule { radius, .. } => ("sphere", [2.0 * radius; 3]),
+    };
+    Part { shape, size, pose: pose(&s.pose.to_isometry()) }
 }
 
 fn iso(p: &Pose) -> Isometry3<f64> {

@@ -666,13 +666,15 @@
     if (!m) return null;
     return at.carried ? mul(tip, m) : m;
   }
-  // Each solid as its edges: a box's twelve, a cylinder's rims and four
-  // sides, a sphere's three great circles.
+  // The solid the world file gives and a box's openings, each as its
+  // edges: a box's twelve, a cylinder's rims and four sides, a sphere's
+  // three great circles.
   function drawObject(ctx, o, m, carried) {
     ctx.strokeStyle = carried ? COL.accent : (o.movable ? '#b5651d' : '#5b6b7c');
     ctx.lineWidth = carried ? 2 : 1.6;
     ctx.lineCap = 'round';
-    (Array.isArray(o.parts) ? o.parts : []).forEach(function (part) {
+    var drawn = o.outline ? [o.outline].concat(Array.isArray(o.openings) ? o.openings : []) : (Array.isArray(o.parts) ? o.parts : []);
+    drawn.forEach(function (part) {
       var pm = flat(part.pose);
       if (!pm) return;
       var w = mul(m, pm), sz = part.size || [0, 0, 0];

@@ -60,6 +60,9 @@ pub struct Object {
     /// The solids it is made of, in its own frame (one, or the boxes
     /// around a box's holes).
     pub(crate) parts: Vec<Solid>,
+    /// A box's holes as the openings cut from it, in its own frame (for
+    /// drawing: the parts are what is checked).
+    pub(crate) openings: Vec<Solid>,
     /// Where the gripper takes it, in the object's own frame.
     pub grasp: Option<Isometry3<f64>>,
     pub movable: bool,
@@ -187,7 +190,7 @@ fn object(
         );
         ok = false;
     }
-    let parts = match (shape, get(t, "holes")) {
+    let (parts, openings) = match (shape, get(t, "holes")) {
         (ObjectShape::Box { size }, Some(h)) => holes(file, name, size, &pose, h, index, frames, diags)?,
         (_, Some(h)) => {
             diags.push(
@@ -199,9 +202,9 @@ fn object(
             );
             return None;
         }
-        (shape, None) => vec![solid(shape)],
+        (shape, None) => (vec![solid(shape)], Vec::new()),
     };
-    ok.then(|| Object { name: name.clone(), span: p.span, shape, pose, parts, grasp, movable })
+    ok.then(|| Object { name: name.clone(), span: p.span, shape, pose, parts, openings, grasp, movable })
 }
 
 /// The one solid of an object without holes, in its own frame.
@@ -431,7 +434,7 @@ fn holes(
     index: &HashMap<String, &Frame>,
     frames: &[Frame],
     diags: &mut Diagnostics,
-) -> Option<Vec<Solid>> {
+) -> Option<(Vec<Solid>, Vec<Solid>)> {
     let DeValue::Array(items) = v.get_ref() else {
         diags.push(
             Diagnostic::error(codes::BAD_VALUE, "`holes` must be an array of tables")
@@ -537,7 +540,20 @@ fn holes(
             }
         }
     }
-    Some(parts)
+    let cut = openings
+        .iter()
+        .map(|(x, y, z)| {
+            let half = [(x[1] - x[0]) / 2.0, (y[1] - y[0]) / 2.0, (z[1] - z[0]) / 2.0];
+            let t = [(x[0] + x[1]) / 2.0, (y[0] + y[1]) / 2.0, (z[0] + z[1]) / 2.0];
+            Solid { shape: Shape::Box { half }, pose: Pose { t, ..Pose::IDENTITY } }
+        })
+        .collect();
+    Some((parts, cut))
+}
+
+/// The object as the world file gives it, in its own frame: what is drawn.
+pub(crate) fn outline(o: &Object) -> Solid {
+    solid(o.shape)
 }
 
 /// Two objects overlapping, or one sunk in the table, where they start.
