@@ -31,14 +31,13 @@ pub(super) struct Body {
     pub name: String,
     /// The solids, world, at the configuration last set.
     pub solids: Vec<Solid>,
-    /// The farthest any point of the body is from each joint's axis:
-    /// turning joint j by Δ moves no point of it more than Δ · reach[j].
-    pub reach: [f64; JOINTS],
     /// The body's own solids in the frame it moves with.
     local: Vec<Solid>,
     frame: BodyFrame,
-    /// A point of each joint's axis where the body was last placed.
+    /// A point of each joint's axis where the body was last placed, and
+    /// the axis's direction.
     axes: [V; JOINTS],
+    dirs: [V; JOINTS],
 }
 
 /// A capsule from `a` to `b`, radius `r`, as a solid (z along the axis).
@@ -64,8 +63,6 @@ pub(super) struct Arm3d<'a> {
     arm: &'a Arm,
     tool: Pose,
     /// Per joint, the length its link adds to the chain (√(a² + d²)).
-    link_len: [f64; JOINTS],
-    tool_len: f64,
     fingers: crate::robot::body::Fingers,
     pub bodies: Vec<Body>,
 }
@@ -73,9 +70,7 @@ pub(super) struct Arm3d<'a> {
 impl<'a> Arm3d<'a> {
     pub(super) fn new(profile: &Profile, arm: &'a Arm) -> Arm3d<'a> {
         let tool = Pose::from_isometry(&profile.tool);
-        let link_len = std::array::from_fn(|i| profile.drive.joints[i].a_mm.hypot(profile.drive.joints[i].d_mm));
-        let tool_len = geom::norm(tool.t);
-        let mut a = Arm3d { arm, tool, link_len, tool_len, fingers: profile.body.fingers, bodies: Vec::new() };
+        let mut a = Arm3d { arm, tool, fingers: profile.body.fingers, bodies: Vec::new() };
         for (index, l) in profile.body.links.iter().enumerate() {
             let local = vec![capsule(l.from, l.to, l.radius_mm)];
             let kind = Kind::Link { index, gripper: l.is_gripper(), base: l.frame == BodyFrame::Base };
@@ -92,15 +87,15 @@ impl<'a> Arm3d<'a> {
     }
 
     fn add(&mut self, kind: Kind, name: String, frame: BodyFrame, local: Vec<Solid>) {
-        let extent = local.iter().map(|s| geom::norm(s.pose.t) + s.shape.bounding_radius()).fold(0.0, f64::max);
-        let moving = joints_moving(frame);
-        let mut reach = [0.0; JOINTS];
-        for (j, r) in reach.iter_mut().enumerate().take(moving) {
-            let chain: f64 = self.link_len[j..moving].iter().sum();
-            let tool = if frame == BodyFrame::Tool { self.tool_len } else { 0.0 };
-            *r = chain + tool + extent;
-        }
-        self.bodies.push(Body { kind, name, solids: local.clone(), reach, local, frame, axes: [[0.0; 3]; JOINTS] });
+        self.bodies.push(Body {
+            kind,
+            name,
+            solids: local.clone(),
+            local,
+            frame,
+            axes: [[0.0; 3]; JOINTS],
+            dirs: [[0.0, 0.0, 1.0]; JOINTS],
+        });
     }
 
     /// The carried part joins the arm (its solids in the tool frame).
@@ -142,6 +137,9 @@ impl<'a> Arm3d<'a> {
         let [_, thick, length] = self.fingers.size_mm;
         let b = &mut self.bodies[i];
         b.axes = std::array::from_fn(|j| if j == 0 { [0.0; 3] } else { frames[j - 1].t });
+        b.dirs = std::array::from_fn(|j| {
+            if j == 0 { [0.0, 0.0, 1.0] } else { [frames[j - 1].r[0][2], frames[j - 1].r[1][2], frames[j - 1].r[2][2]] }
+        });
         let at = match b.frame {
             BodyFrame::Base => Pose::IDENTITY,
             BodyFrame::Joint(j) => frames[j],
@@ -158,27 +156,40 @@ impl<'a> Arm3d<'a> {
         }
     }
 
-    /// How far at most any point of body `i` moves per unit of a step that
-    /// turns the links by `dq` (magnitudes) and the fingers by `dg` mm, over
-    /// an advance in which it moves at most `stride` mm. Each joint's lever
-    /// is the body's distance from a point of the joint's axis where the
-    /// body was last placed, plus the stride: the joint's own turn keeps that
-    /// distance, the joints before it move both alike, and those after it
-    /// move the body by no more than the stride. Never more than the
-    /// profile's chain allows.
-    pub(super) fn rate(&self, i: usize, dq: &[f64; JOINTS], dg: f64, stride: f64) -> f64 {
+    /// How far along a step (a fraction of it) body `i` can go before any
+    /// point of it moves `stride` mm, the links turning by `dq` over the
+    /// step (signed, radians) and the fingers by `dg` mm. The first-order
+    /// motion is exact where the body was last placed (the velocity of its
+    /// centres and its turn, in which the joints' motions cancel as they do
+    /// when the tip moves down); the second order is bounded by each joint's
+    /// lever (the body's distance from a point of the axis, plus the
+    /// stride). `None`: the step does not move the body.
+    pub(super) fn advance(&self, i: usize, dq: &[f64; JOINTS], dg: f64, stride: f64) -> Option<f64> {
         let b = &self.bodies[i];
-        let turn: f64 = (0..JOINTS)
-            .map(|j| {
-                let lever = b
-                    .solids
-                    .iter()
-                    .map(|s| geom::norm(geom::sub(s.centre(), b.axes[j])) + s.shape.bounding_radius())
-                    .fold(0.0, f64::max);
-                dq[j] * b.reach[j].min(lever + stride)
-            })
-            .sum();
-        turn + if b.kind == Kind::Finger { dg } else { 0.0 }
+        let moving = joints_moving(b.frame);
+        let finger = if b.kind == Kind::Finger { dg } else { 0.0 };
+        let turns: f64 = dq[..moving].iter().map(|d| d.abs()).sum();
+        if turns == 0.0 && finger == 0.0 {
+            return None;
+        }
+        let omega = b.dirs[..moving].iter().zip(dq).fold([0.0; 3], |w, (z, d)| geom::add(w, geom::scale(*z, *d)));
+        let spin = geom::norm(omega);
+        let mut first: f64 = 0.0;
+        let mut lever_sum: f64 = 0.0;
+        for s in &b.solids {
+            let (c, r) = (s.centre(), s.shape.bounding_radius());
+            let v = (0..moving)
+                .fold([0.0; 3], |v, j| geom::add(v, geom::scale(cross(b.dirs[j], geom::sub(c, b.axes[j])), dq[j])));
+            first = first.max(geom::norm(v) + spin * r);
+            let levers: f64 =
+                (0..moving).map(|j| dq[j].abs() * (geom::norm(geom::sub(c, b.axes[j])) + r + stride)).sum();
+            lever_sum = lever_sum.max(levers);
+        }
+        let a = first + finger;
+        // |p''| ≤ 2 Σ|dq| Σ|dq| lever: each axis turns with the joints before
+        // it, and each lever arm with all of them.
+        let second = 2.0 * turns * lever_sum;
+        Some(2.0 * stride / (a + (a * a + 2.0 * second * stride).sqrt()))
     }
 
     /// How far the fingers move per gripper count.

@@ -326,13 +326,13 @@ impl Checker<'_> {
         let (fa, fb) = (from.map(|x| x as f64), to.map(|x| x as f64));
         let (qa, ga) = self.links(&fa);
         let (qb, gb) = self.links(&fb);
-        let dq: [f64; JOINTS] = std::array::from_fn(|j| (qb[j] - qa[j]).abs());
+        let dq: [f64; JOINTS] = std::array::from_fn(|j| qb[j] - qa[j]);
         let dg = (gb - ga).abs() * self.arm3d.finger_rate();
         self.fit();
         // Each body is walked on its own: one far from everything takes a
         // long stride while one near something takes short ones.
         for bi in 0..self.arm3d.bodies.len() {
-            if self.arm3d.rate(bi, &dq, dg, 0.0) <= 0.0 {
+            if self.arm3d.advance(bi, &dq, dg, 1.0).is_none() {
                 continue;
             }
             let margin =
@@ -340,10 +340,12 @@ impl Checker<'_> {
             let mut lam = 0.0;
             while lam < 1.0 {
                 let stride = (self.last.get(bi).copied().unwrap_or(0.0) - margin).max(1.0);
-                let rate = self.arm3d.rate(bi, &dq, dg, stride);
+                let step = self.arm3d.advance(bi, &dq, dg, stride).unwrap_or(1.0);
                 let before = lam;
-                lam = if self.between { (lam + stride / rate).min(1.0) } else { 1.0 };
-                self.travel[bi] += rate * (lam - before);
+                lam = if self.between { (lam + step).min(1.0) } else { 1.0 };
+                // At most the stride, in proportion to the part of the
+                // advance taken (the last one may be cut short at 1).
+                self.travel[bi] += stride * ((lam - before) / step).min(1.0);
                 let counts: [f64; MOTORS] = std::array::from_fn(|m| fa[m] + (fb[m] - fa[m]) * lam);
                 let when = Where { sample: at.0, samples: at.1, fraction: lam, t: t0 + dt * lam };
                 self.evaluate_one(bi, &counts, when, hits);
@@ -457,7 +459,7 @@ impl Checker<'_> {
                 let now = known.gap - (travel - known.travel);
                 // A bound that still says "far", and has not shrunk to half
                 // of what was measured, stands.
-                if now > need && now > known.gap / 2.0 {
+                if now > need && now > known.gap * 0.5 {
                     d = d.min(now);
                     continue;
                 }

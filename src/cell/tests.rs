@@ -83,3 +83,57 @@ fn the_papers_program_puts_each_pin_in_its_hole() {
         assert!((depth - 20.0).abs() < 1.0, "{pin} is {depth:.2} mm into its hole");
     }
 }
+
+/// The law the walk stands on: over the advance it takes for a stride, no
+/// point of any body moves more than the stride. Checked on random
+/// configurations and steps, at points on each solid's bounding sphere
+/// along its own axes, at fine steps along the advance.
+#[test]
+fn no_point_moves_more_than_the_stride() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, TestRunner};
+    let profile = robot::load_builtin("xr2").unwrap();
+    let arm = kin::Arm::new(&profile);
+    let mut runner = TestRunner::new(Config { cases: 64, ..Config::default() });
+    let q = prop::array::uniform5(-1.5..1.5f64);
+    let dq = prop::array::uniform5(-0.3..0.3f64);
+    runner
+        .run(&(q, dq, 0.5..60.0f64), |(q, dq, stride)| {
+            let mut a = super::bodies::Arm3d::new(&profile, &arm);
+            let points = |a: &super::bodies::Arm3d<'_>, i: usize| -> Vec<super::geom::V> {
+                a.bodies[i]
+                    .solids
+                    .iter()
+                    .flat_map(|s| {
+                        let r = s.shape.bounding_radius();
+                        [
+                            [0.0; 3],
+                            [r, 0.0, 0.0],
+                            [-r, 0.0, 0.0],
+                            [0.0, r, 0.0],
+                            [0.0, -r, 0.0],
+                            [0.0, 0.0, r],
+                            [0.0, 0.0, -r],
+                        ]
+                        .map(|p| s.pose.apply(p))
+                    })
+                    .collect()
+            };
+            for i in 0..a.bodies.len() {
+                a.set(&q, 0.0);
+                let Some(step) = a.advance(i, &dq, 0.0, stride) else { continue };
+                let start = points(&a, i);
+                for k in 1..=50 {
+                    let t = step.min(1.0) * f64::from(k) / 50.0;
+                    let qt: [f64; 5] = std::array::from_fn(|j| q[j] + dq[j] * t);
+                    a.set(&qt, 0.0);
+                    for (p0, p) in start.iter().zip(points(&a, i)) {
+                        let moved = super::geom::norm(super::geom::sub(p, *p0));
+                        prop_assert!(moved <= stride * (1.0 + 1e-9), "{} moved {moved} > {stride}", a.bodies[i].name);
+                    }
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+}

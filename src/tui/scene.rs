@@ -190,3 +190,65 @@ impl Scene {
         Skeleton { bones, waist }
     }
 }
+
+/// The edges of every object at sample `k`, in the base frame: its outline
+/// and a box's openings (a box's twelve edges, a cylinder's rims and four
+/// sides, a sphere's three great circles), and whether it is carried.
+pub(super) fn object_edges(trace: &Trace, k: usize) -> Vec<(Point3<f64>, Point3<f64>, bool)> {
+    let mut out = Vec::new();
+    for (i, o) in trace.objects.iter().enumerate() {
+        let Some(at) = trace.object_pose(i, k) else { continue };
+        let carried = o.path.iter().rev().find(|p| p.from_sample <= k).is_some_and(|p| p.carried);
+        for part in std::iter::once(&o.outline).chain(&o.openings) {
+            let m = |p: &Pose| nalgebra::Matrix4::from_fn(|r, c| p[r][c]);
+            let w = m(&at) * m(&part.pose);
+            let h = part.size.map(|s| s / 2.0);
+            let pt = |x: f64, y: f64, z: f64| {
+                let v = w * nalgebra::Vector4::new(x, y, z, 1.0);
+                Point3::new(v.x, v.y, v.z)
+            };
+            let mut edge = |a: Point3<f64>, b: Point3<f64>| out.push((a, b, carried));
+            if part.shape == "box" {
+                let c: Vec<Point3<f64>> = (0..8)
+                    .map(|k| {
+                        let s = |bit: usize, v: f64| if k & bit != 0 { v } else { -v };
+                        pt(s(1, h[0]), s(2, h[1]), s(4, h[2]))
+                    })
+                    .collect();
+                for (a, b) in
+                    [(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)]
+                {
+                    edge(c[a], c[b]);
+                }
+                continue;
+            }
+            let n = 24;
+            let ring = |a: f64, axis: usize, at: f64| {
+                let (u, v) = (h[0] * a.cos(), h[0] * a.sin());
+                match axis {
+                    2 => pt(u, v, at),
+                    0 => pt(at, u, v),
+                    _ => pt(u, at, v),
+                }
+            };
+            let rings: &[(usize, f64)] =
+                if part.shape == "cylinder" { &[(2, -h[2]), (2, h[2])] } else { &[(2, 0.0), (0, 0.0), (1, 0.0)] };
+            for &(axis, at) in rings {
+                for s in 0..n {
+                    let (a0, a1) = (
+                        s as f64 / n as f64 * std::f64::consts::TAU,
+                        (s + 1) as f64 / n as f64 * std::f64::consts::TAU,
+                    );
+                    edge(ring(a0, axis, at), ring(a1, axis, at));
+                }
+            }
+            if part.shape == "cylinder" {
+                for q in 0..4 {
+                    let a = q as f64 * std::f64::consts::FRAC_PI_2;
+                    edge(ring(a, 2, -h[2]), ring(a, 2, h[2]));
+                }
+            }
+        }
+    }
+    out
+}

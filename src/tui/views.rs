@@ -11,7 +11,7 @@ use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Circle, Context, Line, Points, Rectangle};
 
 use super::labels::{Grid, Label};
-use super::scene::{BASE_RADIUS_MM, Part, Skeleton, facing, origin};
+use super::scene::{BASE_RADIUS_MM, Part, Skeleton, facing, object_edges, origin};
 use super::state::State;
 use crate::trace::{Sample, Trace};
 
@@ -22,6 +22,8 @@ const TABLE: Color = Color::DarkGray;
 const PATH: Color = Color::Gray;
 const FRAME: Color = Color::Yellow;
 const TARGET: Color = Color::Cyan;
+const OBJECT: Color = Color::Blue;
+const CARRIED: Color = Color::LightCyan;
 
 /// The base's height on the table, as the page draws it.
 const BASE_HEIGHT_MM: f64 = 26.0;
@@ -71,6 +73,14 @@ struct Overlay<'a> {
 }
 
 impl Overlay<'_> {
+    /// The work cell's objects where they are at this sample.
+    fn objects(&self, ctx: &mut Context<'_>, project: &dyn Fn(&Point3<f64>) -> (f64, f64)) {
+        for (a, b, carried) in object_edges(self.trace, self.sample.index) {
+            let (a, b) = (project(&a), project(&b));
+            ctx.draw(&Line::new(a.0, a.1, b.0, b.1, if carried { CARRIED } else { OBJECT }));
+        }
+    }
+
     fn arm(&self, ctx: &mut Context<'_>, project: &dyn Fn(&Point3<f64>) -> (f64, f64)) {
         for (a, b, part) in &self.skeleton.bones {
             let (a, b) = (project(a), project(b));
@@ -137,6 +147,7 @@ pub(super) fn side(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &Sta
             cross(ctx, facing(&origin(&f.pose)), cell / 2.0, FRAME);
         }
         ctx.layer();
+        overlay.objects(ctx, &in_plane);
         overlay.arm(ctx, &in_plane);
         overlay.targets(ctx, &|p| facing(p));
     });
@@ -171,6 +182,7 @@ pub(super) fn top(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &Stat
             cross(ctx, plan(&origin(&f.pose)), cell / 2.0, FRAME);
         }
         ctx.layer();
+        overlay.objects(ctx, &plan);
         overlay.arm(ctx, &plan);
         overlay.targets(ctx, &plan);
     });
