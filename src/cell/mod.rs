@@ -507,9 +507,9 @@ impl Checker<'_> {
                 self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
                 Some(i)
             }
-            // A world without objects models no cell: nothing to grip, and
-            // nothing to warn about.
-            _ if self.objects.is_empty() => None,
+            // A world without a part to take models no parts (its objects,
+            // if any, are fixtures): nothing to grip, nothing to warn about.
+            _ if !self.objects.iter().any(|o| o.movable && o.grasp.is_some()) => None,
             other => {
                 self.report.grips_nothing(op, other);
                 None
