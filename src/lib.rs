@@ -49,6 +49,7 @@ pub mod name;
 pub mod pipeline;
 pub mod plot;
 pub mod render;
+pub(crate) mod repeats;
 pub mod resolve;
 pub mod robot;
 pub mod source;

@@ -3,11 +3,9 @@
 //! nothing; a part left with nothing under it. Once per statement and
 //! code, with a count of repeats, as the planner's.
 
-use std::collections::HashMap;
-
 use super::{CONTACT_MM, Hit, OpHits, REST_MM};
 use crate::diag::{Diagnostic, Diagnostics, codes};
-use crate::lower::ir::{Ir, StmtId};
+use crate::lower::ir::Ir;
 use crate::world::object::{CellSettings, Object};
 
 /// How many of one op's contacts are measured exactly: the first ones and
@@ -18,13 +16,12 @@ pub(super) struct Reporter<'a> {
     ir: &'a Ir,
     objects: &'a [Object],
     settings: CellSettings,
-    seen: HashMap<(StmtId, &'static str), (usize, usize)>,
-    diags: Vec<Diagnostic>,
+    shown: crate::repeats::PerStatement,
 }
 
 impl<'a> Reporter<'a> {
     pub(super) fn new(ir: &'a Ir, objects: &'a [Object], settings: CellSettings) -> Reporter<'a> {
-        Reporter { ir, objects, settings, seen: HashMap::new(), diags: Vec::new() }
+        Reporter { ir, objects, settings, shown: Default::default() }
     }
 
     fn name(&self, object: Option<usize>) -> String {
@@ -174,34 +171,11 @@ impl<'a> Reporter<'a> {
         self.push(op, d);
     }
 
-    fn push(&mut self, op: usize, mut d: Diagnostic) {
-        let op = &self.ir.ops[op];
-        let key = (op.stmt, d.code);
-        if let Some((_, count)) = self.seen.get_mut(&key) {
-            *count += 1;
-            return;
-        }
-        for l in op.loop_iters() {
-            d = d.with_note(format!(
-                "in iteration {} of {} of the REPEAT on line {}",
-                l.iteration, l.count, l.repeat_line
-            ));
-        }
-        self.seen.insert(key, (self.diags.len(), 1));
-        self.diags.push(d);
+    fn push(&mut self, op: usize, d: Diagnostic) {
+        self.shown.push(&self.ir.ops[op], d);
     }
 
-    pub(super) fn finish(mut self) -> Diagnostics {
-        for (index, count) in self.seen.values() {
-            if *count > 1 {
-                self.diags[*index].notes.push(format!(
-                    "the same happens {} at this statement; the first is shown",
-                    rhino_drive::counted(*count as u64 - 1, "more time")
-                ));
-            }
-        }
-        let mut out = Diagnostics::default();
-        out.extend(self.diags);
-        out
+    pub(super) fn finish(self) -> Diagnostics {
+        self.shown.finish()
     }
 }

@@ -11,7 +11,6 @@ use report::frame_labels;
 mod table;
 mod unsolved;
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
@@ -19,7 +18,7 @@ use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::hash::FastMap;
 use crate::kin::{Arm, Links};
-use crate::lower::ir::{End, Ir, Op, OpKind, StmtId};
+use crate::lower::ir::{End, Ir, Op, OpKind};
 use crate::resolve::Target;
 use crate::robot::Profile;
 pub use interp::Counts;
@@ -160,7 +159,7 @@ struct Planner<'a> {
     max_step: i64,
     segments: Vec<Segment>,
     /// One diagnostic per (statement, code); the count of repeats.
-    seen: HashMap<(StmtId, &'static str), (usize, usize)>,
+    shown: crate::repeats::PerStatement,
     /// Ops already planned cleanly from a state: the segments they made
     /// (a range of `segments`) and the state after. Planning is a function
     /// of the op and the state alone, so a loop whose passes start alike
@@ -169,7 +168,6 @@ struct Planner<'a> {
     reuse: bool,
     /// Diagnostics reported so far, repeats included.
     reports: usize,
-    diags: Vec<Diagnostic>,
     failures: Vec<Failure>,
 }
 
@@ -200,11 +198,10 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
         // An op makes at most one segment each time it runs (a cycle's
         // passes run some again): the list rarely grows and is copied.
         segments: Vec::with_capacity(ir.ops.len()),
-        seen: HashMap::new(),
+        shown: Default::default(),
         planned: FastMap::default(),
         reuse,
         reports: 0,
-        diags: Vec::new(),
         failures: Vec::new(),
     };
     let mut state = State { links: [0.0; JOINTS], counts: start, config: None };
@@ -233,7 +230,7 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
             // holds still, and so does a file that ends after the first pass.
             if cycle_from == Some(p.segments.len()) {
                 cycle_from = None;
-                p.diags.push(
+                p.shown.push_plain(
                     Diagnostic::warning(
                         codes::IDLE_CYCLE,
                         "after its first pass this cycle moves nothing: the arm holds still",
@@ -242,7 +239,7 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
                     .with_note("the drive file ends after the first pass, where the arm stays"),
                 );
             } else if cycle_from.is_none() {
-                p.diags.push(
+                p.shown.push_plain(
                     Diagnostic::error(
                         codes::CYCLE_UNSETTLED,
                         "the cycle's motion does not repeat: each pass ends in another arm configuration",
@@ -258,16 +255,7 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
             }
         }
     }
-    let mut diags = Diagnostics::default();
-    for (_, (index, count)) in p.seen.iter() {
-        if *count > 1 {
-            p.diags[*index].notes.push(format!(
-                "the same happens {} at this statement; the first is shown",
-                rhino_drive::counted(*count as u64 - 1, "more time")
-            ));
-        }
-    }
-    diags.extend(p.diags);
+    let diags = p.shown.finish();
     (Motion { start, segments: p.segments, cycle_from, failures: p.failures }, diags)
 }
 

@@ -13,7 +13,7 @@ impl Planner<'_> {
     /// shown for the statement (a repeat is only counted), so that a loop
     /// full of the same error costs no walk over the segments each time.
     pub(super) fn time_if_shown(&self, op: &Op, code: &'static str, from: &Counts, samples: &[Counts]) -> f64 {
-        if self.seen.contains_key(&(op.stmt, code)) { 0.0 } else { self.time_before() + self.time_of(from, samples) }
+        if self.shown.shown(op, code) { 0.0 } else { self.time_before() + self.time_of(from, samples) }
     }
 
     /// The playback time of every segment planned so far (the clock of
@@ -49,7 +49,7 @@ impl Planner<'_> {
     /// Records `d` for op `index` (at sample `sample` of the segment it
     /// plans, for an error found along a move): once per statement and
     /// code, with a count of repeats.
-    pub(super) fn report(&mut self, index: usize, op: &Op, mut d: Diagnostic, sample: Option<usize>) {
+    pub(super) fn report(&mut self, index: usize, op: &Op, d: Diagnostic, sample: Option<usize>) {
         self.reports += 1;
         if d.is_error() {
             self.failures.push(Failure {
@@ -60,19 +60,7 @@ impl Planner<'_> {
                 message: d.message.clone(),
             });
         }
-        let key = (op.stmt, d.code);
-        if let Some((_, count)) = self.seen.get_mut(&key) {
-            *count += 1;
-            return;
-        }
-        for l in op.loop_iters() {
-            d = d.with_note(format!(
-                "in iteration {} of {} of the REPEAT on line {}",
-                l.iteration, l.count, l.repeat_line
-            ));
-        }
-        self.seen.insert(key, (self.diags.len(), 1));
-        self.diags.push(d);
+        self.shown.push(op, d);
     }
 }
 
