@@ -15,20 +15,12 @@ use std::fmt::Write;
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+use crate::robot::body::Fingers;
 use crate::robot::{JOINTS, Profile};
-
-/// Each finger's travel per gripper motor count, mm. [I] No source gives
-/// the XR-2's jaw travel: an estimate, so that CLOSE 30 closes each finger
-/// 9 mm and the profile's largest closing (100 counts) 30 mm.
-pub const FINGER_MM_PER_COUNT: f64 = 0.3;
 
 /// The radius of the cylinders drawn for the links, mm [I]: until link
 /// shapes exist, a cylinder of each link's DH length stands for it.
 const LINK_RADIUS_MM: f64 = 20.0;
-
-/// The fingers' length (back from the tip) and thickness, mm [I].
-const FINGER_LENGTH_MM: f64 = 40.0;
-const FINGER_RADIUS_MM: f64 = 5.0;
 
 /// Effort limit of every joint, N·m or N. [I] Not known: URDF requires the
 /// attribute; planners (MoveIt) use the velocity and the position limits.
@@ -48,10 +40,11 @@ pub fn joint_names(profile: &rhino_drive::Profile) -> Vec<String> {
 }
 
 /// The leading finger's position, m, at gripper motor `counts`: 0 open,
-/// growing as it closes (CLOSE n is n counts closed from open).
-pub fn finger_position(profile: &rhino_drive::Profile, counts: i64) -> f64 {
-    let closed = counts - i64::from(profile.gripper.open_counts);
-    closed as f64 * FINGER_MM_PER_COUNT / 1000.0
+/// growing as it closes (CLOSE n is n counts closed from open), to where
+/// the fingers meet: the profile's `[fingers]`, as the cell check has them.
+pub fn finger_position(profile: &rhino_drive::Profile, fingers: &Fingers, counts: i64) -> f64 {
+    let closed = (counts - i64::from(profile.gripper.open_counts)) as f64;
+    (fingers.open_gap_mm / 2.0 - fingers.half_gap(closed.abs())) / 1000.0
 }
 
 fn link_name(joint: &str) -> String {
@@ -141,8 +134,9 @@ pub fn urdf(profile: &Profile) -> String {
         out,
         "<!-- The {} arm, from its rhino robot profile (`rhino robot urdf`): metres and radians.\n     \
          Link angle 0 is the profile's reference position; joint limits are the profile's link limits.\n     \
-         Links are cylinders of the DH lengths; finger travel ({FINGER_MM_PER_COUNT} mm a gripper count) and efforts are estimates. -->",
-        escape(&d.name).replace("--", "- -")
+         Links are cylinders of the DH lengths; the fingers are the profile's boxes ({} mm a gripper count); efforts are estimates. -->",
+        escape(&d.name).replace("--", "- -"),
+        profile.body.fingers.mm_per_count
     );
     let _ = writeln!(out, r#"<robot name="{}">"#, escape(&d.name));
     // The base: a disc on the table under the waist.
@@ -186,16 +180,18 @@ pub fn urdf(profile: &Profile) -> String {
 }
 
 /// The two fingers, on tool0, across the gripper's y axis (across the
-/// arm's plane at the reference position): each starts open, half the
-/// jaw's travel out, and closes toward the centre.
+/// arm's plane at the reference position): the profile's `[fingers]` boxes,
+/// each starting open and closing toward the centre until they meet.
 fn fingers(out: &mut String, profile: &Profile) {
     let g = &profile.drive.gripper;
-    let travel = f64::from(g.max_close_counts - g.open_counts).abs() * FINGER_MM_PER_COUNT;
-    let velocity = profile.drive.controller.counts_per_second * FINGER_MM_PER_COUNT / 1000.0;
+    let f = &profile.body.fingers;
+    let [width, thick, length] = f.size_mm;
+    let travel = (f64::from(g.max_close_counts - g.open_counts).abs() * f.mm_per_count).min(f.open_gap_mm / 2.0);
+    let velocity = profile.drive.controller.counts_per_second * f.mm_per_count / 1000.0;
     for (name, side) in [(FINGER_JOINT, 1.0), (MIMIC_JOINT, -1.0)] {
         let child = format!("{name}_link");
         let at = Isometry3::from_parts(
-            Translation3::new(0.0, side * (travel + FINGER_RADIUS_MM), 0.0),
+            Translation3::new(0.0, side * (f.open_gap_mm / 2.0 + thick / 2.0), 0.0),
             UnitQuaternion::identity(),
         );
         let mimic = if name == MIMIC_JOINT {
@@ -212,6 +208,16 @@ fn fingers(out: &mut String, profile: &Profile) {
             travel / 1000.0,
         );
         // Back from the tip, along the gripper's -z.
-        link(out, &child, |o| cylinder(o, Vector3::new(0.0, 0.0, -FINGER_LENGTH_MM), FINGER_RADIUS_MM));
+        link(out, &child, |o| boxed(o, [width, thick, length], Vector3::new(0.0, 0.0, -length / 2.0)));
+    }
+}
+
+/// A box of `size` (mm) centred at `at`, as visual and collision.
+fn boxed(out: &mut String, size: [f64; 3], at: Vector3<f64>) {
+    let at = Isometry3::from_parts(Translation3::from(at), UnitQuaternion::identity());
+    let geometry =
+        format!(r#"<geometry><box size="{} {} {}"/></geometry>"#, size[0] / 1000.0, size[1] / 1000.0, size[2] / 1000.0);
+    for part in ["visual", "collision"] {
+        let _ = writeln!(out, "    <{part}>{}{geometry}</{part}>", origin(&at));
     }
 }

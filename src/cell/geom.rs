@@ -204,6 +204,15 @@ fn segment_sdf(s: &Solid, a: V, b: V) -> f64 {
     min_convex_to(|t| s.sdf(lerp(a, b, t)), 1e-8).0
 }
 
+/// A lower bound of [`segment_sdf`], from a coarse search: the SDF changes
+/// along the segment by no more than the segment's length times the change
+/// in the fraction, so the least value found, less that over the interval
+/// the search ends with, is one.
+fn segment_bound(s: &Solid, a: V, b: V) -> f64 {
+    const TOL: f64 = 1e-3;
+    min_convex_to(|t| s.sdf(lerp(a, b, t)), TOL).0 - norm(sub(b, a)) * TOL
+}
+
 /// The distance from point `p` to segment `a`–`b`.
 pub(crate) fn point_segment(p: V, a: V, b: V) -> f64 {
     let ab = sub(b, a);
@@ -230,11 +239,11 @@ pub(crate) fn lower_bound(a: &Solid, b: &Solid) -> f64 {
         (Shape::Cylinder { radius, half_height }, _) => {
             // The capsule about the cylinder's axis holds it.
             let (p, q) = a.axis(half_height);
-            segment_sdf(b, p, q) - radius
+            segment_bound(b, p, q) - radius
         }
         (_, Shape::Cylinder { radius, half_height }) => {
             let (p, q) = b.axis(half_height);
-            segment_sdf(a, p, q) - radius
+            segment_bound(a, p, q) - radius
         }
         _ => {
             // The gap along the line of centres, from the support points:

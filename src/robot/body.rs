@@ -41,7 +41,7 @@ impl LinkShape {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Fingers {
     /// Width (x), thickness (y) and length back from the tip (z), mm.
     pub size_mm: [f64; 3],

@@ -55,7 +55,7 @@ pub fn joint_trajectory(t: &Trace) -> JointTrajectory {
     let mut points: Vec<Point> = Vec::with_capacity(t.samples.len());
     for s in &t.samples {
         let mut positions: Vec<f64> = s.links_deg.iter().map(|d| d.to_radians()).collect();
-        positions.push(urdf::finger_position(&t.robot, s.gripper));
+        positions.push(urdf::finger_position(&t.robot, &t.fingers, s.gripper));
         let time_from_start = Time::from_seconds(s.t);
         let point = Point { positions, velocities: vec![], accelerations: vec![], effort: vec![], time_from_start };
         match points.last_mut() {

@@ -52,6 +52,9 @@ pub struct Trace {
     pub cycle_start: Option<usize>,
     /// The work cell's objects and where they are (see [`objects`]).
     pub objects: Vec<Object>,
+    /// The gripper's fingers, as the profile gives them (a drive file's
+    /// trace: the XR-2's).
+    pub fingers: crate::robot::body::Fingers,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -221,6 +224,7 @@ impl<'a> Builder<'a> {
             failed_target: parts.failed_target,
             cycle_start: parts.cycle_start,
             objects: parts.objects,
+            fingers: self.profile.body.fingers,
         }
     }
 }

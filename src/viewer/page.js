@@ -355,6 +355,12 @@
 
   // ---------------------------------------------------------------- drawing the arm
   function gripperOpening(g) {
+    // The profile's fingers (the cell check's), when the trace has them.
+    var F = T.fingers;
+    if (F && GRIP && typeof F.open_gap_mm === 'number' && typeof F.mm_per_count === 'number') {
+      var shut = Math.abs(num(g, 0) - num(GRIP.open_counts, 0)) * F.mm_per_count;
+      return Math.max(0, F.open_gap_mm - 2 * shut);
+    }
     var openMM = GRIP && typeof GRIP.open_mm === 'number' ? GRIP.open_mm : 50;
     if (!GRIP) return openMM;
     var o = num(GRIP.open_counts, 0), c = num(GRIP.max_close_counts, 100);
