@@ -445,7 +445,10 @@ impl Checker<'_> {
                 found.push(hit(b, None, low, None));
             }
         }
-        let need = if is_link { clearance } else { 0.0 } + 1.0;
+        // A gap under this must be measured: a link's within its clearance is
+        // a warning; any other body's is a contact only when deeper than the
+        // contact tolerance (above it the stride is 1 mm either way).
+        let need = if is_link { clearance + 1.0 } else { -CONTACT_MM };
         let travel = self.travel[bi];
         let mut k = bi * parts;
         for (oi, solids) in self.placed.iter().enumerate() {
