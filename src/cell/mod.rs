@@ -148,6 +148,8 @@ struct Checker<'a> {
     report: report::Reporter<'a>,
     /// Checks between samples; else at the samples alone.
     between: bool,
+    /// Skips a segment checked clean before from the same start.
+    reuse: bool,
     /// Segments checked clean: how long they took and the bodies' gaps at
     /// their end (a loop's passes that start alike are checked once).
     clean: crate::hash::FastMap<CleanKey, (f64, Vec<f64>)>,
@@ -162,11 +164,12 @@ type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, u64);
 
 /// Checks `motion` (planned without errors) in `world`'s cell.
 pub fn check(ir: &Ir, motion: &Motion, world: &World, profile: &Profile, arm: &Arm) -> (CellRun, Diagnostics) {
-    check_walk(ir, motion, world, profile, arm, true)
+    check_walk(ir, motion, world, profile, arm, true, true)
 }
 
 /// [`check`], between samples (`between`) or at the samples alone (what
-/// a check without sub-sampling would see, for the tests).
+/// a check without sub-sampling would see), skipping segments checked
+/// clean before (`reuse`) or not: for the tests.
 pub(crate) fn check_walk(
     ir: &Ir,
     motion: &Motion,
@@ -174,6 +177,7 @@ pub(crate) fn check_walk(
     profile: &Profile,
     arm: &Arm,
     between: bool,
+    reuse: bool,
 ) -> (CellRun, Diagnostics) {
     let Some(to_links) = CountsToLinks::new(profile) else { return (CellRun::default(), Diagnostics::default()) };
     let objects = &world.objects;
@@ -198,6 +202,7 @@ pub(crate) fn check_walk(
         open: f64::from(profile.drive.gripper.open_counts),
         report: report::Reporter::new(ir, objects, world.cell),
         between,
+        reuse,
         clean: Default::default(),
         version: 0,
         stale: false,
@@ -220,7 +225,7 @@ impl Checker<'_> {
             }
             current.op = seg.op;
             let key = self.clean_key(seg, &counts);
-            if let Some((dt, last)) = self.clean.get(&key) {
+            if let Some((dt, last)) = self.clean.get(&key).filter(|_| self.reuse) {
                 // Checked clean before from the same start in the same cell:
                 // the same samples meet the same nothing.
                 self.t += dt;

@@ -14,6 +14,11 @@ use crate::{kin, lower, motion, resolve, world};
 
 /// A program, its world and a profile (a file, or the XR-2), planned.
 fn planned(program: &str, world_file: &str, profile: Option<&str>) -> (Ir, Motion, World, Profile, kin::Arm) {
+    planned_at(program, world_file, profile)
+}
+
+/// [`planned`], the world file by any path (one relative to the crate's root).
+fn planned_at(program: &str, world_file: &str, profile: Option<&str>) -> (Ir, Motion, World, Profile, kin::Arm) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut map = SourceMap::new();
     let (file, _) = map.add("program.rpl".to_string(), program.as_bytes().to_vec());
@@ -42,7 +47,7 @@ fn only_the_check_between_samples_finds_the_fence() {
     let program = "MOVE UPLEFT\nMOVE LEFT\nMOVE RIGHT\nEND\n";
     let (ir, m, w, p, arm) =
         planned(program, "tests/ui/cell_between_samples.world.toml", Some("tests/ui/coarse_xr2.toml"));
-    let (_, at_samples) = super::check_walk(&ir, &m, &w, &p, &arm, false);
+    let (_, at_samples) = super::check_walk(&ir, &m, &w, &p, &arm, false, true);
     // At the samples the forearm only passes near (4.3 mm: a warning).
     assert!(!at_samples.has_errors(), "every sample is clear: {:?}", at_samples.0);
     let (_, between) = super::check(&ir, &m, &w, &p, &arm);
@@ -136,4 +141,33 @@ fn no_point_moves_more_than_the_stride() {
             Ok(())
         })
         .unwrap();
+}
+
+/// Skipping a segment checked clean before changes nothing: the same
+/// diagnostics, the same places for every object, on loops that take the
+/// pin to its hole and back and pass near the block (a 15 mm clearance).
+#[test]
+fn skipping_clean_segments_is_exact() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let world = std::fs::read_to_string(root.join("examples/pins.world.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let near = dir.path().join("near.world.toml");
+    std::fs::write(&near, format!("{world}\n[cell]\nclearance_mm = 15\n")).unwrap();
+    let back_and_forth = "REPEAT 3\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nCLOSE 30\nMOVE PIN1 DEPART\n\
+        MOVE HOLE1 APPROACH\nMOVE HOLE1 INSERT\nOPEN\nMOVE HOLE1 DEPART\nMOVE HOLE1 INSERT\nCLOSE 30\n\
+        MOVE HOLE1 DEPART\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nOPEN\nMOVE PIN1 DEPART\nAGAIN\nEND\n";
+    let passing =
+        "REPEAT 4\nMOVE HOLE1 APPROACH\nMOVE HOLE2 APPROACH\nCLOSE 30\nMOVE BLOCK APPROACH\nOPEN\nAGAIN\nEND\n";
+    for (program, world) in [(back_and_forth, near.to_str().unwrap()), (passing, near.to_str().unwrap())] {
+        let (ir, m, w, p, arm) = planned_at(program, world, None);
+        let (a, da) = super::check_walk(&ir, &m, &w, &p, &arm, true, true);
+        let (b, db) = super::check_walk(&ir, &m, &w, &p, &arm, true, false);
+        assert_eq!(format!("{:?}", da.0), format!("{:?}", db.0), "{program}");
+        assert_eq!(a.paths, b.paths, "{program}");
+        assert!(!da.0.is_empty() || program == back_and_forth, "the near passes are warned about: {program}");
+    }
+    // The pin went and came back each time.
+    let (ir, m, w, p, arm) = planned_at(back_and_forth, near.to_str().unwrap(), None);
+    let (run, _) = super::check(&ir, &m, &w, &p, &arm);
+    assert_eq!(run.paths[0].len(), 1 + 3 * 4, "{:?}", run.paths[0]);
 }
