@@ -114,7 +114,7 @@ fn diff_lines_segments_up_by_their_statements() {
     assert_eq!(out.status.code(), Some(1));
     let report = String::from_utf8(out.stdout).unwrap();
     assert!(report.contains("1 segment inserted, 0 removed, 1 changed"), "{report}");
-    assert!(report.contains("line 5: MOVE PIN1 MID HOLE1 (5 samples): only in"), "{report}");
+    assert!(report.contains("line 9: MOVE PIN1 MID HOLE1 (5 samples): only in"), "{report}");
     // The move after it starts elsewhere, so it sends other samples.
-    assert!(report.contains("~ ") && report.contains("line 6: MOVE HOLE1 APPROACH"), "{report}");
+    assert!(report.contains("~ ") && report.contains("line 10: MOVE PIN2 APPROACH"), "{report}");
 }

@@ -188,7 +188,8 @@ impl<'a> Arm3d<'a> {
         let a = first + finger;
         // |p''| ≤ 2 Σ|dq| Σ|dq| lever: each axis turns with the joints before
         // it, and each lever arm with all of them.
-        let second = 2.0 * turns * lever_sum;
+        // A finger moving on a turning frame: its Coriolis term too.
+        let second = 2.0 * turns * lever_sum + 2.0 * spin * finger;
         Some(2.0 * stride / (a + (a * a + 2.0 * second * stride).sqrt()))
     }
 

@@ -6,8 +6,14 @@
 //! simulator draws them). Each step is walked by conservative advancement:
 //! from a checked point, the next is as far on as no point of any body can
 //! close its gap to anything (less the clearance, for a link) before it,
-//! and never more than 1 mm of motion once a gap is under that. So no
-//! contact deeper than [`CONTACT_MM`] can fall between two checks.
+//! and never more than 1 mm of motion once a gap is under that. So a
+//! contact that falls between two checks and is missed is at most half
+//! that stride deeper than the tolerance ([`CONTACT_MM`]): 0.6 mm.
+//!
+//! Where the arm starts is measured too (a body that never moves, as the
+//! base, only there). A cycling program is checked over the passes its
+//! motion holds; a part a pass moves is not followed into the passes
+//! after them.
 //!
 //! What may touch (everything else is an error):
 //! - the base link and the table (it stands on it);
@@ -215,9 +221,20 @@ pub(crate) fn check_walk(
 impl Checker<'_> {
     fn run(&mut self, motion: &Motion) {
         let mut counts = motion.start;
-        self.evaluate(&counts.map(|c| c as f64), None);
+        // Where the arm starts: what touches there is the first motion's.
+        let (found, near) = self.evaluate(&counts.map(|c| c as f64));
+        let samples = motion.segments.first().map_or(0, |s| s.samples().len());
+        let at_start = |mut h: Hit| {
+            (h.sample, h.samples, h.fraction, h.t) = (0, samples, 0.0, 0.0);
+            h
+        };
         let mut pending: Option<OpHits> = None;
-        let mut current = OpHits::default();
+        let mut current = OpHits {
+            op: motion.segments.first().map_or(0, |s| s.op),
+            contacts: found.into_iter().map(at_start).collect(),
+            near: near.map(at_start),
+            released: None,
+        };
         for (si, seg) in motion.segments.iter().enumerate() {
             let new_op = si == 0 || motion.segments[si - 1].op != seg.op;
             if new_op && si > 0 {
@@ -265,7 +282,7 @@ impl Checker<'_> {
         let samples = seg.samples().len();
         for (k, next) in seg.samples().iter().enumerate() {
             if self.opens(counts, next)
-                && let Some(i) = self.release(seg.op)
+                && let Some(i) = self.release(seg.op, counts)
             {
                 current.released = Some(i);
             }
@@ -392,14 +409,27 @@ impl Checker<'_> {
 
     /// Places the arm at `counts` and measures every body (at the start, and
     /// after the cell changed).
-    fn evaluate(&mut self, counts: &[f64; MOTORS], _record: Option<(Where, &mut OpHits)>) {
+    /// Returns what it found: the contacts and the nearest pass, for the
+    /// start (a body that never moves, as the base, is measured only here).
+    fn evaluate(&mut self, counts: &[f64; MOTORS]) -> (Vec<Hit>, Option<Hit>) {
         let (q, closed) = self.links(counts);
         let tip = self.arm3d.set(&q, closed);
         if let Some((i, offset)) = self.carried {
             self.poses[i] = tip.then(&offset);
         }
         self.fit();
-        self.last = (0..self.arm3d.bodies.len()).map(|bi| self.measure(bi).0).collect();
+        let (mut found, mut near) = (Vec::new(), None::<Hit>);
+        self.last = (0..self.arm3d.bodies.len())
+            .map(|bi| {
+                let (gap, f, n) = self.measure(bi);
+                found.extend(f);
+                if let Some(n) = n.filter(|n| near.as_ref().is_none_or(|x| n.distance < x.distance)) {
+                    near = Some(n);
+                }
+                gap
+            })
+            .collect();
+        (found, near)
     }
 
     /// Sizes the bounds to the bodies and the objects' solids.
@@ -494,23 +524,35 @@ impl Checker<'_> {
         let (q, closed) = self.links(&counts.map(|c| c as f64));
         let tip = self.arm3d.set(&q, closed);
         let tip_iso = tip.to_isometry();
+        // The nearest part within both tolerances is taken; the nearest of
+        // all is named when none is.
         let mut best: Option<(usize, f64, f64)> = None;
+        let mut nearest = best;
         for (i, o) in self.objects.iter().enumerate() {
             let Some(g) = o.grasp.filter(|_| o.movable) else { continue };
             let at = self.poses[i].to_isometry() * g;
             let off = tip_iso.inverse() * at;
             let (mm, deg) = (off.translation.vector.norm(), off.rotation.angle().to_degrees());
-            if best.is_none_or(|b| mm < b.1) {
+            if nearest.is_none_or(|b| mm < b.1) {
+                nearest = Some((i, mm, deg));
+            }
+            let within = mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg;
+            if within && best.is_none_or(|b| mm < b.1) {
                 best = Some((i, mm, deg));
             }
         }
-        match best {
+        match best.or(nearest) {
             Some((i, mm, deg)) if mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg => {
                 let offset = tip.inverse().then(&self.poses[i]);
                 self.carried = Some((i, offset));
                 self.placed[i].clear();
                 self.arm3d.carry(i, &self.objects[i], &offset);
+                // The part's solids where the tip is, measured before it moves.
+                self.arm3d.set(&q, closed);
                 self.forget();
+                self.fit();
+                let carried_body = self.arm3d.bodies.len() - 1;
+                self.last[carried_body] = self.measure(carried_body).0;
                 self.version += 1;
                 self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
                 Some(i)
@@ -527,7 +569,7 @@ impl Checker<'_> {
 
     /// The carried part is let go where it is, by op `op`; a part with
     /// nothing under it is left there, and warned about (no physics).
-    fn release(&mut self, op: usize) -> Option<usize> {
+    fn release(&mut self, op: usize, at: &[i64; MOTORS]) -> Option<usize> {
         let (i, _) = self.carried.take()?;
         let pose = self.poses[i];
         self.arm3d.release();
@@ -540,8 +582,15 @@ impl Checker<'_> {
             .map(|s| Solid { pose: Pose { t: geom::sub(s.pose.t, [0.0, 0.0, REST_MM]), ..s.pose }, ..*s })
             .collect();
         let low = self.placed[i].iter().map(Solid::height).fold(f64::INFINITY, f64::min);
-        let on_object =
-            self.placed.iter().enumerate().any(|(j, other)| j != i && body_distance(&lowered, other, 0.0) <= 0.0);
+        // Held up by what lowering it reaches: lowered, it comes nearer by
+        // most of the drop and touches (a wall beside it comes no nearer).
+        let on_object = self.placed.iter().enumerate().any(|(j, other)| {
+            let (before, after) =
+                (body_distance(&self.placed[i], other, f64::INFINITY), body_distance(&lowered, other, f64::INFINITY));
+            j != i && after <= 0.0 && before - after >= REST_MM / 2.0
+        });
+        // No body was measured against the part while it was carried.
+        self.evaluate(&at.map(|c| c as f64));
         if low > REST_MM && !on_object {
             self.report.floating(op, i, low);
         }

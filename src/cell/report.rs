@@ -73,11 +73,14 @@ impl<'a> Reporter<'a> {
             let same = |h: &&(&Hit, f64)| h.0.body == first.body && h.0.object == first.object;
             let depth = contacts.iter().filter(same).map(|h| h.1).fold(0.0, f64::max);
             let (what, into) = (first.body.as_str(), self.name(first.object));
-            let mut d = Diagnostic::error(
-                codes::COLLISION,
-                format!("the {what} runs into {into} during this motion, {depth:.1} mm deep"),
-            )
-            .with_label(op.span, format!("first touches {}", Self::at(first)));
+            let at_start = first.sample == 0 && first.fraction == 0.0 && first.t == 0.0;
+            let message = if at_start {
+                format!("the {what} is in {into} where the arm starts, {depth:.1} mm deep")
+            } else {
+                format!("the {what} runs into {into} during this motion, {depth:.1} mm deep")
+            };
+            let mut d = Diagnostic::error(codes::COLLISION, message)
+                .with_label(op.span, format!("first touches {}", Self::at(first)));
             if let Some(i) = first.object {
                 d = d.with_label(self.objects[i].span, format!("`{}` is here in the world file", self.objects[i].name));
             } else {
