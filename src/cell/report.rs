@@ -68,7 +68,9 @@ impl<'a> Reporter<'a> {
             .map(|i| (candidates[i], candidates[i].depth()))
             .filter(|(_, depth)| *depth > CONTACT_MM)
             .collect();
-        let op = &self.ir.ops[hits.op];
+        // A program that never moves has no op to point at: what touches
+        // where the arm stands is told at the object alone.
+        let op = self.ir.ops.get(hits.op);
         if let Some(&(first, _)) = contacts.first() {
             let same = |h: &&(&Hit, f64)| h.0.body == first.body && h.0.object == first.object;
             let depth = contacts.iter().filter(same).map(|h| h.1).fold(0.0, f64::max);
@@ -79,8 +81,10 @@ impl<'a> Reporter<'a> {
             } else {
                 format!("the {what} runs into {into} during this motion, {depth:.1} mm deep")
             };
-            let mut d = Diagnostic::error(codes::COLLISION, message)
-                .with_label(op.span, format!("first touches {}", Self::at(first)));
+            let mut d = Diagnostic::error(codes::COLLISION, message);
+            if let Some(op) = op {
+                d = d.with_label(op.span, format!("first touches {}", Self::at(first)));
+            }
             if let Some(i) = first.object {
                 d = d.with_label(self.objects[i].span, format!("`{}` is here in the world file", self.objects[i].name));
             } else {
@@ -98,6 +102,10 @@ impl<'a> Reporter<'a> {
                 d = d.with_note(format!("in the same motion also: {}", others.join("; ")));
             }
             let help = match first.object {
+                Some(i) if at_start => format!(
+                    "move `{}` in the world file: the arm starts at its reference position",
+                    self.objects[i].name
+                ),
                 Some(i) => format!(
                     "add a MOVE that takes the arm around or above `{}` first, or move it in the world file",
                     self.objects[i].name
@@ -116,8 +124,10 @@ impl<'a> Reporter<'a> {
                     "the {} passes {:.1} mm from {into}, within the cell's clearance of {} mm",
                     n.body, n.distance, self.settings.clearance_mm
                 ),
-            )
-            .with_label(op.span, format!("nearest {}", Self::at(n)));
+            );
+            if let Some(op) = op {
+                d = d.with_label(op.span, format!("nearest {}", Self::at(n)));
+            }
             if let Some(i) = n.object {
                 d = d.with_label(self.objects[i].span, format!("`{}` is here", self.objects[i].name));
             }
@@ -175,7 +185,10 @@ impl<'a> Reporter<'a> {
     }
 
     fn push(&mut self, op: usize, d: Diagnostic) {
-        self.shown.push(&self.ir.ops[op], d);
+        match self.ir.ops.get(op) {
+            Some(op) => self.shown.push(op, d),
+            None => self.shown.push_plain(d),
+        }
     }
 
     pub(super) fn finish(self) -> Diagnostics {
