@@ -92,6 +92,23 @@ proptest! {
     ]), 0..20)) {
         run(b"MOVE a b\nMOVE a MID b\nMOVES b\nMOVES a MID b\nEND\n".to_vec(), Some(lines.join("\n").into_bytes()));
     }
+
+    /// The cell's objects in any order and mix, checked against a program
+    /// that takes and leaves and one that never moves: diagnostics only.
+    #[test]
+    fn object_soup(lines in prop::collection::vec(prop::sample::select(vec![
+        "[frames.a]", "position = [300, 0, 40]", "rpy = [180, 0, 0]", "[frames.b]", "position = [250, 150, 30]",
+        "[frames.up]", "translate = [0, 0, -60]", "[objects.p]", "[objects.q]", "[objects.r]", "shape = \"box\"",
+        "shape = \"cylinder\"", "shape = \"sphere\"", "shape = \"cone\"", "size = [20, 20, 40]", "size = [0, 1, 1]",
+        "size = [1e400, 1, 1]", "radius = 8", "radius = -1", "height = 40", "at = \"a\"", "at = \"b up\"",
+        "at = \"nowhere\"", "at = \"\"", "grasp = \"a\"", "movable = true", "movable = 1",
+        "holes = [{ at = \"b\", diameter = 10, depth = 5 }]", "holes = [{ at = \"a\" }]", "holes = 3",
+        "[cell]", "clearance_mm = 50", "grasp_mm = 1000", "grasp_deg = nan",
+    ]), 0..24)) {
+        let world = Some(lines.join("\n").into_bytes());
+        run(b"MOVE a up\nMOVE a\nCLOSE 30\nMOVE b up\nMOVE b\nOPEN\nEND\n".to_vec(), world.clone());
+        run(b"END\n".to_vec(), world);
+    }
 }
 
 proptest! {
