@@ -584,10 +584,10 @@ impl Checker<'_> {
         let low = self.placed[i].iter().map(Solid::height).fold(f64::INFINITY, f64::min);
         // Held up by what lowering it reaches: lowered, it comes nearer by
         // most of the drop and touches (a wall beside it comes no nearer).
-        let on_object = self.placed.iter().enumerate().any(|(j, other)| {
+        let on_object = self.placed.iter().enumerate().filter(|(j, _)| *j != i).any(|(_, other)| {
             let (before, after) =
-                (body_distance(&self.placed[i], other, f64::INFINITY), body_distance(&lowered, other, f64::INFINITY));
-            j != i && after <= 0.0 && before - after >= REST_MM / 2.0
+                (body_distance(&self.placed[i], other, 2.0 * REST_MM), body_distance(&lowered, other, 2.0 * REST_MM));
+            after <= 0.0 && before - after >= REST_MM / 2.0
         });
         // No body was measured against the part while it was carried.
         self.evaluate(&at.map(|c| c as f64));
