@@ -245,6 +245,7 @@ fn at_a_terminal_modify_prefills_the_line() {
     t.send("n\r");
     t.expect("not done");
     t.expect("EDIT> ");
+    std::thread::sleep(std::time::Duration::from_millis(300));
     t.send("\x04");
     t.expect("quit anyway? [y/N] ");
     t.send("y\r");
@@ -277,6 +278,10 @@ fn at_a_terminal_ctrl_c_drops_the_line_and_new_asks_for_the_vectors() {
     t.expect("P = ");
     t.send("220, 100, 30\r");
     t.expect("new frame hole9: position [220, 100, 30] mm, rpy [180, 0, 0]°");
+    // As for the Ctrl-C above: a key sent before the line editor has the
+    // terminal raw again is flushed when it takes it.
+    t.expect("WORLD> ");
+    std::thread::sleep(std::time::Duration::from_millis(300));
     t.send("\x04");
     t.expect("quit anyway? [y/N] ");
     t.send("yes\r");
