@@ -58,6 +58,30 @@ fn cross(a: V, b: V) -> V {
     [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
+/// How far a body's points can move over a fraction `μ` of a step: at
+/// most `first·μ + second·μ²/2` (its speed where it was placed, and a bound
+/// on how that changes), while that stays within the stride it was made
+/// for.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Reach {
+    first: f64,
+    second: f64,
+}
+
+impl Reach {
+    /// At most how far any point moves over fraction `mu` of the step.
+    pub(super) fn over(&self, mu: f64) -> f64 {
+        self.first * mu + 0.5 * self.second * mu * mu
+    }
+
+    /// The fraction of the step over which no point moves more than
+    /// `stride` (where [`Reach::over`] reaches it).
+    pub(super) fn within(&self, stride: f64) -> f64 {
+        let a = self.first;
+        2.0 * stride / (a + (a * a + 2.0 * self.second * stride).sqrt())
+    }
+}
+
 /// The arm's bodies and where their frames are.
 pub(super) struct Arm3d<'a> {
     arm: &'a Arm,
@@ -65,12 +89,15 @@ pub(super) struct Arm3d<'a> {
     /// Per joint, the length its link adds to the chain (√(a² + d²)).
     fingers: crate::robot::body::Fingers,
     pub bodies: Vec<Body>,
+    /// The frames last computed, and for what link angles: every body
+    /// walked to a step's end asks for the same ones.
+    last: Option<(Links, [Pose; JOINTS], Pose)>,
 }
 
 impl<'a> Arm3d<'a> {
     pub(super) fn new(profile: &Profile, arm: &'a Arm) -> Arm3d<'a> {
         let tool = Pose::from_isometry(&profile.tool);
-        let mut a = Arm3d { arm, tool, fingers: profile.body.fingers, bodies: Vec::new() };
+        let mut a = Arm3d { arm, tool, fingers: profile.body.fingers, bodies: Vec::new(), last: None };
         for (index, l) in profile.body.links.iter().enumerate() {
             let local = vec![capsule(l.from, l.to, l.radius_mm)];
             let kind = Kind::Link { index, gripper: l.is_gripper(), base: l.frame == BodyFrame::Base };
@@ -125,10 +152,16 @@ impl<'a> Arm3d<'a> {
         tip
     }
 
-    fn frames(&self, q: &Links) -> ([Pose; JOINTS], Pose) {
+    fn frames(&mut self, q: &Links) -> ([Pose; JOINTS], Pose) {
+        if let Some((at, frames, tip)) = &self.last
+            && at == q
+        {
+            return (*frames, *tip);
+        }
         let chain = self.arm.chain(q);
         let frames: [Pose; JOINTS] = std::array::from_fn(|i| Pose { r: chain[i].0, t: chain[i].1 });
         let tip = frames[JOINTS - 1].then(&self.tool);
+        self.last = Some((*q, frames, tip));
         (frames, tip)
     }
 
@@ -156,15 +189,15 @@ impl<'a> Arm3d<'a> {
         }
     }
 
-    /// How far along a step (a fraction of it) body `i` can go before any
-    /// point of it moves `stride` mm, the links turning by `dq` over the
+    /// How far any point of body `i` can move over a part of a step (up to
+    /// `stride` mm: [`Reach`]), the links turning by `dq` over the
     /// step (signed, radians) and the fingers by `dg` mm. The first-order
     /// motion is exact where the body was last placed (the velocity of its
     /// centres and its turn, in which the joints' motions cancel as they do
     /// when the tip moves down); the second order is bounded by each joint's
     /// lever (the body's distance from a point of the axis, plus the
     /// stride). `None`: the step does not move the body.
-    pub(super) fn advance(&self, i: usize, dq: &[f64; JOINTS], dg: f64, stride: f64) -> Option<f64> {
+    pub(super) fn reach(&self, i: usize, dq: &[f64; JOINTS], dg: f64, stride: f64) -> Option<Reach> {
         let b = &self.bodies[i];
         let moving = joints_moving(b.frame);
         let finger = if b.kind == Kind::Finger { dg } else { 0.0 };
@@ -185,12 +218,10 @@ impl<'a> Arm3d<'a> {
                 (0..moving).map(|j| dq[j].abs() * (geom::norm(geom::sub(c, b.axes[j])) + r + stride)).sum();
             lever_sum = lever_sum.max(levers);
         }
-        let a = first + finger;
         // |p''| ≤ 2 Σ|dq| Σ|dq| lever: each axis turns with the joints before
         // it, and each lever arm with all of them.
         // A finger moving on a turning frame: its Coriolis term too.
-        let second = 2.0 * turns * lever_sum + 2.0 * spin * finger;
-        Some(2.0 * stride / (a + (a * a + 2.0 * second * stride).sqrt()))
+        Some(Reach { first: first + finger, second: 2.0 * turns * lever_sum + 2.0 * spin * finger })
     }
 
     /// How far the fingers move per gripper count.

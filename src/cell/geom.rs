@@ -170,11 +170,12 @@ impl Solid {
     }
 }
 
-/// The minimum of a convex function on [0, 1], and where: golden-section
-/// search, to an interval of `tol`.
-fn min_convex_to(f: impl Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+/// Golden-section search for the minimum of a convex function on
+/// `[lo, hi]`, to an interval of `tol`: the least value seen, where, and
+/// the interval it ends with (which holds the minimum).
+fn golden(f: &impl Fn(f64) -> f64, (lo, hi): (f64, f64), tol: f64) -> (f64, f64, (f64, f64)) {
     const G: f64 = 0.618_033_988_749_895;
-    let (mut a, mut b) = (0.0, 1.0);
+    let (mut a, mut b) = (lo, hi);
     let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
     let (mut f1, mut f2) = (f(x1), f(x2));
     while b - a > tol {
@@ -190,27 +191,46 @@ fn min_convex_to(f: impl Fn(f64) -> f64, tol: f64) -> (f64, f64) {
             f2 = f(x2);
         }
     }
+    let (v, x) = if f1 <= f2 { (f1, x1) } else { (f2, x2) };
+    (v, x, (a, b))
+}
+
+/// The minimum of a convex function on [0, 1], and where, to an interval
+/// of `tol`.
+fn min_convex_to(f: impl Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+    let (v, x, _) = golden(&f, (0.0, 1.0), tol);
     // The ends too: a function least at an end is found there exactly.
-    [(f(0.0), 0.0), (f(1.0), 1.0), (f1, x1), (f2, x2)]
-        .into_iter()
-        .fold((f64::INFINITY, 0.0), |m, c| if c.0 < m.0 { c } else { m })
+    [(f(0.0), 0.0), (f(1.0), 1.0), (v, x)].into_iter().fold((f64::INFINITY, 0.0), |m, c| if c.0 < m.0 { c } else { m })
 }
 
-/// The least signed distance to `s` of the points of segment `a`–`b`.
-/// To 1e-8 of the segment: the distance is smooth at its minimum, or least
-/// at an end (both ends are looked at), so the gap is exact to far below a
-/// micrometre.
-fn segment_sdf(s: &Solid, a: V, b: V) -> f64 {
-    min_convex_to(|t| s.sdf(lerp(a, b, t)), 1e-8).0
+/// How finely [`segment_sdf_under`] looks before it knows whether a
+/// segment can come under its cut.
+const COARSE: f64 = 1e-3;
+
+/// The least signed distance to `s` of the points of segment `a`–`b`,
+/// where it is under `cut`; else a lower bound of it, at least `cut`.
+/// Exact to 1e-8 of the segment: the distance is smooth at its minimum, or
+/// least at an end (both ends are looked at), so the gap is exact to far
+/// below a micrometre. A coarse search first: the SDF changes along the segment
+/// by no more than the segment's length times the change in the fraction,
+/// so its least value less that over the interval the search ends with
+/// bounds the minimum, and only a segment that may come under `cut` is
+/// searched on, within that interval.
+fn segment_sdf_under(s: &Solid, a: V, b: V, cut: f64) -> f64 {
+    let f = |t: f64| s.sdf(lerp(a, b, t));
+    let ends = f(0.0).min(f(1.0));
+    let (coarse, _, (lo, hi)) = golden(&f, (0.0, 1.0), COARSE);
+    let bound = coarse.min(ends) - norm(sub(b, a)) * (hi - lo);
+    if bound >= cut {
+        return bound;
+    }
+    ends.min(golden(&f, (lo, hi), 1e-8).0).min(coarse)
 }
 
-/// A lower bound of [`segment_sdf`], from a coarse search: the SDF changes
-/// along the segment by no more than the segment's length times the change
-/// in the fraction, so the least value found, less that over the interval
-/// the search ends with, is one.
+/// A lower bound of the least SDF along a segment, from the coarse search
+/// alone.
 fn segment_bound(s: &Solid, a: V, b: V) -> f64 {
-    const TOL: f64 = 1e-3;
-    min_convex_to(|t| s.sdf(lerp(a, b, t)), TOL).0 - norm(sub(b, a)) * TOL
+    segment_sdf_under(s, a, b, f64::NEG_INFINITY)
 }
 
 /// The distance from point `p` to segment `a`–`b`.
@@ -263,21 +283,31 @@ pub(crate) fn lower_bound(a: &Solid, b: &Solid) -> f64 {
 
 /// The signed distance between two solids (see the module's note).
 pub(crate) fn distance(a: &Solid, b: &Solid) -> f64 {
+    distance_under(a, b, f64::INFINITY)
+}
+
+/// [`distance`] where it is under `cut`; else a lower bound of it, at
+/// least `cut` (what a check that only asks "nearer than this?" needs,
+/// for a fraction of the work).
+pub(crate) fn distance_under(a: &Solid, b: &Solid, cut: f64) -> f64 {
     use Shape::*;
     match (a.shape, b.shape) {
         (Sphere { radius }, _) => b.sdf(a.centre()) - radius,
         (_, Sphere { radius }) => a.sdf(b.centre()) - radius,
         (Capsule { half_length, radius }, _) => {
             let (p, q) = a.axis(half_length);
-            segment_sdf(b, p, q) - radius
+            segment_sdf_under(b, p, q, cut + radius) - radius
         }
         (_, Capsule { half_length, radius }) => {
             let (p, q) = b.axis(half_length);
-            segment_sdf(a, p, q) - radius
+            segment_sdf_under(a, p, q, cut + radius) - radius
         }
-        (Box { half: ha }, Box { half: hb }) => box_distance(a, ha, b).min(box_distance(b, hb, a)),
-        (Box { half }, Cylinder { half_height, .. }) => box_cylinder(a, half, b, half_height),
-        (Cylinder { half_height, .. }, Box { half }) => box_cylinder(b, half, a, half_height),
+        (Box { half: ha }, Box { half: hb }) => {
+            let d = box_distance(a, ha, b, cut);
+            d.min(box_distance(b, hb, a, cut.min(d)))
+        }
+        (Box { half }, Cylinder { half_height, .. }) => box_cylinder(a, half, b, half_height, cut),
+        (Cylinder { half_height, .. }, Box { half }) => box_cylinder(b, half, a, half_height, cut),
         (Cylinder { .. }, Cylinder { .. }) => solid_min_sdf(a, b),
     }
 }
@@ -285,13 +315,13 @@ pub(crate) fn distance(a: &Solid, b: &Solid) -> f64 {
 /// A box and a cylinder: [`box_distance`], and, for a cylinder that runs
 /// through the box between two faces touching no edge of it, its axis
 /// inside the box.
-fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64) -> f64 {
-    let d = box_distance(bx, half, cyl);
+fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64, cut: f64) -> f64 {
+    let d = box_distance(bx, half, cyl, cut);
     if d < 0.0 {
         return d;
     }
     let (p, q) = cyl.axis(half_height);
-    let axis = segment_sdf(bx, p, q);
+    let axis = segment_sdf_under(bx, p, q, 0.0);
     if axis < 0.0 { axis } else { d }
 }
 
@@ -300,23 +330,17 @@ fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64) -> f64 {
 /// in a face of it, facing the other's support point. Within a face the
 /// support point counts only when it lies in the box's slab, so a solid
 /// beyond the far face is not taken for one inside. Exact for solids
-/// apart; negative for every overlap but one that runs through the box
-/// touching none of its edges, which the callers rule out (a box's own
-/// edges, a cylinder's axis).
-fn box_distance(bx: &Solid, half: V, other: &Solid) -> f64 {
+/// apart (under `cut`; else a bound at least `cut`, as
+/// [`distance_under`]); negative for every overlap but one that runs
+/// through the box touching none of its edges, which the callers rule out
+/// (a box's own edges, a cylinder's axis).
+fn box_distance(bx: &Solid, half: V, other: &Solid, cut: f64) -> f64 {
     let corner = |s: [f64; 3]| bx.pose.apply(std::array::from_fn(|i| s[i] * half[i]));
     let mut best = f64::INFINITY;
+    // The faces first: a support point each, and the nearest gives the
+    // edges a cut to beat.
     for axis in 0..3 {
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-        for (su, sv) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
-            let mut lo = [0.0; 3];
-            lo[u] = su;
-            lo[v] = sv;
-            let mut hi = lo;
-            lo[axis] = -1.0;
-            hi[axis] = 1.0;
-            best = best.min(segment_sdf(other, corner(lo), corner(hi)));
-        }
         for side in [-1.0, 1.0] {
             let mut n_local = [0.0; 3];
             n_local[axis] = side;
@@ -327,6 +351,18 @@ fn box_distance(bx: &Solid, half: V, other: &Solid) -> f64 {
             if inside {
                 best = best.min(depth);
             }
+        }
+    }
+    for axis in 0..3 {
+        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+        for (su, sv) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let mut lo = [0.0; 3];
+            lo[u] = su;
+            lo[v] = sv;
+            let mut hi = lo;
+            lo[axis] = -1.0;
+            hi[axis] = 1.0;
+            best = best.min(segment_sdf_under(other, corner(lo), corner(hi), best.min(cut)));
         }
     }
     best

@@ -116,6 +116,20 @@ proptest! {
         prop_assert!(geom::lower_bound(&a, &b) <= truth + 1e-9);
     }
 
+    /// Asked only "nearer than the cut?": the distance itself under it, a
+    /// lower bound of it at the cut or over.
+    #[test]
+    fn a_distance_under_a_cut_is_exact_below_it(a in solid(), mut b in solid(), cut in -20.0..40.0f64) {
+        b.pose.t = geom::add(a.pose.t, geom::scale(b.pose.t, 0.5));
+        let exact = geom::distance(&a, &b);
+        let d = geom::distance_under(&a, &b, cut);
+        if exact < cut {
+            prop_assert!((d - exact).abs() <= 1e-9, "under {cut}: {d} vs {exact}: {a:?} {b:?}");
+        } else {
+            prop_assert!(d >= cut && d <= exact + 1e-9, "over {cut}: {d} vs {exact}: {a:?} {b:?}");
+        }
+    }
+
     /// Boxes and cylinders, the pairs without a one-line rule.
     #[test]
     fn boxes_and_cylinders_agree(sa in flat_or_round(), pa in pose(), sb in flat_or_round(), pb in pose()) {

@@ -3,12 +3,13 @@
 //! what CLOSE takes and where OPEN leaves it. Entry: [`check`].
 //!
 //! Between two samples the motors' counts move on a straight line (as the
-//! simulator draws them). Each step is walked by conservative advancement:
-//! from a checked point, the next is as far on as no point of any body can
-//! close its gap to anything (less the clearance, for a link) before it,
-//! and never more than 1 mm of motion once a gap is under that. So a
-//! contact that falls between two checks and is missed is at most half
-//! that stride deeper than the tolerance ([`CONTACT_MM`]): 0.6 mm.
+//! simulator draws them). The motion is walked by conservative advancement,
+//! each body on its own: from a checked point, the next is as far on as no
+//! point of the body can close its gap to anything (less the clearance, for
+//! a link) before it, and never more than 1 mm of motion once a gap is
+//! under that. A stride runs on across samples; a segment's end is checked.
+//! So a contact that falls between two checks and is missed is at most
+//! half that stride deeper than the tolerance ([`CONTACT_MM`]): 0.6 mm.
 //!
 //! Where the arm starts is measured too (a body that never moves, as the
 //! base, only there). A cycling program is checked over the passes its
@@ -143,6 +144,8 @@ struct Checker<'a> {
     paths: Vec<Vec<Placement>>,
     /// The distances of each body when last checked.
     last: Vec<f64>,
+    /// Per body: how far it may still move before it is checked again.
+    budget: Vec<f64>,
     /// Per body and object solid (flattened, table excluded): a bound.
     bounds: Vec<Bound>,
     /// Per body: how far it has travelled at most, from the bounds' start.
@@ -200,6 +203,7 @@ pub(crate) fn check_walk(
         carried: None,
         paths: objects.iter().map(|o| vec![Placement { from_sample: 0, pose: o.pose, carried: false }]).collect(),
         last: Vec::new(),
+        budget: Vec::new(),
         bounds: Vec::new(),
         travel: Vec::new(),
         t: 0.0,
@@ -248,6 +252,7 @@ impl Checker<'_> {
                 self.t += dt;
                 self.sample += seg.samples().len();
                 self.last.clone_from(last);
+                self.refill_all();
                 counts = seg.end_counts();
                 // The bodies are placed at the end only when next needed.
                 self.stale = true;
@@ -351,26 +356,45 @@ impl Checker<'_> {
         let dq: [f64; JOINTS] = std::array::from_fn(|j| qb[j] - qa[j]);
         let dg = (gb - ga).abs() * self.arm3d.finger_rate();
         self.fit();
+        // A segment ends with every body that moved since it was measured
+        // measured again: the gaps a later pass that skips the segment takes
+        // up are all where the segment ends.
+        let ends = at.0 + 1 == at.1;
         // Each body is walked on its own: one far from everything takes a
-        // long stride while one near something takes short ones.
+        // long stride while one near something takes short ones. A stride
+        // not used up in this step is carried into the next.
         for bi in 0..self.arm3d.bodies.len() {
-            if self.arm3d.advance(bi, &dq, dg, 1.0).is_none() {
+            if self.arm3d.reach(bi, &dq, dg, 1.0).is_none() {
                 continue;
             }
-            let margin =
-                if matches!(self.arm3d.bodies[bi].kind, Kind::Link { .. }) { self.settings.clearance_mm } else { 0.0 };
             let mut lam = 0.0;
             while lam < 1.0 {
-                let stride = (self.last.get(bi).copied().unwrap_or(0.0) - margin).max(1.0);
-                let step = self.arm3d.advance(bi, &dq, dg, stride).unwrap_or(1.0);
-                let before = lam;
-                lam = if self.between { (lam + step).min(1.0) } else { 1.0 };
-                // At most the stride, in proportion to the part of the
-                // advance taken (the last one may be cut short at 1).
-                self.travel[bi] += stride * ((lam - before) / step).min(1.0);
+                let budget = self.budget[bi];
+                let Some(reach) = self.arm3d.reach(bi, &dq, dg, budget) else { break };
+                let rest = reach.over(1.0 - lam);
+                if rest <= budget || !self.between {
+                    // The rest of the step is within the stride.
+                    lam = 1.0;
+                    self.travel[bi] += rest;
+                    self.budget[bi] -= rest;
+                    if self.between {
+                        break;
+                    }
+                } else {
+                    lam += reach.within(budget);
+                    self.travel[bi] += budget;
+                }
                 let counts: [f64; MOTORS] = std::array::from_fn(|m| fa[m] + (fb[m] - fa[m]) * lam);
                 let when = Where { sample: at.0, samples: at.1, fraction: lam, t: t0 + dt * lam };
                 self.evaluate_one(bi, &counts, when, hits);
+            }
+        }
+        if ends {
+            let when = Where { sample: at.0, samples: at.1, fraction: 1.0, t: t0 + dt };
+            for bi in 0..self.arm3d.bodies.len() {
+                if self.budget[bi] < self.full(bi) {
+                    self.evaluate_one(bi, &fb, when, hits);
+                }
             }
         }
         // Every body where the step ends, the carried part's pose with it.
@@ -429,7 +453,28 @@ impl Checker<'_> {
                 gap
             })
             .collect();
+        self.refill_all();
         (found, near)
+    }
+
+    /// Body `bi` may move as far as its gap (less the clearance, for a link)
+    /// before it is checked again, and at least 1 mm.
+    fn refill(&mut self, bi: usize) {
+        self.budget.resize(self.last.len(), 1.0);
+        self.budget[bi] = self.full(bi);
+    }
+
+    /// How far body `bi` may move from where it was last measured.
+    fn full(&self, bi: usize) -> f64 {
+        let margin =
+            if matches!(self.arm3d.bodies[bi].kind, Kind::Link { .. }) { self.settings.clearance_mm } else { 0.0 };
+        (self.last[bi] - margin).max(1.0)
+    }
+
+    fn refill_all(&mut self) {
+        for bi in 0..self.last.len() {
+            self.refill(bi);
+        }
     }
 
     /// Sizes the bounds to the bodies and the objects' solids.
@@ -440,6 +485,7 @@ impl Checker<'_> {
             self.bounds = vec![Bound { gap: f64::NEG_INFINITY, travel: 0.0 }; bodies * parts];
             self.travel = vec![0.0; bodies];
             self.last.resize(bodies, 0.0);
+            self.refill_all();
         }
     }
 
@@ -451,6 +497,7 @@ impl Checker<'_> {
         self.fit();
         let (gap, found, near) = self.measure(bi);
         self.last[bi] = gap;
+        self.refill(bi);
         for mut h in found {
             (h.sample, h.samples, h.fraction, h.t) = (w.sample, w.samples, w.fraction, w.t);
             hits.contacts.push(h);
@@ -553,6 +600,7 @@ impl Checker<'_> {
                 self.fit();
                 let carried_body = self.arm3d.bodies.len() - 1;
                 self.last[carried_body] = self.measure(carried_body).0;
+                self.refill(carried_body);
                 self.version += 1;
                 self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
                 Some(i)
@@ -622,7 +670,7 @@ fn body_distance(a: &[Solid], b: &[Solid], exact_within: f64) -> f64 {
                 d = d.max(geom::lower_bound(s, t));
             }
             if d <= cut {
-                d = geom::distance(s, t);
+                d = geom::distance_under(s, t, cut);
             }
             best = best.min(d);
         }

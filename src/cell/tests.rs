@@ -90,7 +90,8 @@ fn the_papers_program_puts_each_pin_in_its_hole() {
 }
 
 /// The law the walk stands on: over the advance it takes for a stride, no
-/// point of any body moves more than the stride. Checked on random
+/// point of any body moves more than the stride, nor more than the reach
+/// says at each part of it. Checked on random
 /// configurations and steps, at points on each solid's bounding sphere
 /// along its own axes, at fine steps along the advance.
 #[test]
@@ -126,7 +127,8 @@ fn no_point_moves_more_than_the_stride() {
             };
             for i in 0..a.bodies.len() {
                 a.set(&q, 0.0);
-                let Some(step) = a.advance(i, &dq, 0.0, stride) else { continue };
+                let Some(reach) = a.reach(i, &dq, 0.0, stride) else { continue };
+                let step = reach.within(stride);
                 let start = points(&a, i);
                 for k in 1..=50 {
                     let t = step.min(1.0) * f64::from(k) / 50.0;
@@ -135,6 +137,11 @@ fn no_point_moves_more_than_the_stride() {
                     for (p0, p) in start.iter().zip(points(&a, i)) {
                         let moved = super::geom::norm(super::geom::sub(p, *p0));
                         prop_assert!(moved <= stride * (1.0 + 1e-9), "{} moved {moved} > {stride}", a.bodies[i].name);
+                        prop_assert!(
+                            moved <= reach.over(t) * (1.0 + 1e-9) + 1e-12,
+                            "{} moved {moved} at {t}",
+                            a.bodies[i].name
+                        );
                     }
                 }
             }
