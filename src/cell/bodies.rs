@@ -58,6 +58,13 @@ fn cross(a: V, b: V) -> V {
     [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
+/// The arm's frames at one configuration: each joint's, and the tip's.
+struct Frames {
+    at: Links,
+    joints: [Pose; JOINTS],
+    tip: Pose,
+}
+
 /// How far a body's points can move over a fraction `μ` of a step: at
 /// most `first·μ + second·μ²/2` (its speed where it was placed, and a bound
 /// on how that changes), while that stays within the stride it was made
@@ -75,10 +82,37 @@ impl Reach {
     }
 
     /// The fraction of the step over which no point moves more than
-    /// `stride` (where [`Reach::over`] reaches it).
+    /// `stride` (where [`Reach::over`] reaches it); none for no stride.
     pub(super) fn within(&self, stride: f64) -> f64 {
-        let a = self.first;
-        2.0 * stride / (a + (a * a + 2.0 * self.second * stride).sqrt())
+        self.within_along(self.first, stride)
+    }
+
+    /// At most how far any point moves along a direction over fraction
+    /// `mu`, `speed` being the most any point's velocity has along it
+    /// ([`Arm3d::along`]).
+    pub(super) fn over_along(&self, speed: f64, mu: f64) -> f64 {
+        speed * mu + 0.5 * self.second * mu * mu
+    }
+
+    /// The fraction of the step over which no point moves further than
+    /// `width` along a direction it has `speed` along.
+    pub(super) fn within_along(&self, speed: f64, width: f64) -> f64 {
+        if width <= 0.0 {
+            return 0.0;
+        }
+        if width.is_infinite() {
+            return f64::INFINITY;
+        }
+        let (f, c) = (speed, self.second);
+        let root = (f * f + 2.0 * c * width).sqrt();
+        // The root of f·μ + c·μ²/2 = width, in the form that keeps its digits.
+        if f >= 0.0 {
+            if f + root > 0.0 { 2.0 * width / (f + root) } else { f64::INFINITY }
+        } else if c > 0.0 {
+            (root - f) / c
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
@@ -90,14 +124,14 @@ pub(super) struct Arm3d<'a> {
     fingers: crate::robot::body::Fingers,
     pub bodies: Vec<Body>,
     /// The frames last computed, and for what link angles: every body
-    /// walked to a step's end asks for the same ones.
-    last: Option<(Links, [Pose; JOINTS], Pose)>,
+    /// placed at a step's end asks for the same ones.
+    frames: Option<Frames>,
 }
 
 impl<'a> Arm3d<'a> {
     pub(super) fn new(profile: &Profile, arm: &'a Arm) -> Arm3d<'a> {
         let tool = Pose::from_isometry(&profile.tool);
-        let mut a = Arm3d { arm, tool, fingers: profile.body.fingers, bodies: Vec::new(), last: None };
+        let mut a = Arm3d { arm, tool, fingers: profile.body.fingers, bodies: Vec::new(), frames: None };
         for (index, l) in profile.body.links.iter().enumerate() {
             let local = vec![capsule(l.from, l.to, l.radius_mm)];
             let kind = Kind::Link { index, gripper: l.is_gripper(), base: l.frame == BodyFrame::Base };
@@ -138,36 +172,40 @@ impl<'a> Arm3d<'a> {
     /// Places every body at link angles `q` with the gripper `closed`
     /// counts closed from open; returns the tip's pose.
     pub(super) fn set(&mut self, q: &Links, closed: f64) -> Pose {
-        let (chain, tip) = self.frames(q);
+        self.update(q);
         for i in 0..self.bodies.len() {
-            self.place(i, &chain, &tip, closed);
+            self.place(i, closed);
         }
-        tip
+        self.tip()
     }
 
     /// Places body `i` alone (the others keep their places).
     pub(super) fn set_one(&mut self, i: usize, q: &Links, closed: f64) -> Pose {
-        let (chain, tip) = self.frames(q);
-        self.place(i, &chain, &tip, closed);
-        tip
+        self.update(q);
+        self.place(i, closed);
+        self.tip()
     }
 
-    fn frames(&mut self, q: &Links) -> ([Pose; JOINTS], Pose) {
-        if let Some((at, frames, tip)) = &self.last
-            && at == q
-        {
-            return (*frames, *tip);
+    fn tip(&self) -> Pose {
+        self.frames.as_ref().map_or(Pose::IDENTITY, |f| f.tip)
+    }
+
+    /// The frames at link angles `q`.
+    fn update(&mut self, q: &Links) {
+        if self.frames.as_ref().is_some_and(|f| f.at == *q) {
+            return;
         }
         let chain = self.arm.chain(q);
-        let frames: [Pose; JOINTS] = std::array::from_fn(|i| Pose { r: chain[i].0, t: chain[i].1 });
-        let tip = frames[JOINTS - 1].then(&self.tool);
-        self.last = Some((*q, frames, tip));
-        (frames, tip)
+        let joints: [Pose; JOINTS] = std::array::from_fn(|i| Pose { r: chain[i].0, t: chain[i].1 });
+        let tip = joints[JOINTS - 1].then(&self.tool);
+        self.frames = Some(Frames { at: *q, joints, tip });
     }
 
-    fn place(&mut self, i: usize, frames: &[Pose; JOINTS], tip: &Pose, closed: f64) {
+    /// Body `i` where the frames put it.
+    fn place(&mut self, i: usize, closed: f64) {
         let gap = self.fingers.half_gap(closed);
         let [_, thick, length] = self.fingers.size_mm;
+        let Some(Frames { joints: frames, tip, .. }) = &self.frames else { return };
         let b = &mut self.bodies[i];
         b.axes = std::array::from_fn(|j| if j == 0 { [0.0; 3] } else { frames[j - 1].t });
         b.dirs = std::array::from_fn(|j| {
@@ -222,6 +260,24 @@ impl<'a> Arm3d<'a> {
         // it, and each lever arm with all of them.
         // A finger moving on a turning frame: its Coriolis term too.
         Some(Reach { first: first + finger, second: 2.0 * turns * lever_sum + 2.0 * spin * finger })
+    }
+
+    /// The most the velocity of any point of body `i` has along unit `n`,
+    /// where the body was placed, over a step as for [`Arm3d::reach`]
+    /// (whose second order bounds how that changes).
+    pub(super) fn along(&self, i: usize, dq: &[f64; JOINTS], dg: f64, n: V) -> f64 {
+        let b = &self.bodies[i];
+        let moving = joints_moving(b.frame);
+        let finger = if b.kind == Kind::Finger { dg } else { 0.0 };
+        let omega = b.dirs[..moving].iter().zip(dq).fold([0.0; 3], |w, (z, d)| geom::add(w, geom::scale(*z, *d)));
+        let spin = geom::norm(omega);
+        let most = b.solids.iter().fold(f64::NEG_INFINITY, |m, s| {
+            let c = s.centre();
+            let v = (0..moving)
+                .fold([0.0; 3], |v, j| geom::add(v, geom::scale(cross(b.dirs[j], geom::sub(c, b.axes[j])), dq[j])));
+            m.max(geom::dot(n, v) + spin * s.shape.bounding_radius())
+        });
+        most + finger
     }
 
     /// How far the fingers move per gripper count.

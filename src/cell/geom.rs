@@ -211,16 +211,22 @@ const COARSE: f64 = 1e-3;
 /// where it is under `cut`; else a lower bound of it, at least `cut`.
 /// Exact to 1e-8 of the segment: the distance is smooth at its minimum, or
 /// least at an end (both ends are looked at), so the gap is exact to far
-/// below a micrometre. A coarse search first: the SDF changes along the segment
-/// by no more than the segment's length times the change in the fraction,
-/// so its least value less that over the interval the search ends with
-/// bounds the minimum, and only a segment that may come under `cut` is
-/// searched on, within that interval.
+/// below a micrometre. The SDF changes along the segment by no more than
+/// the segment's length times the change in the fraction: so the ends
+/// alone bound the minimum, and then a coarse search's least value less
+/// that over the interval it ends with; only a segment that may come under
+/// `cut` is searched on, within that interval.
 fn segment_sdf_under(s: &Solid, a: V, b: V, cut: f64) -> f64 {
     let f = |t: f64| s.sdf(lerp(a, b, t));
-    let ends = f(0.0).min(f(1.0));
+    let (f0, f1, len) = (f(0.0), f(1.0), norm(sub(b, a)));
+    // From the ends alone: the SDF falls no faster than the segment runs.
+    let quick = (f0 + f1 - len) / 2.0;
+    if quick >= cut {
+        return quick;
+    }
+    let ends = f0.min(f1);
     let (coarse, _, (lo, hi)) = golden(&f, (0.0, 1.0), COARSE);
-    let bound = coarse.min(ends) - norm(sub(b, a)) * (hi - lo);
+    let bound = coarse.min(ends) - len * (hi - lo);
     if bound >= cut {
         return bound;
     }
@@ -230,7 +236,9 @@ fn segment_sdf_under(s: &Solid, a: V, b: V, cut: f64) -> f64 {
 /// A lower bound of the least SDF along a segment, from the coarse search
 /// alone.
 fn segment_bound(s: &Solid, a: V, b: V) -> f64 {
-    segment_sdf_under(s, a, b, f64::NEG_INFINITY)
+    let f = |t: f64| s.sdf(lerp(a, b, t));
+    let (coarse, _, (lo, hi)) = golden(&f, (0.0, 1.0), COARSE);
+    coarse.min(f(0.0)).min(f(1.0)) - norm(sub(b, a)) * (hi - lo)
 }
 
 /// The distance from point `p` to segment `a`–`b`.
@@ -279,6 +287,51 @@ pub(crate) fn lower_bound(a: &Solid, b: &Solid) -> f64 {
             spheres.max(gap)
         }
     }
+}
+
+/// A plane between a body (`a`, its solids) and solid `b`: of a few
+/// directions from `a` toward `b`, the one that leaves the widest slab
+/// free between them, and its width. Tried: `b`'s faces toward `a` (a
+/// box's three, a cylinder's end and its side; a sphere's centre line).
+/// `None`: no slab of positive width.
+/// While no point of `a` moves further along the direction than the width,
+/// `a` cannot reach `b`, however far it moves across it.
+pub(crate) fn slab(a: &[Solid], b: &Solid) -> Option<(V, f64)> {
+    let first = a.first()?;
+    let c = first.centre();
+    let width =
+        |n: V| dot(n, b.support(scale(n, -1.0))) - a.iter().map(|s| dot(n, s.support(n))).fold(f64::MIN, f64::max);
+    let unit = |v: V| {
+        let l = norm(v);
+        (l > 1e-12).then(|| scale(v, 1.0 / l))
+    };
+    let axis = |s: &Solid, k: usize| [s.pose.r[0][k], s.pose.r[1][k], s.pose.r[2][k]];
+    // Toward `b` along `e`, whichever way `b` lies from `a`.
+    let toward = |e: V, from: V, to: V| if dot(e, sub(to, from)) < 0.0 { scale(e, -1.0) } else { e };
+    let mut best: Option<(V, f64)> = None;
+    let mut consider = |n: V| {
+        let w = width(n);
+        if w > 0.0 && best.is_none_or(|(_, x)| w > x) {
+            best = Some((n, w));
+        }
+    };
+    match b.shape {
+        Shape::Box { .. } => (0..3).for_each(|k| consider(toward(axis(b, k), c, b.centre()))),
+        Shape::Cylinder { .. } | Shape::Capsule { .. } => {
+            let z = axis(b, 2);
+            consider(toward(z, c, b.centre()));
+            let off = sub(c, b.centre());
+            if let Some(r) = unit(sub(off, scale(z, dot(off, z)))) {
+                consider(scale(r, -1.0));
+            }
+        }
+        Shape::Sphere { .. } => {
+            if let Some(u) = unit(sub(b.centre(), c)) {
+                consider(u);
+            }
+        }
+    }
+    best
 }
 
 /// The signed distance between two solids (see the module's note).

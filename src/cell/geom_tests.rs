@@ -130,6 +130,19 @@ proptest! {
         }
     }
 
+    /// A slab between two solids is never wider than the gap between them
+    /// (its plane lies between them), and two solids apart by more than
+    /// a millimetre along a face of the second have one.
+    #[test]
+    fn a_slab_is_no_wider_than_the_gap(a in solid(), mut b in solid()) {
+        b.pose.t = geom::add(a.pose.t, geom::scale(b.pose.t, 0.5));
+        let exact = geom::distance(&a, &b);
+        if let Some((n, width)) = geom::slab(std::slice::from_ref(&a), &b) {
+            prop_assert!((geom::norm(n) - 1.0).abs() < 1e-12);
+            prop_assert!(width > 0.0 && width <= exact + 1e-9, "slab {width} wider than the gap {exact}: {a:?} {b:?}");
+        }
+    }
+
     /// Boxes and cylinders, the pairs without a one-line rule.
     #[test]
     fn boxes_and_cylinders_agree(sa in flat_or_round(), pa in pose(), sb in flat_or_round(), pb in pose()) {

@@ -6,10 +6,11 @@
 //! simulator draws them). The motion is walked by conservative advancement,
 //! each body on its own: from a checked point, the next is as far on as no
 //! point of the body can close its gap to anything (less the clearance, for
-//! a link) before it, and never more than 1 mm of motion once a gap is
-//! under that. A stride runs on across samples; a segment's end is checked.
-//! So a contact that falls between two checks and is missed is at most
-//! half that stride deeper than the tolerance ([`CONTACT_MM`]): 0.6 mm.
+//! a link), nor cross a plane between it and a near solid, before it
+//! ([`Budget`]), and never more than 1 mm of motion once a gap is under
+//! that. A budget runs on across samples. So a contact that falls between
+//! two checks and is missed is at most half that stride deeper than the
+//! tolerance ([`CONTACT_MM`]): 0.6 mm.
 //!
 //! Where the arm starts is measured too (a body that never moves, as the
 //! base, only there). A cycling program is checked over the passes its
@@ -41,7 +42,7 @@ use crate::robot::Profile;
 use crate::world::World;
 use crate::world::object::{CellSettings, Object};
 use bodies::{Arm3d, Kind};
-use geom::{Pose, Solid};
+use geom::{Pose, Solid, V};
 use rhino_drive::{JOINTS, MOTORS};
 
 /// How deep two solids may overlap and still only touch: what a count's
@@ -142,10 +143,10 @@ struct Checker<'a> {
     placed: Vec<Vec<Solid>>,
     carried: Option<(usize, Pose)>,
     paths: Vec<Vec<Placement>>,
-    /// The distances of each body when last checked.
-    last: Vec<f64>,
     /// Per body: how far it may still move before it is checked again.
-    budget: Vec<f64>,
+    budgets: Vec<Budget>,
+    /// How near a pair must be for its slab to be looked for.
+    near: f64,
     /// Per body and object solid (flattened, table excluded): a bound.
     bounds: Vec<Bound>,
     /// Per body: how far it has travelled at most, from the bounds' start.
@@ -159,9 +160,9 @@ struct Checker<'a> {
     between: bool,
     /// Skips a segment checked clean before from the same start.
     reuse: bool,
-    /// Segments checked clean: how long they took and the bodies' gaps at
-    /// their end (a loop's passes that start alike are checked once).
-    clean: crate::hash::FastMap<CleanKey, (f64, Vec<f64>)>,
+    /// Segments checked clean: how long they took and the bodies' budgets
+    /// at their end (a loop's passes that start alike are checked once).
+    clean: crate::hash::FastMap<CleanKey, (f64, Vec<Budget>)>,
     /// Counts every change of the objects' places (a part taken or left).
     version: u64,
     /// The bodies are not where the counts reached put them (a segment
@@ -202,8 +203,8 @@ pub(crate) fn check_walk(
         poses,
         carried: None,
         paths: objects.iter().map(|o| vec![Placement { from_sample: 0, pose: o.pose, carried: false }]).collect(),
-        last: Vec::new(),
-        budget: Vec::new(),
+        budgets: Vec::new(),
+        near: NEAR_MM,
         bounds: Vec::new(),
         travel: Vec::new(),
         t: 0.0,
@@ -246,13 +247,12 @@ impl Checker<'_> {
             }
             current.op = seg.op;
             let key = self.clean_key(seg, &counts);
-            if let Some((dt, last)) = self.clean.get(&key).filter(|_| self.reuse) {
+            if let Some((dt, budgets)) = self.clean.get(&key).filter(|_| self.reuse) {
                 // Checked clean before from the same start in the same cell:
                 // the same samples meet the same nothing.
                 self.t += dt;
                 self.sample += seg.samples().len();
-                self.last.clone_from(last);
-                self.refill_all();
+                self.budgets.clone_from(budgets);
                 counts = seg.end_counts();
                 // The bodies are placed at the end only when next needed.
                 self.stale = true;
@@ -263,7 +263,7 @@ impl Checker<'_> {
                 self.walk(seg, &mut counts, &mut current);
                 let clean = current.contacts.len() == found && current.near.is_some() == near && !near;
                 if clean && self.version == version {
-                    self.clean.insert(key, (self.t - t0, self.last.clone()));
+                    self.clean.insert(key, (self.t - t0, self.budgets.clone()));
                 }
             }
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
@@ -356,43 +356,57 @@ impl Checker<'_> {
         let dq: [f64; JOINTS] = std::array::from_fn(|j| qb[j] - qa[j]);
         let dg = (gb - ga).abs() * self.arm3d.finger_rate();
         self.fit();
-        // A segment ends with every body that moved since it was measured
-        // measured again: the gaps a later pass that skips the segment takes
-        // up are all where the segment ends.
-        let ends = at.0 + 1 == at.1;
         // Each body is walked on its own: one far from everything takes a
         // long stride while one near something takes short ones. A stride
         // not used up in this step is carried into the next.
+        // The most a body may move between checks, for the reach's bound.
+        let cap_of = |iso: f64| if iso.is_finite() { iso.max(CAP_MM) } else { CAP_MM };
         for bi in 0..self.arm3d.bodies.len() {
-            if self.arm3d.reach(bi, &dq, dg, 1.0).is_none() {
-                continue;
-            }
+            let mut cap = cap_of(self.budgets[bi].iso);
+            let Some(mut reach) = self.arm3d.reach(bi, &dq, dg, cap) else { continue };
+            self.near = (NEAR_STEPS * reach.over(1.0)).min(NEAR_MM);
             let mut lam = 0.0;
             while lam < 1.0 {
-                let budget = self.budget[bi];
-                let Some(reach) = self.arm3d.reach(bi, &dq, dg, budget) else { break };
-                let rest = reach.over(1.0 - lam);
-                if rest <= budget || !self.between {
-                    // The rest of the step is within the stride.
-                    lam = 1.0;
-                    self.travel[bi] += rest;
-                    self.budget[bi] -= rest;
-                    if self.between {
-                        break;
-                    }
-                } else {
-                    lam += reach.within(budget);
-                    self.travel[bi] += budget;
+                let (arm, b) = (&self.arm3d, &mut self.budgets[bi]);
+                // As far as every pair allows (by its gap, or by its slab if
+                // the body moves across it), or the floor's 1 mm.
+                let mut allow = reach.within(cap).min(reach.within(b.iso));
+                for s in &mut b.slabs {
+                    s.speed = arm.along(bi, &dq, dg, s.n);
+                    allow = allow.min(reach.within(s.iso).max(reach.within_along(s.speed, s.width)));
+                }
+                let allow = allow.max(reach.within(b.floor));
+                let rest = 1.0 - lam;
+                let mu = if self.between { allow.min(rest) } else { rest };
+                let moved = reach.over(mu);
+                b.iso -= moved;
+                b.floor -= moved;
+                for s in &mut b.slabs {
+                    s.iso -= moved;
+                    s.width -= reach.over_along(s.speed, mu);
+                }
+                b.moved = true;
+                self.travel[bi] += moved;
+                lam = if mu >= rest { 1.0 } else { lam + mu };
+                if mu >= rest && self.between {
+                    // The rest of the step is within the budget.
+                    break;
                 }
                 let counts: [f64; MOTORS] = std::array::from_fn(|m| fa[m] + (fb[m] - fa[m]) * lam);
                 let when = Where { sample: at.0, samples: at.1, fraction: lam, t: t0 + dt * lam };
                 self.evaluate_one(bi, &counts, when, hits);
+                cap = cap_of(self.budgets[bi].iso);
+                let Some(r) = self.arm3d.reach(bi, &dq, dg, cap) else { break };
+                reach = r;
             }
         }
-        if ends {
+        self.near = NEAR_MM;
+        // Where the arm stops, a body that came near something is measured:
+        // a pass is often nearest there.
+        if at.0 + 1 == at.1 {
             let when = Where { sample: at.0, samples: at.1, fraction: 1.0, t: t0 + dt };
             for bi in 0..self.arm3d.bodies.len() {
-                if self.budget[bi] < self.full(bi) {
+                if self.budgets[bi].moved && self.budgets[bi].tight() {
                     self.evaluate_one(bi, &fb, when, hits);
                 }
             }
@@ -404,6 +418,82 @@ impl Checker<'_> {
             self.poses[i] = tip.then(&offset);
         }
     }
+}
+
+/// How far past this a pair is not looked at by its slab: far pairs
+/// only bound the stride by their gap.
+const NEAR_MM: f64 = 40.0;
+
+/// Where the arm stops, a body is measured again if something was this
+/// near it (beyond the clearance, for a link) when it was last measured.
+const STOP_MM: f64 = 10.0;
+
+/// A slab is looked for only within this many of a body's motion over a
+/// step (two steps' worth): a pair farther than that cannot stop it.
+const NEAR_STEPS: f64 = 2.0;
+
+/// The most any point moves between two checks of a body that a slab lets
+/// it move across.
+const CAP_MM: f64 = 50.0;
+
+/// How far a body may still move before it is measured again: what every
+/// pair it was measured against allows, or 1 mm (the floor), whichever is
+/// more. What it says of the pairs holds of where the body is, whatever
+/// way it came there: a later pass that skips a segment takes up the
+/// budgets its first pass ended with.
+#[derive(Clone, Debug)]
+struct Budget {
+    /// By the gaps of the pairs without a slab (less the clearance, for a
+    /// link): a motion of this much.
+    iso: f64,
+    /// A motion of this much, whatever the pairs allow.
+    floor: f64,
+    /// The near pairs: a motion of their gap, or across their slab.
+    slabs: Vec<Slab>,
+    /// The body moved since it was measured.
+    moved: bool,
+}
+
+impl Default for Budget {
+    fn default() -> Budget {
+        Budget { iso: 0.0, floor: 1.0, slabs: Vec::new(), moved: false }
+    }
+}
+
+impl Budget {
+    /// Something was within [`STOP_MM`] (beyond the clearance, for a link)
+    /// when the body was measured, by its gap and its slab.
+    fn tight(&self) -> bool {
+        self.iso < STOP_MM || self.slabs.iter().any(|s| s.iso.max(s.width) < STOP_MM)
+    }
+
+    /// A pair `gap` apart (less the margin), and a slab between them.
+    fn add(&mut self, gap: f64, slab: Option<(V, f64)>) {
+        match slab {
+            Some((n, width)) => {
+                // Solids that share a face (a block's, beside its holes)
+                // share its plane: the nearer one stands for both.
+                if let Some(s) = self.slabs.iter_mut().find(|s| geom::dot(s.n, n) > 1.0 - 1e-12) {
+                    s.width = s.width.min(width);
+                    s.iso = s.iso.min(gap);
+                } else {
+                    self.slabs.push(Slab { n, width, iso: gap, speed: 0.0 });
+                }
+            }
+            _ => self.iso = self.iso.min(gap),
+        }
+    }
+}
+
+/// A near pair: a motion of `iso`, or of `width` along `n` (from the body
+/// toward the other solid), keeps the body off it.
+#[derive(Clone, Debug)]
+struct Slab {
+    n: V,
+    width: f64,
+    iso: f64,
+    /// Scratch: the body's most speed along `n` over the step walked.
+    speed: f64,
 }
 
 #[derive(Clone, Copy)]
@@ -443,38 +533,17 @@ impl Checker<'_> {
         }
         self.fit();
         let (mut found, mut near) = (Vec::new(), None::<Hit>);
-        self.last = (0..self.arm3d.bodies.len())
+        self.budgets = (0..self.arm3d.bodies.len())
             .map(|bi| {
-                let (gap, f, n) = self.measure(bi);
+                let (budget, f, n) = self.measure(bi);
                 found.extend(f);
                 if let Some(n) = n.filter(|n| near.as_ref().is_none_or(|x| n.distance < x.distance)) {
                     near = Some(n);
                 }
-                gap
+                budget
             })
             .collect();
-        self.refill_all();
         (found, near)
-    }
-
-    /// Body `bi` may move as far as its gap (less the clearance, for a link)
-    /// before it is checked again, and at least 1 mm.
-    fn refill(&mut self, bi: usize) {
-        self.budget.resize(self.last.len(), 1.0);
-        self.budget[bi] = self.full(bi);
-    }
-
-    /// How far body `bi` may move from where it was last measured.
-    fn full(&self, bi: usize) -> f64 {
-        let margin =
-            if matches!(self.arm3d.bodies[bi].kind, Kind::Link { .. }) { self.settings.clearance_mm } else { 0.0 };
-        (self.last[bi] - margin).max(1.0)
-    }
-
-    fn refill_all(&mut self) {
-        for bi in 0..self.last.len() {
-            self.refill(bi);
-        }
     }
 
     /// Sizes the bounds to the bodies and the objects' solids.
@@ -484,8 +553,7 @@ impl Checker<'_> {
         if self.bounds.len() != bodies * parts || self.travel.len() != bodies {
             self.bounds = vec![Bound { gap: f64::NEG_INFINITY, travel: 0.0 }; bodies * parts];
             self.travel = vec![0.0; bodies];
-            self.last.resize(bodies, 0.0);
-            self.refill_all();
+            self.budgets.resize(bodies, Budget::default());
         }
     }
 
@@ -495,9 +563,8 @@ impl Checker<'_> {
         let (q, closed) = self.links(counts);
         self.arm3d.set_one(bi, &q, closed);
         self.fit();
-        let (gap, found, near) = self.measure(bi);
-        self.last[bi] = gap;
-        self.refill(bi);
+        let (budget, found, near) = self.measure(bi);
+        self.budgets[bi] = budget;
         for mut h in found {
             (h.sample, h.samples, h.fraction, h.t) = (w.sample, w.samples, w.fraction, w.t);
             hits.contacts.push(h);
@@ -510,19 +577,22 @@ impl Checker<'_> {
         }
     }
 
-    /// Body `bi` where it is against the table and every object: its gap
-    /// (a lower bound), its contacts, its nearest pass within the clearance.
-    fn measure(&mut self, bi: usize) -> (f64, Vec<Hit>, Option<Hit>) {
+    /// Body `bi` where it is against the table and every object: how far it
+    /// may move before it is measured again, its contacts, its nearest pass
+    /// within the clearance.
+    fn measure(&mut self, bi: usize) -> (Budget, Vec<Hit>, Option<Hit>) {
         let clearance = self.settings.clearance_mm;
         let parts: usize = self.placed.iter().map(Vec::len).sum();
         let b = &self.arm3d.bodies[bi];
         let is_link = matches!(b.kind, Kind::Link { .. });
         let mut found: Vec<Hit> = Vec::new();
         let mut near: Option<Hit> = None;
-        let mut gap = f64::INFINITY;
+        let margin = if is_link { clearance } else { 0.0 };
+        let mut budget = Budget { iso: f64::INFINITY, ..Budget::default() };
         if !matches!(b.kind, Kind::Link { base: true, .. }) {
             let low = b.solids.iter().map(Solid::height).fold(f64::INFINITY, f64::min);
-            gap = gap.min(low);
+            // The table's plane is its slab: a body may go any way but down.
+            budget.add(low - margin, Some(([0.0, 0.0, -1.0], low - margin)));
             if low < -CONTACT_MM {
                 found.push(hit(b, None, low, None));
             }
@@ -544,15 +614,18 @@ impl Checker<'_> {
                 let now = known.gap - (travel - known.travel);
                 // A bound that still says "far", and has not shrunk to half
                 // of what was measured, stands.
-                if now > need && now > known.gap * 0.5 {
-                    d = d.min(now);
-                    continue;
-                }
-                let fresh = body_distance(&b.solids, std::slice::from_ref(t), need);
-                *known = Bound { gap: fresh, travel };
-                d = d.min(fresh);
+                let solid_gap = if now > need && now > known.gap * 0.5 {
+                    now
+                } else {
+                    let fresh = body_distance(&b.solids, std::slice::from_ref(t), need);
+                    *known = Bound { gap: fresh, travel };
+                    fresh
+                };
+                d = d.min(solid_gap);
+                let x = solid_gap - margin;
+                let slab = (x < self.near).then(|| geom::slab(&b.solids, t)).flatten();
+                budget.add(x, slab.map(|(n, w)| (n, w - margin)));
             }
-            gap = gap.min(d);
             if d < -CONTACT_MM {
                 let grasp = (b.kind == Kind::Finger && self.objects[oi].movable).then_some(oi);
                 let mut h = hit(b, Some(oi), d, grasp);
@@ -562,7 +635,7 @@ impl Checker<'_> {
                 near = Some(hit(b, Some(oi), d, None));
             }
         }
-        (gap, found, near)
+        (budget, found, near)
     }
 
     /// At the end of a CLOSE: the movable object whose grasp frame is at
@@ -599,8 +672,7 @@ impl Checker<'_> {
                 self.forget();
                 self.fit();
                 let carried_body = self.arm3d.bodies.len() - 1;
-                self.last[carried_body] = self.measure(carried_body).0;
-                self.refill(carried_body);
+                self.budgets[carried_body] = self.measure(carried_body).0;
                 self.version += 1;
                 self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
                 Some(i)
