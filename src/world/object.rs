@@ -595,13 +595,13 @@ fn overlaps(objects: &[Object], diags: &mut Diagnostics) {
     }
 }
 
-/// The signed distance of two solids where they start: the exact depth of
-/// an overlap, for the message.
+/// The signed distance of two solids where they start (a lower bound of
+/// it for solids apart): the exact depth of an overlap, for the message.
 fn overlap(a: &Solid, b: &Solid) -> f64 {
     let reach = geom::norm(geom::sub(a.centre(), b.centre())) - a.shape.bounding_radius() - b.shape.bounding_radius();
     if reach > 0.0 {
         return reach;
     }
-    let d = geom::distance(a, b);
+    let d = geom::distance_under(a, b, 0.0);
     if d < 0.0 { geom::solid_min_sdf(a, b).min(geom::solid_min_sdf(b, a)).min(0.0) } else { d }
 }
