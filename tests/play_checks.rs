@@ -225,6 +225,31 @@ fn protocol_bound(rig: &Rig, file: &std::path::Path) -> f64 {
     bound / floor
 }
 
+/// What a schedule that lets the motors run out of step could reach, as a
+/// ratio to the lower bound: each motor on its own still waits, for every
+/// step, for the reply that its last one is done and for its next command
+/// to cross the line; the busiest motor's chain against the bound. Under
+/// 1.0: such a schedule is not held back by the protocol, only by the path
+/// it would take (off the one the compiler checked).
+fn out_of_step_bound(rig: &Rig, file: &std::path::Path) -> f64 {
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(file).output().unwrap();
+    let dump = String::from_utf8(o.stdout).unwrap();
+    let char_time = 11.0 / 9600.0;
+    let (mut floor, mut chains) = (0.0, std::collections::BTreeMap::<char, f64>::new());
+    for line in dump.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
+        let steps: Vec<&str> = line.split(' ').collect();
+        let counts = |c: &str| c[1..].parse::<i32>().unwrap().abs();
+        let largest = steps.iter().map(|c| counts(c)).max().unwrap();
+        let chars: usize = steps.iter().map(|c| c.len() + 1).sum();
+        floor += (f64::from(largest) / rig.speed).max(chars as f64 * char_time);
+        for c in &steps {
+            let chain = chains.entry(c.chars().next().unwrap()).or_default();
+            *chain += f64::from(counts(c)) / rig.speed + (1 + c.len() + 1) as f64 * char_time;
+        }
+    }
+    chains.values().copied().fold(0.0, f64::max) / floor
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -269,9 +294,10 @@ fn playback_time_against_the_lower_bound() {
                 rig.assert_exact(vec![], vc);
             }
             eprintln!(
-                "{name} at {speed} counts/s: median {:.3} × the lower bound over {n} runs (with each sample's end heard before the next starts, at best {:.3})",
+                "{name} at {speed} counts/s: median {:.3} × the lower bound over {n} runs (with each sample's end heard before the next starts, at best {:.3}; with the motors out of step, at best {:.3})",
                 median(ratios),
-                protocol_bound(&rig, &file)
+                protocol_bound(&rig, &file),
+                out_of_step_bound(&rig, &file)
             );
         }
     }
