@@ -370,12 +370,14 @@ pub(crate) fn distance_under(a: &Solid, b: &Solid, cut: f64) -> f64 {
 /// inside the box.
 fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64, cut: f64) -> f64 {
     let d = box_distance(bx, half, cyl, cut);
-    if d < 0.0 {
+    // Only an exact overlap may skip the axis: a bound under 0 (at or over
+    // a cut below 0) may hide a cylinder through the box.
+    if d < cut.min(0.0) {
         return d;
     }
     let (p, q) = cyl.axis(half_height);
     let axis = segment_sdf_under(bx, p, q, 0.0);
-    if axis < 0.0 { axis } else { d }
+    if axis < 0.0 { axis.min(d) } else { d }
 }
 
 /// A box against any convex solid with an exact SDF and support: the

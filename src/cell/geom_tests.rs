@@ -195,3 +195,23 @@ fn signed_distance_is_exact_on_a_line() {
         }
     }
 }
+
+/// A pin through a finger, its side 0.02 mm inside the finger's edges:
+/// asked only whether they overlap by more than 0.1 mm, the answer is the
+/// pin's axis inside the finger, not the edges' near miss.
+#[test]
+fn a_cylinder_through_a_box_is_found_under_any_cut() {
+    let finger = Solid { shape: Shape::Box { half: [10.0, 4.0, 22.5] }, pose: Pose::IDENTITY };
+    let along_y = nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(6.98, 0.0, 0.0),
+        nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+    );
+    let pin = Solid { shape: Shape::Cylinder { radius: 3.0, half_height: 30.0 }, pose: Pose::from_isometry(&along_y) };
+    let exact = geom::distance(&finger, &pin);
+    assert!(exact < -3.0, "{exact}");
+    for cut in [-0.1, 0.0, 1.0, f64::INFINITY] {
+        let d = geom::distance_under(&finger, &pin, cut);
+        assert!((d - exact).abs() < 1e-9, "under {cut}: {d} against {exact}");
+        assert!((geom::distance_under(&pin, &finger, cut) - exact).abs() < 1e-9);
+    }
+}

@@ -130,6 +130,22 @@ struct OpHits {
     released: Option<usize>,
 }
 
+impl OpHits {
+    /// Contacts and a near pass found at `w`.
+    fn record(&mut self, found: Vec<Hit>, near: Option<Hit>, w: Where) {
+        for mut h in found {
+            (h.sample, h.samples, h.fraction, h.t) = (w.sample, w.samples, w.fraction, w.t);
+            self.contacts.push(h);
+        }
+        if let Some(mut n) = near
+            && self.near.as_ref().is_none_or(|x| n.distance < x.distance)
+        {
+            (n.sample, n.samples, n.fraction, n.t) = (w.sample, w.samples, w.fraction, w.t);
+            self.near = Some(n);
+        }
+    }
+}
+
 struct Checker<'a> {
     ir: &'a Ir,
     objects: &'a [Object],
@@ -286,8 +302,13 @@ impl Checker<'_> {
         }
         let samples = seg.samples().len();
         for (k, next) in seg.samples().iter().enumerate() {
+            // Where the gripper opens: the end of the step before.
+            let here = match k {
+                0 => Where { sample: 0, samples, fraction: 0.0, t: self.t },
+                _ => Where { sample: k - 1, samples, fraction: 1.0, t: self.t },
+            };
             if self.opens(counts, next)
-                && let Some(i) = self.release(seg.op, counts)
+                && let Some(i) = self.release(seg.op, counts, here, current)
             {
                 current.released = Some(i);
             }
@@ -432,8 +453,10 @@ const STOP_MM: f64 = 10.0;
 /// step (two steps' worth): a pair farther than that cannot stop it.
 const NEAR_STEPS: f64 = 2.0;
 
-/// The most any point moves between two checks of a body that a slab lets
-/// it move across.
+/// Within one step, the most any point of a body moves before it is
+/// measured again (or its gap, if more): how far the bound on how its speed
+/// changes is made to hold. A slab's budget may still carry it across many
+/// steps, its speed bounded afresh at each.
 const CAP_MM: f64 = 50.0;
 
 /// How far a body may still move before it is measured again: what every
@@ -565,16 +588,7 @@ impl Checker<'_> {
         self.fit();
         let (budget, found, near) = self.measure(bi);
         self.budgets[bi] = budget;
-        for mut h in found {
-            (h.sample, h.samples, h.fraction, h.t) = (w.sample, w.samples, w.fraction, w.t);
-            hits.contacts.push(h);
-        }
-        if let Some(mut n) = near
-            && hits.near.as_ref().is_none_or(|x| n.distance < x.distance)
-        {
-            (n.sample, n.samples, n.fraction, n.t) = (w.sample, w.samples, w.fraction, w.t);
-            hits.near = Some(n);
-        }
+        hits.record(found, near, w);
     }
 
     /// Body `bi` where it is against the table and every object: how far it
@@ -688,8 +702,10 @@ impl Checker<'_> {
     }
 
     /// The carried part is let go where it is, by op `op`; a part with
-    /// nothing under it is left there, and warned about (no physics).
-    fn release(&mut self, op: usize, at: &[i64; MOTORS]) -> Option<usize> {
+    /// nothing under it is left there, and warned about (no physics). Every
+    /// body is measured again there (against the part too), what it meets
+    /// recorded in `hits` at `here`.
+    fn release(&mut self, op: usize, at: &[i64; MOTORS], here: Where, hits: &mut OpHits) -> Option<usize> {
         let (i, _) = self.carried.take()?;
         let pose = self.poses[i];
         self.arm3d.release();
@@ -710,7 +726,8 @@ impl Checker<'_> {
             after <= 0.0 && before - after >= REST_MM / 2.0
         });
         // No body was measured against the part while it was carried.
-        self.evaluate(&at.map(|c| c as f64));
+        let (found, near) = self.evaluate(&at.map(|c| c as f64));
+        hits.record(found, near, here);
         if low > REST_MM && !on_object {
             self.report.floating(op, i, low);
         }

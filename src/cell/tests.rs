@@ -91,7 +91,8 @@ fn the_papers_program_puts_each_pin_in_its_hole() {
 
 /// The law the walk stands on: over the advance it takes for a stride, no
 /// point of any body moves more than the stride, nor more than the reach
-/// says at each part of it, in all or along a direction. Checked on random
+/// says at each part of it, in all or along a direction, the fingers
+/// opening or closing as they go. Checked on random
 /// configurations and steps, at points on each solid's bounding sphere
 /// along its own axes, at fine steps along the advance.
 #[test]
@@ -104,62 +105,74 @@ fn no_point_moves_more_than_the_stride() {
     let q = prop::array::uniform5(-1.5..1.5f64);
     let dq = prop::array::uniform5(-0.3..0.3f64);
     runner
-        .run(&(q, dq, 0.5..60.0f64, prop::array::uniform3(-1.0..1.0f64)), |(q, dq, stride, d)| {
-            // Along the axes, and one direction drawn at random.
-            let drawn = super::geom::scale(d, 1.0 / super::geom::norm(d).max(1e-9));
-            let directions = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0], drawn];
-            let mut a = super::bodies::Arm3d::new(&profile, &arm);
-            let points = |a: &super::bodies::Arm3d<'_>, i: usize| -> Vec<super::geom::V> {
-                a.bodies[i]
-                    .solids
-                    .iter()
-                    .flat_map(|s| {
-                        let r = s.shape.bounding_radius();
-                        [
-                            [0.0; 3],
-                            [r, 0.0, 0.0],
-                            [-r, 0.0, 0.0],
-                            [0.0, r, 0.0],
-                            [0.0, -r, 0.0],
-                            [0.0, 0.0, r],
-                            [0.0, 0.0, -r],
-                        ]
-                        .map(|p| s.pose.apply(p))
-                    })
-                    .collect()
-            };
-            for i in 0..a.bodies.len() {
-                a.set(&q, 0.0);
-                let Some(reach) = a.reach(i, &dq, 0.0, stride) else { continue };
-                let step = reach.within(stride);
-                let speeds = directions.map(|n| a.along(i, &dq, 0.0, n));
-                let start = points(&a, i);
-                for k in 1..=50 {
-                    let t = step.min(1.0) * f64::from(k) / 50.0;
-                    let qt: [f64; 5] = std::array::from_fn(|j| q[j] + dq[j] * t);
-                    a.set(&qt, 0.0);
-                    for (p0, p) in start.iter().zip(points(&a, i)) {
-                        let moved = super::geom::norm(super::geom::sub(p, *p0));
-                        prop_assert!(moved <= stride * (1.0 + 1e-9), "{} moved {moved} > {stride}", a.bodies[i].name);
-                        prop_assert!(
-                            moved <= reach.over(t) * (1.0 + 1e-9) + 1e-12,
-                            "{} moved {moved} at {t}",
-                            a.bodies[i].name
-                        );
-                        for (n, speed) in directions.iter().zip(speeds) {
-                            let across = super::geom::dot(*n, super::geom::sub(p, *p0));
-                            let most = reach.over_along(speed, t);
+        .run(
+            &(q, dq, 0.5..60.0f64, prop::array::uniform3(-1.0..1.0f64), (0.0..80.0f64, -1.0..1.0f64)),
+            |(q, dq, stride, d, (c0, turn))| {
+                // The gripper closed `c0` counts, closing or opening over the
+                // step by up to 40 counts, never past open.
+                let dc = if turn < 0.0 { turn * c0 } else { turn * 40.0 };
+                let closed = |t: f64| c0 + dc * t;
+                // Along the axes, and one direction drawn at random.
+                let drawn = super::geom::scale(d, 1.0 / super::geom::norm(d).max(1e-9));
+                let directions = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0], drawn];
+                let mut a = super::bodies::Arm3d::new(&profile, &arm);
+                let points = |a: &super::bodies::Arm3d<'_>, i: usize| -> Vec<super::geom::V> {
+                    a.bodies[i]
+                        .solids
+                        .iter()
+                        .flat_map(|s| {
+                            let r = s.shape.bounding_radius();
+                            [
+                                [0.0; 3],
+                                [r, 0.0, 0.0],
+                                [-r, 0.0, 0.0],
+                                [0.0, r, 0.0],
+                                [0.0, -r, 0.0],
+                                [0.0, 0.0, r],
+                                [0.0, 0.0, -r],
+                            ]
+                            .map(|p| s.pose.apply(p))
+                        })
+                        .collect()
+                };
+                for i in 0..a.bodies.len() {
+                    a.set(&q, closed(0.0));
+                    let dg = dc.abs() * a.finger_rate();
+                    let Some(reach) = a.reach(i, &dq, dg, stride) else { continue };
+                    let step = reach.within(stride);
+                    let speeds = directions.map(|n| a.along(i, &dq, dg, n));
+                    let start = points(&a, i);
+                    for k in 1..=50 {
+                        let t = step.min(1.0) * f64::from(k) / 50.0;
+                        let qt: [f64; 5] = std::array::from_fn(|j| q[j] + dq[j] * t);
+                        a.set(&qt, closed(t));
+                        for (p0, p) in start.iter().zip(points(&a, i)) {
+                            let moved = super::geom::norm(super::geom::sub(p, *p0));
                             prop_assert!(
-                                across <= most + 1e-9 * (1.0 + most.abs()),
-                                "{} moved {across} along {n:?}",
+                                moved <= stride * (1.0 + 1e-9),
+                                "{} moved {moved} > {stride}",
                                 a.bodies[i].name
                             );
+                            prop_assert!(
+                                moved <= reach.over(t) * (1.0 + 1e-9) + 1e-12,
+                                "{} moved {moved} at {t}",
+                                a.bodies[i].name
+                            );
+                            for (n, speed) in directions.iter().zip(speeds) {
+                                let across = super::geom::dot(*n, super::geom::sub(p, *p0));
+                                let most = reach.over_along(speed, t);
+                                prop_assert!(
+                                    across <= most + 1e-9 * (1.0 + most.abs()),
+                                    "{} moved {across} along {n:?}",
+                                    a.bodies[i].name
+                                );
+                            }
                         }
                     }
                 }
-            }
-            Ok(())
-        })
+                Ok(())
+            },
+        )
         .unwrap();
 }
 
