@@ -377,11 +377,11 @@ impl Checker<'_> {
         let dq: [f64; JOINTS] = std::array::from_fn(|j| qb[j] - qa[j]);
         let dg = (gb - ga).abs() * self.arm3d.finger_rate();
         self.fit();
-        // Each body is walked on its own: one far from everything takes a
-        // long stride while one near something takes short ones. A stride
-        // not used up in this step is carried into the next.
         // The most a body may move between checks, for the reach's bound.
         let cap_of = |iso: f64| if iso.is_finite() { iso.max(CAP_MM) } else { CAP_MM };
+        // Each body is walked on its own: one far from everything takes a
+        // long stride while one near something takes short ones. A budget
+        // not used up in this step is carried into the next.
         for bi in 0..self.arm3d.bodies.len() {
             let mut cap = cap_of(self.budgets[bi].iso);
             let Some(mut reach) = self.arm3d.reach(bi, &dq, dg, cap) else { continue };
