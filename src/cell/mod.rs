@@ -243,19 +243,11 @@ impl Checker<'_> {
     fn run(&mut self, motion: &Motion) {
         let mut counts = motion.start;
         // Where the arm starts: what touches there is the first motion's.
-        let (found, near) = self.evaluate(&counts.map(|c| c as f64));
         let samples = motion.segments.first().map_or(0, |s| s.samples().len());
-        let at_start = |mut h: Hit| {
-            (h.sample, h.samples, h.fraction, h.t) = (0, samples, 0.0, 0.0);
-            h
-        };
+        let mut current = OpHits { op: motion.segments.first().map_or(0, |s| s.op), ..OpHits::default() };
+        let start = Where { sample: 0, samples, fraction: 0.0, t: 0.0 };
+        self.evaluate(&counts.map(|c| c as f64), start, &mut current);
         let mut pending: Option<OpHits> = None;
-        let mut current = OpHits {
-            op: motion.segments.first().map_or(0, |s| s.op),
-            contacts: found.into_iter().map(at_start).collect(),
-            near: near.map(at_start),
-            released: None,
-        };
         for (si, seg) in motion.segments.iter().enumerate() {
             let new_op = si == 0 || motion.segments[si - 1].op != seg.op;
             if new_op && si > 0 {
@@ -298,7 +290,7 @@ impl Checker<'_> {
     /// Every step of `seg` from `counts`.
     fn walk(&mut self, seg: &crate::motion::Segment, counts: &mut [i64; MOTORS], current: &mut OpHits) {
         if std::mem::take(&mut self.stale) {
-            self.place_all(counts);
+            self.place_all(&counts.map(|c| c as f64));
         }
         let samples = seg.samples().len();
         for (k, next) in seg.samples().iter().enumerate() {
@@ -318,8 +310,8 @@ impl Checker<'_> {
     }
 
     /// Every body, and a carried part, where `counts` put them.
-    fn place_all(&mut self, counts: &[i64; MOTORS]) {
-        let (q, closed) = self.links(&counts.map(|c| c as f64));
+    fn place_all(&mut self, counts: &[f64; MOTORS]) {
+        let (q, closed) = self.links(counts);
         let tip = self.arm3d.set(&q, closed);
         if let Some((i, offset)) = self.carried {
             self.poses[i] = tip.then(&offset);
@@ -433,11 +425,7 @@ impl Checker<'_> {
             }
         }
         // Every body where the step ends, the carried part's pose with it.
-        let (q, closed) = self.links(&fb);
-        let tip = self.arm3d.set(&q, closed);
-        if let Some((i, offset)) = self.carried {
-            self.poses[i] = tip.then(&offset);
-        }
+        self.place_all(&fb);
     }
 }
 
@@ -545,28 +533,16 @@ impl Checker<'_> {
     }
 
     /// Places the arm at `counts` and measures every body (at the start, and
-    /// after the cell changed).
-    /// Returns what it found: the contacts and the nearest pass, for the
-    /// start (a body that never moves, as the base, is measured only here).
-    fn evaluate(&mut self, counts: &[f64; MOTORS]) -> (Vec<Hit>, Option<Hit>) {
-        let (q, closed) = self.links(counts);
-        let tip = self.arm3d.set(&q, closed);
-        if let Some((i, offset)) = self.carried {
-            self.poses[i] = tip.then(&offset);
-        }
+    /// after the cell changed), what they meet recorded in `hits` at `w` (a
+    /// body that never moves, as the base, is measured only at the start).
+    fn evaluate(&mut self, counts: &[f64; MOTORS], w: Where, hits: &mut OpHits) {
+        self.place_all(counts);
         self.fit();
-        let (mut found, mut near) = (Vec::new(), None::<Hit>);
-        self.budgets = (0..self.arm3d.bodies.len())
-            .map(|bi| {
-                let (budget, f, n) = self.measure(bi);
-                found.extend(f);
-                if let Some(n) = n.filter(|n| near.as_ref().is_none_or(|x| n.distance < x.distance)) {
-                    near = Some(n);
-                }
-                budget
-            })
-            .collect();
-        (found, near)
+        for bi in 0..self.arm3d.bodies.len() {
+            let (budget, found, near) = self.measure(bi);
+            self.budgets[bi] = budget;
+            hits.record(found, near, w);
+        }
     }
 
     /// Sizes the bounds to the bodies and the objects' solids.
@@ -726,8 +702,7 @@ impl Checker<'_> {
             after <= 0.0 && before - after >= REST_MM / 2.0
         });
         // No body was measured against the part while it was carried.
-        let (found, near) = self.evaluate(&at.map(|c| c as f64));
-        hits.record(found, near, here);
+        self.evaluate(&at.map(|c| c as f64), here, hits);
         if low > REST_MM && !on_object {
             self.report.floating(op, i, low);
         }
