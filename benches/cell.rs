@@ -1,13 +1,12 @@
-//! The work cell's share of `rhino check`: the pins program (12 MOVEs)
-//! checked in full, in its world with its objects (two pins, the block,
-//! and the table) and in the same world with its frames alone; in memory
-//! (the pipeline alone), and as the command a user runs (the process, start
-//! to exit). Target: the objects add under 20% to the command.
+//! The work cell's share of `rhino check`, in memory: the pins program (12
+//! MOVEs) checked in full, in its world with its objects (two pins, the
+//! block, and the table) and in the same world with its frames alone. The
+//! command a user runs (the process, start to exit), against the target of
+//! under 20%, is timed by `tests/cell_share.rs`, its runs interleaved.
 
 use std::hint::black_box;
 use std::io;
 use std::path::Path;
-use std::process::{Command, Stdio};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rhino::pipeline::{self, Options, Source, Status};
@@ -43,31 +42,5 @@ fn cell(c: &mut Criterion) {
     }
 }
 
-/// `rhino check` as a user runs it, on world files written once.
-fn command(c: &mut Criterion) {
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let dir_of = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
-    let world = dir_of.join("pins.world.toml");
-    let bare = dir.path().join("frames.world.toml");
-    std::fs::write(&bare, frames_only(&examples("pins.world.toml"))).expect("written");
-    let program = dir_of.join("pins.rpl");
-    for (name, w) in [("rhino check pins: frames only", &bare), ("rhino check pins: with its objects", &world)] {
-        let run = || {
-            let status = Command::new(env!("CARGO_BIN_EXE_rhino"))
-                .arg("check")
-                .arg(&program)
-                .arg("--world")
-                .arg(w)
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .status()
-                .expect("rhino runs");
-            assert!(status.success(), "{name}");
-        };
-        run();
-        c.bench_function(name, |b| b.iter(run));
-    }
-}
-
-criterion_group!(benches, cell, command);
+criterion_group!(benches, cell);
 criterion_main!(benches);

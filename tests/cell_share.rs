@@ -6,6 +6,8 @@
 //! -- --ignored --nocapture`; `RHINO_CELL_SHARE_RUNS` sets the pairs
 //! (default 400). No time is asserted.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -37,9 +39,10 @@ fn the_cells_share_of_rhino_check() {
     let (program, world) = (examples.join("pins.rpl"), examples.join("pins.world.toml"));
     let dir = tempfile::tempdir().unwrap();
     let frames = dir.path().join("frames.world.toml");
-    let mut doc: toml_edit::DocumentMut = std::fs::read_to_string(&world).unwrap().parse().unwrap();
-    doc.remove("objects").expect("the pins world has objects");
-    std::fs::write(&frames, doc.to_string()).unwrap();
+    let full = std::fs::read(&world).unwrap();
+    let bare = common::frames_only(&full);
+    assert!(bare.len() < full.len(), "the pins world has objects");
+    std::fs::write(&frames, bare).unwrap();
     let pairs = std::env::var("RHINO_CELL_SHARE_RUNS").ok().and_then(|s| s.parse().ok()).unwrap_or(400);
     let (mut bare, mut full) = (Vec::new(), Vec::new());
     for _ in 0..pairs {
