@@ -123,6 +123,19 @@ impl Shape {
         }
     }
 
+    /// How far the solid reaches along local direction `d`: the most of
+    /// `d · x` over its points (its support function, in closed form).
+    pub(crate) fn extent(&self, d: V) -> f64 {
+        match *self {
+            Shape::Box { half } => half[0] * d[0].abs() + half[1] * d[1].abs() + half[2] * d[2].abs(),
+            Shape::Cylinder { radius, half_height } => {
+                radius * (d[0] * d[0] + d[1] * d[1]).sqrt() + half_height * d[2].abs()
+            }
+            Shape::Sphere { radius } => radius * norm(d),
+            Shape::Capsule { half_length, radius } => half_length * d[2].abs() + radius * norm(d),
+        }
+    }
+
     /// A point of the solid farthest along local direction `d`.
     pub(crate) fn support(&self, d: V) -> V {
         let sign = |x: f64| if x < 0.0 { -1.0 } else { 1.0 };
@@ -160,9 +173,13 @@ impl Solid {
     pub(crate) fn centre(&self) -> V {
         self.pose.t
     }
+    /// [`Shape::extent`], world.
+    pub(crate) fn extent(&self, d: V) -> f64 {
+        dot(d, self.pose.t) + self.shape.extent(self.pose.unrotate(d))
+    }
     /// The lowest z of the solid: its signed distance to the table.
     pub(crate) fn height(&self) -> f64 {
-        self.support([0.0, 0.0, -1.0])[2]
+        -self.extent([0.0, 0.0, -1.0])
     }
     /// A capsule's or cylinder's axis ends, world.
     fn axis(&self, half: f64) -> (V, V) {
@@ -283,7 +300,7 @@ pub(crate) fn lower_bound(a: &Solid, b: &Solid) -> f64 {
                 return spheres;
             }
             let u = scale(d, 1.0 / n);
-            let gap = dot(b.support(scale(u, -1.0)), u) - dot(a.support(u), u);
+            let gap = -b.extent(scale(u, -1.0)) - a.extent(u);
             spheres.max(gap)
         }
     }
@@ -299,8 +316,7 @@ pub(crate) fn lower_bound(a: &Solid, b: &Solid) -> f64 {
 pub(crate) fn slab(a: &[Solid], b: &Solid) -> Option<(V, f64)> {
     let first = a.first()?;
     let c = first.centre();
-    let width =
-        |n: V| dot(n, b.support(scale(n, -1.0))) - a.iter().map(|s| dot(n, s.support(n))).fold(f64::MIN, f64::max);
+    let width = |n: V| -b.extent(scale(n, -1.0)) - a.iter().map(|s| s.extent(n)).fold(f64::MIN, f64::max);
     let unit = |v: V| {
         let l = norm(v);
         (l > 1e-12).then(|| scale(v, 1.0 / l))

@@ -143,6 +143,14 @@ proptest! {
         }
     }
 
+    /// A solid's extent along a direction is how far its support point
+    /// along it lies (two formulas: a sum of absolute values, and a point).
+    #[test]
+    fn an_extent_is_its_support_points(a in solid(), d in prop::array::uniform3(-1.0f64..1.0)) {
+        let by_point = geom::dot(d, a.support(d));
+        prop_assert!((a.extent(d) - by_point).abs() <= 1e-9 * (1.0 + by_point.abs()), "{} vs {by_point}", a.extent(d));
+    }
+
     /// Boxes and cylinders, the pairs without a one-line rule.
     #[test]
     fn boxes_and_cylinders_agree(sa in flat_or_round(), pa in pose(), sb in flat_or_round(), pb in pose()) {

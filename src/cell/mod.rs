@@ -157,6 +157,9 @@ struct Checker<'a> {
     poses: Vec<Pose>,
     /// Every object's solids now (a carried one's are empty).
     placed: Vec<Vec<Solid>>,
+    /// Every object's hull now, if it has more than one solid (none for a
+    /// carried one).
+    hulls: Vec<Option<Solid>>,
     carried: Option<(usize, Pose)>,
     paths: Vec<Vec<Placement>>,
     /// Per body: how far it may still move before it is checked again.
@@ -216,6 +219,7 @@ pub(crate) fn check_walk(
         to_links,
         arm3d: Arm3d::new(profile, arm),
         placed: objects.iter().zip(&poses).map(|(o, p)| o.solids_at(p).collect()).collect(),
+        hulls: objects.iter().zip(&poses).map(|(o, p)| o.hull_at(p)).collect(),
         poses,
         carried: None,
         paths: objects.iter().map(|o| vec![Placement { from_sample: 0, pose: o.pose, carried: false }]).collect(),
@@ -597,6 +601,17 @@ impl Checker<'_> {
             if solids.is_empty() {
                 continue;
             }
+            // An object of many solids far enough off by its hull is off by
+            // all of them: the pair needs no measure and no slab.
+            if let Some(hull) = &self.hulls[oi] {
+                let far = need.max(self.near + margin);
+                let gap = quick_gap(&b.solids, hull);
+                if gap > far {
+                    budget.add(gap - margin, None);
+                    k += solids.len();
+                    continue;
+                }
+            }
             let mut d = f64::INFINITY;
             for t in solids {
                 let known = &mut self.bounds[k];
@@ -656,6 +671,7 @@ impl Checker<'_> {
                 let offset = tip.inverse().then(&self.poses[i]);
                 self.carried = Some((i, offset));
                 self.placed[i].clear();
+                self.hulls[i] = None;
                 self.arm3d.carry(i, &self.objects[i], &offset);
                 // The part's solids where the tip is, measured before it moves.
                 self.arm3d.set(&q, closed);
@@ -686,6 +702,7 @@ impl Checker<'_> {
         let pose = self.poses[i];
         self.arm3d.release();
         self.placed[i] = self.objects[i].solids_at(&pose).collect();
+        self.hulls[i] = self.objects[i].hull_at(&pose);
         self.forget();
         self.version += 1;
         self.paths[i].push(Placement { from_sample: self.sample, pose: pose.to_isometry(), carried: false });
@@ -712,6 +729,20 @@ impl Checker<'_> {
 
 fn hit(b: &bodies::Body, object: Option<usize>, distance: f64, grasp: Option<usize>) -> Hit {
     Hit { body: b.name.clone(), object, sample: 0, samples: 0, fraction: 0.0, t: 0.0, distance, grasp, solids: None }
+}
+
+/// A cheap lower bound of the distance from `a`'s solids to `b`: each
+/// one's, or the widest slab between them.
+fn quick_gap(a: &[Solid], b: &Solid) -> f64 {
+    let each = a
+        .iter()
+        .map(|s| {
+            let r = (s.shape.bounding_radius(), b.shape.bounding_radius());
+            let spheres = geom::norm(geom::sub(s.centre(), b.centre())) - r.0 - r.1;
+            spheres.max(b.sdf(s.centre()) - r.0).max(s.sdf(b.centre()) - r.1).max(geom::lower_bound(s, b))
+        })
+        .fold(f64::INFINITY, f64::min);
+    each.max(geom::slab(a, b).map_or(f64::NEG_INFINITY, |(_, w)| w))
 }
 
 /// The least distance between two sets of solids, exact where it is under

@@ -74,6 +74,16 @@ impl Object {
         let pose = *pose;
         self.parts.iter().map(move |s| Solid { shape: s.shape, pose: pose.then(&s.pose) })
     }
+
+    /// The one solid that holds all its parts, where the object is at
+    /// `pose`, for an object made of more than one: nothing nearer than it
+    /// is nearer than any part.
+    pub(crate) fn hull_at(&self, pose: &Pose) -> Option<Solid> {
+        (self.parts.len() > 1).then(|| {
+            let s = solid(self.shape);
+            Solid { shape: s.shape, pose: pose.then(&s.pose) }
+        })
+    }
 }
 
 /// The checks' settings (`[cell]`).
