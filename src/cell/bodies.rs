@@ -186,6 +186,12 @@ impl<'a> Arm3d<'a> {
         self.tip()
     }
 
+    /// The tip's pose at link angles `q`, every body left where it is.
+    pub(super) fn tip_at(&self, q: &Links) -> Pose {
+        let chain = self.arm.chain(q);
+        Pose { r: chain[JOINTS - 1].0, t: chain[JOINTS - 1].1 }.then(&self.tool)
+    }
+
     fn tip(&self) -> Pose {
         self.frames.as_ref().map_or(Pose::IDENTITY, |f| f.tip)
     }

@@ -161,6 +161,10 @@ struct Checker<'a> {
     /// carried one).
     hulls: Vec<Option<Solid>>,
     carried: Option<(usize, Pose)>,
+    /// The part the fingers may touch in the op being walked (the one its
+    /// CLOSE takes at its end, or the one its OPEN let go): they are not
+    /// walked against it.
+    gripped: Option<usize>,
     paths: Vec<Vec<Placement>>,
     /// Per body: how far it may still move before it is checked again.
     budgets: Vec<Budget>,
@@ -189,7 +193,7 @@ struct Checker<'a> {
     stale: bool,
 }
 
-type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, u64);
+type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, Option<usize>, u64);
 
 /// Checks `motion` (planned without errors) in `world`'s cell.
 pub fn check(ir: &Ir, motion: &Motion, world: &World, profile: &Profile, arm: &Arm) -> (CellRun, Diagnostics) {
@@ -222,6 +226,7 @@ pub(crate) fn check_walk(
         hulls: objects.iter().zip(&poses).map(|(o, p)| o.hull_at(p)).collect(),
         poses,
         carried: None,
+        gripped: None,
         paths: objects.iter().map(|o| vec![Placement { from_sample: 0, pose: o.pose, carried: false }]).collect(),
         budgets: Vec::new(),
         near: NEAR_MM,
@@ -258,6 +263,9 @@ impl Checker<'_> {
                 self.finish_op(&mut pending, std::mem::take(&mut current), None);
             }
             current.op = seg.op;
+            if new_op {
+                self.gripped = self.will_take(motion, si);
+            }
             let key = self.clean_key(seg, &counts);
             if let Some((dt, budgets)) = self.clean.get(&key).filter(|_| self.reuse) {
                 // Checked clean before from the same start in the same cell:
@@ -281,6 +289,7 @@ impl Checker<'_> {
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
             if last_of_op && matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) && self.carried.is_none() {
                 let taken = self.grasp(&counts, seg.op);
+                debug_assert_eq!(taken, self.gripped, "a CLOSE takes what it was known to take");
                 let done = std::mem::take(&mut current);
                 self.finish_op(&mut pending, done, taken);
             }
@@ -323,7 +332,8 @@ impl Checker<'_> {
     }
 
     /// What a segment's check depends on: its samples, where it starts, what
-    /// is carried and how, and where the objects are (by their version).
+    /// is carried and how, what the fingers may touch, and where the objects
+    /// are (by their version).
     fn clean_key(&self, seg: &crate::motion::Segment, start: &[i64; MOTORS]) -> CleanKey {
         let carried = self.carried.map(|(i, o)| {
             let mut bits = [0u64; 12];
@@ -332,7 +342,7 @@ impl Checker<'_> {
             }
             (i, bits)
         });
-        (seg.samples_id(), *start, carried, self.version)
+        (seg.samples_id(), *start, carried, self.gripped, self.version)
     }
 
     /// An op's hits are reported once the next op is known: finger contacts
@@ -598,7 +608,8 @@ impl Checker<'_> {
         let travel = self.travel[bi];
         let mut k = bi * parts;
         for (oi, solids) in self.placed.iter().enumerate() {
-            if solids.is_empty() {
+            if solids.is_empty() || (b.kind == Kind::Finger && self.gripped == Some(oi)) {
+                k += solids.len();
                 continue;
             }
             // An object of many solids far enough off by its hull is off by
@@ -648,25 +659,7 @@ impl Checker<'_> {
     fn grasp(&mut self, counts: &[i64; MOTORS], op: usize) -> Option<usize> {
         let (q, closed) = self.links(&counts.map(|c| c as f64));
         let tip = self.arm3d.set(&q, closed);
-        let tip_iso = tip.to_isometry();
-        // The nearest part within both tolerances is taken; the nearest of
-        // all is named when none is.
-        let mut best: Option<(usize, f64, f64)> = None;
-        let mut nearest = best;
-        for (i, o) in self.objects.iter().enumerate() {
-            let Some(g) = o.grasp.filter(|_| o.movable) else { continue };
-            let at = self.poses[i].to_isometry() * g;
-            let off = tip_iso.inverse() * at;
-            let (mm, deg) = (off.translation.vector.norm(), off.rotation.angle().to_degrees());
-            if nearest.is_none_or(|b| mm < b.1) {
-                nearest = Some((i, mm, deg));
-            }
-            let within = mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg;
-            if within && best.is_none_or(|b| mm < b.1) {
-                best = Some((i, mm, deg));
-            }
-        }
-        match best.or(nearest) {
+        match self.choose(&tip) {
             Some((i, mm, deg)) if mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg => {
                 let offset = tip.inverse().then(&self.poses[i]);
                 self.carried = Some((i, offset));
@@ -693,6 +686,43 @@ impl Checker<'_> {
         }
     }
 
+    /// What a CLOSE with the tip at `tip` takes: the nearest movable
+    /// object whose grasp frame is within both tolerances, or else the
+    /// nearest of all (to name): with how far (mm) and how turned (°).
+    fn choose(&self, tip: &Pose) -> Option<(usize, f64, f64)> {
+        let tip_iso = tip.to_isometry();
+        let mut best: Option<(usize, f64, f64)> = None;
+        let mut nearest = best;
+        for (i, o) in self.objects.iter().enumerate() {
+            let Some(g) = o.grasp.filter(|_| o.movable) else { continue };
+            let at = self.poses[i].to_isometry() * g;
+            let off = tip_iso.inverse() * at;
+            let (mm, deg) = (off.translation.vector.norm(), off.rotation.angle().to_degrees());
+            if nearest.is_none_or(|b| mm < b.1) {
+                nearest = Some((i, mm, deg));
+            }
+            let within = mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg;
+            if within && best.is_none_or(|b| mm < b.1) {
+                best = Some((i, mm, deg));
+            }
+        }
+        best.or(nearest)
+    }
+
+    /// The part the CLOSE `seg` belongs to will take where it ends, if
+    /// any: known before it is walked, so the fingers are not walked
+    /// against it (they may touch it).
+    fn will_take(&self, motion: &Motion, si: usize) -> Option<usize> {
+        let seg = &motion.segments[si];
+        if self.carried.is_some() || !matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) {
+            return None;
+        }
+        let last = motion.segments[si..].iter().take_while(|s| s.op == seg.op).last()?;
+        let (q, _) = self.links(&last.end_counts().map(|c| c as f64));
+        let within = |&(_, mm, deg): &(usize, f64, f64)| mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg;
+        self.choose(&self.arm3d.tip_at(&q)).filter(within).map(|(i, ..)| i)
+    }
+
     /// The carried part is let go where it is, by op `op`; a part with
     /// nothing under it is left there, and warned about (no physics). Every
     /// body is measured again there (against the part too), what it meets
@@ -701,6 +731,7 @@ impl Checker<'_> {
         let (i, _) = self.carried.take()?;
         let pose = self.poses[i];
         self.arm3d.release();
+        self.gripped = Some(i);
         self.placed[i] = self.objects[i].solids_at(&pose).collect();
         self.hulls[i] = self.objects[i].hull_at(&pose);
         self.forget();
