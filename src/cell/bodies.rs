@@ -274,7 +274,12 @@ impl<'a> Arm3d<'a> {
     pub(super) fn along(&self, i: usize, dq: &[f64; JOINTS], dg: f64, n: V) -> f64 {
         let b = &self.bodies[i];
         let moving = joints_moving(b.frame);
-        let finger = if b.kind == Kind::Finger { dg } else { 0.0 };
+        // A finger slides along its own y (the jaw's axis): only that much
+        // of its slide is along `n`.
+        let finger = match (b.kind, b.solids.first()) {
+            (Kind::Finger, Some(s)) => dg * geom::dot(n, [s.pose.r[0][1], s.pose.r[1][1], s.pose.r[2][1]]).abs(),
+            _ => 0.0,
+        };
         let omega = b.dirs[..moving].iter().zip(dq).fold([0.0; 3], |w, (z, d)| geom::add(w, geom::scale(*z, *d)));
         let spin = geom::norm(omega);
         let most = b.solids.iter().fold(f64::NEG_INFINITY, |m, s| {

@@ -314,7 +314,16 @@ pub(crate) fn lower_bound(a: &Solid, b: &Solid) -> f64 {
 /// While no point of `a` moves further along the direction than the width,
 /// `a` cannot reach `b`, however far it moves across it.
 pub(crate) fn slab(a: &[Solid], b: &Solid) -> Option<(V, f64)> {
-    let first = a.first()?;
+    slabs(a, b).into_iter().flatten().fold(None, |best, (n, w)| match best {
+        Some((_, x)) if x >= w => best,
+        _ => Some((n, w)),
+    })
+}
+
+/// Every slab [`slab`] tries, of positive width (at most three).
+pub(crate) fn slabs(a: &[Solid], b: &Solid) -> [Option<(V, f64)>; 3] {
+    let mut found = [None; 3];
+    let Some(first) = a.first() else { return found };
     let c = first.centre();
     let width = |n: V| -b.extent(scale(n, -1.0)) - a.iter().map(|s| s.extent(n)).fold(f64::MIN, f64::max);
     let unit = |v: V| {
@@ -324,30 +333,21 @@ pub(crate) fn slab(a: &[Solid], b: &Solid) -> Option<(V, f64)> {
     let axis = |s: &Solid, k: usize| [s.pose.r[0][k], s.pose.r[1][k], s.pose.r[2][k]];
     // Toward `b` along `e`, whichever way `b` lies from `a`.
     let toward = |e: V, from: V, to: V| if dot(e, sub(to, from)) < 0.0 { scale(e, -1.0) } else { e };
-    let mut best: Option<(V, f64)> = None;
-    let mut consider = |n: V| {
-        let w = width(n);
-        if w > 0.0 && best.is_none_or(|(_, x)| w > x) {
-            best = Some((n, w));
-        }
-    };
+    let mut tried = [None; 3];
     match b.shape {
-        Shape::Box { .. } => (0..3).for_each(|k| consider(toward(axis(b, k), c, b.centre()))),
+        Shape::Box { .. } => (0..3).for_each(|k| tried[k] = Some(toward(axis(b, k), c, b.centre()))),
         Shape::Cylinder { .. } | Shape::Capsule { .. } => {
             let z = axis(b, 2);
-            consider(toward(z, c, b.centre()));
+            tried[0] = Some(toward(z, c, b.centre()));
             let off = sub(c, b.centre());
-            if let Some(r) = unit(sub(off, scale(z, dot(off, z)))) {
-                consider(scale(r, -1.0));
-            }
+            tried[1] = unit(sub(off, scale(z, dot(off, z)))).map(|r| scale(r, -1.0));
         }
-        Shape::Sphere { .. } => {
-            if let Some(u) = unit(sub(b.centre(), c)) {
-                consider(u);
-            }
-        }
+        Shape::Sphere { .. } => tried[0] = unit(sub(b.centre(), c)),
     }
-    best
+    for (f, n) in found.iter_mut().zip(tried) {
+        *f = n.map(|n| (n, width(n))).filter(|(_, w)| *w > 0.0);
+    }
+    found
 }
 
 /// The signed distance between two solids (see the module's note).

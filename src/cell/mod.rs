@@ -170,6 +170,9 @@ struct Checker<'a> {
     budgets: Vec<Budget>,
     /// How near a pair must be for its slab to be looked for.
     near: f64,
+    /// The links' turn and the fingers' slide over the step last walked:
+    /// which of a pair's slabs lasts longest.
+    motion: Option<([f64; JOINTS], f64)>,
     /// Per body and object solid (flattened, table excluded): a bound.
     bounds: Vec<Bound>,
     /// Per body: how far it has travelled at most, from the bounds' start.
@@ -230,6 +233,7 @@ pub(crate) fn check_walk(
         paths: objects.iter().map(|o| vec![Placement { from_sample: 0, pose: o.pose, carried: false }]).collect(),
         budgets: Vec::new(),
         near: NEAR_MM,
+        motion: None,
         bounds: Vec::new(),
         travel: Vec::new(),
         t: 0.0,
@@ -383,6 +387,7 @@ impl Checker<'_> {
         let dq: [f64; JOINTS] = std::array::from_fn(|j| qb[j] - qa[j]);
         let dg = (gb - ga).abs() * self.arm3d.finger_rate();
         self.fit();
+        self.motion = Some((dq, dg));
         // The most a body may move between checks, for the reach's bound.
         let cap_of = |iso: f64| if iso.is_finite() { iso.max(CAP_MM) } else { CAP_MM };
         // Each body is walked on its own: one far from everything takes a
@@ -639,7 +644,7 @@ impl Checker<'_> {
                 };
                 d = d.min(solid_gap);
                 let x = solid_gap - margin;
-                let slab = (x < self.near).then(|| geom::slab(&b.solids, t)).flatten();
+                let slab = (x < self.near).then(|| self.slab_for(bi, t)).flatten();
                 budget.add(x, slab.map(|(n, w)| (n, w - margin)));
             }
             if d < -CONTACT_MM {
@@ -652,6 +657,27 @@ impl Checker<'_> {
             }
         }
         (budget, found, near)
+    }
+
+    /// Of the slabs between body `bi` and solid `t`, the one the body takes
+    /// longest to cross moving as over the last step (the widest, before
+    /// any step).
+    fn slab_for(&self, bi: usize, t: &Solid) -> Option<(V, f64)> {
+        let lasts = |(n, w): (V, f64)| match self.motion {
+            Some((dq, dg)) => {
+                let speed = self.arm3d.along(bi, &dq, dg, n);
+                (if speed > 0.0 { w / speed } else { f64::INFINITY }, w)
+            }
+            None => (0.0, w),
+        };
+        let mut best: Option<((f64, f64), (V, f64))> = None;
+        for c in geom::slabs(&self.arm3d.bodies[bi].solids, t).into_iter().flatten() {
+            let l = lasts(c);
+            if best.is_none_or(|(b, _)| l > b) {
+                best = Some((l, c));
+            }
+        }
+        best.map(|(_, c)| c)
     }
 
     /// At the end of a CLOSE: the movable object whose grasp frame is at
