@@ -188,8 +188,13 @@ impl<'a> Arm3d<'a> {
 
     /// The tip's pose at link angles `q`, every body left where it is.
     pub(super) fn tip_at(&self, q: &Links) -> Pose {
+        self.joints_at(q)[JOINTS - 1].then(&self.tool)
+    }
+
+    /// Every joint's frame at link angles `q`.
+    fn joints_at(&self, q: &Links) -> [Pose; JOINTS] {
         let chain = self.arm.chain(q);
-        Pose { r: chain[JOINTS - 1].0, t: chain[JOINTS - 1].1 }.then(&self.tool)
+        std::array::from_fn(|i| Pose { r: chain[i].0, t: chain[i].1 })
     }
 
     fn tip(&self) -> Pose {
@@ -201,8 +206,7 @@ impl<'a> Arm3d<'a> {
         if self.frames.as_ref().is_some_and(|f| f.at == *q) {
             return;
         }
-        let chain = self.arm.chain(q);
-        let joints: [Pose; JOINTS] = std::array::from_fn(|i| Pose { r: chain[i].0, t: chain[i].1 });
+        let joints = self.joints_at(q);
         let tip = joints[JOINTS - 1].then(&self.tool);
         self.frames = Some(Frames { at: *q, joints, tip });
     }

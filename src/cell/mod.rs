@@ -126,7 +126,8 @@ struct OpHits {
     op: usize,
     contacts: Vec<Hit>,
     near: Option<Hit>,
-    /// The part this op (an OPEN) let go: the fingers may touch it.
+    /// The part this op let go (an OPEN, or any op that opens the gripper):
+    /// the fingers may touch it.
     released: Option<usize>,
 }
 
@@ -162,8 +163,8 @@ struct Checker<'a> {
     hulls: Vec<Option<Solid>>,
     carried: Option<(usize, Pose)>,
     /// The part the fingers may touch in the op being walked (the one its
-    /// CLOSE takes at its end, or the one its OPEN let go): they are not
-    /// walked against it.
+    /// CLOSE takes at its end, or the one it let go opening the gripper):
+    /// they are not walked against it.
     gripped: Option<usize>,
     paths: Vec<Vec<Placement>>,
     /// Per body: how far it may still move before it is checked again.
@@ -268,7 +269,8 @@ impl Checker<'_> {
             }
             current.op = seg.op;
             if new_op {
-                self.gripped = self.will_take(motion, si);
+                let next = self.will_take(motion, si);
+                self.grip(next);
             }
             let key = self.clean_key(seg, &counts);
             if let Some((dt, budgets)) = self.clean.get(&key).filter(|_| self.reuse) {
@@ -293,7 +295,11 @@ impl Checker<'_> {
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
             if last_of_op && matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) && self.carried.is_none() {
                 let taken = self.grasp(&counts, seg.op);
-                debug_assert_eq!(taken, self.gripped, "a CLOSE takes what it was known to take");
+                // What it was known to take, unless it let a part go first.
+                debug_assert!(
+                    current.released.is_some() || taken == self.gripped,
+                    "a CLOSE takes what it was known to take"
+                );
                 let done = std::mem::take(&mut current);
                 self.finish_op(&mut pending, done, taken);
             }
@@ -686,7 +692,7 @@ impl Checker<'_> {
         let (q, closed) = self.links(&counts.map(|c| c as f64));
         let tip = self.arm3d.set(&q, closed);
         match self.choose(&tip) {
-            Some((i, mm, deg)) if mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg => {
+            Some((i, mm, deg)) if self.within_grasp(mm, deg) => {
                 let offset = tip.inverse().then(&self.poses[i]);
                 self.carried = Some((i, offset));
                 self.placed[i].clear();
@@ -712,6 +718,12 @@ impl Checker<'_> {
         }
     }
 
+    /// A grasp frame this far (mm) from the tip and this turned (°) from it
+    /// is within the cell's tolerances.
+    fn within_grasp(&self, mm: f64, deg: f64) -> bool {
+        mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg
+    }
+
     /// What a CLOSE with the tip at `tip` takes: the nearest movable
     /// object whose grasp frame is within both tolerances, or else the
     /// nearest of all (to name): with how far (mm) and how turned (°).
@@ -727,8 +739,7 @@ impl Checker<'_> {
             if nearest.is_none_or(|b| mm < b.1) {
                 nearest = Some((i, mm, deg));
             }
-            let within = mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg;
-            if within && best.is_none_or(|b| mm < b.1) {
+            if self.within_grasp(mm, deg) && best.is_none_or(|b| mm < b.1) {
                 best = Some((i, mm, deg));
             }
         }
@@ -745,8 +756,22 @@ impl Checker<'_> {
         }
         let last = motion.segments[si..].iter().take_while(|s| s.op == seg.op).last()?;
         let (q, _) = self.links(&last.end_counts().map(|c| c as f64));
-        let within = |&(_, mm, deg): &(usize, f64, f64)| mm <= self.settings.grasp_mm && deg <= self.settings.grasp_deg;
-        self.choose(&self.arm3d.tip_at(&q)).filter(within).map(|(i, ..)| i)
+        self.choose(&self.arm3d.tip_at(&q)).filter(|&(_, mm, deg)| self.within_grasp(mm, deg)).map(|(i, ..)| i)
+    }
+
+    /// From now on the fingers may touch `next` (and not what they could
+    /// before). Their budgets left out the part they could touch: if it
+    /// stays in the cell, they are measured again within 1 mm.
+    fn grip(&mut self, next: Option<usize>) {
+        let free = self.gripped.filter(|&i| next != Some(i) && self.carried.is_none_or(|(c, _)| c != i));
+        if free.is_some() {
+            for (b, body) in self.budgets.iter_mut().zip(&self.arm3d.bodies) {
+                if body.kind == Kind::Finger {
+                    *b = Budget::default();
+                }
+            }
+        }
+        self.gripped = next;
     }
 
     /// The carried part is let go where it is, by op `op`; a part with
@@ -757,7 +782,7 @@ impl Checker<'_> {
         let (i, _) = self.carried.take()?;
         let pose = self.poses[i];
         self.arm3d.release();
-        self.gripped = Some(i);
+        self.grip(Some(i));
         self.placed[i] = self.objects[i].solids_at(&pose).collect();
         self.hulls[i] = self.objects[i].hull_at(&pose);
         self.forget();
@@ -791,15 +816,23 @@ fn hit(b: &bodies::Body, object: Option<usize>, distance: f64, grasp: Option<usi
 /// A cheap lower bound of the distance from `a`'s solids to `b`: each
 /// one's, or the widest slab between them.
 fn quick_gap(a: &[Solid], b: &Solid) -> f64 {
-    let each = a
-        .iter()
-        .map(|s| {
-            let r = (s.shape.bounding_radius(), b.shape.bounding_radius());
-            let spheres = geom::norm(geom::sub(s.centre(), b.centre())) - r.0 - r.1;
-            spheres.max(b.sdf(s.centre()) - r.0).max(s.sdf(b.centre()) - r.1).max(geom::lower_bound(s, b))
-        })
-        .fold(f64::INFINITY, f64::min);
+    let each = a.iter().map(|s| bound_under(s, b, f64::INFINITY)).fold(f64::INFINITY, f64::min);
     each.max(geom::slab(a, b).map_or(f64::NEG_INFINITY, |(_, w)| w))
+}
+
+/// A lower bound of the distance between two solids, as cheap as it can
+/// be while it is not over `cut`: the bounding spheres, then the SDF at
+/// either's centre (a call each), then the solids' own bound.
+fn bound_under(s: &Solid, t: &Solid, cut: f64) -> f64 {
+    let r = (s.shape.bounding_radius(), t.shape.bounding_radius());
+    let mut d = geom::norm(geom::sub(s.centre(), t.centre())) - r.0 - r.1;
+    if d <= cut {
+        d = d.max(t.sdf(s.centre()) - r.0).max(s.sdf(t.centre()) - r.1);
+    }
+    if d <= cut {
+        d = d.max(geom::lower_bound(s, t));
+    }
+    d
 }
 
 /// The least distance between two sets of solids, exact where it is under
@@ -811,16 +844,8 @@ fn body_distance(a: &[Solid], b: &[Solid], exact_within: f64) -> f64 {
     for s in a {
         for t in b {
             let cut = exact_within.min(best);
-            // The bounding spheres first, then the SDF at either's centre
-            // (a call each), then the solids' own bound, then exactly.
-            let r = (s.shape.bounding_radius(), t.shape.bounding_radius());
-            let mut d = geom::norm(geom::sub(s.centre(), t.centre())) - r.0 - r.1;
-            if d <= cut {
-                d = d.max(t.sdf(s.centre()) - r.0).max(s.sdf(t.centre()) - r.1);
-            }
-            if d <= cut {
-                d = d.max(geom::lower_bound(s, t));
-            }
+            // The cheap bounds first, then exactly.
+            let mut d = bound_under(s, t, cut);
             if d <= cut {
                 d = geom::distance_under(s, t, cut);
             }
