@@ -393,7 +393,103 @@ fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64, cut: f64) ->
     }
     let (p, q) = cyl.axis(half_height);
     let axis = segment_sdf_under(bx, p, q, 0.0);
-    if axis < 0.0 { axis.min(d) } else { d }
+    if axis < 0.0 {
+        return axis.min(d);
+    }
+    // Neither the box's faces and edges nor the cylinder's axis meet the
+    // other, yet a box can cut through a cylinder off its axis, clear of
+    // every edge (a plate through a pin). Unless a plane of either
+    // separates them, the support points decide, and only an overlap is
+    // measured (exactly, and slowly: it is rare).
+    let apart = d < 0.0
+        || slab(std::slice::from_ref(cyl), bx).is_some()
+        || slab(std::slice::from_ref(bx), cyl).is_some()
+        || !may_intersect(bx, cyl);
+    if apart {
+        return d;
+    }
+    let inside = solid_min_sdf(cyl, bx);
+    if inside < 0.0 { inside } else { d }
+}
+
+/// Whether two convex solids may share a point, by GJK on their support
+/// points: `false` only when a direction separates them; `true` when the
+/// simplex holds the origin, or when the search does not settle.
+pub(crate) fn may_intersect(a: &Solid, b: &Solid) -> bool {
+    let support = |d: V| sub(a.support(d), b.support(scale(d, -1.0)));
+    let cross = |u: V, v: V| [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    let neg = |u: V| scale(u, -1.0);
+    let mut dir = sub(a.centre(), b.centre());
+    if norm(dir) < 1e-12 {
+        dir = [1.0, 0.0, 0.0];
+    }
+    // The simplex: `a` the newest point, then `b`, `c`, `d`.
+    let mut c = support(dir);
+    dir = neg(c);
+    let mut bp = support(dir);
+    if dot(bp, dir) < 0.0 {
+        return false;
+    }
+    let cb = sub(c, bp);
+    dir = cross(cross(cb, neg(bp)), cb);
+    if norm(dir) < 1e-12 {
+        dir = cross(cb, [1.0, 0.0, 0.0]);
+        if norm(dir) < 1e-12 {
+            dir = cross(cb, [0.0, 0.0, -1.0]);
+        }
+    }
+    let mut d = [0.0; 3];
+    let mut dim = 2;
+    for _ in 0..64 {
+        let ap = support(dir);
+        if dot(ap, dir) < 0.0 {
+            return false;
+        }
+        dim += 1;
+        let ao = neg(ap);
+        if dim == 3 {
+            let (ab, ac) = (sub(bp, ap), sub(c, ap));
+            let n = cross(ab, ac);
+            dim = 2;
+            if dot(cross(ab, n), ao) > 0.0 {
+                c = ap;
+                dir = cross(cross(ab, ao), ab);
+            } else if dot(cross(n, ac), ao) > 0.0 {
+                bp = ap;
+                dir = cross(cross(ac, ao), ac);
+            } else {
+                dim = 3;
+                if dot(n, ao) > 0.0 {
+                    (d, c, bp) = (c, bp, ap);
+                    dir = n;
+                } else {
+                    (d, bp) = (bp, ap);
+                    dir = neg(n);
+                }
+            }
+        } else {
+            let (ab, ac, ad) = (sub(bp, ap), sub(c, ap), sub(d, ap));
+            let (abc, acd, adb) = (cross(ab, ac), cross(ac, ad), cross(ad, ab));
+            dim = 3;
+            if dot(abc, ao) > 0.0 {
+                (d, c, bp) = (c, bp, ap);
+                dir = abc;
+            } else if dot(acd, ao) > 0.0 {
+                bp = ap;
+                dir = acd;
+            } else if dot(adb, ao) > 0.0 {
+                (c, d, bp) = (d, bp, ap);
+                dir = adb;
+            } else {
+                return true;
+            }
+        }
+        if norm(dir) < 1e-12 {
+            // The origin is on the simplex: touching.
+            return true;
+        }
+    }
+    true
 }
 
 /// A box against any convex solid with an exact SDF and support: the

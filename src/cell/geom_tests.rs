@@ -151,6 +151,16 @@ proptest! {
         prop_assert!((a.extent(d) - by_point).abs() <= 1e-9 * (1.0 + by_point.abs()), "{} vs {by_point}", a.extent(d));
     }
 
+    /// GJK's answer agrees with the independent search: solids apart are
+    /// never said to meet, solids that share a point always are.
+    #[test]
+    fn gjk_agrees_on_overlap(a in solid(), mut b in solid()) {
+        b.pose.t = geom::add(a.pose.t, geom::scale(b.pose.t, 0.3));
+        let truth = oracle(&a, &b);
+        prop_assume!(truth == 0.0 || truth > 1e-3);
+        prop_assert_eq!(geom::may_intersect(&a, &b), truth == 0.0, "{} for {:?} {:?}", truth, a, b);
+    }
+
     /// Boxes and cylinders, the pairs without a one-line rule.
     #[test]
     fn boxes_and_cylinders_agree(sa in flat_or_round(), pa in pose(), sb in flat_or_round(), pb in pose()) {
