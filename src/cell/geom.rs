@@ -500,7 +500,7 @@ pub(crate) fn may_intersect(a: &Solid, b: &Solid) -> bool {
 /// apart (under `cut`; else a bound at least `cut`, as
 /// [`distance_under`]); negative for every overlap but one that runs
 /// through the box touching none of its edges, which the callers rule out
-/// (a box's own edges, a cylinder's axis).
+/// (a box's own edges; a cylinder's axis, a separating plane or GJK).
 fn box_distance(bx: &Solid, half: V, other: &Solid, cut: f64) -> f64 {
     let corner = |s: [f64; 3]| bx.pose.apply(std::array::from_fn(|i| s[i] * half[i]));
     let mut best = f64::INFINITY;
