@@ -381,9 +381,10 @@ pub(crate) fn distance_under(a: &Solid, b: &Solid, cut: f64) -> f64 {
     }
 }
 
-/// A box and a cylinder: [`box_distance`], and, for a cylinder that runs
+/// A box and a cylinder: [`box_distance`]; for a cylinder that runs
 /// through the box between two faces touching no edge of it, its axis
-/// inside the box.
+/// inside the box; and for a box through a cylinder clear of its axis and
+/// of every edge, GJK and an exact measure (unless a plane separates them).
 fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64, cut: f64) -> f64 {
     let d = box_distance(bx, half, cyl, cut);
     // Only an exact overlap may skip the axis: a bound under 0 (at or over
@@ -408,7 +409,8 @@ fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64, cut: f64) ->
     if apart {
         return d;
     }
-    let inside = solid_min_sdf(cyl, bx);
+    // How deep either goes into the other, the deeper (as for two boxes).
+    let inside = solid_min_sdf(cyl, bx).min(solid_min_sdf(bx, cyl));
     if inside < 0.0 { inside } else { d }
 }
 

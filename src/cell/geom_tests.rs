@@ -154,8 +154,15 @@ proptest! {
     /// GJK's answer agrees with the independent search: solids apart are
     /// never said to meet, solids that share a point always are.
     #[test]
-    fn gjk_agrees_on_overlap(a in solid(), mut b in solid()) {
+    fn gjk_agrees_on_overlap(a in solid(), mut b in solid(), sa in flat_or_round(), sb in flat_or_round(), pb in pose(), near in 0.2..0.9f64) {
         b.pose.t = geom::add(a.pose.t, geom::scale(b.pose.t, 0.3));
+        let truth = oracle(&a, &b);
+        prop_assume!(truth == 0.0 || truth > 1e-3);
+        prop_assert_eq!(geom::may_intersect(&a, &b), truth == 0.0, "{} for {:?} {:?}", truth, a, b);
+        // A box and a cylinder, the pair it is used on, near each other
+        // (many apart by less than their size, turned any way).
+        let (a, mut b) = (Solid { shape: sa, pose: a.pose }, Solid { shape: sb, pose: pb });
+        b.pose.t = geom::add(a.pose.t, geom::scale(pb.t, near));
         let truth = oracle(&a, &b);
         prop_assume!(truth == 0.0 || truth > 1e-3);
         prop_assert_eq!(geom::may_intersect(&a, &b), truth == 0.0, "{} for {:?} {:?}", truth, a, b);
