@@ -40,22 +40,33 @@ pub(super) struct Body {
     dirs: [V; JOINTS],
 }
 
+impl Body {
+    /// How fast the body turns, its first `moving` joints turning by `dq`.
+    fn spin(&self, moving: usize, dq: &[f64; JOINTS]) -> f64 {
+        geom::norm(self.dirs[..moving].iter().zip(dq).fold([0.0; 3], |w, (z, d)| geom::add(w, geom::scale(*z, *d))))
+    }
+
+    /// The velocity of point `c` of the body (where it was placed), its
+    /// first `moving` joints turning by `dq`.
+    fn velocity(&self, moving: usize, dq: &[f64; JOINTS], c: V) -> V {
+        (0..moving).fold([0.0; 3], |v, j| {
+            geom::add(v, geom::scale(geom::cross(self.dirs[j], geom::sub(c, self.axes[j])), dq[j]))
+        })
+    }
+}
+
 /// A capsule from `a` to `b`, radius `r`, as a solid (z along the axis).
 fn capsule(a: V, b: V, r: f64) -> Solid {
     let d = geom::sub(b, a);
     let len = geom::norm(d);
     let z = if len > 0.0 { geom::scale(d, 1.0 / len) } else { [0.0, 0.0, 1.0] };
     let helper = if z[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
-    let x = cross(helper, z);
+    let x = geom::cross(helper, z);
     let x = geom::scale(x, 1.0 / geom::norm(x));
-    let y = cross(z, x);
+    let y = geom::cross(z, x);
     let r_rows = [[x[0], y[0], z[0]], [x[1], y[1], z[1]], [x[2], y[2], z[2]]];
     let pose = Pose { r: r_rows, t: geom::scale(geom::add(a, b), 0.5) };
     Solid { shape: Shape::Capsule { half_length: len / 2.0, radius: r }, pose }
-}
-
-fn cross(a: V, b: V) -> V {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
 /// The arm's frames at one configuration: each joint's, and the tip's.
@@ -218,9 +229,7 @@ impl<'a> Arm3d<'a> {
         let Some(Frames { joints: frames, tip, .. }) = &self.frames else { return };
         let b = &mut self.bodies[i];
         b.axes = std::array::from_fn(|j| if j == 0 { [0.0; 3] } else { frames[j - 1].t });
-        b.dirs = std::array::from_fn(|j| {
-            if j == 0 { [0.0, 0.0, 1.0] } else { [frames[j - 1].r[0][2], frames[j - 1].r[1][2], frames[j - 1].r[2][2]] }
-        });
+        b.dirs = std::array::from_fn(|j| if j == 0 { [0.0, 0.0, 1.0] } else { frames[j - 1].axis(2) });
         let at = match b.frame {
             BodyFrame::Base => Pose::IDENTITY,
             BodyFrame::Joint(j) => frames[j],
@@ -253,14 +262,12 @@ impl<'a> Arm3d<'a> {
         if turns == 0.0 && finger == 0.0 {
             return None;
         }
-        let omega = b.dirs[..moving].iter().zip(dq).fold([0.0; 3], |w, (z, d)| geom::add(w, geom::scale(*z, *d)));
-        let spin = geom::norm(omega);
+        let spin = b.spin(moving, dq);
         let mut first: f64 = 0.0;
         let mut lever_sum: f64 = 0.0;
         for s in &b.solids {
             let (c, r) = (s.centre(), s.shape.bounding_radius());
-            let v = (0..moving)
-                .fold([0.0; 3], |v, j| geom::add(v, geom::scale(cross(b.dirs[j], geom::sub(c, b.axes[j])), dq[j])));
+            let v = b.velocity(moving, dq, c);
             first = first.max(geom::norm(v) + spin * r);
             let levers: f64 =
                 (0..moving).map(|j| dq[j].abs() * (geom::norm(geom::sub(c, b.axes[j])) + r + stride)).sum();
@@ -281,16 +288,12 @@ impl<'a> Arm3d<'a> {
         // A finger slides along its own y (the jaw's axis): only that much
         // of its slide is along `n`.
         let finger = match (b.kind, b.solids.first()) {
-            (Kind::Finger, Some(s)) => dg * geom::dot(n, [s.pose.r[0][1], s.pose.r[1][1], s.pose.r[2][1]]).abs(),
+            (Kind::Finger, Some(s)) => dg * geom::dot(n, s.pose.axis(1)).abs(),
             _ => 0.0,
         };
-        let omega = b.dirs[..moving].iter().zip(dq).fold([0.0; 3], |w, (z, d)| geom::add(w, geom::scale(*z, *d)));
-        let spin = geom::norm(omega);
+        let spin = b.spin(moving, dq);
         let most = b.solids.iter().fold(f64::NEG_INFINITY, |m, s| {
-            let c = s.centre();
-            let v = (0..moving)
-                .fold([0.0; 3], |v, j| geom::add(v, geom::scale(cross(b.dirs[j], geom::sub(c, b.axes[j])), dq[j])));
-            m.max(geom::dot(n, v) + spin * s.shape.bounding_radius())
+            m.max(geom::dot(n, b.velocity(moving, dq, s.centre())) + spin * s.shape.bounding_radius())
         });
         most + finger
     }

@@ -27,6 +27,9 @@ pub(crate) fn dot(a: V, b: V) -> f64 {
 pub(crate) fn norm(a: V) -> f64 {
     dot(a, a).sqrt()
 }
+pub(crate) fn cross(a: V, b: V) -> V {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
 fn lerp(a: V, b: V, t: f64) -> V {
     add(a, scale(sub(b, a), t))
 }
@@ -57,6 +60,10 @@ impl Pose {
     /// A direction from local to world.
     pub(crate) fn rotate(&self, v: V) -> V {
         [dot(self.r[0], v), dot(self.r[1], v), dot(self.r[2], v)]
+    }
+    /// The frame's axis `k` (a column of its rotation), world.
+    pub(crate) fn axis(&self, k: usize) -> V {
+        [self.r[0][k], self.r[1][k], self.r[2][k]]
     }
     /// A direction from world to local.
     pub(crate) fn unrotate(&self, v: V) -> V {
@@ -330,14 +337,13 @@ pub(crate) fn slabs(a: &[Solid], b: &Solid) -> [Option<(V, f64)>; 3] {
         let l = norm(v);
         (l > 1e-12).then(|| scale(v, 1.0 / l))
     };
-    let axis = |s: &Solid, k: usize| [s.pose.r[0][k], s.pose.r[1][k], s.pose.r[2][k]];
     // Toward `b` along `e`, whichever way `b` lies from `a`.
     let toward = |e: V, from: V, to: V| if dot(e, sub(to, from)) < 0.0 { scale(e, -1.0) } else { e };
     let mut tried = [None; 3];
     match b.shape {
-        Shape::Box { .. } => (0..3).for_each(|k| tried[k] = Some(toward(axis(b, k), c, b.centre()))),
+        Shape::Box { .. } => (0..3).for_each(|k| tried[k] = Some(toward(b.pose.axis(k), c, b.centre()))),
         Shape::Cylinder { .. } | Shape::Capsule { .. } => {
-            let z = axis(b, 2);
+            let z = b.pose.axis(2);
             tried[0] = Some(toward(z, c, b.centre()));
             let off = sub(c, b.centre());
             tried[1] = unit(sub(off, scale(z, dot(off, z)))).map(|r| scale(r, -1.0));
@@ -409,8 +415,7 @@ fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64, cut: f64) ->
     if apart {
         return d;
     }
-    // How deep either goes into the other, the deeper (as for two boxes).
-    let inside = solid_min_sdf(cyl, bx).min(solid_min_sdf(bx, cyl));
+    let inside = deepest(cyl, bx);
     if inside < 0.0 { inside } else { d }
 }
 
@@ -419,7 +424,6 @@ fn box_cylinder(bx: &Solid, half: V, cyl: &Solid, half_height: f64, cut: f64) ->
 /// simplex holds the origin, or when the search does not settle.
 pub(crate) fn may_intersect(a: &Solid, b: &Solid) -> bool {
     let support = |d: V| sub(a.support(d), b.support(scale(d, -1.0)));
-    let cross = |u: V, v: V| [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
     let neg = |u: V| scale(u, -1.0);
     let mut dir = sub(a.centre(), b.centre());
     if norm(dir) < 1e-12 {
@@ -535,6 +539,13 @@ fn box_distance(bx: &Solid, half: V, other: &Solid, cut: f64) -> f64 {
         }
     }
     best
+}
+
+/// How deep the deeper of two overlapping solids goes into the other (as
+/// a negative number; 0 or more for solids that do not overlap): exact,
+/// and slow ([`solid_min_sdf`] both ways).
+pub(crate) fn deepest(a: &Solid, b: &Solid) -> f64 {
+    solid_min_sdf(a, b).min(solid_min_sdf(b, a))
 }
 
 /// The least SDF of `b` over the whole of `a` (a cylinder): the SDF is

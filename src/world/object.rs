@@ -80,7 +80,7 @@ impl Object {
     /// is nearer than any part.
     pub(crate) fn hull_at(&self, pose: &Pose) -> Option<Solid> {
         (self.parts.len() > 1).then(|| {
-            let s = solid(self.shape);
+            let s = outline(self);
             Solid { shape: s.shape, pose: pose.then(&s.pose) }
         })
     }
@@ -613,5 +613,5 @@ fn overlap(a: &Solid, b: &Solid) -> f64 {
         return reach;
     }
     let d = geom::distance_under(a, b, 0.0);
-    if d < 0.0 { geom::solid_min_sdf(a, b).min(geom::solid_min_sdf(b, a)).min(0.0) } else { d }
+    if d < 0.0 { geom::deepest(a, b).min(0.0) } else { d }
 }
