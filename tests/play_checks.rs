@@ -205,22 +205,42 @@ fn pins_times(rig: &Rig, times: u32, robot: &std::path::Path) -> std::path::Path
     file
 }
 
+/// The time of a character on the 9600-baud 7E2 line (11 bits).
+const CHAR_TIME: f64 = 11.0 / 9600.0;
+
+/// The file's samples as `rhino dump` prints them: each motor's command.
+fn dumped_samples(file: &std::path::Path) -> Vec<Vec<String>> {
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(file).output().unwrap();
+    let dump = String::from_utf8(o.stdout).unwrap();
+    dump.lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+        .map(|l| l.split(' ').map(str::to_string).collect())
+        .collect()
+}
+
+/// How many counts a command moves its motor.
+fn counts(command: &str) -> i32 {
+    command[1..].parse::<i32>().unwrap().abs()
+}
+
+/// A sample's share of the lower bound: its slowest motor's move, or its
+/// commands on the line, whichever is longer; and its largest step.
+fn sample_floor(rig: &Rig, steps: &[String]) -> (f64, i32) {
+    let largest = steps.iter().map(|c| counts(c)).max().unwrap();
+    let chars: usize = steps.iter().map(|c| c.len() + 1).sum();
+    ((f64::from(largest) / rig.speed).max(chars as f64 * CHAR_TIME), largest)
+}
+
 /// What no schedule can beat on a line that confirms each sample's end
 /// before the next starts, as a ratio to the lower bound: per sample, the
 /// reply that its last motor is done (one character) and the slowest
 /// motor's next command (its characters) on top of its motion.
 fn protocol_bound(rig: &Rig, file: &std::path::Path) -> f64 {
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(file).output().unwrap();
-    let dump = String::from_utf8(o.stdout).unwrap();
-    let char_time = 11.0 / 9600.0;
     let (mut floor, mut bound) = (0.0, 0.0);
-    for line in dump.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
-        let steps: Vec<&str> = line.split(' ').collect();
-        let largest = steps.iter().map(|c| c[1..].parse::<i32>().unwrap().abs()).max().unwrap();
-        let chars: usize = steps.iter().map(|c| c.len() + 1).sum();
-        let f = (f64::from(largest) / rig.speed).max(chars as f64 * char_time);
+    for steps in dumped_samples(file) {
+        let (f, largest) = sample_floor(rig, &steps);
         floor += f;
-        bound += f.max(f64::from(largest) / rig.speed + (1 + largest.to_string().len() + 3) as f64 * char_time);
+        bound += f.max(f64::from(largest) / rig.speed + (1 + largest.to_string().len() + 3) as f64 * CHAR_TIME);
     }
     bound / floor
 }
@@ -232,19 +252,12 @@ fn protocol_bound(rig: &Rig, file: &std::path::Path) -> f64 {
 /// 1.0: such a schedule is not held back by the protocol, only by the path
 /// it would take (off the one the compiler checked).
 fn out_of_step_bound(rig: &Rig, file: &std::path::Path) -> f64 {
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(file).output().unwrap();
-    let dump = String::from_utf8(o.stdout).unwrap();
-    let char_time = 11.0 / 9600.0;
     let (mut floor, mut chains) = (0.0, std::collections::BTreeMap::<char, f64>::new());
-    for line in dump.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
-        let steps: Vec<&str> = line.split(' ').collect();
-        let counts = |c: &str| c[1..].parse::<i32>().unwrap().abs();
-        let largest = steps.iter().map(|c| counts(c)).max().unwrap();
-        let chars: usize = steps.iter().map(|c| c.len() + 1).sum();
-        floor += (f64::from(largest) / rig.speed).max(chars as f64 * char_time);
+    for steps in dumped_samples(file) {
+        floor += sample_floor(rig, &steps).0;
         for c in &steps {
             let chain = chains.entry(c.chars().next().unwrap()).or_default();
-            *chain += f64::from(counts(c)) / rig.speed + (1 + c.len() + 1) as f64 * char_time;
+            *chain += f64::from(counts(c)) / rig.speed + (1 + c.len() + 1) as f64 * CHAR_TIME;
         }
     }
     chains.values().copied().fold(0.0, f64::max) / floor
