@@ -30,6 +30,7 @@ pub(crate) fn build(
     motion: &Motion,
     profile: &Profile,
     map: &SourceMap,
+    ahead: Ahead,
 ) -> DriveFile {
     let mut prev = motion.start;
     let segments: Vec<Segment> = motion
@@ -51,7 +52,7 @@ pub(crate) fn build(
         })
         .collect();
     let samples = segments.iter().map(|s| s.steps.len() as u64).sum();
-    DriveFile { header: header(src, motion, profile, samples), segments }
+    DriveFile { header: header(src, motion, profile, samples), segments, ahead }
 }
 
 /// A drive file ready to be written: its header and, per segment, which
@@ -65,6 +66,7 @@ pub struct Encoded {
     distinct: Vec<Distinct>,
     /// Segment i of the file is `distinct[order[i]]`.
     order: Vec<u32>,
+    ahead: Ahead,
 }
 
 struct Distinct {
@@ -106,6 +108,7 @@ pub(crate) fn encode(
     motion: &Motion,
     profile: &Profile,
     map: &SourceMap,
+    ahead: Ahead,
 ) -> Encoded {
     let c = &profile.drive.controller;
     let mut index: FastMap<DistinctKey, u32> = FastMap::default();
@@ -147,7 +150,7 @@ pub(crate) fn encode(
         samples += seg.samples().len() as u64;
         prev = seg.end_counts();
     }
-    Encoded { header: header(src, motion, profile, samples), distinct, order }
+    Encoded { header: header(src, motion, profile, samples), distinct, order, ahead }
 }
 
 impl Encoded {
@@ -162,7 +165,7 @@ impl Encoded {
         for &i in &self.order {
             e.encoded(&self.distinct[i as usize].bytes)?;
         }
-        e.finish()
+        e.finish(&self.ahead)
     }
 
     /// The file's bytes, in memory.

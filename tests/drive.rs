@@ -15,14 +15,23 @@ fn a_compiled_file_reads_back_equal() {
     assert_eq!(drive::read(&drive::encode(&file)).unwrap(), file);
 }
 
-/// The bytes as DRIVE_FORMAT.md defines them: postcard of the header and
-/// of each segment after the magic and version, then the CRC-32 of all.
+/// The bytes as DRIVE_FORMAT.md defines them: postcard of the header, of
+/// each segment and of the ahead bits after the magic and version, then
+/// the CRC-32 of all.
 fn reference_bytes(file: &DriveFile) -> Vec<u8> {
+    version_bytes(file, drive::VERSION)
+}
+
+/// [`reference_bytes`] as version 2 wrote them, with no ahead bits.
+fn version_bytes(file: &DriveFile, version: u16) -> Vec<u8> {
     let mut out = drive::MAGIC.to_vec();
-    out.extend_from_slice(&drive::VERSION.to_le_bytes());
+    out.extend_from_slice(&version.to_le_bytes());
     out = postcard::to_extend(&file.header, out).unwrap();
     for s in &file.segments {
         out = postcard::to_extend(s, out).unwrap();
+    }
+    if version != drive::VERSION_2 {
+        out = postcard::to_extend(file.ahead.bytes(), out).unwrap();
     }
     let crc = crc32fast::hash(&out);
     out.extend_from_slice(&crc.to_le_bytes());
@@ -39,6 +48,10 @@ fn the_encoder_writes_the_formats_bytes_a_segment_at_a_time() {
     }
     file.header.segment_count = file.segments.len() as u32;
     file.header.sample_count = file.segments.iter().map(|s| s.steps.len() as u64).sum();
+    file.ahead = drive::Ahead::none(file.header.sample_count);
+    for i in (0..file.header.sample_count).step_by(3) {
+        file.ahead.set(i);
+    }
     let expected = reference_bytes(&file);
     assert!(expected.len() > 1 << 20, "{}", expected.len());
     assert_eq!(drive::encode(&file), expected);
@@ -48,7 +61,7 @@ fn the_encoder_writes_the_formats_bytes_a_segment_at_a_time() {
     for (i, s) in file.segments.iter().enumerate() {
         if i % 3 == 0 { e.segment(&s.view()).unwrap() } else { e.encoded(&encoded[i % one.len()]).unwrap() }
     }
-    assert_eq!(e.finish().unwrap(), expected);
+    assert_eq!(e.finish(&file.ahead).unwrap(), expected);
 }
 
 #[test]
@@ -82,11 +95,11 @@ fn the_checks_name_what_is_wrong() {
     let mut other = bytes.clone();
     other[0] = b'X';
     assert!(matches!(drive::read(&other), Err(ReadError::Magic { .. })));
-    let mut v3 = bytes.clone();
-    v3[8] = 3;
-    let e = drive::read(&v3).unwrap_err();
-    assert!(matches!(e, ReadError::Version { found: 3 }), "{e}");
-    assert!(e.to_string().contains("reads version 2 only"));
+    let mut v4 = bytes.clone();
+    v4[8] = 4;
+    let e = drive::read(&v4).unwrap_err();
+    assert!(matches!(e, ReadError::Version { found: 4 }), "{e}");
+    assert!(e.to_string().contains("reads versions 2 and 3"));
     let mut damaged = bytes.clone();
     damaged[100] ^= 1;
     assert!(matches!(drive::read(&damaged), Err(ReadError::Checksum { .. })));
@@ -106,6 +119,7 @@ fn a_valid_checksum_does_not_make_bad_motion_acceptable() {
         seg.end_counts[other] = file.header.start_counts[other];
     }
     file.header.sample_count = file.segments.iter().map(|s| s.steps.len() as u64).sum();
+    file.ahead = drive::Ahead::none(file.header.sample_count);
     match drive::read(&drive::encode(&file)) {
         Err(ReadError::Limit { segment: 0, motor: 'F', counts, limit: Limit { min: -964, .. }, .. }) => {
             assert!(counts < -964)
@@ -168,6 +182,7 @@ proptest! {
         file.header.profile.controller.counts_per_second = counts_per_second;
         file.header.segment_count = segments.len() as u32;
         file.segments = segments;
+        file.ahead = drive::Ahead::none(file.header.sample_count);
         let bytes = drive::encode(&file);
         prop_assert_eq!(&bytes, &reference_bytes(&file));
         prop_assert_eq!(drive::verify::decode_unchecked(&bytes).unwrap(), file);
@@ -184,13 +199,59 @@ proptest! {
     }
 }
 
+/// A file of the version before is read, and lets no motor ahead.
+#[test]
+fn a_version_2_file_reads_with_no_motor_ahead() {
+    let file = pins();
+    let read = drive::read(&version_bytes(&file, drive::VERSION_2)).unwrap();
+    assert_eq!(read.segments, file.segments);
+    assert_eq!((read.ahead.len(), read.ahead.count()), (file.header.sample_count, 0));
+}
+
+/// The ahead bits come back as written, and none is trusted where the
+/// player must not take a motor ahead: out of the file's last sample, or
+/// into or out of a gripper's step.
+#[test]
+fn ahead_bits_read_back_and_are_refused_where_no_motor_may_go_ahead() {
+    let mut file = pins();
+    let n = file.header.sample_count;
+    let g = file.header.profile.gripper.motor.index();
+    let steps: Vec<[i8; drive::MOTORS]> = file.segments.iter().flat_map(|s| s.steps.clone()).collect();
+    let free: Vec<u64> = (0..n - 1).filter(|&i| steps[i as usize][g] == 0 && steps[i as usize + 1][g] == 0).collect();
+    file.ahead = drive::Ahead::none(n);
+    for &i in &free {
+        file.ahead.set(i);
+    }
+    let read = drive::read(&drive::encode(&file)).unwrap();
+    assert_eq!(read.ahead.count(), free.len() as u64);
+    assert!(free.iter().all(|&i| read.ahead.get(i)));
+    let gripper = (0..n - 1).find(|i| !free.contains(i)).unwrap();
+    for (bad, why) in [(n - 1, "the file's last"), (gripper, "moves the gripper")] {
+        let mut f = file.clone();
+        f.ahead.set(bad);
+        match drive::read(&drive::encode(&f)) {
+            Err(ReadError::Ahead { sample, why: w }) => assert!(sample == bad && w.contains(why), "{sample} {w}"),
+            other => panic!("{other:?}"),
+        }
+    }
+    // Bits past the last sample, or too few bytes, do not decode.
+    let mut bytes = reference_bytes(&file);
+    let at = bytes.len() - 5;
+    assert_eq!(n % 8, 3, "pins has 59 samples");
+    bytes[at] |= 0x80;
+    let crc = crc32fast::hash(&bytes[..bytes.len() - 4]);
+    let len = bytes.len();
+    bytes[len - 4..].copy_from_slice(&crc.to_le_bytes());
+    assert!(matches!(drive::read(&bytes), Err(ReadError::Malformed { .. })), "{:?}", drive::read(&bytes));
+}
+
 /// Two facts DRIVE_FORMAT.md states, so that a reader written from it works.
 #[test]
 fn the_documented_encoding_is_the_one_written() {
     assert_eq!(crc32fast::hash(b"123456789"), 0xCBF4_3926);
     let bytes = drive::encode(&pins());
     assert_eq!(&bytes[..8], b"RHINODRV");
-    assert_eq!(&bytes[8..10], &[2, 0]);
+    assert_eq!(&bytes[8..10], &[3, 0]);
     // The header's first field, the profile name: varint length, then UTF-8.
     assert_eq!(&bytes[10..14], &[3, b'x', b'r', b'2']);
     let n = bytes.len();

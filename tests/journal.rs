@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use rhino_drive::{DriveFile, Motor};
 use rhino_play::Plan;
-use rhino_play::journal::{self, Header, Journal, JournalError, Record, Standing};
+use rhino_play::journal::{self, Header, Journal, JournalError, Pending, Record, Standing};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rhino-journal-{name}-{}", std::process::id()));
@@ -79,8 +79,69 @@ fn an_announced_command_without_its_verdict_is_pending_not_sent() {
     played(&path, &file, None, 3);
     append(&path, &sealed("intent 3 F-11"));
     let st = standing(&path, &file, None).unwrap();
-    assert_eq!(st.pending, Some((Motor::from_letter('F').unwrap(), -11)));
+    assert_eq!(st.pending, Some(Pending { sample: 3, motor: Motor::from_letter('F').unwrap(), step: -11 }));
     assert!(st.sent.is_empty());
+}
+
+/// Pins with every sample that may let a motor ahead letting it.
+fn pins_ahead() -> DriveFile {
+    let mut file = common::compile_example("pins");
+    let steps: Vec<[i8; 6]> = file.segments.iter().flat_map(|s| s.steps.clone()).collect();
+    file.ahead = rhino_drive::Ahead::none(steps.len() as u64);
+    for i in 0..steps.len() - 1 {
+        if steps[i][0] == 0 && steps[i + 1][0] == 0 {
+            file.ahead.set(i as u64);
+        }
+    }
+    rhino_drive::read(&rhino_drive::encode(&file)).unwrap()
+}
+
+/// All of sample 3's commands (`F-11 E+40 D+48 B-21`), as sent.
+fn sample_3() -> String {
+    ["F-11", "E+40", "D+48", "B-21"]
+        .iter()
+        .map(|c| sealed(&format!("intent 3 {c}")) + &sealed(&format!("sent 3 {c}")))
+        .collect()
+}
+
+#[test]
+fn a_motor_ahead_where_the_file_lets_it_is_counted_with_its_sample() {
+    let (file, path) = (pins_ahead(), scratch("ahead"));
+    let plan = Plan::new(&file, header(&file, None).base, None).unwrap();
+    assert!(plan.ahead(3));
+    played(&path, &file, None, 3);
+    append(&path, &(sample_3() + &sealed("intent 4 E+40") + &sealed("sent 4 E+40") + &sealed("intent 4 D+48")));
+    let st = standing(&path, &file, None).unwrap();
+    let (e, d) = (Motor::from_letter('E').unwrap(), Motor::from_letter('D').unwrap());
+    assert_eq!((st.next, st.sent.len(), st.ahead.clone()), (3, 4, vec![e]));
+    assert_eq!(st.pending, Some(Pending { sample: 4, motor: d, step: 48 }));
+    let mut at = plan.position_after(4);
+    at[e.index()] += 40;
+    assert_eq!(st.counts(&plan), at);
+    at[d.index()] += 48;
+    assert_eq!(st.counts_with_pending(&plan), at);
+    // Sample 3 done: the motor ahead is one of sample 4's sent.
+    append(&path, &(sealed("sent 4 D+48") + &sealed("done 3")));
+    let st = standing(&path, &file, None).unwrap();
+    assert_eq!((st.next, st.sent.clone(), st.ahead.len()), (4, vec![e, d], 0));
+}
+
+#[test]
+fn a_motor_ahead_where_the_file_does_not_let_it_or_too_soon_is_refused() {
+    let file = pins_ahead();
+    let path = scratch("ahead-not-let");
+    played(&path, &file, None, 3);
+    append(&path, &(sample_3() + &sealed("intent 4 E+40")));
+    // Without the bits, the same journal is refused.
+    refused(&path, &common::compile_example("pins"), None, "sample 4 where sample 3 is the next not done");
+    let path = scratch("ahead-too-soon");
+    played(&path, &file, None, 3);
+    append(&path, &(sealed("intent 3 F-11") + &sealed("sent 3 F-11") + &sealed("intent 4 E+40")));
+    refused(&path, &file, None, "went ahead to sample 4 before motors");
+    let path = scratch("ahead-two");
+    played(&path, &file, None, 3);
+    append(&path, &(sample_3() + &sealed("intent 5 E+40")));
+    refused(&path, &file, None, "sample 5 where sample 3 is the next not done");
 }
 
 #[test]

@@ -255,7 +255,7 @@ fn a_cycling_program_plays_its_cycle_the_given_number_of_times() {
         .lines()
         .take_while(|l| !l.starts_with("# cycle:"))
         .filter(|l| !l.starts_with('#') && !l.is_empty())
-        .flat_map(|l| l.split(' '))
+        .flat_map(|l| l.split(' ').filter(|c| *c != ">"))
         .count();
     let mut expected = commands.clone();
     for _ in 0..2 {

@@ -32,6 +32,7 @@ fn damaged_or_unsafe_files_are_refused_before_the_port_is_opened() {
     f.segments[0].steps = vec![[0, 0, 0, 0, 0, -50]; 20];
     f.segments[0].end_counts = [0, 0, 0, 0, 0, -1000];
     f.header.sample_count = f.segments.iter().map(|s| s.steps.len() as u64).sum();
+    f.ahead = rhino_drive::Ahead::none(f.header.sample_count);
     let unsafe_file = rig.dir.join("unsafe.rhd");
     std::fs::write(&unsafe_file, rhino_drive::encode(&f)).unwrap();
     refused_before_the_port(&rig, &unsafe_file, &[], "outside its limits");
@@ -214,7 +215,7 @@ fn dumped_samples(file: &std::path::Path) -> Vec<Vec<String>> {
     let dump = String::from_utf8(o.stdout).unwrap();
     dump.lines()
         .filter(|l| !l.starts_with('#') && !l.is_empty())
-        .map(|l| l.split(' ').map(str::to_string).collect())
+        .map(|l| l.split(' ').filter(|c| *c != ">").map(str::to_string).collect())
         .collect()
 }
 

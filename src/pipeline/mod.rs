@@ -393,11 +393,12 @@ impl Run {
             return None;
         }
         let src = emit::Sources { program_name: &program_name, program_sha256, world_sha256 };
+        let ahead = || drive::Ahead::none(motion.samples() as u64);
         if opts.drive {
-            self.out.drive = Some(emit::build(&src, &ir, &targets, &motion, &profile, &self.out.map));
+            self.out.drive = Some(emit::build(&src, &ir, &targets, &motion, &profile, &self.out.map, ahead()));
         }
         if opts.encode {
-            self.out.encoded = Some(emit::encode(&src, &ir, &targets, &motion, &profile, &self.out.map));
+            self.out.encoded = Some(emit::encode(&src, &ir, &targets, &motion, &profile, &self.out.map, ahead()));
         }
         Some(Summary {
             statements: ast.stmts.len(),

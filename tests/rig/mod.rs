@@ -216,7 +216,7 @@ impl Rig {
 /// player sends them (`D+48 E+40 B-21 F-12`).
 pub fn sent_order(line: &str) -> Vec<String> {
     let mut steps = [0i8; rhino_drive::MOTORS];
-    for c in line.split(' ') {
+    for c in line.split(' ').filter(|c| *c != ">") {
         let m = rhino_drive::Motor::from_letter(c.chars().next().unwrap()).unwrap();
         steps[m.index()] = c[1..].parse().unwrap();
     }

@@ -1,6 +1,8 @@
 //! `rhino dump --format text`: the header, then per segment its source
 //! line and statement, one line per sample with the Mark III commands it
-//! sends, and the segment's end counts. Golden files are this text.
+//! sends (and ` >` where a motor may go on to the next sample while others
+//! finish it: [`Ahead`]), and the segment's end counts. Golden files are
+//! this text.
 
 use super::format::*;
 use super::{command, estimate_seconds, hex, profile_sha256};
@@ -77,6 +79,11 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
         super::duration_text(estimate_seconds(file)),
         cycle_text(file).map_or(String::new(), |c| format!(", cycling from {c}"))
     )?;
+    let ahead = file.ahead.count();
+    if ahead > 0 {
+        writeln!(out, "# ahead      {} (>): a motor done may start the next sample", super::counted(ahead, "sample"))?;
+    }
+    let mut sample = 0u64;
     for (i, seg) in file.segments.iter().enumerate() {
         if h.cycle_start == Some(i as u32) {
             writeln!(out, "\n# cycle: from here to the end, repeated until stopped")?;
@@ -84,7 +91,9 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
         let kind = seg.kind.name();
         writeln!(out, "\n# segment {i}, line {}: {} ({kind})", seg.line, seg.text)?;
         for steps in &seg.steps {
-            writeln!(out, "{}", sample_commands(steps).join(" "))?;
+            let mark = if file.ahead.get(sample) { " >" } else { "" };
+            writeln!(out, "{}{mark}", sample_commands(steps).join(" "))?;
+            sample += 1;
         }
         writeln!(out, "# end {}", counts_text(&seg.end_counts))?;
     }

@@ -11,8 +11,12 @@ pub use super::profile::{
 
 /// The first eight bytes of every drive file.
 pub const MAGIC: [u8; 8] = *b"RHINODRV";
-/// The format version this code writes and reads.
-pub const VERSION: u16 = 2;
+/// The format version this code writes (it reads this one and the one
+/// before: a version 2 file has no [`Ahead`], and lets no motor ahead).
+pub const VERSION: u16 = 3;
+
+/// The version before [`VERSION`], still read.
+pub const VERSION_2: u16 = 2;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Header {
@@ -103,6 +107,72 @@ pub struct SegmentView<'a> {
 pub struct DriveFile {
     pub header: Header,
     pub segments: Vec<Segment>,
+    pub ahead: Ahead,
+}
+
+/// Per sample of one pass through the file, in play order: whether a motor
+/// that has finished it may start its step of the next sample while other
+/// motors still finish this one. The compiler sets it only where every mix
+/// of the three samples' counts (the box between them) is within the
+/// limits and clear of the work cell; the player never takes a motor
+/// further ahead than one sample, nor across a gripper step.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Ahead {
+    /// Bit `i % 8` of byte `i / 8`: sample `i`.
+    bits: Vec<u8>,
+    len: u64,
+}
+
+impl Ahead {
+    /// `samples` samples, none letting a motor ahead.
+    pub fn none(samples: u64) -> Ahead {
+        Ahead { bits: vec![0; samples.div_ceil(8) as usize], len: samples }
+    }
+
+    /// From the bytes a file holds, for `samples` samples: exactly as many
+    /// bytes as they need, the bits past the last sample clear.
+    pub fn from_bytes(bits: Vec<u8>, samples: u64) -> Result<Ahead, String> {
+        let need = samples.div_ceil(8);
+        if bits.len() as u64 != need {
+            return Err(format!(
+                "the samples' ahead bits take {} bytes, but {samples} samples need {need}",
+                bits.len()
+            ));
+        }
+        if !samples.is_multiple_of(8) && bits.last().is_some_and(|b| b >> (samples % 8) != 0) {
+            return Err("bits are set past the last sample".into());
+        }
+        Ok(Ahead { bits, len: samples })
+    }
+
+    pub fn len(&self) -> u64 {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Whether sample `i` lets a motor ahead (none past the last).
+    pub fn get(&self, i: u64) -> bool {
+        i < self.len && self.bits[(i / 8) as usize] & (1 << (i % 8)) != 0
+    }
+
+    /// Lets a motor ahead at sample `i`, which must be within.
+    pub fn set(&mut self, i: u64) {
+        assert!(i < self.len, "sample {i} of {}", self.len);
+        self.bits[(i / 8) as usize] |= 1 << (i % 8);
+    }
+
+    /// How many samples let a motor ahead.
+    pub fn count(&self) -> u64 {
+        self.bits.iter().map(|b| u64::from(b.count_ones())).sum()
+    }
+
+    /// The bytes as the file holds them.
+    pub fn bytes(&self) -> &[u8] {
+        &self.bits
+    }
 }
 
 impl DriveFile {

@@ -42,13 +42,13 @@ pub fn encode(file: &DriveFile) -> Vec<u8> {
     for s in &file.segments {
         e.segment(&s.view()).expect("writing to memory does not fail");
     }
-    e.finish().expect("writing to memory does not fail")
+    e.finish(&file.ahead).expect("writing to memory does not fail")
 }
 
 /// Writes a drive file as it is made, the same bytes as [`encode`]: the
 /// magic, the version and the header at [`Encoder::new`], then each
-/// segment in order, then at [`Encoder::finish`] the CRC-32, computed on
-/// the way. Through a buffer of fixed size: a file of any length takes no
+/// segment in order, then at [`Encoder::finish`] the samples' [`Ahead`]
+/// bits and the CRC-32, computed on the way. Through a buffer of fixed size: a file of any length takes no
 /// more memory to write, and a segment that recurs (a loop's) can be
 /// encoded once and written again ([`EncodedSegment`]).
 ///
@@ -98,8 +98,10 @@ impl<W: std::io::Write> Encoder<W> {
         Ok(())
     }
 
-    /// Writes the rest and the CRC-32, flushes, and gives back the writer.
-    pub fn finish(mut self) -> std::io::Result<W> {
+    /// Writes the samples' [`Ahead`] bits, the rest and the CRC-32,
+    /// flushes, and gives back the writer.
+    pub fn finish(mut self, ahead: &Ahead) -> std::io::Result<W> {
+        self.buf = postcard::to_extend(ahead.bytes(), std::mem::take(&mut self.buf)).expect("postcard writes to a Vec");
         self.flush_buffer()?;
         let crc = self.crc.clone().finalize();
         self.out.write_all(&crc.to_le_bytes())?;

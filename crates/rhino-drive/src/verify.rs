@@ -11,7 +11,7 @@ pub enum ReadError {
     #[error("not a rhino drive file: bytes 0..8 are {found:02x?}, not \"RHINODRV\"")]
     Magic { found: Vec<u8> },
     #[error(
-        "drive file format version {found} at byte offset 8; this reader reads version {VERSION} only: compile the program again with this rhino"
+        "drive file format version {found} at byte offset 8; this reader reads versions {VERSION_2} and {VERSION}: compile the program again with this rhino"
     )]
     Version { found: u16 },
     #[error(
@@ -40,6 +40,8 @@ pub enum ReadError {
     EndCounts { segment: usize, line: u32, motor: char, running: i64, stored: i32 },
     #[error("inconsistent cycle: {what}")]
     Cycle { what: String },
+    #[error("sample {sample} of the file lets a motor start the next sample early, but {why}")]
+    Ahead { sample: u64, why: String },
 }
 
 /// Magic, version and checksum.
@@ -57,7 +59,7 @@ pub fn read(bytes: &[u8]) -> Result<DriveFile, ReadError> {
         return Err(ReadError::Magic { found: bytes[..8].to_vec() });
     }
     let version = u16::from_le_bytes([bytes[8], bytes[9]]);
-    if version != VERSION {
+    if version != VERSION && version != VERSION_2 {
         return Err(ReadError::Version { found: version });
     }
     let (content, trailer) = bytes.split_at(bytes.len() - 4);
@@ -103,10 +105,39 @@ fn decode(content: &[u8]) -> Result<DriveFile, ReadError> {
         segments.push(s);
         rest = r;
     }
+    let ahead = if u16::from_le_bytes([content[8], content[9]]) == VERSION_2 {
+        Ahead::none(header.sample_count)
+    } else {
+        let (bits, r): (Vec<u8>, &[u8]) = postcard::take_from_bytes(rest)
+            .map_err(|e| malformed(rest, format!("the samples' ahead bits do not decode ({e})")))?;
+        let ahead = Ahead::from_bytes(bits, header.sample_count).map_err(|what| malformed(rest, what))?;
+        rest = r;
+        ahead
+    };
     if !rest.is_empty() {
         return Err(malformed(rest, format!("{} bytes after the last segment", rest.len())));
     }
-    Ok(DriveFile { header, segments })
+    Ok(DriveFile { header, segments, ahead })
+}
+
+/// No sample lets a motor ahead into a gripper's step, or out of one, or
+/// past the file's last sample (a cycle starts again whole).
+fn check_ahead(file: &DriveFile) -> Result<(), ReadError> {
+    let g = file.header.profile.gripper.motor.index();
+    let samples = file.segments.iter().flat_map(|s| s.steps.iter());
+    for (i, (now, next)) in samples.clone().zip(samples.skip(1).map(Some).chain([None])).enumerate() {
+        let i = i as u64;
+        if !file.ahead.get(i) {
+            continue;
+        }
+        let why = match next {
+            None => "it is the file's last".to_string(),
+            Some(next) if now[g] != 0 || next[g] != 0 => "it or the next moves the gripper".to_string(),
+            Some(_) => continue,
+        };
+        return Err(ReadError::Ahead { sample: i, why });
+    }
+    Ok(())
 }
 
 fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
@@ -174,6 +205,7 @@ fn check_motion(file: &DriveFile) -> Result<(), ReadError> {
             });
         }
     }
+    check_ahead(file)?;
     match (h.cycle_start, at_cycle) {
         (None, _) => Ok(()),
         (Some(k), None) => Err(ReadError::Cycle {

@@ -119,6 +119,25 @@ impl<'f> Plan<'f> {
         }
     }
 
+    /// Whether a motor that has finished its step of sample `g` may start
+    /// its step of `g + 1` while other motors still finish `g`: only where
+    /// the file lets it (the compiler checked every mix of the two
+    /// samples' counts, see [`rhino_drive::Ahead`]), never into or out of
+    /// a gripper's step, never out of the move to the start, out of the
+    /// file's last sample (a cycle starts again whole) or past the run.
+    pub fn ahead(&self, g: u64) -> bool {
+        let pre = self.to_start();
+        if g < pre || self.total.is_some_and(|t| g + 1 >= t) {
+            return false;
+        }
+        let i = self.pass_index(g - pre);
+        if i + 1 >= self.flat.len() || !self.file.ahead.get(i as u64) {
+            return false;
+        }
+        let grip = self.file.header.profile.gripper.motor.index();
+        self.steps(g)[grip] == 0 && self.steps(g + 1)[grip] == 0
+    }
+
     /// The counts after the first `g` samples of the run.
     pub fn position_after(&self, g: u64) -> Counts {
         let pre = self.to_start();

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::Outcome;
 use super::failure::{Failure, InFlight};
-use super::journal::{self, Standing};
+use super::journal::{self, Pending, Standing};
 use super::plan::{Counts, Plan};
 use super::state::counts_text;
 use rhino_drive::{Motor, command};
@@ -46,20 +46,27 @@ pub fn after(
             let end = plan.position_after(plan.total().unwrap_or(0));
             (Some(end), vec![format!("the arm is at {}", counts_text(&end))])
         }
-        Ok(Outcome::Stopped { next }) => {
-            let at = plan.position_after(*next);
+        Ok(Outcome::Stopped { next, sent }) => {
+            let at = Standing { sent: sent.clone(), ..Standing::at(*next) }.counts(plan);
             let when = match next {
                 0 => "before the first sample".to_string(),
                 n => format!("after sample {n} of {}, {}", total_text(plan), plan.describe(n - 1)),
             };
-            (
-                Some(at),
-                vec![
-                    format!("stopped {when}"),
-                    format!("the arm is at {}", counts_text(&at)),
-                    format!("to resume: {resume}"),
-                ],
-            )
+            let mut lines = vec![format!("stopped {when}")];
+            if !sent.is_empty() {
+                let motors: Vec<String> = sent.iter().map(|m| m.to_string()).collect();
+                lines.push(format!(
+                    "motor{} {} had gone ahead and made {} step of sample {}, {}",
+                    if sent.len() == 1 { "" } else { "s" },
+                    motors.join(", "),
+                    if sent.len() == 1 { "its" } else { "their" },
+                    next + 1,
+                    plan.describe(*next)
+                ));
+            }
+            lines.push(format!("the arm is at {}", counts_text(&at)));
+            lines.push(format!("to resume: {resume}"));
+            (Some(at), lines)
         }
         Err(f) => failed(plan, f, journal, command_line, &resume),
     }
@@ -80,10 +87,11 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
         ));
         return (None, lines);
     };
-    let pending = match f.in_flight() {
-        InFlight::Pending { motor, step } => Some((motor, step)),
-        InFlight::None => st.pending,
-    };
+    // What the player knew of the command in flight, else the journal's.
+    let mut st = st;
+    if let InFlight::Pending { motor, step } = f.in_flight() {
+        st.pending = Some(Pending { sample: g, motor, step });
+    }
     if let Failure::Stall { motor, remaining, .. } = f {
         let at = st.counts(plan);
         let mut now = at;
@@ -96,13 +104,14 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
         lines.push(format!("clear what blocks motor {motor}, then: {resume}"));
         return (None, lines);
     }
-    match (f, pending) {
+    match (f, st.pending) {
         // What the player knew but the journal could not record.
         (Failure::Journal { unrecorded: Some((m, s)), .. }, _) => {
+            let ran = Standing { pending: Some(Pending { sample: g, motor: *m, step: *s }), ..st.clone() };
             lines.push(format!(
-                "`{}` was executed as sent; the arm is at {} once this sample's motors finish",
+                "`{}` was executed as sent; the arm is at {} once the motors sent finish",
                 command(*m, *s),
-                counts_text(&with(&st, plan, *m, *s))
+                counts_text(&ran.counts_with_pending(plan))
             ));
             lines.push(format!("to continue: {resume} --assume-sent"));
             (None, lines)
@@ -115,39 +124,32 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
             ));
             (None, lines)
         }
-        (_, Some((m, s))) => {
-            lines.push(format!("{}{}", where_if(plan, &st, m, s), moving(&st)));
-            lines.push(ask_operator(command_line, m, s));
+        (_, Some(p)) => {
+            lines.push(format!("{}{}", where_if(plan, &st), moving(&st)));
+            lines.push(ask_operator(command_line, p.motor, p.step));
             (None, lines)
         }
         (_, None) => {
             let at = st.counts(plan);
             lines.push(format!("the arm is at {}{}", counts_text(&at), moving(&st)));
             lines.push(format!("to continue: {resume}"));
-            (st.sent.is_empty().then_some(at), lines)
+            (st.moving().is_empty().then_some(at), lines)
         }
     }
 }
 
-/// The two places the arm may be, as a sentence.
-pub fn where_if(plan: &Plan, st: &Standing, m: Motor, step: i8) -> String {
+/// The two places the arm may be, with `st`'s pending command run or not,
+/// as a sentence.
+pub fn where_if(plan: &Plan, st: &Standing) -> String {
+    let Some(p) = st.pending else { return format!("the arm is at {}", counts_text(&st.counts(plan))) };
     format!(
         "the arm is at {} if `{}` did not run, or at {} if it ran as sent",
-        counts_text(&Standing { pending: None, ..st.clone() }.counts(plan)),
-        command(m, step),
-        counts_text(&with(st, plan, m, step))
+        counts_text(&st.counts(plan)),
+        command(p.motor, p.step),
+        counts_text(&st.counts_with_pending(plan))
     )
 }
 
-/// The counts once `m`'s pending `step` has run too.
-fn with(st: &Standing, plan: &Plan, m: Motor, step: i8) -> Counts {
-    let mut c = Standing { pending: None, ..st.clone() }.counts(plan);
-    if !st.sent.contains(&m) {
-        c[m.index()] += i64::from(step);
-    }
-    c
-}
-
 fn moving(st: &Standing) -> &'static str {
-    if st.sent.is_empty() { "" } else { ", once this sample's motors finish the moves they were sent" }
+    if st.moving().is_empty() { "" } else { ", once the motors sent finish the moves they were sent" }
 }

@@ -12,7 +12,7 @@ mod checks;
 
 use super::home::{self, HomeError};
 use super::host::{Host, SPEED_MARGIN};
-use super::journal::{self, Journal, JournalError, Loaded, Record, Standing};
+use super::journal::{self, Journal, JournalError, Loaded, Pending, Record, Standing};
 use super::plan::{Counts, Plan, PlanError};
 use super::report::{self, Report};
 use super::schedule::floor_seconds;
@@ -195,10 +195,12 @@ pub fn settings_text(file: &DriveFile, baud: u32) -> String {
 
 pub struct Ready {
     prepared: Prepared,
-    /// The first sample, the motors of it already sent, and the settlement
-    /// of a command a killed run left pending, to record first.
+    /// The first sample, the motors of it already sent (and of the sample
+    /// after it, ahead), and the settlement of a command a killed run left
+    /// pending, to record first.
     from: u64,
     sent: Vec<Motor>,
+    ahead: Vec<Motor>,
     settle: Option<Record>,
 }
 
@@ -231,43 +233,37 @@ impl Prepared {
     pub fn probe(self, host: &mut Host) -> Result<Ready, Refused> {
         let settings = settings_text(&self.file, self.baud);
         let bits = host.switches().map_err(|_| Refused::NoController { port: self.port.clone(), settings })?;
-        let (from, sent, settle) = match &self.start {
+        let (from, sent, ahead, settle) = match &self.start {
             Start::Known(counts) => {
                 check_switches(&self.file, counts, bits, &[])?;
-                (0, Vec::new(), None)
+                (0, Vec::new(), Vec::new(), None)
             }
-            Start::Home => (0, Vec::new(), None),
+            Start::Home => (0, Vec::new(), Vec::new(), None),
             Start::Resume { standing, loaded } => {
                 let plan = Plan::new(&self.file, loaded.header.base, loaded.header.cycles)?;
+                let mut st = standing.clone();
                 let settle = match standing.pending {
-                    Some((m, step)) => Some(self.settle_pending(host, &plan, standing, m, step)?),
+                    Some(p) => Some(self.settle_pending(host, &plan, standing, p)?),
                     None => None,
                 };
-                let mut sent = standing.sent.clone();
-                if let Some(Record::Sent { motor, .. }) = settle {
-                    sent.push(motor);
+                if let Some(Record::Sent { sample, motor, .. }) = settle {
+                    st.add_sent(sample, motor);
                 }
+                st.pending = None;
                 if !standing.ended {
-                    let at_rest = Standing { sent: sent.clone(), pending: None, ..standing.clone() }.counts(&plan);
-                    check_switches(&self.file, &at_rest, bits, &sent)?;
+                    check_switches(&self.file, &st.counts(&plan), bits, &st.moving())?;
                 }
-                (standing.next, sent, settle)
+                (st.next, st.sent, st.ahead, settle)
             }
         };
-        Ok(Ready { prepared: self, from, sent, settle })
+        Ok(Ready { prepared: self, from, sent, ahead, settle })
     }
 
     /// A command announced and never settled: a motor still moving proves
     /// it arrived; otherwise the operator's word decides.
-    fn settle_pending(
-        &self,
-        host: &mut Host,
-        plan: &Plan,
-        st: &Standing,
-        m: Motor,
-        step: i8,
-    ) -> Result<Record, Refused> {
-        let (g, n) = (st.next, step.unsigned_abs());
+    fn settle_pending(&self, host: &mut Host, plan: &Plan, st: &Standing, p: Pending) -> Result<Record, Refused> {
+        let Pending { sample: g, motor: m, step } = p;
+        let n = step.unsigned_abs();
         let cmd = command(m, step);
         let r = host.remaining(m, false).map_err(|e| Refused::Unsettled(format!("cannot ask motor {m}: {e}")))?.value;
         // The motor was idle when the command was announced: counts to go
@@ -283,7 +279,7 @@ impl Prepared {
                 "`{cmd}` of sample {} ({}) may not have reached the arm as sent, and motor {m} is at rest, so the controller cannot tell: whether motor {m} moved, and by how much, is not known. {}. {}",
                 g + 1,
                 plan.describe(g),
-                report::where_if(plan, st, m, step),
+                report::where_if(plan, st),
                 report::ask_operator(&self.command_line(), m, step)
             ))),
         }
@@ -343,7 +339,7 @@ impl Ready {
                 progress(g);
             };
             let mut player = Player { plan: &plan, host, journal: &mut journal, stop, progress: &mut count };
-            player.play(self.from, &self.sent)
+            player.play(self.from, &self.sent, &self.ahead)
         };
         let c = &p.file.header.profile.controller;
         let lower_bound_seconds = (self.from..done).map(|g| floor_seconds(&plan.steps(g), c, p.baud)).sum();
