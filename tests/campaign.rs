@@ -23,7 +23,7 @@ mod rig;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use rig::{Rig, Vc, moves, serial, text, travel};
+use rig::{Rig, Vc, in_samples, moves, serial, text, travel};
 
 struct Rng(u64);
 
@@ -45,6 +45,9 @@ struct Trial {
     faults: Vec<String>,
     /// Milliseconds after the start at which the player is killed.
     kill_after_ms: Option<u64>,
+    /// Plays the file with every sample the reader allows letting a motor
+    /// go ahead (`Rig::ahead_file`), not the file as compiled.
+    ahead: bool,
 }
 
 fn draw(rng: &mut Rng) -> Trial {
@@ -75,7 +78,7 @@ fn draw(rng: &mut Rng) -> Trial {
         }
     }
     let kill_after_ms = (rng.below(2) == 0).then(|| 200 + rng.below(2800));
-    Trial { faults, kill_after_ms }
+    Trial { faults, kill_after_ms, ahead: rng.below(3) != 0 }
 }
 
 /// Where the controller's motors come to rest, from its log: the start
@@ -163,6 +166,10 @@ fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
 
 fn run_trial(index: u64, trial: &Trial) {
     let mut rig = Rig::new(&format!("campaign-{index}"), "pins", 1000.0);
+    if trial.ahead {
+        rig.file = rig.ahead_file();
+    }
+    let samples = rig.samples();
     let (commands, last, first) = rig.dump();
     let end = counts_of(&last).unwrap();
     let file_travel = travel(&commands);
@@ -243,7 +250,9 @@ fn run_trial(index: u64, trial: &Trial) {
                     .chain(moves(&vc.log))
                     .filter(|m| !m.ends_with("+0") && !m.ends_with("-0"))
                     .collect();
-                assert_eq!(all, commands, "trial {index} {trial:?}: every command exactly once, in order:\n{out}");
+                if let Err(e) = in_samples(&all, &samples, true) {
+                    panic!("trial {index} {trial:?}: every command exactly once, sample after sample: {e}:\n{out}");
+                }
                 assert_eq!(
                     resting(&start, &moves(&vc.log)),
                     end,

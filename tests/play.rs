@@ -8,7 +8,7 @@ mod rig;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use rig::{Rig, moves, serial, text};
+use rig::{Rig, in_samples, moves, serial, text};
 
 #[test]
 fn pins_plays_to_the_end_with_exact_counts_and_the_dumped_commands() {
@@ -42,7 +42,7 @@ fn a_second_run_is_refused_until_the_arm_goes_back_to_the_start() {
     // The move back to the start, then the file again, exactly.
     let all = moves(&vc.log);
     assert_eq!(&all[..first.len()], &first[..]);
-    assert_eq!(all[all.len() - commands.len()..], commands[..]);
+    in_samples(&all[all.len() - commands.len()..], &rig.samples(), true).unwrap();
     assert_eq!(vc.finish(), last);
 }
 
@@ -61,7 +61,7 @@ fn an_arm_whose_position_is_not_known_is_refused_and_homing_finds_it() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let (commands, last, _) = rig.dump();
     let all = moves(&vc.log);
-    assert_eq!(all[all.len() - commands.len()..], commands[..], "the file after homing, exactly");
+    in_samples(&all[all.len() - commands.len()..], &rig.samples(), true).expect("the file after homing, exactly");
     assert_eq!(vc.finish(), last);
 }
 
@@ -79,39 +79,95 @@ fn a_switch_that_disagrees_with_the_recorded_position_stops_the_start() {
     vc.finish();
 }
 
-#[test]
-fn a_stalled_motor_stops_playback_naming_it_and_its_line_and_nothing_follows() {
-    let _serial = serial();
-    let mut rig = Rig::new("stall", "pins", 1000.0);
+/// The counts a report says the arm is at: `the arm is at A0 B-105 …`.
+fn reported_at(msg: &str) -> String {
+    let at = msg.find("the arm is at ").unwrap_or_else(|| panic!("no position in {msg}")) + "the arm is at ".len();
+    msg[at..].split([' ', ':', ',', '\n']).filter(|w| !w.is_empty()).take(6).collect::<Vec<_>>().join(" ")
+}
+
+/// A stall in sample 5 of pins (`file`, or the rig's own): named with its
+/// line, nothing sent past the sample after it, and the arm where the
+/// report says, once the motors sent stop.
+fn a_stall_stops_playback_where_it_says(rig: &mut Rig, file: &std::path::Path) -> String {
     // F (the waist) goes -12 a sample on line 1: it stalls in sample 5.
     let vc = rig.controller(&["--stall", "F:-50"]);
     rig.at_start();
     let t = Instant::now();
-    let o = rig.play(&["--reply-limit", "200"]);
+    let o = rig.play_file(file, &["--reply-limit", "200", "-v"]);
     assert!(t.elapsed() < Duration::from_secs(5), "the stall took {:?} to detect", t.elapsed());
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let msg = text(&o);
     assert!(msg.contains("motor F stalled") && msg.contains("line 1: MOVE PIN1 APPROACH"), "{msg}");
     assert!(msg.contains("in sample 5 of 59"), "{msg}");
-    assert!(
-        msg.contains("the arm is at A0 B-105 C0 D239 E200 F-50: motor F is 9 counts short of its target, A0 B-105 C0 D239 E200 F-59"),
-        "{msg}"
-    );
-    // Nothing after the stalled sample: its commands are the last sent.
-    let (commands, _, _) = rig.dump();
+    assert!(msg.contains(": motor F is 9 counts short of its target, "), "{msg}");
+    // Samples 1..=5 whole, then at most the motors that went ahead.
+    let samples = rig.samples();
     let m = moves(&vc.log);
-    assert_eq!(m, commands[..m.len()].to_vec());
-    assert_eq!(m.len(), 5 * 4, "four commands a sample, samples 1..=5");
-    vc.finish();
+    in_samples(&m, &samples, false).unwrap();
+    let upto = |k: usize| samples[..k].iter().map(Vec::len).sum::<usize>();
+    assert!(m.len() >= upto(5) && m.len() <= upto(6), "{m:?}");
+    std::thread::sleep(Duration::from_millis(300));
+    assert_eq!(reported_at(&msg), vc.finish(), "{msg}");
+    msg
 }
 
-/// Plays pins with `faults` on the controller: it must complete, exactly.
+#[test]
+fn a_stalled_motor_stops_playback_naming_it_and_its_line_and_nothing_follows() {
+    let _serial = serial();
+    let mut rig = Rig::new("stall", "pins", 1000.0);
+    let file = rig.file.clone();
+    a_stall_stops_playback_where_it_says(&mut rig, &file);
+}
+
+#[test]
+fn a_stall_with_motors_ahead_counts_them_where_the_arm_is() {
+    let _serial = serial();
+    let mut rig = Rig::new("stall-ahead", "pins", 1000.0);
+    let file = rig.ahead_file();
+    let msg = a_stall_stops_playback_where_it_says(&mut rig, &file);
+    // E, D and B finish sample 5 long before F's deadline, and go on.
+    assert!(msg.contains("goes ahead into sample 6"), "{msg}");
+}
+
+/// Plays pins with `faults` on the controller: it must complete, exactly,
+/// as compiled and with every sample letting a motor ahead.
 fn completes_exactly_despite(name: &str, faults: &[&str], extra: &[&str]) {
-    let mut rig = Rig::new(name, "pins", 1000.0);
-    let vc = rig.controller(faults);
+    for ahead in [false, true] {
+        let mut rig = Rig::new(&format!("{name}-{ahead}"), "pins", 1000.0);
+        if ahead {
+            rig.file = rig.ahead_file();
+        }
+        let vc = rig.controller(faults);
+        rig.at_start();
+        let o = rig.play(extra);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        rig.assert_exact(vec![], vc);
+    }
+}
+
+#[test]
+fn motors_go_ahead_only_where_the_file_lets_them_and_the_run_stays_exact() {
+    let _serial = serial();
+    let mut rig = Rig::new("ahead", "pins", 400.0);
+    rig.file = rig.ahead_file();
+    let vc = rig.controller(&[]);
     rig.at_start();
-    let o = rig.play(extra);
+    let o = rig.play(&["--reply-limit", "200", "-v"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let log = text(&o);
+    let ahead: Vec<u64> = log
+        .lines()
+        .filter_map(|l| l.split("goes ahead into sample ").nth(1))
+        .map(|n| n.trim().parse().unwrap())
+        .collect();
+    assert!(ahead.len() > 20, "{log}");
+    // Never into a gripper's step (pins' CLOSE 30 and OPEN) nor out of one.
+    let gripper = ["A+30", "A-30"];
+    let samples = rig.samples();
+    for g in &ahead {
+        let (into, from) = (&samples[*g as usize - 1], &samples[*g as usize - 2]);
+        assert!(!into.iter().chain(from).any(|c| gripper.contains(&c.as_str())), "sample {g}: {log}");
+    }
     rig.assert_exact(vec![], vc);
 }
 
@@ -217,7 +273,20 @@ fn a_hang_up_leaves_a_journal_from_which_resume_finishes_exactly() {
 #[test]
 fn ctrl_c_finishes_the_sample_in_flight_and_says_how_to_resume() {
     let _serial = serial();
-    let mut rig = Rig::new("ctrl-c", "shuttle", 1000.0);
+    ctrl_c_stops_and_resume_finishes_exactly(false);
+}
+
+#[test]
+fn ctrl_c_with_motors_ahead_names_them_and_resume_finishes_exactly() {
+    let _serial = serial();
+    ctrl_c_stops_and_resume_finishes_exactly(true);
+}
+
+fn ctrl_c_stops_and_resume_finishes_exactly(ahead: bool) {
+    let mut rig = Rig::new(&format!("ctrl-c-{ahead}"), "shuttle", 1000.0);
+    if ahead {
+        rig.file = rig.ahead_file();
+    }
     let vc = rig.controller(&[]);
     rig.at_start();
     let child = rig
@@ -233,6 +302,16 @@ fn ctrl_c_finishes_the_sample_in_flight_and_says_how_to_resume() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("stopped after sample") && out.contains("the arm is at"), "{out}");
     assert!(out.contains("to resume: rhino-play") && out.contains("--resume"), "{out}");
+    // Every motor at rest where it says, those that went ahead counted.
+    std::thread::sleep(Duration::from_millis(100));
+    let said = reported_at(&out);
+    let start = rig.dump().2;
+    let mut at: Vec<i64> = start.split(' ').map(|w| w[1..].parse().unwrap()).collect();
+    for m in moves(&vc.log) {
+        at[usize::from(m.as_bytes()[0] - b'A')] += m[1..].parse::<i64>().unwrap();
+    }
+    let truth: Vec<String> = at.iter().enumerate().map(|(i, c)| format!("{}{c}", (b'A' + i as u8) as char)).collect();
+    assert_eq!(said, truth.join(" "), "{out}");
     let o = rig.play(&["--reply-limit", "200", "--resume"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     rig.assert_exact(vec![], vc);
@@ -246,22 +325,23 @@ fn a_cycling_program_plays_its_cycle_the_given_number_of_times() {
     rig.at_start();
     let o = rig.play(&["--reply-limit", "200", "--cycles", "3"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let (commands, last, _) = rig.dump();
+    let (_, last, _) = rig.dump();
     let dump = String::from_utf8(
         Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(&rig.file).output().unwrap().stdout,
     )
     .unwrap();
+    // The samples before the cycle's first.
     let cycle_at = dump
         .lines()
         .take_while(|l| !l.starts_with("# cycle:"))
         .filter(|l| !l.starts_with('#') && !l.is_empty())
-        .flat_map(|l| l.split(' ').filter(|c| *c != ">"))
         .count();
-    let mut expected = commands.clone();
+    let samples = rig.samples();
+    let mut expected = samples.clone();
     for _ in 0..2 {
-        expected.extend_from_slice(&commands[cycle_at..]);
+        expected.extend_from_slice(&samples[cycle_at..]);
     }
-    assert_eq!(moves(&vc.log), expected);
+    in_samples(&moves(&vc.log), &expected, true).unwrap();
     assert_eq!(vc.finish(), last);
 }
 

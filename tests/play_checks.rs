@@ -219,6 +219,12 @@ fn dumped_samples(file: &std::path::Path) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// How many of the file's samples let a motor go ahead into the next.
+fn ahead_samples(file: &std::path::Path) -> usize {
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(file).output().unwrap();
+    String::from_utf8(o.stdout).unwrap().lines().filter(|l| !l.starts_with('#') && l.ends_with(" >")).count()
+}
+
 /// How many counts a command moves its motor.
 fn counts(command: &str) -> i32 {
     command[1..].parse::<i32>().unwrap().abs()
@@ -308,8 +314,10 @@ fn playback_time_against_the_lower_bound() {
                 rig.assert_exact(vec![], vc);
             }
             eprintln!(
-                "{name} at {speed} counts/s: median {:.3} × the lower bound over {n} runs (with each sample's end heard before the next starts, at best {:.3}; with the motors out of step, at best {:.3})",
+                "{name} at {speed} counts/s: median {:.3} × the lower bound over {n} runs, {} of {} samples letting a motor ahead (with each sample's end heard before the next starts, at best {:.3}; with the motors out of step, at best {:.3})",
                 median(ratios),
+                ahead_samples(&file),
+                dumped_samples(&file).len(),
                 protocol_bound(&rig, &file),
                 out_of_step_bound(&rig, &file)
             );

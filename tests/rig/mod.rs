@@ -200,16 +200,75 @@ impl Rig {
         (commands, last, start)
     }
 
+    /// The commands `rhino dump` lists, a sample at a time, each sample's
+    /// in the order the player sends them.
+    pub fn samples(&self) -> Vec<Vec<String>> {
+        let o = Command::new(env!("CARGO_BIN_EXE_rhino")).arg("dump").arg(&self.file).output().unwrap();
+        String::from_utf8(o.stdout)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.is_empty())
+            .map(sent_order)
+            .collect()
+    }
+
     /// What a user relies on after a complete run: the controller executed
     /// exactly the dumped commands (with `before` them, from an earlier
-    /// run, the first ones), and its motors rest at the file's end.
+    /// run, the first ones), sample after sample, and its motors rest at
+    /// the file's end.
     pub fn assert_exact(&self, before: Vec<String>, vc: Vc) {
-        let (commands, last, _) = self.dump();
         let mut all = before;
         all.extend(moves(&vc.log));
-        assert_eq!(all, commands, "every command exactly once, in order");
-        assert_eq!(vc.finish(), last);
+        if let Err(e) = in_samples(&all, &self.samples(), true) {
+            panic!("every command exactly once, sample after sample: {e}");
+        }
+        assert_eq!(vc.finish(), self.dump().1);
     }
+
+    /// This rig's file with every sample that the reader lets a motor go
+    /// ahead from letting it, as `NAME-ahead.rhd`: the player takes the
+    /// file's word for where the box between samples is clear.
+    pub fn ahead_file(&self) -> PathBuf {
+        let mut f = rhino_drive::read(&std::fs::read(&self.file).unwrap()).unwrap();
+        let steps: Vec<[i8; 6]> = f.segments.iter().flat_map(|s| s.steps.clone()).collect();
+        let g = f.header.profile.gripper.motor.index();
+        f.ahead = rhino_drive::Ahead::none(steps.len() as u64);
+        for i in 0..steps.len() - 1 {
+            if steps[i][g] == 0 && steps[i + 1][g] == 0 {
+                f.ahead.set(i as u64);
+            }
+        }
+        let path = self.file.with_extension("ahead.rhd");
+        std::fs::write(&path, rhino_drive::encode(&f)).unwrap();
+        path
+    }
+}
+
+/// Whether `log` holds `samples`' commands a sample after another, each
+/// sample's in any order (a motor may go ahead of the others), every one
+/// once: all of them (`whole`), or the first ones, the last sample in part.
+pub fn in_samples(log: &[String], samples: &[Vec<String>], whole: bool) -> Result<(), String> {
+    let mut rest = log;
+    for (k, sample) in samples.iter().enumerate() {
+        if rest.is_empty() && !whole {
+            return Ok(());
+        }
+        let n = sample.len().min(rest.len());
+        let (mut got, mut want) = (rest[..n].to_vec(), sample.clone());
+        got.sort();
+        want.sort();
+        let partial = n < sample.len() && !whole && got.iter().all(|c| want.contains(c));
+        if got != want && !partial {
+            return Err(format!(
+                "sample {}: the controller executed {:?}, the file has {:?}",
+                k + 1,
+                &rest[..n],
+                sample
+            ));
+        }
+        rest = &rest[n..];
+    }
+    if rest.is_empty() { Ok(()) } else { Err(format!("{} commands past the file's last: {rest:?}", rest.len())) }
 }
 
 /// A dumped sample's commands (`F-12 E+40 D+48 B-21`) in the order the

@@ -3,8 +3,10 @@
 //! command is announced in the journal, then sent with a query of its
 //! motor; the reply settles what the controller executed, or playback
 //! stops saying it is not known. Each sample ends only when every
-//! commanded motor reports 0. Nothing is skipped, nothing sent twice,
-//! nothing counted as sent or unsent on a guess.
+//! commanded motor reports 0; a motor starts the next sample's step before
+//! that only where the file lets it ([`Plan::ahead`]), one sample ahead at
+//! most. Nothing is skipped, nothing sent twice, nothing sent to a moving
+//! motor, nothing counted as sent or unsent on a guess.
 //!
 //! The public surface:
 //! - a run, in the order its checks go: [`prepare`] (no port) →
@@ -183,6 +185,7 @@ impl Player<'_, '_> {
             } else if let Some(j) = go {
                 let m = w.next_to_send.remove(j);
                 let (g, step) = (w.g + 1, w.next_steps[m.index()]);
+                self.host.log.info(format_args!("motor {m} goes ahead into sample {}", g + 1));
                 let s = self.send(g, m, step)?;
                 w.next_sent.push(m);
                 w.running.push(Running::sent(m, g, step, &s, self.host, &timing));

@@ -1,8 +1,9 @@
 //! The schedule inside a sample, and the least time a sample can take.
 //!
 //! A sample ends when its slowest motor does, and the next one starts only
-//! after every motor of this one has reported 0: what the player can shave
-//! off is the time the line keeps a motor from starting, and the time
+//! after every motor of this one has reported 0 (but for the motors the
+//! file lets go ahead: see [`crate::Plan::ahead`]): what the player can
+//! shave off is the time the line keeps a motor from starting, and the time
 //! between a motor finishing and the player hearing of it. So:
 //!
 //! - **Commands go out largest step first** (ties in the file's order, F to
