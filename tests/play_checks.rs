@@ -1,5 +1,6 @@
 //! What `rhino-play` refuses before the first byte, and how it asks.
 
+mod common;
 mod rig;
 
 use std::process::{Command, Stdio};
@@ -179,7 +180,9 @@ fn on_a_terminal_playback_waits_for_a_typed_yes() {
     rig.assert_exact(vec![], vc);
 }
 
-/// pins × `times`: the task in `REPEAT times`, compiled for `robot`.
+/// pins × `times`: the task in `REPEAT times`, compiled for `robot`, in
+/// the pins world's frames alone: the first pass leaves the pins in their
+/// holes, where the next pass's fingers would come down on them.
 fn pins_times(rig: &Rig, times: u32, robot: &std::path::Path) -> std::path::PathBuf {
     let body: String = std::fs::read_to_string(format!("{}/examples/pins.rpl", rig::ROOT))
         .unwrap()
@@ -190,8 +193,8 @@ fn pins_times(rig: &Rig, times: u32, robot: &std::path::Path) -> std::path::Path
         .collect();
     let program = rig.dir.join(format!("pins{times}.rpl"));
     std::fs::write(&program, format!("REPEAT {times}\n{body}AGAIN\nEND\n")).unwrap();
-    std::fs::copy(format!("{}/examples/pins.world.toml", rig::ROOT), rig.dir.join(format!("pins{times}.world.toml")))
-        .unwrap();
+    let world = std::fs::read(format!("{}/examples/pins.world.toml", rig::ROOT)).unwrap();
+    std::fs::write(rig.dir.join(format!("pins{times}.world.toml")), common::frames_only(&world)).unwrap();
     let file = rig.dir.join(format!("pins{times}.rhd"));
     let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
         .arg("compile")
@@ -283,7 +286,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// lower bound the player prints. Run with `cargo test --release --test
 /// play_checks -- --ignored --nocapture`; `RHINO_PLAY_BENCH_RUNS` runs of
 /// pins (default 5) and `RHINO_PLAY_BENCH_LONG_RUNS` of pins × 20
-/// (default 1) at each speed, medians printed. No time is asserted.
+/// (default 1) at each speed, medians printed; then pins with every sample
+/// the reader allows letting a motor ahead, for what that can reach. No
+/// time is asserted.
 #[test]
 #[ignore]
 fn playback_time_against_the_lower_bound() {
@@ -297,7 +302,14 @@ fn playback_time_against_the_lower_bound() {
         });
         rig.line_rate = 9600;
         let robot = rig.dir.join("test-robot.toml");
-        for (name, file, n) in [("pins", rig.file.clone(), short), ("pins x 20", pins_times(&rig, 20, &robot), long)] {
+        let files = [
+            ("pins", rig.file.clone(), short),
+            ("pins x 20", pins_times(&rig, 20, &robot), long),
+            // What letting motors ahead can reach at most: every sample
+            // the reader allows letting them (unchecked against the cell).
+            ("pins, every sample ahead", rig.ahead_file(), short),
+        ];
+        for (name, file, n) in files {
             let mut ratios = Vec::new();
             for _ in 0..n {
                 let vc = rig.controller(&[]);
