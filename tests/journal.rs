@@ -133,7 +133,9 @@ fn a_motor_ahead_where_the_file_does_not_let_it_or_too_soon_is_refused() {
     played(&path, &file, None, 3);
     append(&path, &(sample_3() + &sealed("intent 4 E+40")));
     // Without the bits, the same journal is refused.
-    refused(&path, &common::compile_example("pins"), None, "sample 4 where sample 3 is the next not done");
+    let mut without = common::compile_example("pins");
+    without.ahead = rhino_drive::Ahead::none(without.header.sample_count);
+    refused(&path, &without, None, "sample 4 where sample 3 is the next not done");
     let path = scratch("ahead-too-soon");
     played(&path, &file, None, 3);
     append(&path, &(sealed("intent 3 F-11") + &sealed("sent 3 F-11") + &sealed("intent 4 E+40")));

@@ -259,10 +259,9 @@ fn a_hang_up_leaves_a_journal_from_which_resume_finishes_exactly() {
     let mut o = rig.play(&["--reply-limit", "200", "--resume"]);
     if text(&o).contains("Look at motor") {
         // The reply to the last command went down with the line: the
-        // operator looks at the arm. Did the last command the controller
-        // executed belong to the sample the player names?
-        let (commands, _, _) = rig.dump();
-        let ran = commands.get(first.len()).is_none_or(|next| !text(&o).contains(&format!("`{next}`")));
+        // operator looks at the arm, which is where the line dropped.
+        let ran = text(&o).contains(&format!("or at {at} if it ran as sent"));
+        assert!(ran || text(&o).contains(&format!("the arm is at {at} if ")), "{}", text(&o));
         let answer = if ran { "--assume-sent" } else { "--assume-not-sent" };
         o = rig.play(&["--reply-limit", "200", "--resume", answer]);
     }

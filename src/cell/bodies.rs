@@ -8,7 +8,7 @@ use crate::kin::{Arm, Links};
 use crate::robot::Profile;
 use crate::robot::body::{BodyFrame, joints_moving};
 use crate::world::object::Object;
-use rhino_drive::JOINTS;
+use rhino_drive::{JOINTS, MOTORS};
 
 /// What a body is, for the rules of what it may touch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,6 +38,9 @@ pub(super) struct Body {
     /// the axis's direction.
     axes: [V; JOINTS],
     dirs: [V; JOINTS],
+    /// The last joint's frame's origin, where the body was last placed
+    /// (the others' are the axes' points).
+    end: V,
 }
 
 impl Body {
@@ -52,6 +55,59 @@ impl Body {
         (0..moving).fold([0.0; 3], |v, j| {
             geom::add(v, geom::scale(geom::cross(self.dirs[j], geom::sub(c, self.axes[j])), dq[j]))
         })
+    }
+}
+
+/// What [`Arm3d::box_reach`] needs of the frames' turns over a box:
+/// `Σ_{k≤b} |ℓ_k|(D_k + Θ_k W_k)`, the body's frame's `D_b + Θ_b W_b`, and
+/// per motor the body's turn under it.
+struct BoxTurns {
+    frames: f64,
+    body: f64,
+    spins: [V; MOTORS],
+}
+
+impl Body {
+    /// The frames' turns over the box `d` (one row per motor), the body's
+    /// first `moving` joints turning.
+    fn box_turns(&self, moving: usize, d: &[Links]) -> BoxTurns {
+        let mut t = BoxTurns { frames: 0.0, body: 0.0, spins: [[0.0; 3]; MOTORS] };
+        let (mut w_before, mut drift, mut origin) = (0.0, 0.0, [0.0; 3]);
+        for k in 0..moving {
+            let w: f64 = d.iter().map(|dm| dm[k].abs()).sum();
+            drift += w * w_before;
+            let mut theta = 0.0;
+            for (spin, dm) in t.spins.iter_mut().zip(d) {
+                *spin = geom::add(*spin, geom::scale(self.dirs[k], dm[k]));
+                theta += geom::norm(*spin);
+            }
+            let most = theta + drift;
+            let next = if k + 1 < JOINTS { self.axes[k + 1] } else { self.end };
+            t.body = drift + theta * most;
+            t.frames += geom::norm(geom::sub(next, origin)) * t.body;
+            (w_before, origin) = (most, next);
+        }
+        t
+    }
+
+    /// The most `|p'(0)|` over the box's corners for a point `p` within
+    /// `r` of `c`: `|Σ ±v_m(c)| + |Σ ±spin_m|·r` (a sign and its opposite
+    /// give the same, so the first motor's is fixed); along `n` only, if
+    /// given: `|n·Σ ±v_m(c)| + |Σ ±spin_m|·r`.
+    fn corner_speed(&self, moving: usize, d: &[Links], spins: &[V], c: V, r: f64, n: Option<V>) -> f64 {
+        let v: [V; MOTORS] = std::array::from_fn(|m| d.get(m).map_or([0.0; 3], |dm| self.velocity(moving, dm, c)));
+        let mut most: f64 = 0.0;
+        for corner in 0..1u32 << (d.len() - 1) {
+            let (mut at, mut spin) = (v[0], spins[0]);
+            for m in 1..d.len() {
+                let sign = if corner >> (m - 1) & 1 == 1 { -1.0 } else { 1.0 };
+                at = geom::add(at, geom::scale(v[m], sign));
+                spin = geom::add(spin, geom::scale(spins[m], sign));
+            }
+            let speed = n.map_or_else(|| geom::norm(at), |n| geom::dot(n, at).abs());
+            most = most.max(speed + geom::norm(spin) * r);
+        }
+        most
     }
 }
 
@@ -167,6 +223,7 @@ impl<'a> Arm3d<'a> {
             frame,
             axes: [[0.0; 3]; JOINTS],
             dirs: [[0.0, 0.0, 1.0]; JOINTS],
+            end: [0.0; 3],
         });
     }
 
@@ -230,6 +287,7 @@ impl<'a> Arm3d<'a> {
         let b = &mut self.bodies[i];
         b.axes = std::array::from_fn(|j| if j == 0 { [0.0; 3] } else { frames[j - 1].t });
         b.dirs = std::array::from_fn(|j| if j == 0 { [0.0, 0.0, 1.0] } else { frames[j - 1].axis(2) });
+        b.end = frames[JOINTS - 1].t;
         let at = match b.frame {
             BodyFrame::Base => Pose::IDENTITY,
             BodyFrame::Joint(j) => frames[j],
@@ -296,6 +354,74 @@ impl<'a> Arm3d<'a> {
             m.max(geom::dot(n, b.velocity(moving, dq, s.centre())) + spin * s.shape.bounding_radius())
         });
         most + finger
+    }
+
+    /// How far any point of body `i` can be from where it is placed, the
+    /// links at any `q0 + Σ t_m·d[m]` with every `|t_m| ≤ 1` (a box of
+    /// motor counts about the placement `q0`, `d[m]` the links' turn,
+    /// radians, over motor `m`'s half-width), the fingers' opening fixed.
+    /// `None`: the box does not move the body.
+    ///
+    /// Why it holds. Take such a `q`, `δ = q − q0` (`|δ_i| ≤ w_i = Σ_m
+    /// |d[m]_i|`), the path `q0 + τδ` (τ in 0..1), and a point `p` fixed to
+    /// the body, whose frame is joint `b`'s. Joint `i` turns about `ω_i`,
+    /// the axis of frame `i − 1`; frame `k` turns at `Ω_k = Σ_{i≤k} δ_i ω_i`
+    /// and its origin is frame `k − 1`'s plus `ℓ_k`, fixed in frame `k`:
+    /// `p' = Σ_{k≤b} Ω_k × ℓ_k + Ω_b × ρ`, `ρ = p − o_b`.
+    /// - At the placement, `p'(0) = Σ_m t_m v_m(p)` (`v_m` the velocity
+    ///   `d[m]` gives, at most its value at a solid's centre `c` plus the
+    ///   body's turn under `d[m]` times the solid's bounding radius `r`):
+    ///   a convex function of `t`, largest at a corner of the cube.
+    /// - `|Ω_k(0)| ≤ Θ_k = Σ_m |Σ_{i≤k} d[m]_i ω_i|`. Axis `i` turns with
+    ///   frame `i − 1`, so `|ω_i(τ) − ω_i(0)| ≤ τ·W_{i−1}`, `W` bounding `|Ω|`
+    ///   over the path: `|Ω_k(τ) − Ω_k(0)| ≤ τ·D_k`, `D_k = Σ_{i≤k} w_i
+    ///   W_{i−1}`, and `W_k = Θ_k + D_k` (`W_{−1} = 0`: the waist's axis
+    ///   is fixed).
+    /// - `ℓ_k` and `ρ` keep their lengths and turn at `|Ω_k| ≤ W_k`, so
+    ///   `Ω_k × ℓ_k` changes by at most `τ·|ℓ_k|·(D_k + Θ_k·W_k)`, and
+    ///   `|p'(τ)| ≤ |p'(0)| + τ·S`, `S = Σ_{k≤b} |ℓ_k|(D_k + Θ_k W_k) +
+    ///   |ρ|(D_b + Θ_b W_b)`, `|ρ| ≤ |c − o_b| + r`.
+    ///
+    /// So the point moves at most `max |p'(0)| + S/2`, for a box of any
+    /// size: no stride is needed. Everything but the `w_i` is of the
+    /// frames' real turns: a motor that drives two links, as the XR-2's
+    /// elbow and wrist-pitch motors do (keeping the forearm's or the
+    /// gripper's angle), counts once.
+    ///
+    /// Along a unit `n` ([`Arm3d::box_along`]): `n·(p(1) − p(0))` is at most
+    /// `max |n·p'(0)| + S/2`, the same `S` bounding how `n·p'` changes.
+    pub(super) fn box_reach(&self, i: usize, d: &[Links]) -> Option<f64> {
+        self.box_bound(i, d, None)
+    }
+
+    /// How far any point of body `i` can move along unit `n` over the box
+    /// `d` (see [`Arm3d::box_reach`]); `None`: the box does not move it.
+    pub(super) fn box_along(&self, i: usize, d: &[Links], n: V) -> Option<f64> {
+        self.box_bound(i, d, Some(n))
+    }
+
+    fn box_bound(&self, i: usize, d: &[Links], along: Option<V>) -> Option<f64> {
+        let b = &self.bodies[i];
+        let moving = joints_moving(b.frame);
+        // The motors that turn a joint the body moves with.
+        let mut turns = [[0.0; JOINTS]; MOTORS];
+        let mut n = 0;
+        for dm in d.iter().filter(|dm| dm[..moving].iter().any(|x| *x != 0.0)).take(MOTORS) {
+            turns[n] = *dm;
+            n += 1;
+        }
+        if n == 0 {
+            return None;
+        }
+        let t = b.box_turns(moving, &turns[..n]);
+        let o_b = if moving == JOINTS { b.end } else { b.axes[moving] };
+        let bound = b.solids.iter().fold(0.0f64, |most, s| {
+            let (c, r) = (s.centre(), s.shape.bounding_radius());
+            let rho = geom::norm(geom::sub(c, o_b)) + r;
+            let first = b.corner_speed(moving, &turns[..n], &t.spins[..n], c, r, along);
+            most.max(first + 0.5 * (t.frames + rho * t.body))
+        });
+        Some(bound)
     }
 
     /// How far the fingers move per gripper count.

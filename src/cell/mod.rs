@@ -24,6 +24,9 @@
 //! - the fingers and the gripper's housing and the part they carry;
 //! - the fingers and the part an OPEN releases, during that OPEN.
 
+mod ahead;
+#[cfg(test)]
+mod ahead_tests;
 mod bodies;
 pub mod geom;
 #[cfg(test)]
@@ -43,7 +46,7 @@ use crate::world::World;
 use crate::world::object::{CellSettings, Object};
 use bodies::{Arm3d, Kind};
 use geom::{Pose, Solid, V};
-use rhino_drive::{JOINTS, MOTORS};
+use rhino_drive::{Ahead, JOINTS, MOTORS};
 
 /// How deep two solids may overlap and still only touch: what a count's
 /// rounding and the arithmetic leave.
@@ -66,6 +69,10 @@ pub struct Placement {
 pub struct CellRun {
     /// Per object of the world, in order: where it is over the motion.
     pub paths: Vec<Vec<Placement>>,
+    /// For a drive file ([`check_for_drive`]): per sample of the motion,
+    /// whether a motor may go on to the next sample while others finish it
+    /// (see `cell::ahead`). `None` from [`check`].
+    pub ahead: Option<Ahead>,
 }
 
 impl CellRun {
@@ -187,38 +194,80 @@ struct Checker<'a> {
     between: bool,
     /// Skips a segment checked clean before from the same start.
     reuse: bool,
-    /// Segments checked clean: how long they took and the bodies' budgets
-    /// at their end (a loop's passes that start alike are checked once).
-    clean: crate::hash::FastMap<CleanKey, (f64, Vec<Budget>)>,
+    /// Segments checked clean (a loop's passes that start alike are
+    /// checked once).
+    clean: crate::hash::FastMap<CleanKey, Clean>,
     /// Counts every change of the objects' places (a part taken or left).
     version: u64,
     /// The bodies are not where the counts reached put them (a segment
     /// was skipped).
     stale: bool,
+    /// The samples' bits, when they are asked for.
+    ahead: Option<ahead::Bits>,
 }
 
-type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, Option<usize>, u64);
+/// A segment's samples (by their id), its start, the carried part and
+/// how, the part the fingers may touch, the objects' version, and (for
+/// the bits) the step before it.
+type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, Option<usize>, u64, Option<[i8; MOTORS]>);
+
+/// What a segment checked clean left: how long it took, the bodies'
+/// budgets at its end, and the bits its walk set (for
+/// [`ahead::Bits::skip`] to copy).
+struct Clean {
+    dt: f64,
+    budgets: Vec<Budget>,
+    ahead: ahead::SegmentBits,
+}
+
+/// How [`check_walk`] walks: between samples or at them alone, skipping
+/// segments checked clean before or not, setting the samples' bits or not.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Walk {
+    pub between: bool,
+    pub reuse: bool,
+    pub ahead: bool,
+}
+
+impl Walk {
+    /// What `rhino check` does.
+    pub(crate) const CHECK: Walk = Walk { between: true, reuse: true, ahead: false };
+}
 
 /// Checks `motion` (planned without errors) in `world`'s cell.
 pub fn check(ir: &Ir, motion: &Motion, world: &World, profile: &Profile, arm: &Arm) -> (CellRun, Diagnostics) {
-    check_walk(ir, motion, world, profile, arm, true, true)
+    check_walk(ir, motion, world, profile, arm, Walk::CHECK)
 }
 
-/// [`check`], between samples (`between`) or at the samples alone (what
-/// a check without sub-sampling would see), skipping segments checked
-/// clean before (`reuse`) or not: for the tests.
+/// [`check`], and the samples' bits ([`CellRun::ahead`]) for a drive
+/// file, at the cost of a measure per sample walked: the same walk, save
+/// that a segment checked clean is skipped only after the same step as
+/// when it was walked (its first bit spans that step).
+pub fn check_for_drive(
+    ir: &Ir,
+    motion: &Motion,
+    world: &World,
+    profile: &Profile,
+    arm: &Arm,
+) -> (CellRun, Diagnostics) {
+    check_walk(ir, motion, world, profile, arm, Walk { ahead: true, ..Walk::CHECK })
+}
+
+/// [`check`] as `how` says: between samples or at the samples alone (what
+/// a check without sub-sampling would see), with the reuse or without it
+/// (for the tests), with the bits or without them.
 pub(crate) fn check_walk(
     ir: &Ir,
     motion: &Motion,
     world: &World,
     profile: &Profile,
     arm: &Arm,
-    between: bool,
-    reuse: bool,
+    how: Walk,
 ) -> (CellRun, Diagnostics) {
     let Some(to_links) = CountsToLinks::new(profile) else { return (CellRun::default(), Diagnostics::default()) };
     let objects = &world.objects;
     let poses: Vec<Pose> = objects.iter().map(|o| Pose::from_isometry(&o.pose)).collect();
+    let ahead = how.ahead.then(|| ahead::Bits::new(ahead::Rule::new(profile, &to_links)));
     let mut c = Checker {
         ir,
         objects,
@@ -242,15 +291,17 @@ pub(crate) fn check_walk(
         gripper: profile.drive.gripper.motor.index(),
         open: f64::from(profile.drive.gripper.open_counts),
         report: report::Reporter::new(ir, objects, world.cell),
-        between,
-        reuse,
+        between: how.between,
+        reuse: how.reuse,
         clean: Default::default(),
         version: 0,
         stale: false,
+        ahead,
     };
     c.run(motion);
 
-    (CellRun { paths: c.paths }, c.report.finish())
+    let samples = c.sample;
+    (CellRun { paths: c.paths, ahead: c.ahead.map(|b| b.ahead(samples)) }, c.report.finish())
 }
 
 impl Checker<'_> {
@@ -273,12 +324,15 @@ impl Checker<'_> {
                 self.grip(next);
             }
             let key = self.clean_key(seg, &counts);
-            if let Some((dt, budgets)) = self.clean.get(&key).filter(|_| self.reuse) {
+            if let Some(done) = self.clean.get(&key).filter(|_| self.reuse) {
                 // Checked clean before from the same start in the same cell:
                 // the same samples meet the same nothing.
-                self.t += dt;
+                if let Some(b) = self.ahead.as_mut() {
+                    b.skip(self.sample, &counts, seg.samples(), &done.ahead);
+                }
+                self.t += done.dt;
                 self.sample += seg.samples().len();
-                self.budgets.clone_from(budgets);
+                self.budgets.clone_from(&done.budgets);
                 counts = seg.end_counts();
                 // The bodies are placed at the end only when next needed.
                 self.stale = true;
@@ -289,7 +343,8 @@ impl Checker<'_> {
                 self.walk(seg, &mut counts, &mut current);
                 let clean = current.contacts.len() == found && current.near.is_some() == near && !near;
                 if clean && self.version == version {
-                    self.clean.insert(key, (self.t - t0, self.budgets.clone()));
+                    let ahead = self.ahead.as_ref().map(ahead::Bits::walked).unwrap_or_default();
+                    self.clean.insert(key, Clean { dt: self.t - t0, budgets: self.budgets.clone(), ahead });
                 }
             }
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
@@ -315,8 +370,12 @@ impl Checker<'_> {
         if std::mem::take(&mut self.stale) {
             self.place_all(&counts.map(|c| c as f64));
         }
+        self.ahead_begin();
         let samples = seg.samples().len();
         for (k, next) in seg.samples().iter().enumerate() {
+            // Every body is where `counts` put it: the bit of the sample
+            // that ended there.
+            self.ahead_step(counts, next);
             // Where the gripper opens: the end of the step before.
             let here = match k {
                 0 => Where { sample: 0, samples, fraction: 0.0, t: self.t },
@@ -343,7 +402,7 @@ impl Checker<'_> {
 
     /// What a segment's check depends on: its samples, where it starts, what
     /// is carried and how, what the fingers may touch, and where the objects
-    /// are (by their version).
+    /// are (by their version); and its bits, on the step before it.
     fn clean_key(&self, seg: &crate::motion::Segment, start: &[i64; MOTORS]) -> CleanKey {
         let carried = self.carried.map(|(i, o)| {
             let mut bits = [0u64; 12];
@@ -352,7 +411,9 @@ impl Checker<'_> {
             }
             (i, bits)
         });
-        (seg.samples_id(), *start, carried, self.gripped, self.version)
+        // A step is within ±95 counts (the reader's largest).
+        let before = self.ahead.as_ref().and_then(|b| b.prev).map(|p| std::array::from_fn(|m| (start[m] - p[m]) as i8));
+        (seg.samples_id(), *start, carried, self.gripped, self.version, before)
     }
 
     /// An op's hits are reported once the next op is known: finger contacts

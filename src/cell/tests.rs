@@ -18,7 +18,11 @@ fn planned(program: &str, world_file: &str, profile: Option<&str>) -> (Ir, Motio
 }
 
 /// [`planned`], the world file by any path (one relative to the crate's root).
-fn planned_at(program: &str, world_file: &str, profile: Option<&str>) -> (Ir, Motion, World, Profile, kin::Arm) {
+pub(super) fn planned_at(
+    program: &str,
+    world_file: &str,
+    profile: Option<&str>,
+) -> (Ir, Motion, World, Profile, kin::Arm) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut map = SourceMap::new();
     let (file, _) = map.add("program.rpl".to_string(), program.as_bytes().to_vec());
@@ -47,7 +51,8 @@ fn only_the_check_between_samples_finds_the_fence() {
     let program = "MOVE UPLEFT\nMOVE LEFT\nMOVE RIGHT\nEND\n";
     let (ir, m, w, p, arm) =
         planned(program, "tests/ui/cell_between_samples.world.toml", Some("tests/ui/coarse_xr2.toml"));
-    let (_, at_samples) = super::check_walk(&ir, &m, &w, &p, &arm, false, true);
+    let (_, at_samples) =
+        super::check_walk(&ir, &m, &w, &p, &arm, super::Walk { between: false, ..super::Walk::CHECK });
     // At the samples the forearm only passes near (4.3 mm: a warning).
     assert!(!at_samples.has_errors(), "every sample is clear: {:?}", at_samples.0);
     let (_, between) = super::check(&ir, &m, &w, &p, &arm);
@@ -193,8 +198,8 @@ fn skipping_clean_segments_is_exact() {
         "REPEAT 4\nMOVE HOLE1 APPROACH\nMOVE HOLE2 APPROACH\nCLOSE 30\nMOVE BLOCK APPROACH\nOPEN\nAGAIN\nEND\n";
     for (program, world) in [(back_and_forth, near.to_str().unwrap()), (passing, near.to_str().unwrap())] {
         let (ir, m, w, p, arm) = planned_at(program, world, None);
-        let (a, da) = super::check_walk(&ir, &m, &w, &p, &arm, true, true);
-        let (b, db) = super::check_walk(&ir, &m, &w, &p, &arm, true, false);
+        let (a, da) = super::check_walk(&ir, &m, &w, &p, &arm, super::Walk::CHECK);
+        let (b, db) = super::check_walk(&ir, &m, &w, &p, &arm, super::Walk { reuse: false, ..super::Walk::CHECK });
         assert_eq!(format!("{:?}", da.0), format!("{:?}", db.0), "{program}");
         assert_eq!(a.paths, b.paths, "{program}");
         assert!(!da.0.is_empty() || program == back_and_forth, "the near passes are warned about: {program}");

@@ -361,10 +361,12 @@ impl Run {
         let (motion, diags) = motion::plan(&ir, &targets, &profile, &arm);
         let mut unplayable = diags.has_errors();
         self.out.diags.extend(diags.0);
-        // The cell is checked along a motion that was planned whole.
-        let cell_run = match &world {
+        // The cell is checked along a motion that was planned whole; the
+        // samples' bits are worked out only for a drive file.
+        let mut cell_run = match &world {
             Some((w, _)) if !unplayable => {
-                let (run, diags) = cell::check(&ir, &motion, w, &profile, &arm);
+                let check = if opts.drive || opts.encode { cell::check_for_drive } else { cell::check };
+                let (run, diags) = check(&ir, &motion, w, &profile, &arm);
                 unplayable |= diags.has_errors();
                 self.out.diags.extend(diags.0);
                 Some(run)
@@ -393,7 +395,9 @@ impl Run {
             return None;
         }
         let src = emit::Sources { program_name: &program_name, program_sha256, world_sha256 };
-        let ahead = || drive::Ahead::none(motion.samples() as u64);
+        // No bit without a cell checked: nothing says a box is clear.
+        let bits = cell_run.as_mut().and_then(|r| r.ahead.take());
+        let ahead = || bits.clone().unwrap_or_else(|| drive::Ahead::none(motion.samples() as u64));
         if opts.drive {
             self.out.drive = Some(emit::build(&src, &ir, &targets, &motion, &profile, &self.out.map, ahead()));
         }
