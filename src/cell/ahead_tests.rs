@@ -10,7 +10,7 @@ use rhino_drive::{Ahead, MOTORS};
 
 use super::bodies::{Arm3d, Kind};
 use super::geom::{self, V};
-use super::tests::planned_at;
+use super::tests::{BACK_AND_FORTH, PASSING, planned_at};
 use super::{Walk, ahead};
 use crate::diag::Diagnostics;
 use crate::kin::{self, CountsToLinks, Links};
@@ -171,17 +171,12 @@ fn the_bits_are_the_same_with_the_reuse_and_without() {
     let roll = dir.path().join("roll.world.toml");
     let (a, b) = ("position = [300, 0, 200]\nrpy = [180, 0, -170]", "position = [300, 0, 200]\nrpy = [180, 0, 170]");
     std::fs::write(&roll, format!("[frames.a]\n{a}\n\n[frames.b]\n{b}\n")).unwrap();
-    let back_and_forth = "REPEAT 3\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nCLOSE 30\nMOVE PIN1 DEPART\n\
-        MOVE HOLE1 APPROACH\nMOVE HOLE1 INSERT\nOPEN\nMOVE HOLE1 DEPART\nMOVE HOLE1 INSERT\nCLOSE 30\n\
-        MOVE HOLE1 DEPART\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nOPEN\nMOVE PIN1 DEPART\nAGAIN\nEND\n";
-    let passing =
-        "REPEAT 4\nMOVE HOLE1 APPROACH\nMOVE HOLE2 APPROACH\nCLOSE 30\nMOVE BLOCK APPROACH\nOPEN\nAGAIN\nEND\n";
     let world = root.join("examples/pins.world.toml");
     let cases = [
         (pins_loop(5), bare.as_path()),
-        (back_and_forth.to_string(), near.as_path()),
-        (back_and_forth.to_string(), world.as_path()),
-        (passing.to_string(), near.as_path()),
+        (BACK_AND_FORTH.to_string(), near.as_path()),
+        (BACK_AND_FORTH.to_string(), world.as_path()),
+        (PASSING.to_string(), near.as_path()),
         ("REPEAT 3\nMOVE A\nMOVE B\nAGAIN\nEND\n".to_string(), roll.as_path()),
     ];
     for (program, world) in &cases {

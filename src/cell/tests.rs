@@ -181,6 +181,15 @@ fn no_point_moves_more_than_the_stride() {
         .unwrap();
 }
 
+/// A loop that takes pin 1 to its hole and back.
+pub(super) const BACK_AND_FORTH: &str = "REPEAT 3\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nCLOSE 30\nMOVE PIN1 DEPART\n\
+    MOVE HOLE1 APPROACH\nMOVE HOLE1 INSERT\nOPEN\nMOVE HOLE1 DEPART\nMOVE HOLE1 INSERT\nCLOSE 30\n\
+    MOVE HOLE1 DEPART\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nOPEN\nMOVE PIN1 DEPART\nAGAIN\nEND\n";
+
+/// A loop that passes near the block, gripping nothing.
+pub(super) const PASSING: &str =
+    "REPEAT 4\nMOVE HOLE1 APPROACH\nMOVE HOLE2 APPROACH\nCLOSE 30\nMOVE BLOCK APPROACH\nOPEN\nAGAIN\nEND\n";
+
 /// Skipping a segment checked clean before changes nothing: the same
 /// diagnostics, the same places for every object, on loops that take the
 /// pin to its hole and back and pass near the block (a 15 mm clearance).
@@ -191,21 +200,16 @@ fn skipping_clean_segments_is_exact() {
     let dir = tempfile::tempdir().unwrap();
     let near = dir.path().join("near.world.toml");
     std::fs::write(&near, format!("{world}\n[cell]\nclearance_mm = 15\n")).unwrap();
-    let back_and_forth = "REPEAT 3\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nCLOSE 30\nMOVE PIN1 DEPART\n\
-        MOVE HOLE1 APPROACH\nMOVE HOLE1 INSERT\nOPEN\nMOVE HOLE1 DEPART\nMOVE HOLE1 INSERT\nCLOSE 30\n\
-        MOVE HOLE1 DEPART\nMOVE PIN1 APPROACH\nMOVE PIN1 GRASP\nOPEN\nMOVE PIN1 DEPART\nAGAIN\nEND\n";
-    let passing =
-        "REPEAT 4\nMOVE HOLE1 APPROACH\nMOVE HOLE2 APPROACH\nCLOSE 30\nMOVE BLOCK APPROACH\nOPEN\nAGAIN\nEND\n";
-    for (program, world) in [(back_and_forth, near.to_str().unwrap()), (passing, near.to_str().unwrap())] {
+    for (program, world) in [(BACK_AND_FORTH, near.to_str().unwrap()), (PASSING, near.to_str().unwrap())] {
         let (ir, m, w, p, arm) = planned_at(program, world, None);
         let (a, da) = super::check_walk(&ir, &m, &w, &p, &arm, super::Walk::CHECK);
         let (b, db) = super::check_walk(&ir, &m, &w, &p, &arm, super::Walk { reuse: false, ..super::Walk::CHECK });
         assert_eq!(format!("{:?}", da.0), format!("{:?}", db.0), "{program}");
         assert_eq!(a.paths, b.paths, "{program}");
-        assert!(!da.0.is_empty() || program == back_and_forth, "the near passes are warned about: {program}");
+        assert!(!da.0.is_empty() || program == BACK_AND_FORTH, "the near passes are warned about: {program}");
     }
     // The pin went and came back each time.
-    let (ir, m, w, p, arm) = planned_at(back_and_forth, near.to_str().unwrap(), None);
+    let (ir, m, w, p, arm) = planned_at(BACK_AND_FORTH, near.to_str().unwrap(), None);
     let (run, _) = super::check(&ir, &m, &w, &p, &arm);
     assert_eq!(run.paths[0].len(), 1 + 3 * 4, "{:?}", run.paths[0]);
 }
