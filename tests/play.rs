@@ -368,3 +368,34 @@ fn verbose_logging_into_a_closed_pipe_does_not_stop_the_arm() {
     assert_eq!(status.code(), Some(0));
     rig.assert_exact(vec![], vc);
 }
+
+/// Whether the journal holds `record` (`sent 9 E+46`).
+fn journal_has(journal: &std::path::Path, record: &str) -> bool {
+    let text = std::fs::read_to_string(journal).unwrap_or_default();
+    text.lines().any(|l| l.starts_with(&format!("{record} #")))
+}
+
+#[test]
+fn a_kill_while_a_motor_is_ahead_resumes_exactly_while_it_still_moves() {
+    let _serial = serial();
+    // Motor E goes ahead from the last sample of line 1 (`E+40`, sample 9
+    // counted from 1) into the first of line 2 (`E+46`): killed there and
+    // resumed at once, E still has more to go than its step of sample 9.
+    let mut rig = Rig::new("kill-ahead", "pins", 100.0);
+    rig.file = rig.ahead_file();
+    let vc = rig.controller(&[]);
+    rig.at_start();
+    let journal = rig.file.with_extension("rhd.journal");
+    let mut child =
+        rig.command(&rig.file, &["--reply-limit", "20"]).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+    let t = Instant::now();
+    while !journal_has(&journal, "sent 9 E+46") {
+        assert!(t.elapsed() < Duration::from_secs(30) && child.try_wait().unwrap().is_none(), "E did not go ahead");
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let o = rig.play(&["--reply-limit", "20", "--resume"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    rig.assert_exact(vec![], vc);
+}

@@ -118,7 +118,9 @@ impl Player<'_, '_> {
         w.enter(self.plan, sent)?;
         let now = Instant::now();
         let steps = w.steps;
-        for &m in sent.iter().filter(|m| steps[m.index()] != 0) {
+        // A motor that went ahead had reported 0 for this sample: it is
+        // under way in the next one only.
+        for &m in sent.iter().filter(|m| steps[m.index()] != 0 && !ahead.contains(m)) {
             w.resumed(m, w.g, steps[m.index()], now, self.host);
         }
         w.open_next(self.plan);
