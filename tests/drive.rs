@@ -222,6 +222,7 @@ fn ahead_bits_read_back_and_are_refused_where_no_motor_may_go_ahead() {
     for &i in &free {
         file.ahead.set(i);
     }
+    assert_eq!(drive::verify::ahead_allowed(&file), file.ahead, "every sample the reader lets ahead");
     let read = drive::read(&drive::encode(&file)).unwrap();
     assert_eq!(read.ahead.count(), free.len() as u64);
     assert!(free.iter().all(|&i| read.ahead.get(i)));

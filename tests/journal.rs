@@ -86,13 +86,7 @@ fn an_announced_command_without_its_verdict_is_pending_not_sent() {
 /// Pins with every sample that may let a motor ahead letting it.
 fn pins_ahead() -> DriveFile {
     let mut file = common::compile_example("pins");
-    let steps: Vec<[i8; 6]> = file.segments.iter().flat_map(|s| s.steps.clone()).collect();
-    file.ahead = rhino_drive::Ahead::none(steps.len() as u64);
-    for i in 0..steps.len() - 1 {
-        if steps[i][0] == 0 && steps[i + 1][0] == 0 {
-            file.ahead.set(i as u64);
-        }
-    }
+    file.ahead = rhino_drive::verify::ahead_allowed(&file);
     rhino_drive::read(&rhino_drive::encode(&file)).unwrap()
 }
 

@@ -230,14 +230,7 @@ impl Rig {
     /// file's word for where the box between samples is clear.
     pub fn ahead_file(&self) -> PathBuf {
         let mut f = rhino_drive::read(&std::fs::read(&self.file).unwrap()).unwrap();
-        let steps: Vec<[i8; 6]> = f.segments.iter().flat_map(|s| s.steps.clone()).collect();
-        let g = f.header.profile.gripper.motor.index();
-        f.ahead = rhino_drive::Ahead::none(steps.len() as u64);
-        for i in 0..steps.len() - 1 {
-            if steps[i][g] == 0 && steps[i + 1][g] == 0 {
-                f.ahead.set(i as u64);
-            }
-        }
+        f.ahead = rhino_drive::verify::ahead_allowed(&f);
         let path = self.file.with_extension("ahead.rhd");
         std::fs::write(&path, rhino_drive::encode(&f)).unwrap();
         path

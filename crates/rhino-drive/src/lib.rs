@@ -9,6 +9,7 @@
 //! - the file: [`DriveFile`] = [`Header`] + [`Segment`]s ([`SegmentKind`]);
 //!   [`encode`]; [`read`], which refuses with a [`ReadError`] anything
 //!   unsound; [`verify::decode_unchecked`] for tools that inspect damage;
+//!   [`verify::ahead_allowed`], every sample the reader lets a motor ahead;
 //! - the robot it was compiled for: [`Profile`] ([`Joint`], [`JointMotor`],
 //!   [`Tool`], [`Gripper`], [`Controller`], [`Parity`]) and the [`Limit`]s
 //!   derived from it; [`Motor`], one of the controller's ports A..H;

@@ -120,22 +120,38 @@ fn decode(content: &[u8]) -> Result<DriveFile, ReadError> {
     Ok(DriveFile { header, segments, ahead })
 }
 
-/// No sample lets a motor ahead into a gripper's step, or out of one, or
-/// past the file's last sample (a cycle starts again whole).
-fn check_ahead(file: &DriveFile) -> Result<(), ReadError> {
+/// Per sample of `file`, why it may not let a motor ahead: it is the
+/// file's last (a cycle starts again whole), or it or the next moves the
+/// gripper; `None` where it may.
+fn ahead_refusals(file: &DriveFile) -> impl Iterator<Item = Option<&'static str>> + '_ {
     let g = file.header.profile.gripper.motor.index();
     let samples = file.segments.iter().flat_map(|s| s.steps.iter());
-    for (i, (now, next)) in samples.clone().zip(samples.skip(1).map(Some).chain([None])).enumerate() {
-        let i = i as u64;
-        if !file.ahead.get(i) {
-            continue;
+    samples.clone().zip(samples.skip(1).map(Some).chain([None])).map(move |(now, next)| match next {
+        None => Some("it is the file's last"),
+        Some(next) if now[g] != 0 || next[g] != 0 => Some("it or the next moves the gripper"),
+        Some(_) => None,
+    })
+}
+
+/// Every sample of `file` that the reader lets a motor ahead from: what a
+/// file can say at most (the compiler sets fewer: where it proved the box
+/// clear).
+pub fn ahead_allowed(file: &DriveFile) -> Ahead {
+    let mut ahead = Ahead::none(file.segments.iter().map(|s| s.steps.len() as u64).sum());
+    for (i, why) in ahead_refusals(file).enumerate() {
+        if why.is_none() {
+            ahead.set(i as u64);
         }
-        let why = match next {
-            None => "it is the file's last".to_string(),
-            Some(next) if now[g] != 0 || next[g] != 0 => "it or the next moves the gripper".to_string(),
-            Some(_) => continue,
-        };
-        return Err(ReadError::Ahead { sample: i, why });
+    }
+    ahead
+}
+
+/// No sample lets a motor ahead where [`ahead_refusals`] says it may not.
+fn check_ahead(file: &DriveFile) -> Result<(), ReadError> {
+    for (i, why) in ahead_refusals(file).enumerate() {
+        if let Some(why) = why.filter(|_| file.ahead.get(i as u64)) {
+            return Err(ReadError::Ahead { sample: i as u64, why: why.to_string() });
+        }
     }
     Ok(())
 }
