@@ -158,7 +158,7 @@ impl Player<'_, '_> {
                     // the run stops at the next, with nothing of it sent.
                     stopping = true;
                 }
-            } else if self.stop.load(Ordering::SeqCst) && !stopping && w.to_send.len() == w.order_len {
+            } else if self.stop.load(Ordering::SeqCst) && !stopping && w.cur_sent.is_empty() {
                 // Nothing of this sample sent yet: it stops here.
                 stopping = true;
             }
@@ -284,10 +284,10 @@ struct Window {
     /// The counts after the samples before `g`.
     pos: Counts,
     steps: [i8; MOTORS],
-    /// `g`'s commands not yet sent, in sending order, and how many it has.
+    /// `g`'s commands not yet sent, in sending order.
     to_send: Vec<Motor>,
-    order_len: usize,
-    /// `g`'s motors whose commands were executed (for a stop).
+    /// `g`'s motors whose commands were executed (for a stop; none: nothing
+    /// of `g` has been sent).
     cur_sent: Vec<Motor>,
     /// `g + 1`'s, once a motor may go ahead: its steps, the motors not yet
     /// sent, those sent.
@@ -305,7 +305,6 @@ impl Window {
             pos,
             steps: plan.steps(g),
             to_send: Vec::new(),
-            order_len: 0,
             cur_sent: Vec::new(),
             next_steps: [0; MOTORS],
             next_to_send: Vec::new(),
@@ -321,9 +320,7 @@ impl Window {
         if let Some((m, counts)) = beyond(plan, &self.pos, &self.steps) {
             return Err(Failure::Limit { motor: m, sample: self.g, counts });
         }
-        let order = schedule::order(&self.steps);
-        self.order_len = order.len();
-        self.to_send = order.into_iter().filter(|m| !sent.contains(m)).collect();
+        self.to_send = schedule::order(&self.steps).into_iter().filter(|m| !sent.contains(m)).collect();
         self.cur_sent = sent.to_vec();
         Ok(())
     }
