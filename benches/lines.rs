@@ -51,7 +51,10 @@ fn cases(arm: &Arm, motors: &[Motor; 5]) -> Vec<Case> {
 }
 
 fn moves(arm: &Arm, motors: &[Motor; 5], c: &Case) -> Option<usize> {
-    let setup = line::Setup { arm, motors, max_step: 50, tolerance_mm: 0.5, start: c.counts };
+    static PATH: std::sync::OnceLock<rhino::motion::executed::StepPath> = std::sync::OnceLock::new();
+    let path =
+        PATH.get_or_init(|| rhino::motion::executed::StepPath::new(&robot::load_builtin("xr2").unwrap()).unwrap());
+    let setup = line::Setup { arm, motors, max_step: 50, tolerance_mm: 1.0, path, start: c.counts };
     let l = Line::new(&c.from, &c.to)?;
     line::plan(&setup, &l, &c.start, c.config).ok().map(|p| p.counts.len())
 }

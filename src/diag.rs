@@ -166,6 +166,8 @@ pub mod codes {
         LINE_CONFIG = "E0611": "a MOVES line would change the arm's configuration or spin its waist";
         LINE_HALF_TURN = "E0612": "a MOVES between orientations half a turn apart";
         COLLISION = "E0613": "a link, a finger or a carried part touches an object or the table during a motion";
+        LINE_TOLERANCE = "E0614": "a MOVES line cannot be held within its tolerance at the arm's counts";
+        EXECUTED_LIMIT = "E0615": "a link leaves its range between two samples, as the controller runs the motors";
         MISSING_END = "W0201": "the program runs off its end without END";
         UNREACHABLE = "W0202": "statements that never run";
         ROBOT_MISMATCH = "W0501": "the world file names another robot than the profile in use";

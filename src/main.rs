@@ -103,6 +103,11 @@ enum Command {
         /// trajectory_msgs/JointTrajectory as JSON (the joints of `rhino robot urdf`).
         #[arg(long, value_enum, default_value = "json")]
         format: cli::trace::TraceFormat,
+        /// Also the executed path between samples, every MS milliseconds and
+        /// at every motor's start and stop: the JSON's `executed` points;
+        /// the CSV's and the trajectory's rows become those points.
+        #[arg(long, value_name = "MS")]
+        executed: Option<f64>,
         /// Where to write it; default: standard output.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -217,7 +222,7 @@ fn main() -> ExitCode {
         Command::Lsp => cli::lsp::run(),
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
         Command::Ros(args) => cli::ros::run(&args),
-        Command::Trace { inputs, format, output } => cli::trace::run(&inputs, format, output),
+        Command::Trace { inputs, format, executed, output } => cli::trace::run(&inputs, format, executed, output),
         Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),
         Command::Plot { inputs, output, counts, view, width, height } => {
             cli::plot::run(&inputs, &cli::plot::PlotArgs { output, counts, view, width, height })

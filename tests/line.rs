@@ -1,13 +1,19 @@
 //! The straight lines of MOVES, held to the line by an oracle of their
 //! own: for random reachable segments, every sample's tip (forward
-//! kinematics of its link angles) and the tip halfway through every step
-//! (of the links interpolated, as the step is played) lie within the
-//! profile's tolerance of the segment, computed here without the planner's
-//! code; no motor steps more than the controller's chunk; the orientation
-//! at each sample is the slerp's; the last sample is the target.
+//! kinematics of its link angles) lies on the segment, and the tip all
+//! along every step as a Mark III executes it (each motor starting when
+//! its command is through the line, largest step first, and running its
+//! own count at its speed: modelled here, a millisecond at a time,
+//! without the compiler's model of it) lies within the profile's
+//! tolerance of the segment, computed here without the planner's code; no
+//! motor steps more than the controller's chunk; the orientation at each
+//! sample is the slerp's; the last sample is the target. A line the
+//! planner refuses as beyond the tolerance at whole counts is refused with
+//! a figure above the tolerance.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use rhino::kin::{Arm, Links};
+use rhino::kin::{Arm, CountsToLinks};
+use rhino::motion::executed::StepPath;
 use rhino::motion::line::{self, Line};
 use rhino::robot;
 use rhino_drive::{MOTORS, Motor};
@@ -32,8 +38,30 @@ impl Rng {
     }
 }
 
-fn lerp(a: &Links, b: &Links, f: f64) -> Links {
-    std::array::from_fn(|i| a[i] + (b[i] - a[i]) * f)
+/// The counts along one step from `from` by `steps` as a Mark III runs
+/// it, every millisecond and at its end: commands largest step first (ties
+/// F to A), each `step_chars` characters then a 3-character query and
+/// reply before the next; each motor from its carriage return on at
+/// `speed` counts a second.
+fn executed(from: &[i64; MOTORS], steps: &[i64; MOTORS], char_s: f64, speed: f64) -> Vec<[f64; MOTORS]> {
+    let mut order: Vec<usize> = (0..MOTORS).rev().filter(|&m| steps[m] != 0).collect();
+    order.sort_by_key(|&m| std::cmp::Reverse(steps[m].abs()));
+    let mut starts = [0.0; MOTORS];
+    let mut clock = 0.0;
+    for &m in &order {
+        let chars = 3.0 + if steps[m].abs() < 10 { 1.0 } else { 2.0 };
+        starts[m] = clock + chars * char_s;
+        clock += (chars + 3.0) * char_s;
+    }
+    let end = order.iter().map(|&m| starts[m] + steps[m].abs() as f64 / speed).fold(0.0, f64::max);
+    let at = |t: f64| -> [f64; MOTORS] {
+        std::array::from_fn(|m| {
+            let run = ((t - starts[m]) * speed).clamp(0.0, steps[m].abs() as f64);
+            from[m] as f64 + run * steps[m].signum() as f64
+        })
+    };
+    let n = (end / 1e-3).ceil() as usize;
+    (0..=n).map(|k| at((k as f64 * 1e-3).min(end))).collect()
 }
 
 /// A pose with the gripper pointing straight down, turned `yaw` about the
@@ -45,17 +73,22 @@ fn down(p: [f64; 3], yaw: f64) -> Isometry3<f64> {
 }
 
 #[test]
-fn every_sample_and_every_step_midpoint_stays_within_the_tolerance_of_the_line() {
+fn every_sample_and_the_whole_executed_path_stay_within_the_tolerance_of_the_line() {
     let profile = robot::load_builtin("xr2").unwrap();
     let arm = Arm::new(&profile);
     let motors: [Motor; 5] = std::array::from_fn(|i| profile.drive.motors[i].motor);
     let max_step = i64::from(profile.drive.controller.max_counts_per_command);
+    let path = StepPath::new(&profile).unwrap();
+    let to_links = CountsToLinks::new(&profile).unwrap();
+    let c = &profile.drive.controller;
+    let (char_s, speed) = (11.0 / f64::from(c.baud), c.counts_per_second);
+    assert_eq!(c.char_seconds(c.baud), char_s, "7E2: eleven bits a character");
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-    let (mut planned, mut tried, mut samples) = (0, 0, 0);
+    let (mut planned, mut tried, mut samples, mut refused, mut worst) = (0, 0, 0, 0, 0.0f64);
     while planned < 300 {
         tried += 1;
         assert!(tried < 5000, "only {planned} of {tried} random lines could be planned");
-        let tol = [0.5, 0.2, 2.0][tried % 3];
+        let tol = [1.0, 0.7, 2.0][tried % 3];
         let pos = |rng: &mut Rng| {
             let (r, th) = (rng.random_range(150.0..420.0), rng.random_range(-2.0..2.0f64));
             [r * th.cos(), r * th.sin(), rng.random_range(20.0..250.0)]
@@ -76,34 +109,50 @@ fn every_sample_and_every_step_midpoint_stays_within_the_tolerance_of_the_line()
         for i in 0..5 {
             counts[motors[i].index()] = c[i].round() as i64;
         }
-        let setup = line::Setup { arm: &arm, motors: &motors, max_step, tolerance_mm: tol, start: counts };
+        let setup = line::Setup { arm: &arm, motors: &motors, max_step, tolerance_mm: tol, path: &path, start: counts };
         let line = Line::new(&arm.fk(&start_links), &to).expect("no half turns here");
-        let Ok(p) = line::plan(&setup, &line, &start_links, (start.elbow_up, start.flipped)) else { continue };
+        let p = match line::plan(&setup, &line, &start_links, (start.elbow_up, start.flipped)) {
+            Ok(p) => p,
+            Err(line::Fault::Tolerance { achievable_mm, .. }) => {
+                assert!(achievable_mm > tol, "line {tried}: refused at {achievable_mm} mm, within {tol}");
+                refused += 1;
+                continue;
+            }
+            Err(_) => continue,
+        };
         planned += 1;
         samples += p.links.len();
         let (a, b) = (from.translation.vector, to.translation.vector);
-        let mut prev: (Links, [i64; MOTORS]) = (start_links, counts);
+        let mut prev = counts;
         for (k, q) in p.links.iter().enumerate() {
             let tip = arm.fk(q);
             let off = off_segment(&tip.translation.vector, &a, &b);
             assert!(off <= 1e-3, "line {tried}, sample {k}: the tip is {off} mm off the line");
-            let mid = arm.fk(&lerp(&prev.0, q, 0.5));
-            let off = off_segment(&mid.translation.vector, &a, &b);
-            assert!(off <= tol + 1e-9, "line {tried}, step {k}: halfway, the tip is {off} mm off (tolerance {tol})");
+            let steps: [i64; MOTORS] = std::array::from_fn(|m| p.counts[k][m] - prev[m]);
+            for c in executed(&prev, &steps, char_s, speed) {
+                let at = arm.fk(&to_links.links_f(&c)).translation.vector;
+                let off = off_segment(&at, &a, &b);
+                worst = worst.max(off);
+                assert!(
+                    off <= tol + 1e-6,
+                    "line {tried}, step {k}: as executed the tip is {off} mm off (tolerance {tol})"
+                );
+            }
             let want = from.rotation.slerp(&to.rotation, p.fractions[k]);
             let turn = tip.rotation.angle_to(&want).to_degrees();
             assert!(turn <= 0.2, "line {tried}, sample {k}: the orientation is {turn}° from the slerp's");
-            for m in 0..MOTORS {
-                let step = (p.counts[k][m] - prev.1[m]).abs();
-                assert!(step <= max_step, "line {tried}, sample {k}: motor {m} steps {step}");
+            for (m, step) in steps.iter().enumerate() {
+                assert!(step.abs() <= max_step, "line {tried}, sample {k}: motor {m} steps {step}");
             }
-            prev = (*q, p.counts[k]);
+            prev = p.counts[k];
         }
         if let Some(last) = p.links.last() {
             let end = arm.fk(last).translation.vector;
             assert!((end - b).norm() < 1e-3, "line {tried} ends {} mm from its target", (end - b).norm());
         }
     }
+    assert!(refused * 4 < planned, "{refused} lines refused as beyond the tolerance, {planned} planned");
+    eprintln!("worst executed deviation {worst:.3} mm; {refused} refused at whole counts");
     eprintln!("{planned} lines of {tried} planned, {samples} samples");
     assert!(samples > 1000, "{samples} samples");
 }
@@ -123,7 +172,9 @@ fn a_line_near_the_waist_axis_is_a_spin_and_one_across_it_too() {
         for i in 0..5 {
             counts[motors[i].index()] = c[i].round() as i64;
         }
-        let setup = line::Setup { arm: &arm, motors: &motors, max_step: 50, tolerance_mm: 0.5, start: counts };
+        let path = StepPath::new(&profile).unwrap();
+        let setup =
+            line::Setup { arm: &arm, motors: &motors, max_step: 50, tolerance_mm: 1.0, path: &path, start: counts };
         let line = Line::new(&from, &to).unwrap();
         let got = line::plan(&setup, &line, &start.links, (start.elbow_up, start.flipped));
         match got {

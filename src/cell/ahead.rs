@@ -13,6 +13,9 @@
 //! - the gripper's motor still over both samples (the fingers do not
 //!   slide), and no part the fingers are let touch (the walk leaves it
 //!   out of their measure);
+//! - neither sample of a MOVES line (whose tolerance holds on the path
+//!   the controller executes with every sample whole: a motor ahead would
+//!   leave the line);
 //! - every body that the box moves is as far from everything it is
 //!   measured against (beyond the clearance, for a link) as it can move
 //!   over the box from where it is at `c_{s+1}` ([`Arm3d::box_reach`]): so
@@ -120,6 +123,8 @@ pub(super) struct Bits {
     /// The start of the last step walked or skipped: the box of the sample
     /// before a segment spans it.
     pub prev: Option<Counts>,
+    /// The sample that ended at `prev`'s step's end is a MOVES line's.
+    pub prev_moves: bool,
     /// The sample the segment being walked starts at, and the bits its
     /// walk set.
     first: usize,
@@ -138,7 +143,7 @@ pub(super) struct SegmentBits {
 
 impl Bits {
     pub(super) fn new(rule: Rule) -> Bits {
-        Bits { rule, words: Vec::new(), prev: None, first: 0, walked: SegmentBits::default() }
+        Bits { rule, words: Vec::new(), prev: None, prev_moves: false, first: 0, walked: SegmentBits::default() }
     }
 
     /// The bits of `mask` set from sample `at` on.
@@ -164,7 +169,8 @@ impl Bits {
     /// A segment of `samples` from `start`, checked clean before from the
     /// same start after the same step, at sample `first`: the bits its
     /// walk set.
-    pub(super) fn skip(&mut self, first: usize, start: &Counts, samples: &[Counts], set: &SegmentBits) {
+    pub(super) fn skip(&mut self, first: usize, start: &Counts, samples: &[Counts], set: &SegmentBits, moves: bool) {
+        self.prev_moves = moves;
         // Offset 0 is the sample before: there is none before the first.
         match first.checked_sub(1) {
             Some(before) => self.or_at(before, set.near),
@@ -196,9 +202,10 @@ impl Checker<'_> {
 
     /// Before the step from `here` to `next`: the bit of the sample that
     /// ended at `here`, the step before it having started at `prev`.
-    pub(super) fn ahead_step(&mut self, here: &Counts, next: &Counts) {
-        let Some(prev) = self.ahead.as_ref().map(|b| b.prev) else { return };
-        let ok = prev.is_some_and(|prev| self.may_go_ahead([&prev, here, next]));
+    /// `moves`: the step is a MOVES line's.
+    pub(super) fn ahead_step(&mut self, here: &Counts, next: &Counts, moves: bool) {
+        let Some((prev, prev_moves)) = self.ahead.as_ref().map(|b| (b.prev, b.prev_moves)) else { return };
+        let ok = !moves && !prev_moves && prev.is_some_and(|prev| self.may_go_ahead([&prev, here, next]));
         let s = self.sample;
         let Some(b) = self.ahead.as_mut() else { return };
         if ok {
@@ -209,6 +216,7 @@ impl Checker<'_> {
             }
         }
         b.prev = Some(*here);
+        b.prev_moves = moves;
     }
 
     /// Whether the box of the counts `c` is safe, every body placed at

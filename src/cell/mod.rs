@@ -46,7 +46,8 @@ use crate::world::World;
 use crate::world::object::{CellSettings, Object};
 use bodies::{Arm3d, Kind};
 use geom::{Pose, Solid, V};
-use rhino_drive::{Ahead, JOINTS, MOTORS};
+use rhino_drive::controller::execution;
+use rhino_drive::{Ahead, JOINTS, MOTORS, SegmentKind};
 
 /// How deep two solids may overlap and still only touch: what a count's
 /// rounding and the arithmetic leave.
@@ -209,7 +210,7 @@ struct Checker<'a> {
 /// A segment's samples (by their id), its start, the carried part and
 /// how, the part the fingers may touch, the objects' version, and (for
 /// the bits) the step before it.
-type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, Option<usize>, u64, Option<[i8; MOTORS]>);
+type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, Option<usize>, u64, Option<[i8; MOTORS]>, bool);
 
 /// What a segment checked clean left: how long it took, the bodies'
 /// budgets at its end, and the bits its walk set (for
@@ -328,7 +329,7 @@ impl Checker<'_> {
                 // Checked clean before from the same start in the same cell:
                 // the same samples meet the same nothing.
                 if let Some(b) = self.ahead.as_mut() {
-                    b.skip(self.sample, &counts, seg.samples(), &done.ahead);
+                    b.skip(self.sample, &counts, seg.samples(), &done.ahead, seg.kind == SegmentKind::Moves);
                 }
                 self.t += done.dt;
                 self.sample += seg.samples().len();
@@ -375,7 +376,7 @@ impl Checker<'_> {
         for (k, next) in seg.samples().iter().enumerate() {
             // Every body is where `counts` put it: the bit of the sample
             // that ended there.
-            self.ahead_step(counts, next);
+            self.ahead_step(counts, next, seg.kind == SegmentKind::Moves);
             // Where the gripper opens: the end of the step before.
             let here = match k {
                 0 => Where { sample: 0, samples, fraction: 0.0, t: self.t },
@@ -413,7 +414,8 @@ impl Checker<'_> {
         });
         // A step is within ±95 counts (the reader's largest).
         let before = self.ahead.as_ref().and_then(|b| b.prev).map(|p| std::array::from_fn(|m| (start[m] - p[m]) as i8));
-        (seg.samples_id(), *start, carried, self.gripped, self.version, before)
+        let prev_moves = self.ahead.as_ref().is_some_and(|b| b.prev_moves);
+        (seg.samples_id(), *start, carried, self.gripped, self.version, before, prev_moves)
     }
 
     /// An op's hits are reported once the next op is known: finger contacts
@@ -441,14 +443,56 @@ impl Checker<'_> {
     }
 
     /// One step between samples, walked by conservative advancement.
+    ///
+    /// The step is walked as the controller executes it: each motor runs
+    /// its own count at its own speed, so the arm goes from corner to corner
+    /// of a staircase in counts (a motor starting or stopping), not along
+    /// the straight line between the samples. Each leg between two corners
+    /// is a straight line in counts, walked as one.
     fn step(&mut self, from: &[i64; MOTORS], to: &[i64; MOTORS], at: (usize, usize), hits: &mut OpHits) {
         let c = &self.profile.drive.controller;
         let steps = std::array::from_fn(|m| (to[m] - from[m]).clamp(-128, 127) as i8);
         let t0 = self.t;
-        let dt = rhino_drive::sample_seconds(&steps, c, c.baud);
+        let executed = execution::alone(c.kind.protocol(), &steps, execution::Timing::of(c, c.baud));
+        let dt = executed.done;
         self.t += dt;
         self.sample += 1;
         let (fa, fb) = (from.map(|x| x as f64), to.map(|x| x as f64));
+        let corners = execution::corners(&fa, &executed.runs);
+        for (k, leg) in corners.windows(2).enumerate() {
+            if k > 0 {
+                self.place_all(&leg[0].1);
+            }
+            let span = (t0 + leg[0].0, leg[1].0 - leg[0].0);
+            self.leg(&leg[0].1, &leg[1].1, span, (at.0, at.1, dt), hits);
+        }
+        self.near = NEAR_MM;
+        // Where the arm stops, a body that came near something is measured:
+        // a pass is often nearest there.
+        if at.0 + 1 == at.1 {
+            let when = Where { sample: at.0, samples: at.1, fraction: 1.0, t: t0 + dt };
+            for bi in 0..self.arm3d.bodies.len() {
+                if self.budgets[bi].moved && self.budgets[bi].tight() {
+                    self.evaluate_one(bi, &fb, when, hits);
+                }
+            }
+        }
+        // Every body where the step ends, the carried part's pose with it.
+        self.place_all(&fb);
+    }
+
+    /// One leg of a step, a straight line in counts from `fa` to `fb`,
+    /// walked by conservative advancement: from `span.0` for `span.1`
+    /// seconds, in a sample of `at.2` seconds.
+    fn leg(
+        &mut self,
+        fa: &[f64; MOTORS],
+        fb: &[f64; MOTORS],
+        span: (f64, f64),
+        at: (usize, usize, f64),
+        hits: &mut OpHits,
+    ) {
+        let (fa, fb) = (*fa, *fb);
         let (qa, ga) = self.links(&fa);
         let (qb, gb) = self.links(&fb);
         let dq: [f64; JOINTS] = std::array::from_fn(|j| qb[j] - qa[j]);
@@ -492,26 +536,15 @@ impl Checker<'_> {
                     break;
                 }
                 let counts: [f64; MOTORS] = std::array::from_fn(|m| fa[m] + (fb[m] - fa[m]) * lam);
-                let when = Where { sample: at.0, samples: at.1, fraction: lam, t: t0 + dt * lam };
+                let t = span.0 + span.1 * lam;
+                let fraction = if at.2 > 0.0 { ((t - self.t + at.2) / at.2).clamp(0.0, 1.0) } else { 1.0 };
+                let when = Where { sample: at.0, samples: at.1, fraction, t };
                 self.evaluate_one(bi, &counts, when, hits);
                 cap = cap_of(self.budgets[bi].iso);
                 let Some(r) = self.arm3d.reach(bi, &dq, dg, cap) else { break };
                 reach = r;
             }
         }
-        self.near = NEAR_MM;
-        // Where the arm stops, a body that came near something is measured:
-        // a pass is often nearest there.
-        if at.0 + 1 == at.1 {
-            let when = Where { sample: at.0, samples: at.1, fraction: 1.0, t: t0 + dt };
-            for bi in 0..self.arm3d.bodies.len() {
-                if self.budgets[bi].moved && self.budgets[bi].tight() {
-                    self.evaluate_one(bi, &fb, when, hits);
-                }
-            }
-        }
-        // Every body where the step ends, the carried part's pose with it.
-        self.place_all(&fb);
     }
 }
 

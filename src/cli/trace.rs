@@ -67,13 +67,51 @@ pub fn write(output: Option<&Path>, text: &str) -> Result<(), ExitCode> {
     }
 }
 
-pub fn run(inputs: &Inputs, format: TraceFormat, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
+/// The most points `--executed` gives: beyond, a finer step than a
+/// person reads (ask for a coarser one).
+const MAX_EXECUTED_POINTS: f64 = 2e6;
+
+pub fn run(
+    inputs: &Inputs,
+    format: TraceFormat,
+    executed_ms: Option<f64>,
+    output: Option<PathBuf>,
+) -> Result<ExitCode, ExitCode> {
+    if let Some(ms) = executed_ms.filter(|ms| !(ms.is_finite() && *ms >= 0.1)) {
+        eprintln!("error: --executed {ms}: the step is in milliseconds, at least 0.1");
+        return Err(ExitCode::from(2));
+    }
     let (trace, code) = load(inputs)?;
-    let text = match format {
-        TraceFormat::Json => serde_json::to_string_pretty(&trace).expect("a trace serializes") + "\n",
-        TraceFormat::Csv => trace::csv(&trace),
-        TraceFormat::JointTrajectory => {
-            serde_json::to_string_pretty(&trace::joint_trajectory(&trace)).expect("a trajectory serializes") + "\n"
+    let executed = match executed_ms {
+        Some(ms) => {
+            let end = trace.samples.last().map_or(0.0, |s| s.t);
+            if end / (ms / 1000.0) > MAX_EXECUTED_POINTS {
+                eprintln!(
+                    "error: --executed {ms}: the run's {end:.1} s would be more than {MAX_EXECUTED_POINTS} points; take a step of at least {:.1} ms",
+                    (end * 1000.0 / MAX_EXECUTED_POINTS).max(0.1)
+                );
+                return Err(ExitCode::from(2));
+            }
+            let Some(points) = trace::executed(&trace, ms / 1000.0) else {
+                eprintln!("error: the profile's coupling cannot be inverted: no executed path");
+                return Err(ExitCode::from(1));
+            };
+            Some(points)
+        }
+        None => None,
+    };
+    let text = match (format, &executed) {
+        (TraceFormat::Json, None) => serde_json::to_string_pretty(&trace).expect("a trace serializes") + "\n",
+        (TraceFormat::Json, Some(points)) => {
+            let mut value = serde_json::to_value(&trace).expect("a trace serializes");
+            value["executed"] = serde_json::to_value(points).expect("points serialize");
+            serde_json::to_string_pretty(&value).expect("a trace serializes") + "\n"
+        }
+        (TraceFormat::Csv, None) => trace::csv(&trace),
+        (TraceFormat::Csv, Some(points)) => trace::executed_csv(&trace, points),
+        (TraceFormat::JointTrajectory, points) => {
+            let t = trace::joint_trajectory(&trace, points.as_deref());
+            serde_json::to_string_pretty(&t).expect("a trajectory serializes") + "\n"
         }
     };
     write(output.as_deref(), &text)?;

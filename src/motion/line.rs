@@ -7,14 +7,19 @@
 //! continuing the one before: it finds where the line first leaves the
 //! arm's reach, orientations or limits, or where the arm would spin about
 //! its waist. Then the samples: from each sample, the farthest scanned
-//! point whose joint-space step keeps every motor within the controller's
-//! step and the tip, at the step's midpoint (by the real forward
-//! kinematics), within the tolerance of the line; where even the next
-//! scanned point is too far, the step is halved until it holds.
+//! point whose step keeps every motor within the controller's step and the
+//! tip within the tolerance of the line all along the step as the
+//! controller executes it (each motor at its own speed: a staircase in
+//! counts, [`super::executed`]), by the forward kinematics of the rounded
+//! counts themselves; where even the next scanned point is too far, the
+//! step is halved until it holds. A step of at most a count a motor that
+//! still does not hold is as close as the arm's counts come to the line
+//! there: [`Fault::Tolerance`].
 
 use nalgebra::{Isometry3, Point3, UnitQuaternion};
 use rhino_drive::{JOINTS, Motor};
 
+use super::executed::StepPath;
 use super::interp::{self, Counts};
 use crate::kin::{Arm, IkError, Links, Violation, wrap};
 
@@ -109,6 +114,9 @@ pub enum Fault {
     /// Passing `from_axis_mm` from the waist axis, the waist turns
     /// `turn_deg`.
     Spin { at_mm: f64, from_axis_mm: f64, turn_deg: f64 },
+    /// From `at_mm`, even a step of one count a motor takes the tip
+    /// `achievable_mm` off the line: the arm's counts come no closer there.
+    Tolerance { at_mm: f64, achievable_mm: f64 },
 }
 
 /// The samples of a line.
@@ -129,6 +137,8 @@ pub struct Setup<'a> {
     pub motors: &'a [Motor; JOINTS],
     pub max_step: i64,
     pub tolerance_mm: f64,
+    /// How a step is executed.
+    pub path: &'a StepPath,
     /// The counts at the start: the rounded counts of its links, and the
     /// gripper's, which a line keeps.
     pub start: Counts,
@@ -213,14 +223,30 @@ impl Setup<'_> {
     }
 
     /// Whether one step from `a` to `b` keeps every motor within the
-    /// controller's step and the tip, halfway, within the tolerance.
+    /// controller's step and the tip, all along the step as executed,
+    /// within the tolerance of the line.
     fn fits(&self, line: &Line, a: &Point, b: &Point) -> bool {
         let (ca, cb) = (self.counts(&a.q), self.counts(&b.q));
         if ca.iter().zip(&cb).any(|(x, y)| (x - y).abs() > self.max_step) {
             return false;
         }
-        let mid = interp::lerp(&a.q, &b.q, 0.5);
-        line.distance(&self.arm.points(&mid).tcp) <= self.tolerance_mm
+        self.path.all(&ca, &cb, |c| self.off_line(line, c) <= self.tolerance_mm)
+    }
+
+    /// How far the tip is from the line at counts `c`, mm.
+    fn off_line(&self, line: &Line, c: &[f64; rhino_drive::MOTORS]) -> f64 {
+        line.distance(&self.arm.points(&self.path.links(c)).tcp)
+    }
+
+    /// The farthest the tip goes off the line over the step from `a` to
+    /// `b` as executed.
+    fn worst(&self, line: &Line, a: &Point, b: &Point) -> f64 {
+        let mut worst: f64 = 0.0;
+        self.path.all(&self.counts(&a.q), &self.counts(&b.q), |c| {
+            worst = worst.max(self.off_line(line, c));
+            true
+        });
+        worst
     }
 
     fn push(&self, a: &Point, b: &Point, out: &mut Planned) {
@@ -243,6 +269,10 @@ impl Setup<'_> {
         if self.fits(line, &a, &b) {
             self.push(&a, &b, out);
             return Ok(());
+        }
+        let (ca, cb) = (self.counts(&a.q), self.counts(&b.q));
+        if ca.iter().zip(&cb).all(|(x, y)| (x - y).abs() <= 1) {
+            return Err(Fault::Tolerance { at_mm: line.mm(a.s), achievable_mm: self.worst(line, &a, &b) });
         }
         let scale = line.length.max(line.angle * LEVER_MM);
         if depth >= 60 || (b.s - a.s) * scale < FINEST_MM {

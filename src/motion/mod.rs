@@ -3,6 +3,7 @@
 //! samples of motor counts. Entry: [`plan`].
 
 pub(crate) mod dump;
+pub mod executed;
 pub mod interp;
 pub mod line;
 mod report;
@@ -153,6 +154,8 @@ struct Planner<'a> {
     targets: &'a [Target],
     profile: &'a Profile,
     arm: &'a Arm,
+    /// How the controller executes a step.
+    path: executed::StepPath,
     motors: [Motor; JOINTS],
     gripper: Motor,
     open: i64,
@@ -187,10 +190,16 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
     let mut start = [0; MOTORS];
     let open = i64::from(d.gripper.open_counts);
     start[d.gripper.motor.index()] = open;
+    let Some(path) = executed::StepPath::new(profile) else {
+        // The profile's check refuses a coupling that cannot be inverted.
+        let d = Diagnostic::error(codes::PROFILE_COUPLING, "the robot profile's coupling cannot be inverted");
+        return (Motion { start, segments: Vec::new(), cycle_from: None, failures: Vec::new() }, Diagnostics(vec![d]));
+    };
     let mut p = Planner {
         targets,
         profile,
         arm,
+        path,
         motors: std::array::from_fn(|i| d.motors[i].motor),
         gripper: d.gripper.motor,
         open,
@@ -346,13 +355,31 @@ impl Planner<'_> {
         to: &Links,
     ) -> (Vec<Counts>, Vec<f64>) {
         let samples = interp::arm(self.arm, &self.motors, &state.links, to, &state.counts, self.max_step);
-        if let Some(dip) = table::lowest(self.arm, &state.links, to, &samples) {
-            let reached: Vec<Counts> = samples[..=dip.sample].iter().map(|s| s.counts).collect();
-            let t = self.time_if_shown(op, codes::BELOW_TABLE, &state.counts, &reached);
+        let (counts, fractions): (Vec<Counts>, Vec<f64>) = samples.into_iter().map(|s| (s.counts, s.fraction)).unzip();
+        self.check_executed(index, op, target, &state.counts, &counts);
+        (counts, fractions)
+    }
+
+    /// The table and the link ranges all along the executed path of the
+    /// samples `samples` from `start`, as the controller runs each step's
+    /// motors (a staircase in counts, not the line between the samples).
+    fn check_executed(&mut self, index: usize, op: &Op, target: Option<&Target>, start: &Counts, samples: &[Counts]) {
+        if let Some(dip) = table::lowest(self.arm, &self.path, start, samples) {
+            let t = self.time_if_shown(op, codes::BELOW_TABLE, start, &samples[..=dip.sample]);
             let d = frame_labels(target, table::diagnostic(&dip, samples.len(), t, op.span));
             self.report(index, op, d, Some(dip.sample));
         }
-        samples.into_iter().map(|s| (s.counts, s.fraction)).unzip()
+        let mut prev = *start;
+        for (k, s) in samples.iter().enumerate() {
+            if let Some(e) = self.path.excess(&prev, s) {
+                let t = self.time_if_shown(op, codes::EXECUTED_LIMIT, start, &samples[..=k]);
+                let d =
+                    frame_labels(target, executed::limit_diagnostic(self.profile, &e, k, samples.len(), t, op.span));
+                self.report(index, op, d, Some(k));
+                break;
+            }
+            prev = *s;
+        }
     }
 
     fn move_to(&mut self, index: usize, op: &Op, target: &Target, state: State) -> State {

@@ -57,6 +57,7 @@ impl Planner<'_> {
             motors: &self.motors,
             max_step: self.max_step,
             tolerance_mm: self.profile.line_tolerance_mm,
+            path: &self.path,
             start: state.counts,
         };
         let planned = match line::plan(&setup, &line, &state.links, config) {
@@ -70,10 +71,9 @@ impl Planner<'_> {
         let Some(&end) = planned.links.last() else {
             return State { config: Some(config), ..state };
         };
-        // The table, at every sample and halfway through every step.
-        let at = planned.links.iter().chain(&planned.midpoints).enumerate();
-        let n = planned.links.len();
-        if let Some(dip) = table::lowest_of(self.arm, at.map(|(k, q)| (k % n, *q))) {
+        // The table and the link ranges, all along every step as executed.
+        let n = planned.counts.len();
+        if let Some(dip) = table::lowest(self.arm, &self.path, &state.counts, &planned.counts) {
             let t = self.time_if_shown(op, codes::BELOW_TABLE, &state.counts, &planned.counts[..=dip.sample]);
             let mut d = table::diagnostic(&dip, n, t, op.span);
             if dip.sample + 1 < n {
@@ -167,6 +167,21 @@ impl Planner<'_> {
             )
             .with_label(span, "a MOVES keeps the arm's configuration from start to end")
             .with_help(split),
+            Fault::Tolerance { at_mm, achievable_mm } => Diagnostic::error(
+                codes::LINE_TOLERANCE,
+                format!(
+                    "this line cannot be held within {} mm: {at_mm:.1} mm from its start ({of}) the arm's counts come no closer to it than {achievable_mm:.2} mm",
+                    self.profile.line_tolerance_mm
+                ),
+            )
+            .with_label(span, format!("{achievable_mm:.2} mm off the line at best there"))
+            .with_note(
+                "the tolerance holds on the path the controller executes, at whole motor counts: a count of a motor far from its axis moves the tip that far",
+            )
+            .with_help(format!(
+                "raise [motion] line_tolerance_mm in the robot profile to {:.2} or more, or move the line nearer the base",
+                (achievable_mm * 100.0).ceil() / 100.0
+            )),
             Fault::Spin { at_mm, from_axis_mm, turn_deg } => Diagnostic::error(
                 codes::LINE_CONFIG,
                 format!(

@@ -7,7 +7,8 @@ use crate::diag::{Diagnostic, codes};
 use crate::kin::{Arm, Links};
 use crate::span::Span;
 
-use super::interp::{self, ArmSample};
+use super::Counts;
+use super::executed::StepPath;
 
 /// The deepest point below the table of one move.
 pub(super) struct Dip {
@@ -21,10 +22,20 @@ pub(super) struct Dip {
     pub tip: Point3<f64>,
 }
 
-/// The lowest point of the arm over the move from `from` to `to`: where it
+/// The lowest point of the arm over the samples `samples` from counts
+/// `start`, all along each step as the controller executes it: where it
 /// dips deepest, not merely where it first dips, says what to change.
-pub(super) fn lowest(arm: &Arm, from: &Links, to: &Links, samples: &[ArmSample]) -> Option<Dip> {
-    lowest_of(arm, samples.iter().enumerate().map(|(k, s)| (k, interp::lerp(from, to, s.fraction))))
+pub(super) fn lowest(arm: &Arm, path: &StepPath, start: &Counts, samples: &[Counts]) -> Option<Dip> {
+    let mut at: Vec<(usize, Links)> = Vec::new();
+    let mut prev = *start;
+    for (k, s) in samples.iter().enumerate() {
+        path.all(&prev, s, |c| {
+            at.push((k, path.links(c)));
+            true
+        });
+        prev = *s;
+    }
+    lowest_of(arm, at.into_iter())
 }
 
 /// The lowest point of the arm at the link angles given, each with the

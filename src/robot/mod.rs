@@ -55,7 +55,7 @@ pub struct Profile {
 }
 
 /// The default `[motion] line_tolerance_mm`.
-pub const LINE_TOLERANCE_MM: f64 = 0.5;
+pub const LINE_TOLERANCE_MM: f64 = 1.0;
 
 /// The range `line_tolerance_mm` must be within: finer than 0.01 mm is
 /// below what a motor count resolves many times over; coarser than 10 mm

@@ -46,3 +46,26 @@ pub fn csv(t: &Trace) -> String {
     }
     out
 }
+
+/// The executed path as CSV: one row a point, the sample under way, the
+/// counts to a thousandth, the links and the tip as [`csv`] gives them.
+pub fn executed_csv(t: &Trace, points: &[super::ExecutedPoint]) -> String {
+    let joints = t.robot.joints.iter().map(|j| format!("{}_deg", j.name));
+    let letters = rhino_drive::Motor::driven().map(|m| m.to_string());
+    let mut header: Vec<String> = ["t_s", "sample", "line"].map(String::from).to_vec();
+    header.extend(joints);
+    header.extend(letters);
+    header.extend(["x_mm", "y_mm", "z_mm"].map(String::from));
+    let mut out = header.join(",");
+    out.push('\n');
+    for p in points {
+        let line = t.samples.get(p.sample).and_then(|s| s.line).map_or(String::new(), |l| l.to_string());
+        let mut row = vec![fixed(p.t, 6), p.sample.to_string(), line];
+        row.extend(p.links_deg.iter().map(|x| fixed(*x, 6)));
+        row.extend(p.counts.iter().map(|x| fixed(*x, 3)));
+        row.extend([p.tip[0][3], p.tip[1][3], p.tip[2][3]].iter().map(|x| fixed(*x, 6)));
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}

@@ -48,6 +48,6 @@ impl Trace {
         }
         parts.cycle_start = file.header.cycle_start.map(|c| c as usize);
         let source = SourceText { kind: "drive", name: name.to_string(), lines };
-        Some(b.finish(source, Vec::new(), parts))
+        Some(b.finish(source, Vec::new(), parts, &|k| file.ahead.get(k)))
     }
 }

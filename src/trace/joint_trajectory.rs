@@ -10,8 +10,9 @@
 
 use serde::Serialize;
 
-use super::Trace;
+use super::{ExecutedPoint, Trace};
 use crate::urdf;
+use rhino_drive::JOINTS;
 
 #[derive(Serialize)]
 pub struct JointTrajectory {
@@ -51,12 +52,19 @@ impl Time {
     }
 }
 
-pub fn joint_trajectory(t: &Trace) -> JointTrajectory {
-    let mut points: Vec<Point> = Vec::with_capacity(t.samples.len());
-    for s in &t.samples {
-        let mut positions: Vec<f64> = s.links_deg.iter().map(|d| d.to_radians()).collect();
-        positions.push(urdf::finger_position(&t.robot, &t.fingers, s.gripper));
-        let time_from_start = Time::from_seconds(s.t);
+/// The trajectory through the trace's samples, or through `executed`'s
+/// points of its executed path where given.
+pub fn joint_trajectory(t: &Trace, executed: Option<&[ExecutedPoint]>) -> JointTrajectory {
+    let g = t.robot.gripper.motor.index();
+    let at: Vec<([f64; JOINTS], i64, f64)> = match executed {
+        Some(points) => points.iter().map(|p| (p.links_deg, p.counts[g].round() as i64, p.t)).collect(),
+        None => t.samples.iter().map(|s| (s.links_deg, s.gripper, s.t)).collect(),
+    };
+    let mut points: Vec<Point> = Vec::with_capacity(at.len());
+    for (links_deg, gripper, seconds) in at {
+        let mut positions: Vec<f64> = links_deg.iter().map(|d| d.to_radians()).collect();
+        positions.push(urdf::finger_position(&t.robot, &t.fingers, gripper));
+        let time_from_start = Time::from_seconds(seconds);
         let point = Point { positions, velocities: vec![], accelerations: vec![], effort: vec![], time_from_start };
         match points.last_mut() {
             Some(last) if last.time_from_start >= time_from_start => *last = point,

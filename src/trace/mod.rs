@@ -5,11 +5,15 @@
 //! through the pipeline, errors and all) and [`Trace::from_drive`] (what a
 //! drive file will tell the controller).
 //!
-//! Time is the playback clock of `rhino-play --dry-run`: per sample, the
-//! longer of its motion and its bytes on the line. Sample 0 is the start.
+//! Time is the controller's execution (`rhino_drive::controller::execution`):
+//! each sample's `t` is when its last motor is done, and its `runs` say
+//! when each of its motors started and stopped, so the executed path
+//! between samples (a staircase in counts, not the straight line) is known
+//! at any time ([`Trace::counts_at`], [`executed`]). Sample 0 is the start.
 
 mod csv;
 mod drive_file;
+mod executed;
 mod joint_trajectory;
 mod objects;
 mod program;
@@ -23,13 +27,14 @@ use crate::kin::{Arm, Links};
 use crate::robot::Profile;
 use rhino_drive::{self as drive, JOINTS, Limit, MOTORS, Motor, SegmentKind};
 
-pub use csv::csv;
+pub use csv::{csv, executed_csv};
+pub use executed::{ExecutedPoint, Run, executed};
 pub use joint_trajectory::{JointTrajectory, joint_trajectory};
 pub use objects::{Object, Part, Placement};
 pub(crate) use program::ProgramRun;
 
 /// The format's name and version, first in every trace.
-pub const FORMAT: &str = "rhino-trace 1";
+pub const FORMAT: &str = "rhino-trace 2";
 
 /// A 4×4 homogeneous transform, rows, mm.
 pub type Pose = [[f64; 4]; 4];
@@ -95,8 +100,12 @@ pub struct Error {
 #[derive(Clone, Debug, Serialize)]
 pub struct Sample {
     pub index: usize,
-    /// Seconds from the start, at the end of this sample.
+    /// Seconds from the start, when this sample is done (its last motor
+    /// heard done).
     pub t: f64,
+    /// Its motors' runs from the sample before, as the controller executes
+    /// them (a run that went ahead starts before the sample before is done).
+    pub runs: Vec<Run>,
     pub segment: Option<usize>,
     pub line: Option<u32>,
     pub links_deg: [f64; JOINTS],
@@ -151,12 +160,13 @@ pub(crate) struct Builder<'a> {
     arm: &'a Arm,
     samples: Vec<Sample>,
     counts: [i64; MOTORS],
-    t: f64,
+    /// Each sample's steps from the one before (none for the start).
+    steps: Vec<[i8; MOTORS]>,
 }
 
 impl<'a> Builder<'a> {
     pub(crate) fn new(profile: &'a Profile, arm: &'a Arm, start: [i64; MOTORS]) -> Self {
-        let mut b = Builder { profile, arm, samples: Vec::new(), counts: start, t: 0.0 };
+        let mut b = Builder { profile, arm, samples: Vec::new(), counts: start, steps: Vec::new() };
         b.sample(None, None, &[0.0; JOINTS], start, None);
         b
     }
@@ -170,10 +180,9 @@ impl<'a> Builder<'a> {
         counts: [i64; MOTORS],
         error: Option<Error>,
     ) {
-        let c = &self.profile.drive.controller;
         if !self.samples.is_empty() {
             let steps: [i8; MOTORS] = std::array::from_fn(|m| (counts[m] - self.counts[m]).clamp(-128, 127) as i8);
-            self.t += drive::sample_seconds(&steps, c, c.baud);
+            self.steps.push(steps);
         }
         self.counts = counts;
         let joints = &self.profile.drive.joints;
@@ -188,7 +197,8 @@ impl<'a> Builder<'a> {
             .collect();
         self.samples.push(Sample {
             index: self.samples.len(),
-            t: self.t,
+            t: 0.0,
+            runs: Vec::new(),
             segment,
             line,
             links_deg: q.map(f64::to_degrees),
@@ -211,7 +221,25 @@ impl<'a> Builder<'a> {
         self.samples.len()
     }
 
-    pub(crate) fn finish(self, source: SourceText, frames: Vec<Frame>, parts: Parts) -> Trace {
+    /// The trace, each sample timed by the controller's execution, motors
+    /// going ahead after sample k (counting the start as 0) where `ahead(k)`.
+    pub(crate) fn finish(
+        mut self,
+        source: SourceText,
+        frames: Vec<Frame>,
+        parts: Parts,
+        ahead: &dyn Fn(u64) -> bool,
+    ) -> Trace {
+        let c = &self.profile.drive.controller;
+        let mut e = c.kind.protocol().executor(drive::controller::execution::Timing::of(c, c.baud));
+        for k in 0..self.steps.len() {
+            // The file's samples are the trace's from 1 on.
+            let next = self.steps.get(k + 1).filter(|_| ahead(k as u64));
+            let done = e.sample(&self.steps[k], next);
+            let s = &mut self.samples[k + 1];
+            s.t = done.done;
+            s.runs = done.runs.iter().map(Run::of).collect();
+        }
         Trace {
             format: FORMAT,
             source,

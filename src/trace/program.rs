@@ -136,6 +136,7 @@ impl Trace {
         };
         let frames = run.world.map(|w| places(w, run.targets)).unwrap_or_default();
         parts.objects = run.world.map(|w| super::objects::objects(w, run.cell)).unwrap_or_default();
-        b.finish(source, frames, parts)
+        let ahead = run.cell.and_then(|c| c.ahead.as_ref());
+        b.finish(source, frames, parts, &|k| ahead.is_some_and(|a| a.get(k)))
     }
 }

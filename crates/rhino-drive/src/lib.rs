@@ -134,24 +134,24 @@ impl EncodedSegment {
     }
 }
 
-/// The estimated run time, seconds: per sample, the longer of the motion
-/// (the largest step at the motors' speed) and the wire time of its bytes
-/// (each command, then one query and its one-byte reply per motor).
+/// The estimated run time, seconds: the controller's execution of every
+/// sample in order, motors going ahead where the file lets them
+/// ([`controller::execution`]).
 pub fn estimate_seconds(file: &DriveFile) -> f64 {
     let c = &file.header.profile.controller;
-    file.segments.iter().flat_map(|s| s.steps.iter()).map(|steps| sample_seconds(steps, c, c.baud)).sum()
+    let samples = file.segments.iter().flat_map(|s| s.steps.iter());
+    controller::execution::total_seconds(
+        c.kind.protocol(),
+        controller::execution::Timing::of(c, c.baud),
+        samples,
+        |k| file.ahead.get(k),
+    )
 }
 
-/// One sample's share of [`estimate_seconds`], at `baud`.
+/// The time one sample takes played alone (no motor ahead into it or out
+/// of it), at `baud`: from its first command to its last motor heard done.
 pub fn sample_seconds(steps: &[i8; MOTORS], c: &Controller, baud: u32) -> f64 {
-    let protocol = c.kind.protocol();
-    let mut chars = 0usize;
-    let mut largest = 0i32;
-    for &step in steps.iter().filter(|s| **s != 0) {
-        chars += protocol.step_chars(step) + protocol.query_chars();
-        largest = largest.max(i32::from(step).abs());
-    }
-    (f64::from(largest) / c.counts_per_second).max(chars as f64 * c.char_seconds(baud))
+    controller::execution::alone(c.kind.protocol(), steps, controller::execution::Timing::of(c, baud)).done
 }
 
 /// `1 segment`, `2 segments`: a count and its noun, agreeing.

@@ -60,6 +60,12 @@ impl Controller {
         1 + u32::from(self.data_bits) + u32::from(self.parity != Parity::None) + u32::from(self.stop_bits)
     }
 
+    /// Each motor's speed (A..F), counts a second: the profile's one speed
+    /// for all.
+    pub fn speeds(&self) -> [f64; MOTORS] {
+        [self.counts_per_second; MOTORS]
+    }
+
     /// Seconds one character takes at `baud`.
     pub fn char_seconds(&self, baud: u32) -> f64 {
         f64::from(self.bits_per_char()) / f64::from(baud.max(1))

@@ -42,6 +42,9 @@ pub struct Timing {
     pub reply_timeout: Duration,
     /// The motors' speed (the profile's), counts a second.
     pub counts_per_second: f64,
+    /// The line and the motors as the model of the controller's execution
+    /// sees them (the polls are timed by it).
+    pub model: rhino_drive::controller::execution::Timing,
 }
 
 impl Timing {
@@ -53,6 +56,7 @@ impl Timing {
             // the controller a moment; much later it is late.
             reply_timeout: reply_timeout.unwrap_or(char_time * 12 + Duration::from_millis(30)),
             counts_per_second: c.counts_per_second,
+            model: rhino_drive::controller::execution::Timing::of(c, baud),
         }
     }
 

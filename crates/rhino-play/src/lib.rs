@@ -228,7 +228,7 @@ impl Player<'_, '_> {
         if answer.asked > deadline {
             return Err(Failure::Stall { motor: m, sample: g, remaining });
         }
-        w.running[i].poll_at = timing.next_poll(answer.asked, remaining).max(poll_at);
+        w.running[i].poll_at = timing.next_poll(answer.asked, m, remaining).max(poll_at);
         Ok(())
     }
 
@@ -390,6 +390,12 @@ impl Running {
     /// A motor whose command `s` was just confirmed.
     fn sent(motor: Motor, sample: u64, step: i8, s: &Sent, host: &Host, timing: &Polling) -> Running {
         let n = step.unsigned_abs();
-        Running { motor, sample, n, deadline: s.at + host.timing.deadline(n), poll_at: timing.first_poll(s.at, step) }
+        Running {
+            motor,
+            sample,
+            n,
+            deadline: s.at + host.timing.deadline(n),
+            poll_at: timing.first_poll(s.at, motor, step),
+        }
     }
 }

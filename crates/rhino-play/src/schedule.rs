@@ -35,78 +35,65 @@
 use std::time::{Duration, Instant};
 
 use rhino_drive::controller::Protocol;
-use rhino_drive::dump::SEND_ORDER;
+use rhino_drive::controller::execution::{self, Timing};
 use rhino_drive::{Controller, MOTORS, Motor};
 
 use super::host::Host;
 
-/// How long after a motor is due to be done its query arrives: the line's
-/// and the two processes' jitter, so that a timed poll rarely comes early
-/// (which costs another round trip).
-pub const POLL_MARGIN: Duration = Duration::from_micros(300);
+/// How long after a motor is due to be done its query arrives (the model's
+/// margin: the player and the model of its execution time polls alike).
+pub const POLL_MARGIN: Duration = Duration::from_nanos((execution::POLL_MARGIN_SECONDS * 1e9) as u64);
 
 /// The order a sample's commands go out: the motors with a step, the
 /// largest step first, equal steps in the file's order (F, E, D, C, B, A).
 pub fn order(steps: &[i8; MOTORS]) -> Vec<Motor> {
-    let mut motors: Vec<Motor> =
-        SEND_ORDER.iter().map(|&i| Motor::from_index(i).expect("A..F")).filter(|m| steps[m.index()] != 0).collect();
-    // A stable sort keeps the file's order among equal steps.
-    motors.sort_by_key(|m| std::cmp::Reverse(steps[m.index()].unsigned_abs()));
-    motors
+    execution::order(steps)
 }
 
 /// The least time a sample can take on the arm and the line, seconds: the
-/// longer of its slowest motor's move at the profile's speed and the time
-/// its commands' characters take on the line at `baud`.
+/// longer of its slowest motor's move at its speed and the time its
+/// commands' characters take on the line at `baud`.
 pub fn floor_seconds(steps: &[i8; MOTORS], c: &Controller, baud: u32) -> f64 {
     let protocol = c.kind.protocol();
-    let moving = steps.iter().filter(|s| **s != 0);
-    let chars: usize = moving.clone().map(|&s| protocol.step_chars(s)).sum();
-    let largest = moving.map(|s| s.unsigned_abs()).max().unwrap_or(0);
-    (f64::from(largest) / c.counts_per_second).max(chars as f64 * c.char_seconds(baud))
+    let timing = Timing::of(c, baud);
+    let moving: Vec<Motor> = Motor::driven().filter(|m| steps[m.index()] != 0).collect();
+    let chars: usize = moving.iter().map(|m| protocol.step_chars(steps[m.index()])).sum();
+    let slowest = moving.iter().map(|&m| timing.run_seconds(m, steps[m.index()].unsigned_abs())).fold(0.0, f64::max);
+    slowest.max(chars as f64 * timing.char_seconds)
 }
 
-/// When to poll motors, at the profile's speed and the line's rate.
+/// When to poll motors, at the profile's speeds and the line's rate: the
+/// model's [`execution::first_poll`] and [`execution::next_poll`] on the
+/// host's clock.
 #[derive(Clone, Copy)]
 pub struct Polling {
-    pub char_time: Duration,
-    pub counts_per_second: f64,
+    pub timing: Timing,
     /// How many characters a command and a query take.
     pub protocol: &'static dyn Protocol,
 }
 
 impl Polling {
-    /// The host's line rate and speed, and its controller's byte counts.
+    /// The host's line rate and speeds, and its controller's byte counts.
     pub fn of(host: &Host) -> Polling {
-        Polling {
-            char_time: host.timing.char_time,
-            counts_per_second: host.timing.counts_per_second,
-            protocol: host.protocol,
-        }
+        Polling { timing: host.timing.model, protocol: host.protocol }
     }
 
-    fn counts_time(&self, counts: u8) -> Duration {
-        Duration::from_secs_f64(f64::from(counts) / self.counts_per_second)
+    /// When to write the first query of motor `m` whose command of `step`
+    /// was confirmed by a reply that came at `confirmed` (the reply's own
+    /// latency only makes this later, never early).
+    pub fn first_poll(&self, confirmed: Instant, m: Motor, step: i8) -> Instant {
+        confirmed + secs(execution::first_poll(self.protocol, &self.timing, 0.0, m, step))
     }
 
-    /// When to write the first query of a motor whose command of `step`
-    /// was confirmed by a reply that came at `confirmed`: the motor started
-    /// the confirming query's and the reply's characters before that (the
-    /// reply's own latency only makes this later, never early), runs its
-    /// counts, and the query's last byte arrives [`POLL_MARGIN`] after.
-    pub fn first_poll(&self, confirmed: Instant, step: i8) -> Instant {
-        let before = self.char_time * (self.protocol.query_chars() + self.protocol.query_tail_chars()) as u32;
-        let at = confirmed + self.counts_time(step.unsigned_abs()) + POLL_MARGIN;
-        at.checked_sub(before).unwrap_or(confirmed).max(confirmed)
+    /// When to ask again motor `m`, which had `remaining` counts to go when
+    /// a query written at `asked` reached it.
+    pub fn next_poll(&self, asked: Instant, m: Motor, remaining: u8) -> Instant {
+        asked + secs(execution::next_poll(&self.timing, 0.0, m, remaining))
     }
+}
 
-    /// When to ask again a motor that had `remaining` counts to go when a
-    /// query written at `asked` reached it: all but one of those counts'
-    /// time later (the new query then reaches it as long after the old one
-    /// did), at once for the last.
-    pub fn next_poll(&self, asked: Instant, remaining: u8) -> Instant {
-        asked + self.counts_time(remaining.saturating_sub(1)) + POLL_MARGIN
-    }
+fn secs(s: f64) -> Duration {
+    Duration::from_secs_f64(s.max(0.0))
 }
 
 #[cfg(test)]
@@ -118,29 +105,22 @@ mod tests {
     }
 
     #[test]
-    fn the_largest_step_goes_first_and_ties_keep_the_files_order() {
-        // A..F: A+30, B-21, C0, D+48, E+40, F-12.
-        assert_eq!(order(&[30, -21, 0, 48, 40, -12]), vec![m('D'), m('E'), m('A'), m('B'), m('F')]);
-        assert_eq!(order(&[0, 0, 0, -7, 7, 7]), vec![m('F'), m('E'), m('D')]);
-        assert!(order(&[0; MOTORS]).is_empty());
-    }
-
-    #[test]
     fn a_poll_is_timed_to_reach_the_controller_as_the_motor_is_due_to_finish() {
         let p = Polling {
-            char_time: Duration::from_millis(1),
-            counts_per_second: 100.0,
+            timing: Timing { char_seconds: 1e-3, speeds: [100.0; MOTORS] },
             protocol: rhino_drive::controller::ControllerKind::Mark3.protocol(),
         };
         let t = Instant::now();
+        // Within a microsecond: the model counts in seconds of f64.
+        let near = |a: Instant, b: Instant| a.max(b) - a.min(b) < Duration::from_micros(1);
         // `D+48` CR `D?`, confirmed at t: D started at the carriage return,
         // 3 characters before (`D?` and the reply), runs 480 ms; the next
         // query's 2 characters are written that much before its end.
-        assert_eq!(p.first_poll(t, 48), t + Duration::from_millis(480 - 3 - 2) + POLL_MARGIN);
-        assert_eq!(p.first_poll(t, -7), t + Duration::from_millis(70 - 3 - 2) + POLL_MARGIN);
+        assert!(near(p.first_poll(t, m('D'), 48), t + Duration::from_millis(480 - 3 - 2) + POLL_MARGIN));
+        assert!(near(p.first_poll(t, m('D'), -7), t + Duration::from_millis(70 - 3 - 2) + POLL_MARGIN));
         // Never before the confirmation itself.
-        assert_eq!(p.first_poll(t, 0), t);
-        assert_eq!(p.next_poll(t, 3), t + Duration::from_millis(20) + POLL_MARGIN);
-        assert_eq!(p.next_poll(t, 1), t + POLL_MARGIN, "the last count: at once");
+        assert!(near(p.first_poll(t, m('D'), 0), t));
+        assert!(near(p.next_poll(t, m('D'), 3), t + Duration::from_millis(20) + POLL_MARGIN));
+        assert!(near(p.next_poll(t, m('D'), 1), t + POLL_MARGIN), "the last count: at once");
     }
 }

@@ -3,6 +3,8 @@
 //! 32; `I` answers one byte, 32 + the switch bits of motors C..H (bit set:
 //! the switch is not closed). A printable reply byte carries at most 95.
 
+use super::execution::{Executor, Timing};
+use super::mark3_execution::Mark3Executor;
 use super::{Frame, Protocol};
 use crate::Motor;
 
@@ -75,6 +77,10 @@ impl Protocol for Mark3 {
     fn switch_bit(&self, m: Motor) -> Option<u8> {
         // C is bit 0, D bit 1, … H bit 5; A and B have none.
         m.index().checked_sub(2).map(|b| 1 << b)
+    }
+
+    fn executor(&'static self, timing: Timing) -> Box<dyn Executor> {
+        Box::new(Mark3Executor::new(self, timing))
     }
 }
 

@@ -6,7 +6,9 @@
 //! (the line's framing and character time, the verified reader, the
 //! player's journal and verdicts) is shared.
 
+pub mod execution;
 mod mark3;
+mod mark3_execution;
 
 use crate::Motor;
 pub use crate::profile::ControllerKind;
@@ -58,6 +60,10 @@ pub trait Protocol: Sync {
 
     /// Motor `m`'s bit in those, if the controller reports its switch.
     fn switch_bit(&self, m: Motor) -> Option<u8>;
+
+    /// How this controller executes samples as the player drives it: when
+    /// each motor starts and stops (see [`execution`]).
+    fn executor(&'static self, timing: execution::Timing) -> Box<dyn execution::Executor>;
 }
 
 impl ControllerKind {
