@@ -73,8 +73,8 @@ struct Distinct {
     bytes: EncodedSegment,
     line: u32,
     text: String,
-    /// Each sample's share of the estimated run time.
-    seconds: Vec<f64>,
+    /// Its samples' steps, for the estimated run time.
+    steps: Vec<[i8; MOTORS]>,
 }
 
 /// What a segment's bytes are a function of: the statement (its line,
@@ -110,7 +110,6 @@ pub(crate) fn encode(
     map: &SourceMap,
     ahead: Ahead,
 ) -> Encoded {
-    let c = &profile.drive.controller;
     let mut index: FastMap<DistinctKey, u32> = FastMap::default();
     let mut distinct: Vec<Distinct> = Vec::new();
     let mut order = Vec::with_capacity(motion.segments.len());
@@ -142,7 +141,7 @@ pub(crate) fn encode(
                 bytes: EncodedSegment::new(&view),
                 line,
                 text: text.to_string(),
-                seconds: steps.iter().map(|s| sample_seconds(s, c, c.baud)).collect(),
+                steps: steps.clone(),
             });
             (distinct.len() - 1) as u32
         });
@@ -174,10 +173,13 @@ impl Encoded {
         self.write_to(Vec::with_capacity(size)).expect("writing to memory does not fail")
     }
 
-    /// [`rhino_drive::estimate_seconds`] of the file: the same sum, in the
-    /// same order.
+    /// [`rhino_drive::estimate_seconds`] of the file: the controller's
+    /// execution of the same samples, with the same bits.
     pub fn estimate_seconds(&self) -> f64 {
-        self.order.iter().flat_map(|&i| self.distinct[i as usize].seconds.iter().copied()).sum()
+        let c = &self.header.profile.controller;
+        let timing = rhino_drive::controller::execution::Timing::of(c, c.baud);
+        let samples = self.order.iter().flat_map(|&i| self.distinct[i as usize].steps.iter());
+        rhino_drive::controller::execution::total_seconds(c.kind.protocol(), timing, samples, |k| self.ahead.get(k))
     }
 
     /// [`rhino_drive::dump::cycle_text`] of the file.

@@ -149,7 +149,8 @@ pub fn urdf(profile: &Profile) -> String {
         // The motor's speed over its gearing to this link (the diagonal of
         // the coupling: the link's own share of the motor's angle).
         let per_deg = (m.counts_per_deg * m.coupling[i]).abs();
-        let velocity = if per_deg > 0.0 { (d.controller.counts_per_second / per_deg).to_radians() } else { 1.0 };
+        let speed = d.controller.motor_counts_per_second[m.motor.index()];
+        let velocity = if per_deg > 0.0 { (speed / per_deg).to_radians() } else { 1.0 };
         let child = link_name(&j.name);
         let _ = writeln!(
             out,
@@ -187,7 +188,7 @@ fn fingers(out: &mut String, profile: &Profile) {
     let f = &profile.body.fingers;
     let [width, thick, length] = f.size_mm;
     let travel = (f64::from(g.max_close_counts - g.open_counts).abs() * f.mm_per_count).min(f.open_gap_mm / 2.0);
-    let velocity = profile.drive.controller.counts_per_second * f.mm_per_count / 1000.0;
+    let velocity = profile.drive.controller.motor_counts_per_second[g.motor.index()] * f.mm_per_count / 1000.0;
     for (name, side) in [(FINGER_JOINT, 1.0), (MIMIC_JOINT, -1.0)] {
         let child = format!("{name}_link");
         let at = Isometry3::from_parts(

@@ -180,6 +180,7 @@ proptest! {
         file.header.program_name = name;
         file.header.cycle_start = cycle;
         file.header.profile.controller.counts_per_second = counts_per_second;
+        file.header.profile.controller.motor_counts_per_second[5] = counts_per_second;
         file.header.segment_count = segments.len() as u32;
         file.segments = segments;
         file.ahead = drive::Ahead::none(file.header.sample_count);

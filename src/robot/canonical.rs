@@ -83,6 +83,10 @@ pub(super) fn canonical(p: &drive::Profile, line_tolerance_mm: f64, body: &super
                 stop_bits: Spanned::new(0..0, c.stop_bits),
                 max_counts_per_command: Spanned::new(0..0, i64::from(c.max_counts_per_command)),
                 counts_per_second: Spanned::new(0..0, c.counts_per_second),
+                motor_counts_per_second: rhino_drive::Motor::driven()
+                    .filter(|m| c.motor_counts_per_second[m.index()] != c.counts_per_second)
+                    .map(|m| (s(m.to_string()), Spanned::new(0..0, c.motor_counts_per_second[m.index()])))
+                    .collect(),
             },
         ),
         motion: MotionSpec { line_tolerance_mm: Spanned::new(0..0, line_tolerance_mm) },

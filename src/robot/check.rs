@@ -328,6 +328,38 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
             .with_note("the player times every move and detects stalls from this speed"),
         );
     }
+    let mut motor_speeds = [speed; drive::MOTORS];
+    for (letter, v) in &c.motor_counts_per_second {
+        let m = drive::Motor::from_letter(letter.get_ref().chars().next().unwrap_or('?'))
+            .filter(|m| m.index() < drive::MOTORS && letter.get_ref().len() == 1);
+        let Some(m) = m else {
+            diags.push(
+                Diagnostic::error(
+                    codes::PROFILE_MOTOR,
+                    format!("motor_counts_per_second names `{}`, which is not a motor A..F", letter.get_ref()),
+                )
+                .with_label(span(file, letter), "not a motor letter")
+                .with_help("name the motors by their controller letters: A (gripper) to F (waist)"),
+            );
+            continue;
+        };
+        let v_ = *v.get_ref();
+        if !drive::COUNTS_PER_SECOND.contains(&v_) {
+            diags.push(
+                Diagnostic::error(
+                    codes::PROFILE_POSITIVE,
+                    format!(
+                        "motor {m}'s counts_per_second is {v_}; it must be within {}..={}",
+                        drive::COUNTS_PER_SECOND.start(),
+                        drive::COUNTS_PER_SECOND.end()
+                    ),
+                )
+                .with_label(span(file, v), "out of range")
+                .with_note("the player times every move and detects stalls from this speed"),
+            );
+        }
+        motor_speeds[m.index()] = v_;
+    }
     if diags.0.len() > before {
         return None;
     }
@@ -339,5 +371,6 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
         stop_bits: *c.stop_bits.get_ref(),
         max_counts_per_command: u8::try_from(chunk).ok()?,
         counts_per_second: *c.counts_per_second.get_ref(),
+        motor_counts_per_second: motor_speeds,
     })
 }

@@ -107,6 +107,10 @@ pub(super) struct ControllerSpec {
     #[serde(default = "default_max_counts")]
     pub max_counts_per_command: Spanned<i64>,
     pub counts_per_second: Spanned<f64>,
+    /// A speed of its own for some motors, by letter (`F = 120.0`): the
+    /// others run at `counts_per_second`.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub motor_counts_per_second: std::collections::BTreeMap<Spanned<String>, Spanned<f64>>,
 }
 
 /// A link's capsule: a segment between two points of the frame it moves

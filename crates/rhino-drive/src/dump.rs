@@ -16,6 +16,17 @@ pub fn sample_commands(steps: &[i8; MOTORS]) -> Vec<String> {
     SEND_ORDER.iter().filter(|&&m| steps[m] != 0).map(|&m| command(Motor::ALL[m], steps[m])).collect()
 }
 
+/// The motors' speeds: `150` when all run at the profile's one speed,
+/// else each motor's, `F 120, E 150, D 150, C 200, B 200, A 300`.
+pub fn speeds_text(c: &Controller) -> String {
+    if c.motor_counts_per_second.iter().all(|&v| v == c.counts_per_second) {
+        return c.counts_per_second.to_string();
+    }
+    let each: Vec<String> =
+        SEND_ORDER.iter().map(|&m| format!("{} {}", Motor::ALL[m], c.motor_counts_per_second[m])).collect();
+    each.join(", ")
+}
+
 pub fn counts_text(counts: &[i32; MOTORS]) -> String {
     let parts: Vec<String> = (0..MOTORS).map(|m| format!("{}{}", Motor::ALL[m], counts[m])).collect();
     parts.join(" ")
@@ -63,7 +74,7 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
         c.data_bits,
         c.stop_bits,
         c.max_counts_per_command,
-        c.counts_per_second
+        speeds_text(c)
     )?;
     writeln!(out, "# compiler   {}", h.compiler_version)?;
     writeln!(out, "# limits     {}", limits.join(", "))?;

@@ -11,11 +11,13 @@ pub use super::profile::{
 
 /// The first eight bytes of every drive file.
 pub const MAGIC: [u8; 8] = *b"RHINODRV";
-/// The format version this code writes (it reads this one and the one
-/// before: a version 2 file has no [`Ahead`], and lets no motor ahead).
-pub const VERSION: u16 = 3;
+/// The format version this code writes (it reads this one and the two
+/// before: a version 3 file's profile gives all motors one speed, and a
+/// version 2 file has no [`Ahead`] either, and lets no motor ahead).
+pub const VERSION: u16 = 4;
 
-/// The version before [`VERSION`], still read.
+/// The versions before [`VERSION`], still read.
+pub const VERSION_3: u16 = 3;
 pub const VERSION_2: u16 = 2;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

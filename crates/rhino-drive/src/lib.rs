@@ -29,6 +29,7 @@
 pub mod controller;
 pub mod dump;
 mod format;
+mod legacy;
 mod motor;
 mod profile;
 pub mod verify;

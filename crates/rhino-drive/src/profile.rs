@@ -50,8 +50,11 @@ pub struct Controller {
     pub stop_bits: u8,
     /// The largest step of one motor in one sample.
     pub max_counts_per_command: u8,
-    /// The motors' speed: for time estimates, and the player's checks.
+    /// The motors' speed, where a motor has none of its own.
     pub counts_per_second: f64,
+    /// Each motor's speed (A..F), counts a second: for the model of the
+    /// controller's execution, time estimates and the player's checks.
+    pub motor_counts_per_second: [f64; MOTORS],
 }
 
 impl Controller {
@@ -60,10 +63,19 @@ impl Controller {
         1 + u32::from(self.data_bits) + u32::from(self.parity != Parity::None) + u32::from(self.stop_bits)
     }
 
-    /// Each motor's speed (A..F), counts a second: the profile's one speed
-    /// for all.
+    /// Each motor's speed (A..F), counts a second.
     pub fn speeds(&self) -> [f64; MOTORS] {
-        [self.counts_per_second; MOTORS]
+        self.motor_counts_per_second
+    }
+
+    /// The fastest motor's speed, counts a second.
+    pub fn fastest(&self) -> f64 {
+        self.motor_counts_per_second.iter().copied().fold(self.counts_per_second, f64::max)
+    }
+
+    /// The slowest motor's speed, counts a second.
+    pub fn slowest(&self) -> f64 {
+        self.motor_counts_per_second.iter().copied().fold(self.counts_per_second, f64::min)
     }
 
     /// Seconds one character takes at `baud`.
@@ -200,13 +212,17 @@ impl Profile {
                 protocol.name()
             ));
         }
-        if !COUNTS_PER_SECOND.contains(&c.counts_per_second) {
-            return Err(format!(
-                "the motors' speed {} counts/s is outside {}..={}",
-                c.counts_per_second,
-                COUNTS_PER_SECOND.start(),
-                COUNTS_PER_SECOND.end()
-            ));
+        let speeds = std::iter::once(('*', c.counts_per_second))
+            .chain(Motor::driven().map(|m| (m.letter(), c.motor_counts_per_second[m.index()])));
+        for (m, speed) in speeds {
+            if !COUNTS_PER_SECOND.contains(&speed) {
+                let who = if m == '*' { "the motors'".to_string() } else { format!("motor {m}'s") };
+                return Err(format!(
+                    "{who} speed {speed} counts/s is outside {}..={}",
+                    COUNTS_PER_SECOND.start(),
+                    COUNTS_PER_SECOND.end()
+                ));
+            }
         }
         for j in &self.joints {
             let lengths = [j.d_mm, j.a_mm];

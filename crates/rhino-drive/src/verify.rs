@@ -11,7 +11,7 @@ pub enum ReadError {
     #[error("not a rhino drive file: bytes 0..8 are {found:02x?}, not \"RHINODRV\"")]
     Magic { found: Vec<u8> },
     #[error(
-        "drive file format version {found} at byte offset 8; this reader reads versions {VERSION_2} and {VERSION}: compile the program again with this rhino"
+        "drive file format version {found} at byte offset 8; this reader reads versions {VERSION_2} to {VERSION}: compile the program again with this rhino"
     )]
     Version { found: u16 },
     #[error(
@@ -59,7 +59,7 @@ pub fn read(bytes: &[u8]) -> Result<DriveFile, ReadError> {
         return Err(ReadError::Magic { found: bytes[..8].to_vec() });
     }
     let version = u16::from_le_bytes([bytes[8], bytes[9]]);
-    if version != VERSION && version != VERSION_2 {
+    if ![VERSION, VERSION_3, VERSION_2].contains(&version) {
         return Err(ReadError::Version { found: version });
     }
     let (content, trailer) = bytes.split_at(bytes.len() - 4);
@@ -87,8 +87,14 @@ fn decode(content: &[u8]) -> Result<DriveFile, ReadError> {
     let start = 10;
     let malformed = |rest: &[u8], what: String| ReadError::Malformed { offset: content.len() - rest.len(), what };
     let rest = &content[start..];
-    let (header, mut rest): (Header, &[u8]) =
-        postcard::take_from_bytes(rest).map_err(|e| malformed(rest, format!("the header does not decode ({e})")))?;
+    let version = u16::from_le_bytes([content[8], content[9]]);
+    let header = |e: postcard::Error| malformed(rest, format!("the header does not decode ({e})"));
+    let (header, mut rest): (Header, &[u8]) = if version == VERSION {
+        postcard::take_from_bytes(rest).map_err(header)?
+    } else {
+        let (h, r): (super::legacy::HeaderV3, &[u8]) = postcard::take_from_bytes(rest).map_err(header)?;
+        (h.into(), r)
+    };
     let n = header.segment_count as usize;
     // Every segment takes at least one byte per field: a count beyond the
     // bytes left is false, and is refused before anything is allocated.
@@ -105,7 +111,7 @@ fn decode(content: &[u8]) -> Result<DriveFile, ReadError> {
         segments.push(s);
         rest = r;
     }
-    let ahead = if u16::from_le_bytes([content[8], content[9]]) == VERSION_2 {
+    let ahead = if version == VERSION_2 {
         Ahead::none(header.sample_count)
     } else {
         let (bits, r): (Vec<u8>, &[u8]) = postcard::take_from_bytes(rest)

@@ -31,7 +31,8 @@ pub struct Answer {
 }
 
 /// The player's checks assume no motor runs faster than this many times
-/// the profile's `counts_per_second` (and none slower than its inverse).
+/// the profile's fastest speed (and none slower than its inverse of the
+/// slowest).
 pub const SPEED_MARGIN: f64 = 2.0;
 
 #[derive(Clone, Copy, Debug)]
@@ -40,8 +41,10 @@ pub struct Timing {
     pub char_time: Duration,
     /// How long to wait for a reply before asking again.
     pub reply_timeout: Duration,
-    /// The motors' speed (the profile's), counts a second.
-    pub counts_per_second: f64,
+    /// The slowest and the fastest motor's speed (the profile's), counts
+    /// a second: what the stall deadline and the verdicts assume.
+    pub slowest: f64,
+    pub fastest: f64,
     /// The line and the motors as the model of the controller's execution
     /// sees them (the polls are timed by it).
     pub model: rhino_drive::controller::execution::Timing,
@@ -55,7 +58,8 @@ impl Timing {
             // A reply takes its command's and its own bytes on the wire, and
             // the controller a moment; much later it is late.
             reply_timeout: reply_timeout.unwrap_or(char_time * 12 + Duration::from_millis(30)),
-            counts_per_second: c.counts_per_second,
+            slowest: c.slowest(),
+            fastest: c.fastest(),
             model: rhino_drive::controller::execution::Timing::of(c, baud),
         }
     }
@@ -63,7 +67,7 @@ impl Timing {
     /// The longest a motor may take for `counts`: at the slowest speed
     /// assumed, and half a second for the line.
     pub fn deadline(&self, counts: u8) -> Duration {
-        Duration::from_secs_f64(f64::from(counts) * SPEED_MARGIN / self.counts_per_second) + Duration::from_millis(500)
+        Duration::from_secs_f64(f64::from(counts) * SPEED_MARGIN / self.slowest) + Duration::from_millis(500)
     }
 }
 
@@ -180,7 +184,7 @@ impl Host<'_> {
         // The motor moved, at most, from the write to the reply, at the
         // fastest speed assumed: no wire time is subtracted, so this holds
         // on a line of any speed.
-        let moved = (at - sent_at).as_secs_f64() * self.timing.counts_per_second * SPEED_MARGIN;
+        let moved = (at - sent_at).as_secs_f64() * self.timing.fastest * SPEED_MARGIN;
         let verdict = judge(step.unsigned_abs(), remaining, moved.ceil() as u32);
         self.log.info(format_args!("  {m}? -> {remaining}: {verdict:?}"));
         Ok(Sent { verdict, remaining, at })

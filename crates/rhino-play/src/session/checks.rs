@@ -31,13 +31,13 @@ pub(super) fn check_speed(path: &Path, file: &DriveFile, baud: u32) -> Result<()
         present[usize::from(s.unsigned_abs())] = true;
     }
     let sizes: Vec<u8> = (1..=95u8).filter(|&n| present[usize::from(n)]).collect();
-    let fastest = c.counts_per_second * SPEED_MARGIN;
+    let fastest = c.fastest() * SPEED_MARGIN;
     let Some(&step) = sizes.iter().find(|&&n| !confirmable(n, fastest, wire)) else { return Ok(()) };
     let covered =
         sizes.iter().map(|&n| f64::from(n - lost_digit_max(n)) / wire / SPEED_MARGIN).fold(f64::INFINITY, f64::min);
     Err(Refused::Speed {
         path: path.to_path_buf(),
-        speed: c.counts_per_second,
+        speed: c.fastest(),
         fastest,
         step,
         wire_ms: wire * 1e3,
