@@ -13,6 +13,9 @@
 //! - the robot it was compiled for: [`Profile`] ([`Joint`], [`JointMotor`],
 //!   [`Tool`], [`Gripper`], [`Controller`], [`Parity`]) and the [`Limit`]s
 //!   derived from it; [`Motor`], one of the controller's ports A..H;
+//!   the built-in profiles as values ([`builtin_profile`], [`xr2`]), for
+//!   readers that parse no TOML, and a profile's encoding
+//!   ([`profile_encoding`], [`profile_from_encoding`]);
 //! - [`controller`], the seam: a [`controller::Protocol`] per
 //!   [`ControllerKind`];
 //! - views: [`dump::text`] (the golden files),
@@ -26,6 +29,7 @@
 
 #![forbid(unsafe_code)]
 
+mod builtin;
 pub mod controller;
 pub mod dump;
 mod format;
@@ -33,6 +37,7 @@ mod motor;
 mod profile;
 pub mod verify;
 
+pub use builtin::{BUILTIN_NAMES, builtin_profile, profile_encoding, profile_from_encoding, xr2};
 pub use format::*;
 pub use verify::{ReadError, read};
 
