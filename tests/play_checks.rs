@@ -64,10 +64,13 @@ fn a_file_for_another_controller_is_refused() {
 fn motors_too_fast_for_the_confirmation_are_refused_saying_why() {
     // The XR-2 profile's 9600 baud with motors at 3000 counts/s: pins's
     // smallest command, 7 counts, can finish before its reply can leave.
+    // Not the built-in, so under a name of its own.
     let dir = scratch("too-fast");
     let o = Command::new(env!("CARGO_BIN_EXE_rhino")).args(["robot", "show"]).output().unwrap();
-    let profile =
-        String::from_utf8(o.stdout).unwrap().replace("counts_per_second = 150.0", "counts_per_second = 3000.0");
+    let profile = String::from_utf8(o.stdout)
+        .unwrap()
+        .replace("counts_per_second = 150.0", "counts_per_second = 3000.0")
+        .replace("name = \"xr2\"", "name = \"xr2-fast\"");
     std::fs::write(dir.join("fast.toml"), profile).unwrap();
     let file = dir.join("pins.rhd");
     let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
@@ -172,7 +175,14 @@ fn on_a_terminal_playback_waits_for_a_typed_yes() {
         terminal.write_all(answer.as_bytes()).unwrap();
         let o = child.wait_with_output().unwrap();
         assert_eq!(o.status.code(), Some(code), "{answer:?}: {}", text(&o));
-        assert!(String::from_utf8_lossy(&o.stderr).contains("Type `yes` to start"), "{}", text(&o));
+        let prompt = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(prompt.contains("Type `yes` to start"), "{}", text(&o));
+        // The arm the operator confirms: its profile by name and hash.
+        let hash = rhino_drive::hex(&rhino_drive::profile_sha256(
+            &rhino_drive::read(&std::fs::read(&rig.file).unwrap()).unwrap().header.profile,
+        ));
+        let arm = format!("The arm will move (the arm's robot profile: `xr2-bench`, sha256 {})", &hash[..16]);
+        assert!(prompt.contains(&arm), "{arm}: {prompt}");
         if code == 1 {
             assert!(moves(&vc.log).is_empty(), "nothing may move before the operator says yes");
         }

@@ -19,14 +19,18 @@ pub fn serial() -> std::sync::MutexGuard<'static, ()> {
 
 /// The test profile: the XR-2's, with the motors at `speed` counts/s and
 /// the line at 115200 baud (so the player's confirmation covers that
-/// speed), written into `dir`.
+/// speed), written into `dir`. Not the XR-2's, so not under its name: the
+/// player refuses a profile that calls itself `xr2` and is not the
+/// built-in.
 pub fn profile(dir: &Path, speed: f64, edit: &dyn Fn(String) -> String) -> PathBuf {
     let o = Command::new(env!("CARGO_BIN_EXE_rhino")).args(["robot", "show"]).output().unwrap();
     let text = String::from_utf8(o.stdout).unwrap();
     let text = text
         .lines()
         .map(|l| {
-            if l.starts_with("baud = ") {
+            if l == "name = \"xr2\"" {
+                "name = \"xr2-bench\"".to_string()
+            } else if l.starts_with("baud = ") {
                 "baud = 115200".to_string()
             } else if l.starts_with("counts_per_second = ") {
                 format!("counts_per_second = {speed:?}")
@@ -176,17 +180,21 @@ impl Rig {
         c
     }
 
-    /// Records the arm as at the file's start, as a finished run would.
+    /// Records the arm as at the file's start, homed with the file's
+    /// profile, as a finished run would.
     pub fn at_start(&self) {
-        let (_, _, start) = self.dump();
-        let dir = self.dir.join("state/rhino/arms");
-        std::fs::create_dir_all(&dir).unwrap();
-        let key: String = self
-            .port
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' })
-            .collect();
-        std::fs::write(dir.join(key), format!("rhino-play arm 1\nport {}\ncounts {start}\n", self.port)).unwrap();
+        let f = rhino_drive::read(&std::fs::read(&self.file).unwrap()).unwrap();
+        let state = rhino_play::state::ArmState {
+            counts: Some(f.header.start_counts.map(i64::from)),
+            journal: None,
+            profile: Some(f.header.profile),
+        };
+        self.store().save(&state).unwrap();
+    }
+
+    /// The arm-state store of the rig's port.
+    pub fn store(&self) -> rhino_play::state::Store {
+        rhino_play::state::Store::under(&self.dir.join("state"), &self.port)
     }
 
     /// The commands `rhino dump` lists, each sample's in the order the

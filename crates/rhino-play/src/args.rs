@@ -33,14 +33,20 @@ pub struct Args {
     /// On resume: the command the journal leaves unsettled did not reach the arm.
     #[arg(long, requires = "resume")]
     pub assume_not_sent: bool,
+    /// On resume, with --assume-sent or --assume-not-sent: the word stands despite a reply on record that answered no question (shown when it is missing).
+    #[arg(long, requires = "resume")]
+    pub despite_reply: bool,
     /// First move the arm from where it is to the file's start (a joint move within the limits).
     #[arg(long)]
     pub go_to_start: bool,
     /// First home the arm: drive motors C..F to their limit switches, then go to the file's start.
     #[arg(long, conflicts_with = "go_to_start")]
     pub home: bool,
+    /// With --home: the arm's robot profile is now the file's, named by its SHA-256 (16 to 64 hex digits, as shown); needed when another profile was recorded for the arm.
+    #[arg(long, value_name = "SHA256", requires = "home")]
+    pub arm_profile: Option<String>,
     /// For a cycling program: passes through the cycle (default: until Ctrl-C).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=crate::plan::MAX_CYCLES))]
     pub cycles: Option<u64>,
     /// Milliseconds to wait for a reply before asking again (default: from the baud rate).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=60_000))]

@@ -15,6 +15,9 @@
 //! sent 17 F-12 #…                  the controller executed it as sent
 //! unsent 17 F-12 #…                it executed nothing: to be sent again
 //! uncertain 17 F-12 #…             its reply did not settle it (a note)
+//! stray 17 F-12 2c #…              a later run, resuming, got this byte
+//!                                  while it waited out replies to this
+//!                                  run's queries: evidence (a note)
 //! done 17 #…                       sample 17 finished
 //! end #…                           the run completed
 //! ```
@@ -24,14 +27,18 @@
 //! is on disk, a last line that is cut short or fails its CRC announced
 //! nothing that happened, and is dropped; a damaged line before the last
 //! is a damaged journal, refused.
+//!
+//! The header is checked against the drive file before anything is made
+//! of it ([`plan`]): the base within the arm's limits, the cycles a count
+//! the player writes, and only for a file that cycles.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use super::plan::{Counts, Plan};
-use super::state::{counts_text, parse_counts};
-use rhino_drive::{MOTORS, Motor, command};
+use super::plan::{Counts, MAX_CYCLES, Plan};
+use super::state::{counts_text, outside, parse_counts};
+use rhino_drive::{DriveFile, MOTORS, Motor, command};
 
 const MAGIC: &str = "rhino-play journal 2";
 /// A journal longer than this is not one the player wrote.
@@ -49,11 +56,38 @@ pub struct Header {
 /// One record after the header.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Record {
-    Intent { sample: u64, motor: Motor, step: i8 },
-    Sent { sample: u64, motor: Motor, step: i8 },
-    Unsent { sample: u64, motor: Motor, step: i8 },
-    Uncertain { sample: u64, motor: Motor, step: i8 },
-    Done { sample: u64 },
+    Intent {
+        sample: u64,
+        motor: Motor,
+        step: i8,
+    },
+    Sent {
+        sample: u64,
+        motor: Motor,
+        step: i8,
+    },
+    Unsent {
+        sample: u64,
+        motor: Motor,
+        step: i8,
+    },
+    Uncertain {
+        sample: u64,
+        motor: Motor,
+        step: i8,
+    },
+    /// A byte that came while a resume waited out the replies still owed
+    /// to this run, `sample`'s command to `motor` unsettled: it answered
+    /// no question of the resuming run.
+    Stray {
+        sample: u64,
+        motor: Motor,
+        step: i8,
+        byte: u8,
+    },
+    Done {
+        sample: u64,
+    },
     End,
 }
 
@@ -65,6 +99,7 @@ impl Record {
             Record::Sent { sample, motor, step } => format!("sent {sample} {}", cmd(motor, step)),
             Record::Unsent { sample, motor, step } => format!("unsent {sample} {}", cmd(motor, step)),
             Record::Uncertain { sample, motor, step } => format!("uncertain {sample} {}", cmd(motor, step)),
+            Record::Stray { sample, motor, step, byte } => format!("stray {sample} {} {byte:02x}", cmd(motor, step)),
             Record::Done { sample } => format!("done {sample}"),
             Record::End => "end".into(),
         }
@@ -241,6 +276,40 @@ pub fn load(path: &Path) -> Result<Loaded, JournalError> {
     Ok(Loaded { header: Header { file_sha256, drive_path, cycles, base }, records, valid_len, torn_tail })
 }
 
+/// The run a journal's header describes, checked against the drive file
+/// it belongs to (its SHA-256 already compared) before anything is made of
+/// it: `cycles` a count the player writes (1 to [`MAX_CYCLES`]), and one
+/// only for a file that cycles; every motor of `base` within the limits
+/// of the file's profile, the arm's (a count beyond them would start the
+/// run with a move no arm can make). Each refusal names the line.
+pub fn plan<'f>(path: &Path, loaded: &Loaded, file: &'f DriveFile) -> Result<Plan<'f>, JournalError> {
+    let h = &loaded.header;
+    let bad = |line: usize, what: String| JournalError::Inconsistent { path: path.to_path_buf(), line, what };
+    if let Some(n) = h.cycles {
+        if !(1..=MAX_CYCLES).contains(&n) {
+            return Err(bad(4, format!("`cycles {n}`: a run passes through its cycle 1 to {MAX_CYCLES} times")));
+        }
+        if file.header.cycle_start.is_none() {
+            return Err(bad(
+                4,
+                format!(
+                    "`cycles {n}`, but the drive file does not cycle: a journal of it says `cycles forever` (one pass)"
+                ),
+            ));
+        }
+    }
+    if let Some((m, c, l)) = outside(&h.base, &file.limits()) {
+        return Err(bad(
+            5,
+            format!(
+                "`base` puts motor {m} at {c} counts, outside the limits of the arm's profile `{}`, {} to {}",
+                file.header.profile.name, l.min, l.max
+            ),
+        ));
+    }
+    Plan::new(file, h.base, h.cycles).map_err(|e| bad(4, e.to_string()))
+}
+
 fn parse_record(t: &str) -> Option<Record> {
     let words: Vec<&str> = t.split(' ').collect();
     let cmd = |w: &str| -> Option<(Motor, i8)> {
@@ -262,6 +331,10 @@ fn parse_record(t: &str) -> Option<Record> {
                 "uncertain" => Record::Uncertain { sample, motor, step },
                 _ => return None,
             }
+        }
+        ["stray", k, c, b] if b.len() == 2 => {
+            let (sample, (motor, step)) = (sample(k)?, cmd(c)?);
+            Record::Stray { sample, motor, step, byte: u8::from_str_radix(b, 16).ok()? }
         }
         ["done", k] => Record::Done { sample: sample(k)? },
         ["end"] => Record::End,
@@ -285,6 +358,9 @@ pub struct Standing {
     pub pending: Option<Pending>,
     /// The run completed.
     pub ended: bool,
+    /// Bytes that came, answering no question of the run that got them,
+    /// while `pending` was unsettled ([`Record::Stray`]).
+    pub strays: Vec<u8>,
 }
 
 /// A command announced and not settled.
@@ -298,7 +374,7 @@ pub struct Pending {
 impl Standing {
     /// Before the run's first sample.
     pub fn at(next: u64) -> Standing {
-        Standing { next, sent: Vec::new(), ahead: Vec::new(), pending: None, ended: false }
+        Standing { next, sent: Vec::new(), ahead: Vec::new(), pending: None, ended: false, strays: Vec::new() }
     }
 
     /// The arm's counts once the motors sent come to rest, a pending
@@ -398,6 +474,7 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
                     return Err(bad(format!("`{}` settled but never announced", command(motor, step))));
                 }
                 st.pending = None;
+                st.strays.clear();
                 if matches!(r, Record::Sent { .. }) {
                     st.add_sent(sample, motor);
                 }
@@ -407,6 +484,13 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
                 if st.pending != Some(Pending { sample, motor, step }) {
                     return Err(bad(format!("`{}` uncertain but never announced", command(motor, step))));
                 }
+            }
+            Record::Stray { sample, motor, step, byte } => {
+                check(sample, motor, step)?;
+                if st.pending != Some(Pending { sample, motor, step }) {
+                    return Err(bad(format!("a stray reply while `{}` was not pending", command(motor, step))));
+                }
+                st.strays.push(byte);
             }
             Record::Done { sample } => {
                 if sample != st.next {

@@ -17,6 +17,8 @@
 //! - what a run plays and why it stopped: [`Plan`], [`Player`],
 //!   [`Outcome`], [`Failure`];
 //! - [`journal`], the write-ahead journal's format, reader and writer;
+//! - [`state`], where the arm on each port is and which robot profile it
+//!   was homed with;
 //! - [`schedule`], the order of a sample's commands and the timing of its
 //!   polls, and the least time a sample can take;
 //! - [`sim`], a virtual Mark III: the controller's side of the line;
@@ -25,6 +27,7 @@
 #![forbid(unsafe_code)]
 
 mod args;
+mod arm;
 mod failure;
 mod home;
 mod host;
@@ -37,7 +40,7 @@ mod report;
 pub mod schedule;
 mod session;
 pub mod sim;
-mod state;
+pub mod state;
 mod verdict;
 
 pub use args::{Args, command};

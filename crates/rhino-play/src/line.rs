@@ -27,6 +27,9 @@ pub struct Line<'a> {
     owed: VecDeque<Instant>,
     /// Replies to an earlier process's queries may still come.
     inherited: bool,
+    /// Bytes that came while those were waited out, before this process
+    /// asked anything: they answer no question of this run.
+    strays: Vec<u8>,
     /// Queries sent in all.
     queries: u64,
     last_query: Instant,
@@ -47,7 +50,15 @@ impl<'a> Line<'a> {
     /// may still be under way, how many not known: the first question
     /// waits out the whole reply limit.
     pub fn new(link: &'a mut dyn Link, limit: Duration) -> Self {
-        Line { link, limit, owed: VecDeque::new(), inherited: true, queries: 0, last_query: Instant::now() }
+        Line {
+            link,
+            limit,
+            owed: VecDeque::new(),
+            inherited: true,
+            strays: Vec::new(),
+            queries: 0,
+            last_query: Instant::now(),
+        }
     }
 
     /// Sends `bytes` (ending in one query) and waits up to `wait` for a
@@ -85,6 +96,10 @@ impl<'a> Line<'a> {
                 break;
             }
             match self.link.recv(left).map_err(LineError::Recv)? {
+                Some(b) if self.owed.is_empty() => {
+                    self.strays.push(b);
+                    log.info(format_args!("  0x{b:02x} came before any question of this run: kept as evidence"));
+                }
                 Some(b) => {
                     self.owed.pop_front();
                     log.detail(format_args!("  late reply 0x{b:02x} dropped"));
@@ -97,6 +112,14 @@ impl<'a> Line<'a> {
         // A byte that arrived unasked cannot answer anything.
         self.link.discard_input();
         Ok(())
+    }
+
+    /// The bytes that came before this process asked anything, while the
+    /// replies to an earlier process's queries were waited out: a reply
+    /// to one of those (to a command the earlier process was killed
+    /// sending, perhaps), or noise; in either case no answer of this run.
+    pub fn strays(&self) -> &[u8] {
+        &self.strays
     }
 
     /// Replies owed: queries whose reply has not come.
@@ -195,6 +218,24 @@ mod tests {
     }
 
     #[test]
+    fn a_byte_before_the_first_question_is_kept_as_evidence_not_taken_as_an_answer() {
+        let ms = Duration::from_millis;
+        // A reply to an earlier process's query, 20 ms into the wait; then
+        // this run's `I` is answered 0x3f.
+        let mut link = Scripted {
+            replies: VecDeque::from([(0x3f, ms(0))]),
+            in_flight: VecDeque::from([(0x50, Instant::now() + ms(20))]),
+        };
+        let mut log = Log::silent();
+        let mut line = Line::new(&mut link, ms(100));
+        match line.ask(b"I", false, ms(50), &mut log).unwrap() {
+            Reply::Got { bytes, .. } => assert_eq!(bytes, vec![0x3f]),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(line.strays(), [0x50]);
+    }
+
+    #[test]
     fn a_late_reply_never_answers_the_next_question() {
         let ms = Duration::from_millis;
         // Motor F's query is answered 0 (done) but late; the retry is
@@ -207,6 +248,7 @@ mod tests {
             limit: ms(200),
             owed: VecDeque::new(),
             inherited: false,
+            strays: Vec::new(),
             queries: 0,
             last_query: Instant::now(),
         };

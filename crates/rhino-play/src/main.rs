@@ -59,6 +59,9 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let Some(port_name) = args.port.clone() else { return Err(fail(2, "--port is needed to play (or --dry-run)")) };
+    if args.despite_reply && !(args.assume_sent || args.assume_not_sent) {
+        return Err(fail(2, "--despite-reply stands by --assume-sent or --assume-not-sent: give one of them"));
+    }
     let journal = args.journal.clone().unwrap_or_else(|| PathBuf::from(format!("{}.journal", path.display())));
     let mut repeat = Vec::new();
     if let Some(j) = &args.journal {
@@ -77,6 +80,8 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
         journal,
         resume: args.resume,
         assume_sent: (args.assume_sent || args.assume_not_sent).then_some(args.assume_sent),
+        despite_reply: args.despite_reply,
+        arm_profile: args.arm_profile.clone(),
         cycles: args.cycles,
         go_to_start: args.go_to_start,
         home: args.home,
@@ -122,14 +127,22 @@ fn run(args: Args) -> Result<ExitCode, ExitCode> {
             }
         ),
     );
+    let arm = ready.arm_text();
+    say(true, &arm);
+    for note in ready.notes() {
+        say(true, note);
+    }
     if !args.yes {
         if !std::io::stdin().is_terminal() {
             return Err(fail(2, "confirm with --yes (standard input is not a terminal to ask on)"));
         }
+        let profile = arm.split("; ").next().unwrap_or(&arm);
         let ask = if homing {
-            "The arm will move: first each motor to its limit switch. Set the gripper open and the wrist roll at its mark (they have no switch). Type `yes` to start: "
+            format!(
+                "The arm will move ({profile}): first each motor to its limit switch. Set the gripper open and the wrist roll at its mark (they have no switch). Type `yes` to start: "
+            )
         } else {
-            "The arm will move. Type `yes` to start: "
+            format!("The arm will move ({profile}). Type `yes` to start: ")
         };
         let _ = write!(std::io::stderr(), "{ask}");
         let mut answer = String::new();

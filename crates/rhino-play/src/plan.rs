@@ -9,6 +9,9 @@ use rhino_drive::{DriveFile, MOTORS};
 
 pub type Counts = [i64; MOTORS];
 
+/// The most passes through a cycle a run may make (`--cycles`).
+pub const MAX_CYCLES: u64 = 1_000_000_000;
+
 pub struct Plan<'f> {
     pub file: &'f DriveFile,
     base: Counts,
@@ -34,6 +37,8 @@ pub enum PlanError {
     TooManyCycles(u64),
     #[error("--cycles is for a program that cycles; this one ends after one pass")]
     NotCycling,
+    #[error("the run would start with motor {motor} at {counts} counts, outside its limits {min} to {max}")]
+    Outside { motor: rhino_drive::Motor, counts: i64, min: i32, max: i32 },
 }
 
 /// A joint move in counts from `from` to `to`: every motor moves linearly
@@ -49,7 +54,12 @@ pub fn joint_move(from: &Counts, to: &Counts, max_step: u8) -> Vec<[i8; MOTORS]>
 impl<'f> Plan<'f> {
     /// The run of `file` from counts `base`, `cycles` passes through its
     /// cycle (for a cycling file; `None`: until stopped).
+    /// A `base` outside the file's limits is refused: the move from it
+    /// would be no arm's (and as long as the counts are far).
     pub fn new(file: &'f DriveFile, base: Counts, cycles: Option<u64>) -> Result<Self, PlanError> {
+        if let Some((motor, counts, l)) = super::state::outside(&base, &file.limits()) {
+            return Err(PlanError::Outside { motor, counts, min: l.min, max: l.max });
+        }
         let start = file.header.start_counts.map(i64::from);
         let prelude = joint_move(&base, &start, file.header.profile.controller.max_counts_per_command);
         let mut flat = Vec::with_capacity(usize::try_from(file.header.sample_count).unwrap_or(0));

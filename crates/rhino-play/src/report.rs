@@ -153,3 +153,27 @@ pub fn where_if(plan: &Plan, st: &Standing) -> String {
 fn moving(st: &Standing) -> &'static str {
     if st.moving().is_empty() { "" } else { ", once the motors sent finish the moves they were sent" }
 }
+
+/// Bytes that answered no question of the run that got them, each with
+/// what it would say as a reply; with the command left unsettled, what it
+/// would say of that one if it is its confirmation.
+pub fn strays_text(protocol: &dyn rhino_drive::controller::Protocol, bytes: &[u8], pending: Option<Pending>) -> String {
+    let each: Vec<String> = bytes
+        .iter()
+        .map(|&b| match (protocol.remaining(&[b]), pending) {
+            (None, _) => format!("0x{b:02x} (no reply the controller makes: noise on the line)"),
+            (Some(0), Some(p)) => format!(
+                "0x{b:02x} (0 counts to go: if it is the reply to `{}`'s query, motor {} was at rest when asked, as if the command was lost)",
+                command(p.motor, p.step),
+                p.motor
+            ),
+            (Some(r), Some(p)) => format!(
+                "0x{b:02x} ({r} counts to go: if it is the reply to `{}`'s query, motor {} was moving when asked, and the command reached the arm)",
+                command(p.motor, p.step),
+                p.motor
+            ),
+            (Some(r), None) => format!("0x{b:02x} (a motor's {r} counts to go)"),
+        })
+        .collect();
+    each.join(", ")
+}

@@ -10,6 +10,7 @@ use std::time::Duration;
 
 mod checks;
 
+use super::arm;
 use super::home::{self, HomeError};
 use super::host::{Host, SPEED_MARGIN};
 use super::journal::{self, Journal, JournalError, Loaded, Pending, Record, Standing};
@@ -21,7 +22,7 @@ use super::verdict::lost_digit_max;
 use super::{Outcome, Player};
 pub use checks::read_file;
 use checks::{check_speed, check_switches};
-use rhino_drive::{self as drive, DriveFile, Motor, ReadError, command};
+use rhino_drive::{self as drive, DriveFile, Motor, Profile, ReadError, command};
 
 pub struct Options {
     pub drive_path: PathBuf,
@@ -32,6 +33,12 @@ pub struct Options {
     pub resume: bool,
     /// The operator's word on a command the journal leaves unsettled.
     pub assume_sent: Option<bool>,
+    /// The operator's word stands though a stray reply is on record
+    /// (`--despite-reply`).
+    pub despite_reply: bool,
+    /// With `home`: the operator states the arm's robot profile afresh,
+    /// by its SHA-256 (16 to 64 hex digits): the file's (`--arm-profile`).
+    pub arm_profile: Option<String>,
     pub cycles: Option<u64>,
     pub go_to_start: bool,
     pub home: bool,
@@ -60,6 +67,8 @@ pub enum Refused {
     #[error(transparent)]
     State(#[from] StateError),
     #[error("{0}")]
+    Profile(String),
+    #[error("{0}")]
     Position(String),
     #[error("no reply on {port} at {settings}: is the controller on and in host mode?")]
     NoController { port: String, settings: String },
@@ -76,7 +85,7 @@ enum Start {
     /// From wherever homing finds the arm.
     Home,
     /// Continuing a journal.
-    Resume { loaded: Loaded, standing: Standing },
+    Resume { loaded: Box<Loaded>, standing: Standing },
 }
 
 pub struct Prepared {
@@ -90,7 +99,110 @@ pub struct Prepared {
     journal: PathBuf,
     cycles: Option<u64>,
     assume_sent: Option<bool>,
+    despite_reply: bool,
     repeat: Vec<String>,
+    /// Homing: the profile the state recorded for the arm, which the
+    /// file's replaces as the operator stated (`--arm-profile`).
+    replaces: Option<Profile>,
+}
+
+fn command_line(drive_path: &Path, port: &str, repeat: &[String]) -> String {
+    let mut s = format!("rhino-play {} --port {port}", drive_path.display());
+    for a in repeat {
+        s.push(' ');
+        s.push_str(a);
+    }
+    s
+}
+
+/// The arm's state for a run that homes, and the profile recorded for
+/// the arm that the file's replaces. The file's profile becomes the
+/// arm's where none is recorded, or where the operator states it
+/// (`--arm-profile`); where another is recorded, the run is refused with
+/// the differences named.
+fn homing_state(
+    opts: &Options,
+    file: &DriveFile,
+    loaded: Result<ArmState, StateError>,
+) -> Result<(ArmState, Option<Profile>), Refused> {
+    let fp = &file.header.profile;
+    let (name, cmd) = (opts.drive_path.display(), command_line(&opts.drive_path, &opts.port, &opts.repeat));
+    let stated = match &opts.arm_profile {
+        Some(h) => {
+            let full = drive::hex(&drive::profile_sha256(fp));
+            let h = h.to_ascii_lowercase();
+            if !(16..=64).contains(&h.len()) || !full.starts_with(&h) {
+                return Err(Refused::Profile(format!(
+                    "--arm-profile {h} is not the robot profile {name} was compiled for, {} (give its SHA-256, 16 to 64 hex digits of it)",
+                    arm::describe(fp)
+                )));
+            }
+            true
+        }
+        None => false,
+    };
+    let state = match loaded {
+        Ok(s) => s,
+        Err(_) if stated => ArmState::default(),
+        // Counts the arm cannot be at: homing finds them; the profile stands.
+        Err(StateError::Outside { arm, .. }) => ArmState { profile: Some(*arm), ..ArmState::default() },
+        Err(e) => return Err(unknown_profile(opts, file, e)),
+    };
+    let replaces = match &state.profile {
+        Some(p) if p != fp && !stated => {
+            return Err(Refused::Profile(format!(
+                "{name} was compiled for the robot profile {}, but the arm on {} was homed with {}; the file's values, the arm's in brackets: {}. The limits are the arm's: play a file compiled for its profile, or, if the arm is now the file's, home it stating so: {cmd} --home --arm-profile {}",
+                arm::describe(fp),
+                opts.port,
+                arm::describe(p),
+                arm::differences_text(p, fp),
+                arm::short_hash(fp)
+            )));
+        }
+        Some(p) if p != fp => Some(p.clone()),
+        _ => None,
+    };
+    Ok((state, replaces))
+}
+
+/// A state file that cannot be read: nothing is known of the arm, not
+/// even its profile, which homing must then be told.
+fn unknown_profile(opts: &Options, file: &DriveFile, e: StateError) -> Refused {
+    if !matches!(e, StateError::Damaged { .. }) {
+        return e.into();
+    }
+    let fp = &file.header.profile;
+    Refused::Profile(format!(
+        "{e}: where the arm on {} is, and the robot profile it was homed with, are not known. If that profile is the one {} was compiled for, {}, home the arm stating so: {} --home --arm-profile {}",
+        opts.port,
+        opts.drive_path.display(),
+        arm::describe(fp),
+        command_line(&opts.drive_path, &opts.port, &opts.repeat),
+        arm::short_hash(fp)
+    ))
+}
+
+/// Refuses a run from a recorded state unless it names the file's
+/// profile as the arm's.
+fn check_arm(opts: &Options, file: &DriveFile, store: &Store, state: &ArmState) -> Result<(), Refused> {
+    let fp = &file.header.profile;
+    let (name, port) = (opts.drive_path.display(), &opts.port);
+    let cmd = command_line(&opts.drive_path, port, &opts.repeat);
+    match &state.profile {
+        None => Err(Refused::Profile(format!(
+            "the arm's state file `{}` does not say which robot profile the arm on {port} was homed with (an earlier rhino-play wrote it), so its limits are not known: home it: {cmd} --home",
+            store.path().display()
+        ))),
+        Some(p) if p != fp => Err(Refused::Profile(format!(
+            "{name} was compiled for the robot profile {}, but the arm on {port} was homed with {} (`{}`); the file's values, the arm's in brackets: {}. The limits are the arm's: play a file compiled for its profile, or, if the arm is now the file's, home it stating so: {cmd} --home --arm-profile {}",
+            arm::describe(fp),
+            arm::describe(p),
+            store.path().display(),
+            arm::differences_text(p, fp),
+            arm::short_hash(fp)
+        ))),
+        Some(_) => Ok(()),
+    }
 }
 
 fn canonical(p: &Path) -> PathBuf {
@@ -101,11 +213,18 @@ fn canonical(p: &Path) -> PathBuf {
 /// journal, and where the arm is.
 pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
     let (file, bytes) = read_file(&opts.drive_path)?;
+    if let Some(why) = arm::not_builtin(&file.header.profile) {
+        return Err(Refused::Profile(format!("{} is refused: {why}", opts.drive_path.display())));
+    }
     let baud = opts.baud.unwrap_or(file.header.profile.controller.baud);
     check_speed(&opts.drive_path, &file, baud)?;
     let sha = drive::hex(&drive::sha256(&bytes));
     let store = Store::for_port(&opts.port)?;
-    let state = store.load()?;
+    let (state, replaces) = if opts.home {
+        homing_state(opts, &file, store.load())?
+    } else {
+        (store.load().map_err(|e| unknown_profile(opts, &file, e))?, None)
+    };
     let points_here = state.journal.as_ref().is_some_and(|j| canonical(j) == canonical(&opts.journal));
     let (name, port) = (opts.drive_path.display(), &opts.port);
     let start = if opts.resume {
@@ -113,6 +232,8 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
         if loaded.header.file_sha256 != sha {
             return Err(JournalError::OtherFile { path: opts.journal.clone() }.into());
         }
+        check_arm(opts, &file, &store, &state)?;
+        let plan = journal::plan(&opts.journal, &loaded, &file)?;
         if !points_here {
             let why = match &state.journal {
                 Some(j) => format!("a later run's journal, `{}`, does", j.display()),
@@ -129,9 +250,8 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
                 "the run being resumed has --cycles {was}: resume without --cycles"
             )));
         }
-        let plan = Plan::new(&file, loaded.header.base, loaded.header.cycles)?;
         let standing = journal::standing(&opts.journal, &loaded, &plan)?;
-        Start::Resume { loaded, standing }
+        Start::Resume { loaded: Box::new(loaded), standing }
     } else if opts.home {
         Plan::new(&file, [0; drive::MOTORS], opts.cycles)?;
         Start::Home
@@ -151,6 +271,7 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
                 )));
             }
         };
+        check_arm(opts, &file, &store, &state)?;
         if points_here && !opts.go_to_start {
             return Err(Refused::Position(format!(
                 "a run of {name} stopped before its end (journal `{}`): continue it with --resume, or start it again with --go-to-start",
@@ -183,7 +304,9 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
         journal: opts.journal.clone(),
         cycles,
         assume_sent: opts.assume_sent,
+        despite_reply: opts.despite_reply,
         repeat: opts.repeat.clone(),
+        replaces,
     })
 }
 
@@ -202,6 +325,8 @@ pub struct Ready {
     sent: Vec<Motor>,
     ahead: Vec<Motor>,
     settle: Option<Record>,
+    /// What the probe saw that the operator must know: for the report.
+    notes: Vec<String>,
 }
 
 impl Prepared {
@@ -219,10 +344,23 @@ impl Prepared {
 
     /// `rhino-play FILE --port PORT` and the arguments to repeat.
     pub fn command_line(&self) -> String {
-        let mut s = format!("rhino-play {} --port {}", self.drive_path.display(), self.port);
-        for a in &self.repeat {
-            s.push(' ');
-            s.push_str(a);
+        command_line(&self.drive_path, &self.port, &self.repeat)
+    }
+
+    /// The arm's robot profile, by name and hash, for the operator to
+    /// confirm: the file's, which it must be (or, homing, becomes).
+    pub fn arm_text(&self) -> String {
+        let p = &self.file.header.profile;
+        let mut s = format!("the arm's robot profile: {}", arm::describe(p));
+        if self.is_homing() {
+            match &self.replaces {
+                Some(old) => s.push_str(&format!(
+                    "; homing records it as the arm's, in place of {} (the file's values, the old in brackets: {})",
+                    arm::describe(old),
+                    arm::differences_text(old, p)
+                )),
+                None => s.push_str("; homing records it as the arm's"),
+            }
         }
         s
     }
@@ -230,9 +368,36 @@ impl Prepared {
     /// Asks the controller what it can tell before anything moves: that it
     /// answers, that its switches agree with where the arm is said to be,
     /// and what became of a command a killed run left pending.
-    pub fn probe(self, host: &mut Host) -> Result<Ready, Refused> {
+    pub fn probe(mut self, host: &mut Host) -> Result<Ready, Refused> {
         let settings = settings_text(&self.file, self.baud);
         let bits = host.switches().map_err(|_| Refused::NoController { port: self.port.clone(), settings })?;
+        // The first question waited out the replies an earlier process
+        // may have been owed: what came then answers nothing of this run.
+        let strays = host.line.strays().to_vec();
+        let mut notes = Vec::new();
+        if let Start::Resume { loaded, standing } = &mut self.start
+            && let Some(p) = standing.pending
+            && !strays.is_empty()
+        {
+            // Evidence of the command left unsettled: kept in the journal,
+            // so that a later resume weighs it too.
+            let write = |e| Refused::JournalWrite { path: self.journal.clone(), error: e };
+            let mut j = Journal::append(&self.journal, loaded.valid_len).map_err(write)?;
+            for &byte in &strays {
+                j.record(Record::Stray { sample: p.sample, motor: p.motor, step: p.step, byte }).map_err(write)?;
+                standing.strays.push(byte);
+            }
+            drop(j);
+            loaded.valid_len = std::fs::metadata(&self.journal).map_err(write)?.len();
+        } else if !strays.is_empty() {
+            notes.push(format!(
+                "while this run waited out replies still owed to an earlier process on {}, {} came that {} no question of this run: {}",
+                self.port,
+                drive::counted(strays.len() as u64, "byte"),
+                if strays.len() == 1 { "answers" } else { "answer" },
+                report::strays_text(host.protocol, &strays, None)
+            ));
+        }
         let (from, sent, ahead, settle) = match &self.start {
             Start::Known(counts) => {
                 check_switches(&self.file, counts, bits, &[])?;
@@ -243,7 +408,7 @@ impl Prepared {
                 let plan = Plan::new(&self.file, loaded.header.base, loaded.header.cycles)?;
                 let mut st = standing.clone();
                 let settle = match standing.pending {
-                    Some(p) => Some(self.settle_pending(host, &plan, standing, p)?),
+                    Some(p) => Some(self.settle_pending(host, &plan, standing, p, &mut notes)?),
                     None => None,
                 };
                 if let Some(Record::Sent { sample, motor, .. }) = settle {
@@ -256,32 +421,80 @@ impl Prepared {
                 (st.next, st.sent, st.ahead, settle)
             }
         };
-        Ok(Ready { prepared: self, from, sent, ahead, settle })
+        Ok(Ready { prepared: self, from, sent, ahead, settle, notes })
     }
 
     /// A command announced and never settled: a motor still moving proves
     /// it arrived; otherwise the operator's word decides.
-    fn settle_pending(&self, host: &mut Host, plan: &Plan, st: &Standing, p: Pending) -> Result<Record, Refused> {
+    ///
+    /// Bytes on record that came, answering no question, while it was
+    /// unsettled ([`Record::Stray`]: perhaps its own confirmation, from
+    /// the process killed sending it) are evidence: the operator's word
+    /// is not taken without them shown, and stated again with
+    /// `--despite-reply`.
+    fn settle_pending(
+        &self,
+        host: &mut Host,
+        plan: &Plan,
+        st: &Standing,
+        p: Pending,
+        notes: &mut Vec<String>,
+    ) -> Result<Record, Refused> {
         let Pending { sample: g, motor: m, step } = p;
         let n = step.unsigned_abs();
         let cmd = command(m, step);
         let r = host.remaining(m, false).map_err(|e| Refused::Unsettled(format!("cannot ask motor {m}: {e}")))?.value;
+        let evidence = (!st.strays.is_empty()).then(|| {
+            format!(
+                "while `{cmd}` was unsettled, a resume waiting out the replies owed to the run that sent it got {} that {} no question of its own (recorded in the journal `{}`): {}",
+                drive::counted(st.strays.len() as u64, "byte"),
+                if st.strays.len() == 1 { "answers" } else { "answer" },
+                self.journal.display(),
+                report::strays_text(host.protocol, &st.strays, Some(p))
+            )
+        });
+        let refuse = |host: &mut Host, why: String| {
+            // Replies still owed to this run must not reach the next one.
+            let _ = host.settle();
+            Err(Refused::Unsettled(why))
+        };
         // The motor was idle when the command was announced: counts to go
         // now that no lost digit leaves prove the whole command arrived.
         if r > lost_digit_max(n) && r <= n {
             host.log.info(format_args!("motor {m} is still moving ({r} to go): `{cmd}` arrived as sent"));
             return Ok(Record::Sent { sample: g, motor: m, step });
         }
-        match self.assume_sent {
-            Some(true) => Ok(Record::Sent { sample: g, motor: m, step }),
-            Some(false) => Ok(Record::Unsent { sample: g, motor: m, step }),
-            None => Err(Refused::Unsettled(format!(
-                "`{cmd}` of sample {} ({}) may not have reached the arm as sent, and motor {m} is at rest, so the controller cannot tell: whether motor {m} moved, and by how much, is not known. {}. {}",
-                g + 1,
-                plan.describe(g),
-                report::where_if(plan, st),
-                report::ask_operator(&self.command_line(), m, step)
-            ))),
+        let said = |sent: bool| if sent { "--assume-sent" } else { "--assume-not-sent" };
+        match (self.assume_sent, &evidence) {
+            (Some(sent), Some(ev)) if !self.despite_reply => refuse(
+                host,
+                format!(
+                    "{} is not taken as it stands: {ev}. Look at motor {m} again. If it moved by {step:+} counts: {cmd_line} --resume --assume-sent --despite-reply; if it did not move: {cmd_line} --resume --assume-not-sent --despite-reply; otherwise home it and start over: {cmd_line} --home",
+                    said(sent),
+                    cmd_line = self.command_line()
+                ),
+            ),
+            (Some(sent), ev) => {
+                if let Some(ev) = ev {
+                    notes.push(format!("{ev}; taken as the operator said: {} --despite-reply", said(sent)));
+                }
+                Ok(if sent {
+                    Record::Sent { sample: g, motor: m, step }
+                } else {
+                    Record::Unsent { sample: g, motor: m, step }
+                })
+            }
+            (None, ev) => refuse(
+                host,
+                format!(
+                    "`{cmd}` of sample {} ({}) may not have reached the arm as sent, and motor {m} is at rest, so the controller cannot tell: whether motor {m} moved, and by how much, is not known. {}.{} {}",
+                    g + 1,
+                    plan.describe(g),
+                    report::where_if(plan, st),
+                    ev.as_ref().map_or(String::new(), |ev| format!(" Also, {ev}.")),
+                    report::ask_operator(&self.command_line(), m, step)
+                ),
+            ),
         }
     }
 }
@@ -291,6 +504,17 @@ impl Ready {
         &self.prepared.file
     }
 
+    /// See [`Prepared::arm_text`].
+    pub fn arm_text(&self) -> String {
+        self.prepared.arm_text()
+    }
+
+    /// What the probe saw that the operator must know before starting
+    /// (the report repeats it).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
     /// Homes (if asked), then plays; the arm's state and the journal are
     /// written ahead of every action. `Err` only for what stops before
     /// the first sample.
@@ -298,9 +522,11 @@ impl Ready {
         let p = &self.prepared;
         let write = |e| Refused::JournalWrite { path: p.journal.clone(), error: e };
         let key = canonical(&p.journal);
+        // The arm's from here on: the file's is it, or was stated to be.
+        let profile = p.file.header.profile.clone();
         let (base, mut journal) = match &p.start {
             Start::Resume { loaded, .. } => {
-                p.store.save(&ArmState { counts: None, journal: Some(key.clone()) })?;
+                p.store.save(&ArmState { counts: None, journal: Some(key.clone()), profile: Some(profile.clone()) })?;
                 let mut j = Journal::append(&p.journal, loaded.valid_len).map_err(write)?;
                 if let Some(r) = self.settle {
                     j.record(r).map_err(write)?;
@@ -312,9 +538,13 @@ impl Ready {
                     Start::Known(c) => *c,
                     _ => {
                         // Nothing is known while homing: recorded first.
-                        p.store.save(&ArmState::default())?;
+                        p.store.save(&ArmState { profile: Some(profile.clone()), ..ArmState::default() })?;
                         let counts = home::home(host, &p.file.header.profile, &p.file.limits())?;
-                        p.store.save(&ArmState { counts: Some(counts), journal: None })?;
+                        p.store.save(&ArmState {
+                            counts: Some(counts),
+                            journal: None,
+                            profile: Some(profile.clone()),
+                        })?;
                         counts
                     }
                 };
@@ -327,7 +557,7 @@ impl Ready {
                 // The journal first, then the state that points to it: a
                 // kill between the two leaves the counts known.
                 let j = Journal::create(&p.journal, &header).map_err(write)?;
-                p.store.save(&ArmState { counts: None, journal: Some(key.clone()) })?;
+                p.store.save(&ArmState { counts: None, journal: Some(key.clone()), profile: Some(profile.clone()) })?;
                 (base, j)
             }
         };
@@ -347,7 +577,8 @@ impl Ready {
         let completed = matches!(outcome, Ok(Outcome::Completed));
         // The report stands even if the state cannot be written: the
         // operator reads where the arm is, and the journal still says.
-        match p.store.save(&ArmState { counts: arm, journal: (!completed).then_some(key) }) {
+        lines.splice(0..0, self.notes);
+        match p.store.save(&ArmState { counts: arm, journal: (!completed).then_some(key), profile: Some(profile) }) {
             Ok(()) if completed => {
                 let _ = std::fs::remove_file(&p.journal);
             }
