@@ -65,6 +65,7 @@ pub fn xr2() -> Profile {
             stop_bits: 2,
             max_counts_per_command: 50,
             counts_per_second: 150.0,
+            motor_counts_per_second: [150.0; crate::MOTORS],
         },
     }
 }

@@ -85,6 +85,7 @@ pub fn differences(want: &Profile, got: &Profile) -> Vec<String> {
     cmp("the line's framing".into(), line(w), line(g));
     cmp("max_counts_per_command".into(), w.max_counts_per_command.to_string(), g.max_counts_per_command.to_string());
     cmp("counts_per_second".into(), w.counts_per_second.to_string(), g.counts_per_second.to_string());
+    cmp("each motor's counts_per_second".into(), rhino_drive::dump::speeds_text(w), rhino_drive::dump::speeds_text(g));
     if out.is_empty() && want != got {
         // Every field printed alike, and still not equal (a -0 for a 0).
         out.push("a number that prints alike but is not the same".into());
