@@ -129,6 +129,11 @@ fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
         // Killed: the operator starts it again, and it says what to do.
         return Next::Run(Vec::new());
     }
+    // A reply to no question of the resume stands against either answer:
+    // the operator who cannot tell from the arm homes it and starts over.
+    if all.contains("--despite-reply") {
+        return Next::HomeAndStartOver;
+    }
     // A question about a command the controller cannot settle: look at
     // the arm, and answer it truly.
     if let Some(i) = all.find(" if `") {

@@ -26,7 +26,17 @@ fn reference_bytes(file: &DriveFile) -> Vec<u8> {
 fn version_bytes(file: &DriveFile, version: u16) -> Vec<u8> {
     let mut out = drive::MAGIC.to_vec();
     out.extend_from_slice(&version.to_le_bytes());
-    out = postcard::to_extend(&file.header, out).unwrap();
+    if version == drive::VERSION {
+        out = postcard::to_extend(&file.header, out).unwrap();
+    } else {
+        // Before version 4 the profile's controller ended at its one speed:
+        // the header without the six motors' speeds (six f64, the
+        // profile's last 48 bytes).
+        let profile = postcard::to_allocvec(&file.header.profile).unwrap();
+        let header = postcard::to_allocvec(&file.header).unwrap();
+        out.extend_from_slice(&profile[..profile.len() - 48]);
+        out.extend_from_slice(&header[profile.len()..]);
+    }
     for s in &file.segments {
         out = postcard::to_extend(s, out).unwrap();
     }
@@ -95,11 +105,11 @@ fn the_checks_name_what_is_wrong() {
     let mut other = bytes.clone();
     other[0] = b'X';
     assert!(matches!(drive::read(&other), Err(ReadError::Magic { .. })));
-    let mut v4 = bytes.clone();
-    v4[8] = 4;
-    let e = drive::read(&v4).unwrap_err();
-    assert!(matches!(e, ReadError::Version { found: 4 }), "{e}");
-    assert!(e.to_string().contains("reads versions 2 and 3"));
+    let mut v5 = bytes.clone();
+    v5[8] = 5;
+    let e = drive::read(&v5).unwrap_err();
+    assert!(matches!(e, ReadError::Version { found: 5 }), "{e}");
+    assert!(e.to_string().contains("reads versions 2 to 4"));
     let mut damaged = bytes.clone();
     damaged[100] ^= 1;
     assert!(matches!(drive::read(&damaged), Err(ReadError::Checksum { .. })));
@@ -200,13 +210,21 @@ proptest! {
     }
 }
 
-/// A file of the version before is read, and lets no motor ahead.
+/// A file of version 2 is read, and lets no motor ahead; of version 3, with
+/// its bits; both with every motor at the profile's one speed.
 #[test]
-fn a_version_2_file_reads_with_no_motor_ahead() {
-    let file = pins();
+fn files_of_the_versions_before_read_with_one_speed_for_all() {
+    let mut file = pins();
+    file.header.profile.controller.motor_counts_per_second = [150.0; drive::MOTORS];
     let read = drive::read(&version_bytes(&file, drive::VERSION_2)).unwrap();
     assert_eq!(read.segments, file.segments);
+    assert_eq!(read.header, file.header);
     assert_eq!((read.ahead.len(), read.ahead.count()), (file.header.sample_count, 0));
+    let read = drive::read(&version_bytes(&file, drive::VERSION_3)).unwrap();
+    assert_eq!((read.header, read.ahead), (file.header.clone(), file.ahead.clone()));
+    file.header.profile.controller.motor_counts_per_second[5] = 120.0;
+    let read = drive::read(&version_bytes(&file, drive::VERSION)).unwrap();
+    assert_eq!(read.header.profile.controller.speeds()[5], 120.0, "version 4 carries each motor's");
 }
 
 /// The ahead bits come back as written, and none is trusted where the
@@ -253,7 +271,7 @@ fn the_documented_encoding_is_the_one_written() {
     assert_eq!(crc32fast::hash(b"123456789"), 0xCBF4_3926);
     let bytes = drive::encode(&pins());
     assert_eq!(&bytes[..8], b"RHINODRV");
-    assert_eq!(&bytes[8..10], &[3, 0]);
+    assert_eq!(&bytes[8..10], &[4, 0]);
     // The header's first field, the profile name: varint length, then UTF-8.
     assert_eq!(&bytes[10..14], &[3, b'x', b'r', b'2']);
     let n = bytes.len();

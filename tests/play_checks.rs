@@ -72,6 +72,11 @@ fn motors_too_fast_for_the_confirmation_are_refused_saying_why() {
         .replace("counts_per_second = 150.0", "counts_per_second = 3000.0")
         .replace("name = \"xr2\"", "name = \"xr2-fast\"");
     std::fs::write(dir.join("fast.toml"), profile).unwrap();
+    // The pins' frames alone: at this speed a sample's commands take a
+    // large share of its motion, and the staircase the motors then follow
+    // carries the pin into the block's hole wall.
+    let world = std::fs::read(std::path::Path::new(rig::ROOT).join("examples/pins.world.toml")).unwrap();
+    std::fs::write(dir.join("pins.world.toml"), common::frames_only(&world)).unwrap();
     let file = dir.join("pins.rhd");
     let o = Command::new(env!("CARGO_BIN_EXE_rhino"))
         .current_dir(rig::ROOT)
@@ -80,6 +85,8 @@ fn motors_too_fast_for_the_confirmation_are_refused_saying_why() {
             "examples/pins.rpl",
             "--robot",
             dir.join("fast.toml").to_str().unwrap(),
+            "--world",
+            dir.join("pins.world.toml").to_str().unwrap(),
             "-o",
             file.to_str().unwrap(),
         ])
@@ -146,7 +153,7 @@ fn dry_run_prints_the_command_stream_and_the_estimate() {
     let o = Command::new(rig::rhino_play()).arg(&file).arg("--dry-run").output().unwrap();
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("F-12 E+40 D+48 B-21") && out.contains("# estimated time: 17.2 s a pass"), "{out}");
+    assert!(out.contains("F-12 E+40 D+48 B-21") && out.contains("# estimated time: 16.7 s a pass"), "{out}");
 }
 
 /// Without `--yes`, on a terminal, playback asks first; anything but `yes`

@@ -49,10 +49,13 @@ fn a_trace_starts_at_the_start_and_keeps_time() {
     let samples = t["samples"].as_array().unwrap();
     assert_eq!(samples.len(), 60, "the start and the 59 samples");
     assert_eq!(samples[0]["t"], 0.0);
-    assert!(samples.windows(2).all(|w| w[1]["t"].as_f64() > w[0]["t"].as_f64()), "time increases");
+    // A sample whose motors all went ahead and finished during the one
+    // before is done with it.
+    assert!(samples.windows(2).all(|w| w[1]["t"].as_f64() >= w[0]["t"].as_f64()), "time never goes back");
+    assert!(samples[1]["t"].as_f64() > Some(0.0), "the first sample takes time");
     // The last sample's time is the drive file's estimate.
     let end = samples.last().unwrap()["t"].as_f64().unwrap();
-    assert!((end - 17.2).abs() < 0.05, "{end}");
+    assert!((end - 16.7).abs() < 0.05, "{end}");
     // Frames for places, not offsets.
     let frames: Vec<&str> = t["frames"].as_array().unwrap().iter().map(|f| f["name"].as_str().unwrap()).collect();
     assert!(frames.contains(&"pin1") && frames.contains(&"hole1") && !frames.contains(&"approach"), "{frames:?}");

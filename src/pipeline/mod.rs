@@ -365,7 +365,8 @@ impl Run {
         // samples' bits are worked out only for a drive file.
         let mut cell_run = match &world {
             Some((w, _)) if !unplayable => {
-                let check = if opts.drive || opts.encode { cell::check_for_drive } else { cell::check };
+                // A trace is timed as the drive file will be played: with its bits.
+                let check = if opts.drive || opts.encode || opts.trace { cell::check_for_drive } else { cell::check };
                 let (run, diags) = check(&ir, &motion, w, &profile, &arm);
                 unplayable |= diags.has_errors();
                 self.out.diags.extend(diags.0);
