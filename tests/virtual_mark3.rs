@@ -225,6 +225,38 @@ fn replies_are_paced_at_the_line_rate_and_garbage_replaces_the_nth() {
 }
 
 #[test]
+fn with_log_times_each_move_says_when_its_motor_started_and_stops() {
+    // 2200 baud: 5 ms a character each way; 100 counts/s.
+    let args = ["--log-times", "--line-rate", "2200", "--speed", "100", "--stall", "D:-5"];
+    let vc = Vc::start("times", &args, true);
+    let mut port = vc.open();
+    // Each reply is asked for 10 ms after its carriage return: a count on.
+    for (bytes, step) in [(&b"E+40\rE?"[..], 40), (b"F-5\rF?", 5), (b"D-20\rD?", 20)] {
+        let r = ask(&mut port, bytes) - 32;
+        assert!((step - 2..=step).contains(&r), "{r}");
+    }
+    sleep_ms(450);
+    assert_eq!(ask(&mut port, b"E?"), 32);
+    drop(port);
+    let text = vc.log();
+    vc.finish();
+    let log: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    let field = |line: &str, name: &str| -> Option<f64> {
+        line.split(' ').find_map(|w| w.strip_prefix(name)?.strip_prefix('=')?.parse().ok())
+    };
+    let (e, f, d) = (log[0], log[1], log[2]);
+    assert!(e.starts_with("E+40 start=") && f.starts_with("F-5 start=") && d.starts_with("D-20 start="), "{log:?}");
+    assert!(d.ends_with(" stop=never"), "D stalls at -5: {log:?}");
+    let (e0, e1) = (field(e, "start").unwrap(), field(e, "stop").unwrap());
+    let (f0, f1) = (field(f, "start").unwrap(), field(f, "stop").unwrap());
+    // Each at its speed from its carriage return, to the microsecond.
+    assert!((e1 - e0 - 0.4).abs() < 2e-6 && (f1 - f0 - 0.05).abs() < 2e-6, "{log:?}");
+    // F's carriage return came after `E?`, its reply and `F-5` CR: 7
+    // characters, 35 ms, and the host's turn-around.
+    assert!((0.035..0.035 + 0.03).contains(&(f0 - e0)), "{log:?}");
+}
+
+#[test]
 fn without_exit_on_eof_it_ignores_its_input_and_runs_until_a_signal() {
     for signal in ["TERM", "INT"] {
         let mut vc = Vc::start(&format!("signal-{signal}"), &[], false);

@@ -35,6 +35,12 @@ pub struct Mark3Args {
     /// Write every executed move command (and faults and protocol errors) here.
     #[arg(long, value_name = "FILE")]
     log: Option<PathBuf>,
+    /// With --log: each move's line also gives when its motor started (its
+    /// carriage return arrived) and when it stops (its count done), seconds
+    /// from the controller's start: `F-12 start=0.004583 stop=0.084583`
+    /// (`stop=never` for a stall).
+    #[arg(long, requires = "log")]
+    log_times: bool,
     /// Fault: drop the Nth received byte (1-based; may repeat).
     #[arg(long, value_name = "N", value_parser = at_least_one::<u64>, allow_negative_numbers = true)]
     drop_byte: Vec<u64>,
@@ -153,6 +159,7 @@ fn config(args: &Mark3Args) -> Result<Config, String> {
             late,
             hangup_after: args.hangup_after,
         },
+        log_times: args.log_times,
     })
 }
 

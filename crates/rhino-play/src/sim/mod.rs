@@ -43,12 +43,21 @@
 //!
 //! The log gets one line per executed move (`F-12`) and a `#` line for each
 //! protocol error, dropped byte, garbage or late reply and the hang-up,
-//! flushed line by line.
+//! flushed line by line. With [`Config::log_times`], a move's line also
+//! says when its motor started and when it stops, in seconds from the
+//! controller's start, to the microsecond: `F-12 start=0.004583
+//! stop=0.084583`. The start is the moment the command's carriage return
+//! arrived (at the line rate, when one is set); the stop, the moment the
+//! motor's count is done at `speed`, with no ramp, reaching the target of
+//! every command received so far (a later command to a motor still under
+//! way moves its stop, and its own line gives the new one); `stop=never`
+//! for a motor that stalls on the way.
 
 mod line;
 mod motor;
 mod protocol;
 
+use std::fmt::Write as _;
 use std::io::{Read, Write};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -102,6 +111,9 @@ pub struct Config {
     /// Each motor's limit switch (see the module doc); A and B are ignored.
     pub switches: [Option<i64>; PORTS],
     pub faults: Faults,
+    /// Each move's log line with its motor's start and stop times (see the
+    /// module doc).
+    pub log_times: bool,
 }
 
 impl Default for Config {
@@ -112,6 +124,7 @@ impl Default for Config {
             start: [0; PORTS],
             switches: DEFAULT_SWITCHES,
             faults: Faults::default(),
+            log_times: false,
         }
     }
 }
@@ -132,6 +145,8 @@ enum LineState {
 /// The controller's state between bytes.
 struct Controller<'a> {
     config: &'a Config,
+    /// The controller's start: the log's times count from here.
+    start: Instant,
     motors: Vec<Axis>,
     /// The time the motors' positions are for.
     last: Instant,
@@ -203,8 +218,20 @@ impl Controller<'_> {
                 self.note(format!("# protocol error: {motor}{counts:+} does not fit a signed byte; ignored"));
             }
             Event::Move { motor, counts } => {
-                self.motors[motor.index()].target += counts;
-                self.note(format!("{motor}{counts:+}"));
+                let axis = &mut self.motors[motor.index()];
+                axis.target += counts;
+                let mut line = format!("{motor}{counts:+}");
+                if self.config.log_times {
+                    // The motors are at `at` (its byte ticked them there).
+                    let start = at.duration_since(self.start).as_secs_f64();
+                    let _ = write!(line, " start={start:.6}");
+                    match axis.seconds_to_target(self.config.speed) {
+                        Some(run) => write!(line, " stop={:.6}", start + run),
+                        None => write!(line, " stop=never"),
+                    }
+                    .expect("writing to a string");
+                }
+                self.note(line);
             }
             Event::Query { motor } => {
                 let remaining = self.motors[motor.index()].remaining().min(95) as u8;
@@ -230,6 +257,7 @@ pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log:
     let start = Instant::now();
     let mut c = Controller {
         config,
+        start,
         motors: (0..PORTS)
             .map(|i| Axis { stall_at: stall_at(i), switch_at: config.switches[i], ..Axis::at(config.start[i]) })
             .collect(),

@@ -46,16 +46,27 @@ impl Axis {
         }
     }
 
+    /// Where the motor comes to rest: the target, or a stall point on the
+    /// way to it (a target exactly at it is reached).
+    fn goal(&self) -> f64 {
+        let goal = self.target as f64;
+        match self.stall_at.map(|s| s as f64) {
+            Some(s) if (s - self.pos) * (goal - s) >= 0.0 && goal != s => s,
+            _ => goal,
+        }
+    }
+
+    /// Seconds until the motor reaches its target at `speed` counts a
+    /// second, its count done; `None` if it stalls on the way.
+    pub fn seconds_to_target(&self, speed: f64) -> Option<f64> {
+        let goal = self.goal();
+        (goal == self.target as f64).then(|| (goal - self.pos).abs() / speed)
+    }
+
     /// Moves up to `counts` toward the target, but never past a stall
     /// point that lies on the way (a target exactly at it is reached).
     pub fn advance(&mut self, counts: f64) {
-        let mut goal = self.target as f64;
-        if let Some(s) = self.stall_at.map(|s| s as f64)
-            && (s - self.pos) * (goal - s) >= 0.0
-            && goal != s
-        {
-            goal = s;
-        }
+        let goal = self.goal();
         let d = goal - self.pos;
         self.pos = if d.abs() <= counts { goal } else { self.pos + counts * d.signum() };
     }
@@ -107,6 +118,18 @@ mod tests {
         m.target = -100;
         m.advance(1000.0);
         assert_eq!((m.encoder(), m.remaining()), (-50, 50));
+    }
+
+    #[test]
+    fn a_motor_reaches_its_target_at_its_speed_or_never_past_a_stall() {
+        let at = |pos, target| Axis { pos, target, ..Axis::at(0) };
+        assert_eq!(at(0.0, 40).seconds_to_target(100.0), Some(0.4));
+        assert_eq!(at(-2.5, -10).seconds_to_target(100.0), Some(0.075));
+        assert_eq!(at(3.0, 3).seconds_to_target(100.0), Some(0.0));
+        let stalls = Axis { stall_at: Some(-50), ..at(0.0, -100) };
+        assert_eq!(stalls.seconds_to_target(100.0), None);
+        let exactly = Axis { stall_at: Some(-50), ..at(0.0, -50) };
+        assert_eq!(exactly.seconds_to_target(100.0), Some(0.5));
     }
 
     #[test]
