@@ -203,3 +203,74 @@ fn counts_and_a_view_are_one_or_the_other() {
     let o = refused(&["examples/pins.rpl", "--counts", "--view", "top"], &out);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// The segments of `svg` drawn in `stroke` (`#RRGGBB`), in pixels.
+fn segments(svg: &str, stroke: &str) -> Vec<[(f64, f64); 2]> {
+    let key = format!("stroke=\"{stroke}\"");
+    svg.lines()
+        .filter(|l| l.starts_with("<polyline") && l.contains(&key))
+        .filter_map(|l| {
+            let points = l.split("points=\"").nth(1)?.split('"').next()?;
+            let p: Vec<(f64, f64)> = points
+                .split_whitespace()
+                .filter_map(|xy| xy.split_once(',').map(|(x, y)| (x.parse().unwrap(), y.parse().unwrap())))
+                .collect();
+            (p.len() == 2).then(|| [p[0], p[1]])
+        })
+        .collect()
+}
+
+/// The least-squares line `px = a * mm + b` through the pairs.
+fn fit(pairs: &[(f64, f64)]) -> (f64, f64) {
+    let n = pairs.len() as f64;
+    let (sx, sy) = pairs.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let num: f64 = pairs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let den: f64 = pairs.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    (num / den, my - num / den * mx)
+}
+
+fn distance_to_segment(p: (f64, f64), [a, b]: [(f64, f64); 2]) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = dx * dx + dy * dy;
+    let f = if len2 > 0.0 { (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (p.0 - a.0 - f * dx).hypot(p.1 - a.1 - f * dy)
+}
+
+/// The side view draws the tip's executed path: every corner of the
+/// controller's staircase (`trace::executed`) is a vertex of the blue
+/// path, and many of them lie pixels away from the pale line from sample
+/// to sample, which is drawn too.
+#[test]
+fn the_side_view_draws_the_executed_path_over_the_line_from_sample_to_sample() {
+    let file = common::compile_example("pins");
+    let trace = rhino::trace::Trace::from_drive("pins.rhd", &file).unwrap();
+    let kind = rhino::plot::Kind::View(rhino::plot::View::Side);
+    let svg = rhino::plot::svg(&trace, &rhino::plot::Options { kind, ..rhino::plot::Options::default() }).unwrap();
+    let (path, planned) = (segments(&svg, "#1F56AA"), segments(&svg, "#A5BEE4"));
+    // The pale line's segments are the samples' tips, in order, one for
+    // each two in a row that differ: they give the picture's scale.
+    let tips: Vec<(f64, f64)> = trace.samples.iter().map(|s| (s.tip[0][3], s.tip[2][3])).collect();
+    let starts: Vec<(f64, f64)> = tips.windows(2).filter(|w| w[0] != w[1]).map(|w| w[0]).collect();
+    assert_eq!(starts.len(), planned.len(), "one pale segment for each two samples in a row that differ");
+    let x = fit(&starts.iter().zip(&planned).map(|(mm, px)| (mm.0, px[0].0)).collect::<Vec<_>>());
+    let y = fit(&starts.iter().zip(&planned).map(|(mm, px)| (mm.1, px[0].1)).collect::<Vec<_>>());
+    let at = |mm: (f64, f64)| (x.0 * mm.0 + x.1, y.0 * mm.1 + y.1);
+    let vertices: Vec<(f64, f64)> = path.iter().flatten().copied().collect();
+    let corners = rhino::trace::executed(&trace, 0.0).unwrap();
+    assert!(corners.len() > 3 * trace.samples.len(), "{} corners", corners.len());
+    let mut away = 0;
+    for e in &corners {
+        let p = at((e.tip[0][3], e.tip[2][3]));
+        let near = vertices.iter().map(|v| (v.0 - p.0).hypot(v.1 - p.1)).fold(f64::MAX, f64::min);
+        assert!(near < 1.5, "t {}: the executed tip at {p:?} is {near:.1} px from the drawn path", e.t);
+        if planned.iter().map(|&s| distance_to_segment(p, s)).fold(f64::MAX, f64::min) > 3.0 {
+            away += 1;
+        }
+    }
+    assert!(
+        away * 10 > corners.len(),
+        "only {away} of {} corners are off the line from sample to sample",
+        corners.len()
+    );
+}

@@ -2,7 +2,10 @@
 //! counts) over time, a panel a joint with its limit band and the
 //! statements' spans marked by their line numbers ([`Kind::Links`],
 //! [`Kind::Counts`]); or the tip's path and the arm at the end of each
-//! MOVE, seen from above, the side or the front ([`Kind::View`]).
+//! MOVE, seen from above, the side or the front ([`Kind::View`]). Paths
+//! are the executed ones (`trace::executed`: each motor at its own speed,
+//! corner to corner, on the controller's time), the straight line from
+//! sample to sample a pale ghost under them.
 //!
 //! Pure functions of a [`Trace`]: [`svg`] gives the same text for the same
 //! trace on every run (whole-pixel coordinates, no dates), so a golden file
@@ -233,6 +236,8 @@ mod colour {
     pub(super) const MUTED: RGBColor = RGBColor(100, 100, 100);
     pub(super) const GRID: RGBColor = RGBColor(225, 225, 225);
     pub(super) const PATH: RGBColor = RGBColor(31, 86, 170);
+    /// The planned line from sample to sample, under the executed path.
+    pub(super) const PLANNED: RGBColor = RGBColor(165, 190, 228);
     pub(super) const ARM: RGBColor = RGBColor(130, 130, 130);
     pub(super) const START: RGBColor = RGBColor(200, 200, 200);
     pub(super) const BOUNDARY: RGBColor = RGBColor(175, 175, 175);

@@ -1,6 +1,8 @@
 //! The picture over time: a panel a joint (link angles) or a motor
-//! (counts), each over its limit band; a grey line where each statement's
-//! motion starts, its line number above the panels.
+//! (counts), each over its limit band; the executed values (each motor at
+//! its own speed, on the controller's time) over the straight line from
+//! sample to sample, pale; a grey line where each statement's motion
+//! starts, its line number above the panels.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -9,8 +11,8 @@ use plotters::style::text_anchor::{HPos, VPos};
 use super::{DrawResult, Pen, colour, plain, span, text_style, text_width, tick};
 use crate::trace::Trace;
 
-pub(super) const KEY: &str = "Band: green within the limits, amber the last 5% of the range, red beyond. \
-     Grey lines: where each statement's motion starts, its line number above. Red: what failed.";
+pub(super) const KEY: &str = "Blue: as executed (pale: from sample to sample). Band: green within the limits, amber \
+     the last 5% of the range, red beyond. Grey lines: where each statement's motion starts. Red: what failed.";
 
 /// One panel: a joint's link angle or a motor's counts, and its range.
 struct Panel {
@@ -18,10 +20,14 @@ struct Panel {
     detail: String,
     lo: f64,
     hi: f64,
+    /// At each sample.
     values: Vec<f64>,
+    /// On the executed path: (t, value) at its corners.
+    executed: Vec<(f64, f64)>,
 }
 
 fn panels(trace: &Trace, counts: bool) -> Vec<Panel> {
+    let path = crate::trace::executed(trace, 0.0).unwrap_or_default();
     let robot = &trace.robot;
     let spoken = |name: &str| name.replace('_', " ");
     if !counts {
@@ -35,15 +41,17 @@ fn panels(trace: &Trace, counts: bool) -> Vec<Panel> {
                 lo: j.min_deg,
                 hi: j.max_deg,
                 values: trace.samples.iter().map(|s| s.links_deg[i]).collect(),
+                executed: path.iter().map(|e| (e.t, e.links_deg[i])).collect(),
             })
             .collect();
     }
-    let mut motors: Vec<(String, String)> =
-        robot.motors.iter().zip(&robot.joints).map(|(m, j)| (m.motor.to_string(), spoken(&j.name))).collect();
-    motors.push((robot.gripper.motor.to_string(), "gripper".to_string()));
+    let mut motors: Vec<(rhino_drive::Motor, String)> =
+        robot.motors.iter().zip(&robot.joints).map(|(m, j)| (m.motor, spoken(&j.name))).collect();
+    motors.push((robot.gripper.motor, "gripper".to_string()));
     motors
         .into_iter()
-        .map(|(letter, what)| {
+        .map(|(motor, what)| {
+            let letter = motor.to_string();
             let (lo, hi) = trace.limits.get(&letter).map_or((0.0, 0.0), |l| (f64::from(l.min), f64::from(l.max)));
             Panel {
                 name: format!("motor {letter}"),
@@ -51,6 +59,7 @@ fn panels(trace: &Trace, counts: bool) -> Vec<Panel> {
                 lo,
                 hi,
                 values: trace.samples.iter().map(|s| s.counts.get(&letter).copied().unwrap_or(0) as f64).collect(),
+                executed: path.iter().map(|e| (e.t, e.counts[motor.index()])).collect(),
             }
         })
         .collect()
@@ -80,7 +89,8 @@ pub(super) fn draw<DB: DrawingBackend>(
     for (i, p) in panels.iter().enumerate() {
         let last = i as u32 == n - 1;
         let area = body.clone().shrink((0, STRIP + i as u32 * each), (w, each + if last { X_AXIS } else { 0 }));
-        let (data_lo, data_hi) = p.values.iter().fold((p.lo, p.hi), |(a, b), &v| (a.min(v), b.max(v)));
+        let values = p.values.iter().chain(p.executed.iter().map(|e| &e.1));
+        let (data_lo, data_hi) = values.fold((p.lo, p.hi), |(a, b), &v| (a.min(v), b.max(v)));
         let (mut lo, mut hi) = (data_lo, data_hi);
         if hi - lo < 1e-9 {
             (lo, hi) = (lo - 1.0, hi + 1.0);
@@ -146,7 +156,12 @@ pub(super) fn draw<DB: DrawingBackend>(
         }
 
         let points: Vec<(f64, f64)> = trace.samples.iter().zip(&p.values).map(|(s, &v)| (s.t, v)).collect();
-        chart.draw_series(LineSeries::new(points.iter().copied(), colour::PATH.stroke_width(2)))?;
+        if p.executed.is_empty() {
+            chart.draw_series(LineSeries::new(points.iter().copied(), colour::PATH.stroke_width(2)))?;
+        } else {
+            chart.draw_series(LineSeries::new(points.iter().copied(), colour::PLANNED.stroke_width(1)))?;
+            chart.draw_series(LineSeries::new(p.executed.iter().copied(), colour::PATH.stroke_width(2)))?;
+        }
         for run in runs(&flagged) {
             chart.draw_series(LineSeries::new(points[run].iter().copied(), colour::ERROR.stroke_width(3)))?;
         }

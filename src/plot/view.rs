@@ -1,6 +1,8 @@
-//! The picture in space: the tip's path over every sample and the arm at
-//! the end of each MOVE, projected on a plane of the base frame, to scale
-//! (a millimetre is as long across as up), with the world's places.
+//! The picture in space: the tip's executed path (the controller's
+//! staircase in counts, corner to corner, over the straight line from
+//! sample to sample, pale) and the arm at the end of each MOVE, projected
+//! on a plane of the base frame, to scale (a millimetre is as long across
+//! as up), with the world's places.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -12,8 +14,8 @@ use crate::robot::Profile;
 use crate::trace::Trace;
 use rhino_drive::JOINTS;
 
-pub(super) const KEY: &str = "Blue: the tip's path. Grey: the arm at the end of each MOVE, labelled with its line \
-     (light grey: the start). +: the world's places. Red: what failed.";
+pub(super) const KEY: &str = "Blue: the tip's executed path (pale: the line from sample to sample). Grey: the arm at \
+     the end of each MOVE, labelled with its line (light grey: the start). +: the world's places. Red: what failed.";
 
 type P3 = [f64; 3];
 
@@ -90,6 +92,8 @@ pub(super) fn draw<DB: DrawingBackend>(
     let poses = poses(trace);
     let tips: Vec<(f64, f64)> =
         trace.samples.iter().map(|s| project(view, [s.tip[0][3], s.tip[1][3], s.tip[2][3]])).collect();
+    let executed: Option<Vec<(f64, f64)>> = crate::trace::executed(trace, 0.0)
+        .map(|points| points.iter().map(|e| project(view, [e.tip[0][3], e.tip[1][3], e.tip[2][3]])).collect());
     let places: Vec<(String, (f64, f64))> = trace
         .frames
         .iter()
@@ -104,6 +108,7 @@ pub(super) fn draw<DB: DrawingBackend>(
 
     let mut all: Vec<(f64, f64)> = vec![(0.0, 0.0)];
     all.extend(&tips);
+    all.extend(executed.iter().flatten());
     all.extend(poses.iter().flat_map(|p| p.figure.iter().map(|&q| project(view, q))));
     all.extend(places.iter().map(|p| p.1));
     all.extend(failed_target.iter().map(|f| f.0));
@@ -188,7 +193,15 @@ pub(super) fn draw<DB: DrawingBackend>(
         chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
     }
 
-    chart.draw_series(pieces(&tips, colour::PATH.stroke_width(2)))?;
+    match &executed {
+        Some(path) => {
+            chart.draw_series(pieces(&tips, colour::PLANNED.stroke_width(1)))?;
+            chart.draw_series(pieces(path, colour::PATH.stroke_width(2)))?;
+        }
+        None => {
+            chart.draw_series(pieces(&tips, colour::PATH.stroke_width(2)))?;
+        }
+    }
     let flagged: Vec<(f64, f64)> =
         trace.samples.iter().zip(&tips).filter(|(s, _)| s.flags.error.is_some()).map(|(_, &p)| p).collect();
     chart.draw_series(flagged.iter().map(|&p| Circle::new(p, 4, colour::ERROR.filled())))?;
