@@ -271,3 +271,74 @@ fn the_smallest_screen_keeps_the_listing() {
     }
     assert!(screen.contains(&format!("x {:>8.2}", trace.samples[k].tip[0][3])), "{screen}");
 }
+
+/// Between samples the screen shows the executed pose, not the line
+/// between the samples: paused at a time within a sample of pins where
+/// some motors are done and others still run, the motors' counts are
+/// `Trace::counts_at`'s (to the count), the tip is the Rust forward
+/// kinematics' of them, and the clock is that time.
+#[test]
+fn between_samples_the_screen_shows_the_executed_pose() {
+    use rhino::kin::{Arm, CountsToLinks};
+    let trace = pins();
+    let profile = rhino::robot::Profile::from_drive(trace.robot.clone());
+    let (to_links, arm) = (CountsToLinks::new(&profile).unwrap(), Arm::new(&profile));
+    let robot = &trace.robot;
+    let role = |m: rhino_drive::Motor| -> String {
+        if robot.gripper.motor == m {
+            return "gripper".into();
+        }
+        let i = robot.motors.iter().position(|d| d.motor == m).unwrap();
+        robot.joints[i].name.clone()
+    };
+    let mut state = State::new(&trace);
+    let mut off_the_line = 0;
+    for k in [1, 13, 30] {
+        let s = &trace.samples[k];
+        let (first, last) = s.runs.iter().fold((f64::MAX, f64::MIN), |(a, b), r| (a.min(r.end), b.max(r.end)));
+        let t = (first + last) / 2.0;
+        state.seek(t);
+        assert_eq!((state.sample(), state.time()), (k - 1, t));
+        let screen = text(&draw(&trace, &state));
+        let counts = trace.counts_at(t);
+        let before = &trace.samples[k - 1];
+        for m in rhino_drive::Motor::driven() {
+            let c = counts[m.index()].round() as i64;
+            let cell = format!(" {m} {:<11}{c:>5} ", role(m));
+            assert!(screen.contains(&cell), "t {t}: `{cell}`:\n{screen}");
+            let (a, b) = (before.counts[&m.to_string()] as f64, s.counts[&m.to_string()] as f64);
+            let line = (a + (b - a) * (t - before.t) / (s.t - before.t)).round() as i64;
+            off_the_line += usize::from(line != c);
+        }
+        let tip = arm.fk(&to_links.links_f(&counts)).translation.vector;
+        assert!(screen.contains(&format!("x {:>8.2}", tip.x)), "t {t}: the executed tip's x {:.2}:\n{screen}", tip.x);
+        assert!(screen.contains(&format!("t {t:.2} s")), "t {t}:\n{screen}");
+    }
+    assert!(off_the_line > 0, "the times tried are off the straight line in counts");
+    // ← goes back to the last sample done, → on to the one under way.
+    state.key(key(KeyCode::Left));
+    assert!(!state.between_samples() && state.sample() == 29);
+    state.seek(trace.samples[30].t - 0.01);
+    state.key(key(KeyCode::Right));
+    assert!(!state.between_samples() && state.sample() == 30);
+}
+
+/// Playing moves the arm between samples too: every tick redraws, and a
+/// pause keeps the time it was at.
+#[test]
+fn playback_runs_the_executed_path_and_pauses_where_it_is() {
+    use std::time::Duration;
+    let trace = pins();
+    let mut state = State::new(&trace);
+    state.key(key(KeyCode::Char(' ')));
+    let dt = Duration::from_millis(20);
+    assert!(state.tick(dt) && state.tick(dt), "each tick while playing redraws");
+    assert_eq!(state.sample(), 0, "sample 1 is not done at 0.04 s");
+    state.key(key(KeyCode::Char(' ')));
+    assert!(!state.playing() && state.between_samples());
+    let t = state.time();
+    assert!((t - 0.04).abs() < 1e-9, "{t}");
+    state.key(key(KeyCode::Char(' ')));
+    state.tick(dt);
+    assert!((state.time() - 0.06).abs() < 1e-9, "play goes on from the pause");
+}

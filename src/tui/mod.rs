@@ -11,6 +11,7 @@
 mod labels;
 mod panel;
 mod scene;
+mod shown;
 mod state;
 mod views;
 
@@ -88,12 +89,13 @@ pub fn render(frame: &mut Frame<'_>, trace: &Trace, state: &State) {
     .areas(panel);
 
     header(frame, head, trace);
-    let skeleton = state.scene.skeleton(&sample.links_deg, sample.gripper);
-    views::side(frame, side, trace, state, &skeleton);
+    let shown = state.scene.executed.shown(trace, state);
+    let skeleton = state.scene.skeleton(&shown.links_deg, shown.gripper);
+    views::side(frame, side, trace, state, &shown, &skeleton);
     views::top(frame, top, trace, state, &skeleton);
-    panel::tip(frame, tip, sample, compact_tip);
-    panel::links(frame, links, trace, sample);
-    panel::motors(frame, motors, trace, sample, compact_motors);
+    panel::tip(frame, tip, &shown.tip, compact_tip);
+    panel::links(frame, links, trace, sample, &shown.links_deg);
+    panel::motors(frame, motors, trace, &shown, compact_motors);
     panel::listing(frame, listing, trace, &state.listing, sample);
     timeline(frame, track, trace, state);
     status_line(frame, status, trace, state);
@@ -130,7 +132,7 @@ fn header(frame: &mut Frame<'_>, area: Rect, trace: &Trace) {
 }
 
 /// The whole program in one row, by time: played (━), to come (─), the
-/// current sample (●), errors in red.
+/// clock (●), errors in red.
 fn timeline(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &State) {
     let w = usize::from(area.width);
     let end = trace.samples.last().map_or(0.0, |s| s.t);
@@ -142,7 +144,7 @@ fn timeline(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &State) {
     for &k in &state.errors {
         bad[col(k).min(w - 1)] = true;
     }
-    let here = col(state.sample()).min(w - 1);
+    let here = if end > 0.0 { ((state.time() / end).clamp(0.0, 1.0) * (w - 1) as f64).round() as usize } else { 0 };
     let spans: Vec<Span<'_>> = (0..w)
         .map(|c| {
             let (symbol, colour) = match c {
@@ -170,7 +172,7 @@ fn status_line(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &State) 
             Span::styled(" ❚❚ paused ", Style::new().add_modifier(Modifier::BOLD))
         },
         bar.clone(),
-        Span::raw(format!("t {} / {}", time(sample.t, end), time(end, end))),
+        Span::raw(format!("t {} / {}", time(state.time(), end), time(end, end))),
         bar.clone(),
         Span::raw(format!("sample {k} / {last}")),
         bar.clone(),

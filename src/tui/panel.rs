@@ -7,8 +7,9 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
+use super::shown::Shown;
 use super::views::{ARM, ERROR, NEAR};
-use crate::trace::{Sample, Trace};
+use crate::trace::{Pose, Sample, Trace};
 
 const DIM: Color = Color::DarkGray;
 
@@ -29,8 +30,7 @@ fn fixed(v: f64, decimals: usize, width: usize) -> String {
 
 /// The tip's position (mm) and its n, o, a vectors, in the base frame;
 /// `compact`, the position alone on one row.
-pub(super) fn tip(frame: &mut Frame<'_>, area: Rect, sample: &Sample, compact: bool) {
-    let m = &sample.tip;
+pub(super) fn tip(frame: &mut Frame<'_>, area: Rect, m: &Pose, compact: bool) {
     if compact {
         let spans: Vec<Span<'_>> = ["x", "y", "z"]
             .iter()
@@ -81,15 +81,16 @@ pub(super) fn range_bar(value: f64, lo: f64, hi: f64, width: usize) -> String {
         .collect()
 }
 
-/// Each link's angle and where it is in its range; yellow near a limit.
-pub(super) fn links(frame: &mut Frame<'_>, area: Rect, trace: &Trace, sample: &Sample) {
+/// Each link's angle and where it is in its range; yellow near a limit
+/// (as the sample is flagged).
+pub(super) fn links(frame: &mut Frame<'_>, area: Rect, trace: &Trace, sample: &Sample, links_deg: &[f64]) {
     let joints = &trace.robot.joints;
     let name_w = joints.iter().map(|j| j.name.len()).max().unwrap_or(0);
     let bar_w = usize::from(area.width.saturating_sub(2)).saturating_sub(name_w + 11);
     let lines: Vec<Line<'_>> = joints
         .iter()
-        .zip(sample.links_deg)
-        .map(|(j, v)| {
+        .zip(links_deg)
+        .map(|(j, &v)| {
             let near = sample.flags.near_limit.contains(&j.name);
             let tone = if near { NEAR } else { ARM };
             Line::from(vec![
@@ -105,7 +106,7 @@ pub(super) fn links(frame: &mut Frame<'_>, area: Rect, trace: &Trace, sample: &S
 /// The counts of motors A..F by letter, with the part each drives; red
 /// beyond its limits. Then the gripper's closing: on a row of its own, or
 /// (`compact`) in the title.
-pub(super) fn motors(frame: &mut Frame<'_>, area: Rect, trace: &Trace, sample: &Sample, compact: bool) {
+pub(super) fn motors(frame: &mut Frame<'_>, area: Rect, trace: &Trace, shown: &Shown, compact: bool) {
     let robot = &trace.robot;
     let role = |letter: &str| -> String {
         if robot.gripper.motor.to_string() == letter {
@@ -114,7 +115,7 @@ pub(super) fn motors(frame: &mut Frame<'_>, area: Rect, trace: &Trace, sample: &
         let i = robot.motors.iter().position(|m| m.motor.to_string() == letter);
         i.and_then(|i| robot.joints.get(i)).map_or(String::new(), |j| j.name.clone())
     };
-    let cells: Vec<Span<'_>> = sample
+    let cells: Vec<Span<'_>> = shown
         .counts
         .iter()
         .map(|(letter, &c)| {
@@ -126,9 +127,9 @@ pub(super) fn motors(frame: &mut Frame<'_>, area: Rect, trace: &Trace, sample: &
     let mut lines: Vec<Line<'_>> = cells.chunks(2).map(|pair| Line::from(pair.to_vec())).collect();
     let g = &robot.gripper;
     let span = f64::from(g.max_close_counts - g.open_counts);
-    let closed = if span > 0.0 { (sample.gripper - i64::from(g.open_counts)) as f64 / span } else { 0.0 };
+    let closed = if span > 0.0 { (shown.gripper - f64::from(g.open_counts)) / span } else { 0.0 };
     let state = if closed <= 0.0 { "open".to_string() } else { format!("{:.0}% closed", closed.min(1.0) * 100.0) };
-    let gripper = format!("{} counts, {state}", sample.gripper);
+    let gripper = format!("{} counts, {state}", shown.gripper.round());
     if compact {
         let title = format!(" Motors, counts · gripper {state} ");
         frame.render_widget(Paragraph::new(lines).block(section(title)), area);

@@ -1,9 +1,11 @@
-//! The geometry the two views draw: the arm of a sample as bones (from its
-//! link angles through [`Arm`], computed when the sample is drawn), the
-//! tip's path, and the part of the world each view shows.
+//! The geometry the two views draw: the arm as bones (from its link
+//! angles through [`Arm`], computed when it is drawn), the tip's executed
+//! path and, as a ghost, the straight line from sample to sample, and the
+//! part of the world each view shows.
 
 use nalgebra::{Point3, Vector3};
 
+use super::shown::Executed;
 use crate::kin::{Arm, Links};
 use crate::robot::Profile;
 use crate::trace::{Pose, Trace};
@@ -87,9 +89,14 @@ pub(crate) struct Scene {
     /// The waist link's d, a and offset (radians): where the shoulder is.
     waist: (f64, f64, f64),
     gripper: (f64, f64),
-    /// The tip's path: (r, z) in the arm's plane at each sample, and (x, y).
+    /// The tip's executed path: (r, z) in the arm's plane at each of its
+    /// corners (and samples), and (x, y).
     pub(super) side_path: Vec<(f64, f64)>,
     pub(super) top_path: Vec<(f64, f64)>,
+    /// The straight line from sample to sample, the same two ways.
+    pub(super) side_planned: Vec<(f64, f64)>,
+    pub(super) top_planned: Vec<(f64, f64)>,
+    pub(super) executed: Executed,
     pub(super) side: Region,
     pub(super) top: Region,
 }
@@ -115,6 +122,9 @@ impl Scene {
             gripper: (f64::from(g.open_counts), f64::from(g.max_close_counts)),
             side_path: Vec::new(),
             top_path: Vec::new(),
+            side_planned: Vec::new(),
+            top_planned: Vec::new(),
+            executed: Executed::new(trace),
             side: Region { x: [0.0; 2], y: [0.0; 2], grounded: true },
             top: Region { x: [0.0; 2], y: [0.0; 2], grounded: false },
         };
@@ -125,15 +135,29 @@ impl Scene {
         let (mut side_arm, mut top_arm) = (Vec::new(), Vec::new());
         for s in kept {
             let p = origin(&s.tip);
-            let skeleton = scene.skeleton(&s.links_deg, s.gripper);
+            let skeleton = scene.skeleton(&s.links_deg, s.gripper as f64);
             let (sin, cos) = skeleton.waist.sin_cos();
-            scene.side_path.push((p.x * cos + p.y * sin, p.z));
-            scene.top_path.push((p.x, p.y));
+            scene.side_planned.push((p.x * cos + p.y * sin, p.z));
+            scene.top_planned.push((p.x, p.y));
             for b in skeleton.bones.iter().flat_map(|b| [b.0, b.1]) {
                 side_arm.push((b.x * cos + b.y * sin, b.z));
                 top_arm.push((b.x, b.y));
             }
         }
+        match crate::trace::executed(trace, 0.0) {
+            Some(points) => {
+                let step = points.len().div_ceil(PATH_POINTS).max(1);
+                for e in points.iter().step_by(step).chain(points.last()) {
+                    let p = origin(&e.tip);
+                    let (sin, cos) = (e.links_deg[0].to_radians() + scene.waist.2).sin_cos();
+                    scene.side_path.push((p.x * cos + p.y * sin, p.z));
+                    scene.top_path.push((p.x, p.y));
+                }
+            }
+            None => (scene.side_path, scene.top_path) = (scene.side_planned.clone(), scene.top_planned.clone()),
+        }
+        side_arm.extend(&scene.side_path);
+        top_arm.extend(&scene.top_path);
         let mut places: Vec<Point3<f64>> = trace.frames.iter().map(|f| origin(&f.pose)).collect();
         places.extend(trace.failed_target.iter().map(|f| origin(&f.pose)));
         let base = [(-BASE_RADIUS_MM, 0.0), (BASE_RADIUS_MM, 0.0)];
@@ -158,15 +182,15 @@ impl Scene {
     }
 
     /// The gripper's opening, mm, at `counts` closed.
-    fn opening(&self, counts: i64) -> f64 {
+    fn opening(&self, counts: f64) -> f64 {
         let (open, closed) = self.gripper;
-        let frac = if closed == open { 0.0 } else { ((counts as f64 - open) / (closed - open)).clamp(0.0, 1.0) };
+        let frac = if closed == open { 0.0 } else { ((counts - open) / (closed - open)).clamp(0.0, 1.0) };
         OPEN_MM * (1.0 - 0.9 * frac)
     }
 
     /// The arm at link angles `links_deg` with the gripper at `gripper`
     /// counts: the waist column, the links, the hand and the fingers.
-    pub(super) fn skeleton(&self, links_deg: &[f64; JOINTS], gripper: i64) -> Skeleton {
+    pub(super) fn skeleton(&self, links_deg: &[f64; JOINTS], gripper: f64) -> Skeleton {
         let q: Links = links_deg.map(f64::to_radians);
         let (d, a, offset) = self.waist;
         let waist = q[0] + offset;

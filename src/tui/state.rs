@@ -1,5 +1,6 @@
-//! Where the simulator is: the current sample, playing or not, the speed,
-//! and how keys and the clock move it. No terminal and no clock of its own:
+//! Where the simulator is: the playback clock (the controller's executed
+//! time) and the last sample done by it, playing or not, the speed, and
+//! how keys and the clock move it. No terminal and no clock of its own:
 //! the event loop hands it keys and the time that went by.
 
 use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
@@ -71,8 +72,20 @@ impl State {
         }
     }
 
+    /// The last sample done by the clock.
     pub fn sample(&self) -> usize {
         self.sample
+    }
+
+    /// The playback clock, seconds of the executed trace.
+    pub fn time(&self) -> f64 {
+        self.clock
+    }
+
+    /// True when the clock is between two samples (playing, or paused or
+    /// sought there): the screen shows the executed pose, not a sample's.
+    pub fn between_samples(&self) -> bool {
+        self.clock != self.time_of(self.sample)
     }
 
     pub fn playing(&self) -> bool {
@@ -99,6 +112,14 @@ impl State {
         self.clock = self.time_of(self.sample);
     }
 
+    /// Pauses at time `t` (clamped to the trace) of the executed path.
+    pub fn seek(&mut self, t: f64) {
+        let t = if t.is_finite() { t.clamp(0.0, self.time_of(self.last())) } else { 0.0 };
+        self.playing = false;
+        self.clock = t;
+        self.sample = self.sample_at(t);
+    }
+
     /// The last sample whose time is at or before `t`.
     fn sample_at(&self, t: f64) -> usize {
         self.times.partition_point(|&x| x <= t).saturating_sub(1)
@@ -111,8 +132,8 @@ impl State {
         }
         if self.sample >= self.last() {
             self.sample = 0;
+            self.clock = self.time_of(0);
         }
-        self.clock = self.time_of(self.sample);
         self.playing = self.last() > 0;
     }
 
@@ -154,7 +175,7 @@ impl State {
         if key.kind == KeyEventKind::Release {
             return Action::Nothing;
         }
-        let before = (self.sample, self.playing, self.speed);
+        let before = (self.sample, self.playing, self.speed, self.clock);
         let shift = key.modifiers.contains(KeyModifiers::SHIFT);
         match key.code {
             KeyCode::Char('c') if key.modifiers.contains(KeyModifiers::CONTROL) => return Action::Quit,
@@ -163,6 +184,8 @@ impl State {
             KeyCode::Right if shift => self.step_segment(true),
             KeyCode::Left if shift => self.step_segment(false),
             KeyCode::Right => self.go(self.sample + 1),
+            // Between samples, back is to the last one done.
+            KeyCode::Left if self.between_samples() => self.go(self.sample),
             KeyCode::Left => self.go(self.sample.saturating_sub(1)),
             KeyCode::Char(']') => self.step_segment(true),
             KeyCode::Char('[') => self.step_segment(false),
@@ -173,23 +196,24 @@ impl State {
             KeyCode::Char('-' | '_') => self.speed = self.speed.saturating_sub(1),
             _ => {}
         }
-        if (self.sample, self.playing, self.speed) == before { Action::Nothing } else { Action::Redraw }
+        if (self.sample, self.playing, self.speed, self.clock) == before { Action::Nothing } else { Action::Redraw }
     }
 
     /// Advances the playback clock by `elapsed` real seconds at the speed.
-    /// True when the sample shown changed (or playback stopped at the end).
+    /// True when playing: the arm moves along its executed path between
+    /// samples too (and playback stops at the end).
     pub fn tick(&mut self, elapsed: std::time::Duration) -> bool {
         if !self.playing {
             return false;
         }
         self.clock += elapsed.as_secs_f64().min(LONGEST_TICK_S) * self.speed();
-        let before = self.sample;
         if self.clock >= self.time_of(self.last()) {
             self.sample = self.last();
+            self.clock = self.time_of(self.sample);
             self.playing = false;
             return true;
         }
         self.sample = self.sample_at(self.clock);
-        self.sample != before
+        true
     }
 }

@@ -1,6 +1,7 @@
 //! The side view (the arm's vertical plane, as the paper's CRT shows it)
 //! and the top view: braille canvases of the table, the base, the tip's
-//! path, the world's frames and the wire-frame arm.
+//! executed path (over the straight line from sample to sample, dim), the
+//! world's frames and the wire-frame arm.
 
 use nalgebra::Point3;
 use ratatui::Frame;
@@ -12,6 +13,7 @@ use ratatui::widgets::canvas::{Canvas, Circle, Context, Line, Points, Rectangle}
 
 use super::labels::{Grid, Label};
 use super::scene::{BASE_RADIUS_MM, Part, Skeleton, facing, object_edges, origin};
+use super::shown::Shown;
 use super::state::State;
 use crate::trace::{Sample, Trace};
 
@@ -20,6 +22,8 @@ pub(super) const NEAR: Color = Color::Yellow;
 pub(super) const ERROR: Color = Color::Red;
 const TABLE: Color = Color::DarkGray;
 const PATH: Color = Color::Gray;
+/// The straight line from sample to sample, under the executed path.
+const PLANNED: Color = Color::DarkGray;
 const FRAME: Color = Color::Yellow;
 const TARGET: Color = Color::Cyan;
 const OBJECT: Color = Color::Blue;
@@ -122,9 +126,16 @@ fn failure<'a>(
 /// The side view: the plane of the arm, which turns with the waist; r is
 /// the distance from the waist axis along the arm, z the height. Frames
 /// are shown where the arm meets them when it faces them.
-pub(super) fn side(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &State, skeleton: &Skeleton) {
+pub(super) fn side(
+    frame: &mut Frame<'_>,
+    area: Rect,
+    trace: &Trace,
+    state: &State,
+    shown: &Shown,
+    skeleton: &Skeleton,
+) {
     let sample = &trace.samples[state.sample()];
-    let title = format!(" Side, waist {:.1}° ", sample.links_deg[0]);
+    let title = format!(" Side, waist {:.1}° ", shown.links_deg[0]);
     let block = Block::bordered().title(title).border_style(Style::new().fg(TABLE));
     let inner = block.inner(area);
     let scene = &state.scene;
@@ -141,6 +152,7 @@ pub(super) fn side(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &Sta
             ctx.draw(&Line::new(x, 0.0, x, -cell, TABLE));
         }
         ctx.draw(&Rectangle::new(-BASE_RADIUS_MM, 0.0, 2.0 * BASE_RADIUS_MM, BASE_HEIGHT_MM, TABLE));
+        polyline(ctx, &scene.side_planned, PLANNED);
         ctx.layer();
         polyline(ctx, &scene.side_path, PATH);
         for f in &trace.frames {
@@ -176,6 +188,7 @@ pub(super) fn top(frame: &mut Frame<'_>, area: Rect, trace: &Trace, state: &Stat
         ctx.draw(&Circle::new(0.0, 0.0, BASE_RADIUS_MM, TABLE));
         ctx.draw(&Line::new(0.0, 0.0, 160.0_f64.min(xb[1]), 0.0, Color::Red));
         ctx.draw(&Line::new(0.0, 0.0, 0.0, 160.0_f64.min(yb[1]), Color::Green));
+        polyline(ctx, &scene.top_planned, PLANNED);
         ctx.layer();
         polyline(ctx, &scene.top_path, PATH);
         for f in &trace.frames {
