@@ -67,10 +67,15 @@ fn page(dir: &Path, args: &[&str]) -> (PathBuf, Value) {
 
 /// `#state` as the page wrote it, once ready.
 fn state(chromium: &Path, dir: &Path, html: &Path, sample: usize) -> Value {
-    let url = format!("file://{}#sample={sample}", html.display());
+    state_at(chromium, dir, html, &format!("sample={sample}"))
+}
+
+/// `#state` as the page wrote it, once ready, opened at `#FRAGMENT`.
+fn state_at(chromium: &Path, dir: &Path, html: &Path, fragment: &str) -> Value {
+    let url = format!("file://{}#{fragment}", html.display());
     let o = browser(chromium, dir, &["--dump-dom", "--virtual-time-budget=5000"], &url);
     let dom = String::from_utf8_lossy(&o.stdout);
-    assert!(dom.contains("data-ready=\"1\""), "the page did not get ready at sample {sample}");
+    assert!(dom.contains("data-ready=\"1\""), "the page did not get ready at #{fragment}");
     let start = dom.find("<pre id=\"state\"").and_then(|i| dom[i..].find('>').map(|j| i + j + 1)).unwrap();
     let end = start + dom[start..].find("</pre>").unwrap();
     let text = dom[start..end].replace("&quot;", "\"").replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&");
@@ -111,6 +116,68 @@ fn the_page_of_pins_agrees_with_the_rust_kinematics() {
     }
     // A page of pins is small.
     assert!(std::fs::metadata(&html).unwrap().len() < 300_000);
+}
+
+/// The trace of `examples/pins.rpl` with its world, on the Rust side.
+fn pins() -> rhino::trace::Trace {
+    use rhino::pipeline::{self, Options, Source};
+    let root = env!("CARGO_MANIFEST_DIR");
+    let (program, world) = ("examples/pins.rpl", "examples/pins.world.toml");
+    let bytes = std::fs::read(format!("{root}/{program}")).unwrap();
+    let mut files = common::in_memory(vec![(world, std::fs::read(format!("{root}/{world}")).unwrap())]);
+    let opts = Options { trace: true, world: Some(world.into()), ..Options::default() };
+    pipeline::run(Source { path: program.into(), bytes }, &mut files, &opts).unwrap().trace.unwrap()
+}
+
+/// Between samples the page shows the executed path, not the line: at
+/// times within samples of pins (where some motors are done and others
+/// still run), `#t=T` gives the counts `Trace::counts_at(T)` gives, and
+/// the page's tip at them is the Rust forward kinematics' of those counts.
+#[test]
+fn between_samples_the_page_is_on_the_executed_path() {
+    use rhino::kin::{Arm, CountsToLinks};
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("executed");
+    let (html, json) = page(&dir, &["examples/pins.rpl"]);
+    let trace = pins();
+    assert_eq!(json["samples"].as_array().unwrap().len(), trace.samples.len());
+    let profile = rhino::robot::Profile::from_drive(trace.robot.clone());
+    let (to_links, arm) = (CountsToLinks::new(&profile).unwrap(), Arm::new(&profile));
+    let mut off_the_line = 0.0_f64;
+    for k in [1, 13, 30, 47] {
+        let s = &trace.samples[k];
+        let ends = s.runs.iter().map(|r| r.end);
+        // Between the first motor done and the last.
+        let (first, last) = ends.fold((f64::MAX, f64::MIN), |(a, b), e| (a.min(e), b.max(e)));
+        let t = (first + last) / 2.0;
+        let state = state_at(&chromium, &dir, &html, &format!("t={t:.6}"));
+        let t = state["t"].as_f64().unwrap();
+        let want = trace.counts_at(t);
+        let before = &trace.samples[k - 1];
+        assert_eq!(state["sample"].as_u64(), Some(k as u64 - 1), "t {t}: the last sample done: {state}");
+        for m in rhino_drive::Motor::driven() {
+            let page = state["counts"][m.to_string()].as_f64().unwrap();
+            assert!(
+                (page - want[m.index()]).abs() < 1e-3,
+                "t {t}, motor {m}: the page's {page}, ours {}",
+                want[m.index()]
+            );
+            // How far the executed counts are from the line between the samples.
+            let (a, b) = (before.counts[&m.to_string()] as f64, s.counts[&m.to_string()] as f64);
+            let f = (t - before.t) / (s.t - before.t);
+            off_the_line = off_the_line.max((want[m.index()] - (a + (b - a) * f)).abs());
+        }
+        let tip = arm.fk(&to_links.links_f(&want)).translation.vector;
+        for axis in 0..3 {
+            let page = state["tip"][axis].as_f64().unwrap();
+            assert!((page - tip[axis]).abs() < 0.01, "t {t}, axis {axis}: the page's tip {page}, ours {}", tip[axis]);
+        }
+    }
+    assert!(off_the_line > 5.0, "the times tried are off the straight line in counts: {off_the_line}");
+    // At a sample's time, #state is the sample's, and its counts are it.
+    let s = state(&chromium, &dir, &html, 13);
+    assert!((s["t"].as_f64().unwrap() - trace.samples[13].t).abs() < 1e-6, "{s}");
+    assert!((s["counts"]["D"].as_f64().unwrap() - trace.counts_at(trace.samples[13].t)[3]).abs() < 1e-3, "{s}");
 }
 
 /// The cell's objects on the page: where each is, by the page's own

@@ -1,5 +1,6 @@
-//! The graphic simulator's page: `page.html` with its style, its script
-//! and the trace inlined, one file that opens from the file system with no
+//! The graphic simulator's page: `page.html` with its style, its scripts
+//! (`executed.js`, the executed path off the trace's runs; `page.js`, the
+//! rest) and the trace inlined, one file that opens from the file system with no
 //! network (see `README.md` here for the page's contract).
 
 use crate::trace::Trace;
@@ -7,11 +8,12 @@ use crate::trace::Trace;
 const HTML: &str = include_str!("page.html");
 const CSS: &str = include_str!("page.css");
 const JS: &str = include_str!("page.js");
+const EXECUTED_JS: &str = include_str!("executed.js");
 
 /// The trace as the page embeds it, lean: the per-sample tip poses left
 /// out (the page computes them from the profile, as it must to be tested
 /// against ours), as are sample numbers (their place says them) and empty
-/// flags; angles and times to a millionth. Every `<` is written `\u003c`,
+/// flags; angles and times (the runs' too) to a millionth. Every `<` is written `\u003c`,
 /// so that no text of the program can end the script element it sits in.
 fn embedded(trace: &Trace) -> String {
     let micro = |x: f64| serde_json::json!((x * 1e6).round() / 1e6);
@@ -25,6 +27,10 @@ fn embedded(trace: &Trace) -> String {
                 o.remove("flags");
             }
             o.insert("t".into(), micro(sample.t));
+            let runs = sample.runs.iter().map(|r| {
+                serde_json::json!({"motor": r.motor.to_string(), "step": r.step, "start": micro(r.start), "end": micro(r.end)})
+            });
+            o.insert("runs".into(), serde_json::Value::Array(runs.collect()));
             o.insert(
                 "links_deg".into(),
                 serde_json::Value::Array(sample.links_deg.iter().map(|x| micro(*x)).collect()),
@@ -38,9 +44,14 @@ fn embedded(trace: &Trace) -> String {
 /// is searched again.
 pub fn page(trace: &Trace) -> String {
     let data = embedded(trace);
-    let mut out = String::with_capacity(HTML.len() + CSS.len() + JS.len() + data.len());
+    let mut out = String::with_capacity(HTML.len() + CSS.len() + EXECUTED_JS.len() + JS.len() + data.len());
     let mut rest = HTML;
-    let parts = [("/*RHINO_CSS*/", CSS), ("/*RHINO_JS*/", JS), ("/*RHINO_TRACE*/", data.as_str())];
+    let parts = [
+        ("/*RHINO_CSS*/", CSS),
+        ("/*RHINO_EXECUTED_JS*/", EXECUTED_JS),
+        ("/*RHINO_JS*/", JS),
+        ("/*RHINO_TRACE*/", data.as_str()),
+    ];
     while let Some((at, key, with)) =
         parts.iter().filter_map(|(k, w)| rest.find(k).map(|i| (i, *k, *w))).min_by_key(|(i, _, _)| *i)
     {
@@ -56,10 +67,12 @@ pub fn page(trace: &Trace) -> String {
 mod tests {
     #[test]
     fn the_template_has_each_placeholder_once_and_the_assets_none() {
-        for key in ["/*RHINO_CSS*/", "/*RHINO_JS*/", "/*RHINO_TRACE*/"] {
+        let assets = [super::CSS, super::JS, super::EXECUTED_JS];
+        for key in ["/*RHINO_CSS*/", "/*RHINO_EXECUTED_JS*/", "/*RHINO_JS*/", "/*RHINO_TRACE*/"] {
             assert_eq!(super::HTML.matches(key).count(), 1, "{key}");
-            assert!(!super::CSS.contains(key) && !super::JS.contains(key), "{key}");
+            assert!(assets.iter().all(|a| !a.contains(key)), "{key}");
         }
-        assert!(!super::JS.contains("</script") && !super::CSS.contains("</style"));
+        assert!(!super::JS.contains("</script") && !super::EXECUTED_JS.contains("</script"));
+        assert!(!super::CSS.contains("</style"));
     }
 }

@@ -1,5 +1,6 @@
-// rhino graphic simulator: draws a "rhino-trace 1" trace of the RHINO XR-2.
-// Plain script, no dependencies; the trace is the JSON in <script id="trace">.
+// rhino graphic simulator: draws a "rhino-trace 2" trace of the RHINO XR-2.
+// Plain script, no dependencies; the trace is the JSON in <script id="trace">,
+// the executed path between samples comes from rhinoExecuted (executed.js).
 (function () {
   'use strict';
 
@@ -70,7 +71,10 @@
   function num(v, d) { return typeof v === 'number' && isFinite(v) ? v : d; }
   function tOf(i) { return num(S[i].t, i); }
   var T_END = tOf(NS - 1);
-  if (format(T.format) !== 1) console.warn('rhino viewer: trace format', T.format, 'is not "rhino-trace 1"');
+  // The executed path's model (null: the samples alone, joined by lines).
+  var EX = null;
+  try { EX = typeof rhinoExecuted === 'function' ? rhinoExecuted(T) : null; } catch (e) { EX = null; }
+  if (format(T.format) < 1 || format(T.format) > 2) console.warn('rhino viewer: trace format', T.format, 'is not "rhino-trace 2"');
   function format(f) { var m = /^rhino-trace (\d+)/.exec(String(f || '')); return m ? +m[1] : 0; }
 
   // ---------------------------------------------------------------- math
@@ -162,6 +166,21 @@
     if (n0 >= 0) nearRanges.push([n0, NS - 1]);
   })();
 
+  // The executed path (executed.js): the tip at every corner of the
+  // staircase in counts and at every sample, with its time, the sample
+  // under way (whose flags it takes) and its link angles; without a model,
+  // the samples.
+  var PT, ptXYZ, ptT, ptS, ptL;
+  (function () {
+    var p = EX ? EX.path(function (L) { var m = fk(L).tip; return [m[3], m[7], m[11]]; }) : null;
+    if (p) { PT = p.n; ptXYZ = p.xyz; ptT = p.t; ptS = p.sample; ptL = p.links; return; }
+    PT = NS; ptXYZ = pathXYZ; ptT = new Float64Array(NS); ptS = new Uint32Array(NS); ptL = new Float64Array(NS * NJ);
+    for (var i = 0; i < NS; i++) {
+      ptT[i] = tOf(i); ptS[i] = i;
+      for (var k = 0; k < NJ; k++) ptL[i * NJ + k] = num((S[i].links_deg || [])[k], 0);
+    }
+  })();
+
   // Source lines -> the segments that ran them.
   var lineSegs = {};
   for (var si = 0; si < SEG.length; si++) {
@@ -196,6 +215,8 @@
     function put(p) { for (var k = 0; k < 3; k++) { if (p[k] < b[k]) b[k] = p[k]; if (p[k] > b[k + 3]) b[k + 3] = p[k]; } }
     var step = Math.max(1, Math.floor(NS / 5000));
     for (var i = 0; i < NS; i += step) put([pathXYZ[i * 3], pathXYZ[i * 3 + 1], pathXYZ[i * 3 + 2]]);
+    step = Math.max(1, Math.floor(PT / 5000));
+    for (i = 0; i < PT; i += step) put([ptXYZ[i * 3], ptXYZ[i * 3 + 1], ptXYZ[i * 3 + 2]]);
     put([pathXYZ[NS * 3 - 3], pathXYZ[NS * 3 - 2], pathXYZ[NS * 3 - 1]]);
     var ch = fk(S[0].links_deg || []);
     ch.pts.forEach(put);
@@ -222,6 +243,8 @@
   var cur = 0;
   var playing = false;
   var playT = 0;
+  // The time shown: a sample's own, or a time between two on the executed path.
+  var nowT = 0;
   var lastNow = 0;
   var speed = 1;
   var show = { path: true, ghosts: true, frames: true };
@@ -307,6 +330,8 @@
     var out = [];
     var step = Math.max(1, Math.floor(NS / 2000));
     for (var i = 0; i < NS; i += step) out.push([pathXYZ[i * 3], pathXYZ[i * 3 + 1], pathXYZ[i * 3 + 2]]);
+    step = Math.max(1, Math.floor(PT / 2000));
+    for (i = 0; i < PT; i += step) out.push([ptXYZ[i * 3], ptXYZ[i * 3 + 1], ptXYZ[i * 3 + 2]]);
     out.push([pathXYZ[NS * 3 - 3], pathXYZ[NS * 3 - 2], pathXYZ[NS * 3 - 1]]);
     fk(S[0].links_deg || []).pts.forEach(function (p) { out.push(p); });
     ghosts.forEach(function (g) { if (!g.chain) g.chain = fk(S[g.sample].links_deg || []); g.chain.pts.forEach(function (p) { out.push(p); }); });
@@ -545,17 +570,15 @@
 
   // ---------------------------------------------------------------- the view
   var pathScr = null;
+  // At a sample's time, the sample as the trace gives it; between two, the
+  // executed pose: each motor's counts as its runs have moved them.
+  function atSample() { return !EX || Math.abs(nowT - tOf(cur)) < 1e-9; }
   function displayedPose() {
-    if (playing && cur < NS - 1) {
-      var t0 = tOf(cur), t1 = tOf(cur + 1);
-      var f = t1 > t0 ? clamp((playT - t0) / (t1 - t0), 0, 1) : 0;
-      var a = S[cur].links_deg || [], b = S[cur + 1].links_deg || [];
-      var L = [];
-      for (var i = 0; i < NJ; i++) L.push(num(a[i], 0) + (num(b[i], 0) - num(a[i], 0)) * f);
-      var ga = num(S[cur].gripper, 0), gb = num(S[cur + 1].gripper, 0);
-      return { links: L, g: ga + (gb - ga) * f };
+    if (!atSample()) {
+      var c = EX.countsAt(nowT);
+      return { links: EX.linksOf(c), g: EX.gripper && c[EX.gripper] != null ? c[EX.gripper] : num(S[cur].gripper, 0), counts: c };
     }
-    return { links: S[cur].links_deg || [], g: num(S[cur].gripper, 0) };
+    return { links: S[cur].links_deg || [], g: num(S[cur].gripper, 0), counts: S[cur].counts || {} };
   }
 
   // Painter's order: the arm's parts are sorted by depth, and everything else
@@ -574,6 +597,7 @@
     var parts = armParts(ch, pose.g, near);
     if (!edgeOn) drawShadow(ctx, parts);
     drawBase(ctx);
+    if (show.path) drawPlanned(ctx);
 
     var solids = projectParts(parts);
     var D = solids.map(function (q) { return q.z; });
@@ -596,8 +620,8 @@
     var pathB = show.path ? pathBuckets(bucket, n) : null;
     if (pathB) ghosts.forEach(function (gh) {
       var k = gh.sample;
-      if (!pathOk[k]) return;
-      over[bucket(pathScr[k * 3 + 2])].push(function () { drawMoveEnd(ctx, gh); });
+      if (!planOk[k]) return;
+      over[bucket(planScr[k * 3 + 2])].push(function () { drawMoveEnd(ctx, gh); });
     });
 
     for (b = 0; b <= n; b++) {
@@ -761,27 +785,47 @@
   // The path, projected once a frame. Segments that land on the same pixels as
   // one already kept (a program that repeats itself) are dropped, then the
   // rest are put in depth buckets (a counting sort).
+  // The path is the executed one (ptXYZ, PT points); the straight line from
+  // sample to sample is drawn under everything as a faint ghost (planScr).
   var pathOk = null, pathBk = null, pathOrder = null, pathCls = null, hashA = null, hashB = null, hashMask = 0;
+  var planScr = null, planOk = null;
   var SKIP = 0xffff;
+  function drawPlanned(ctx) {
+    if (!planScr) { planScr = new Float64Array(NS * 3); planOk = new Uint8Array(NS); }
+    for (var i = 0; i < NS; i++) planOk[i] = proj(pathXYZ[i * 3], pathXYZ[i * 3 + 1], pathXYZ[i * 3 + 2], planScr, i * 3) ? 1 : 0;
+    if (!EX) return;
+    ctx.save();
+    ctx.strokeStyle = 'rgba(90,102,118,0.42)';
+    ctx.lineWidth = 1;
+    if (NS <= 5000) ctx.setLineDash([4, 3]);
+    ctx.beginPath();
+    for (i = 1; i < NS; i++) {
+      if (!planOk[i] || !planOk[i - 1]) continue;
+      if (i === 1 || !planOk[i - 2]) ctx.moveTo(planScr[i * 3 - 3], planScr[i * 3 - 2]);
+      ctx.lineTo(planScr[i * 3], planScr[i * 3 + 1]);
+    }
+    ctx.stroke();
+    ctx.restore();
+  }
   function pathBuckets(bucket, n) {
     if (!pathScr) {
-      pathScr = new Float64Array(NS * 3); pathOk = new Uint8Array(NS); pathBk = new Uint16Array(NS);
-      pathOrder = new Uint32Array(NS); pathCls = new Uint8Array(NS);
+      pathScr = new Float64Array(PT * 3); pathOk = new Uint8Array(PT); pathBk = new Uint16Array(PT);
+      pathOrder = new Uint32Array(PT); pathCls = new Uint8Array(PT);
       var size = 1024;
-      while (size < NS * 2) size *= 2;
+      while (size < PT * 2) size *= 2;
       hashMask = size - 1;
       hashA = [new Int32Array(size), new Int32Array(size), new Int32Array(size)];
       hashB = [new Int32Array(size), new Int32Array(size), new Int32Array(size)];
     }
     for (var c = 0; c < 3; c++) hashA[c].fill(-1);
-    for (var i = 0; i < NS; i++) pathOk[i] = proj(pathXYZ[i * 3], pathXYZ[i * 3 + 1], pathXYZ[i * 3 + 2], pathScr, i * 3) ? 1 : 0;
+    for (var i = 0; i < PT; i++) pathOk[i] = proj(ptXYZ[i * 3], ptXYZ[i * 3 + 1], ptXYZ[i * 3 + 2], pathScr, i * 3) ? 1 : 0;
     var start = new Uint32Array(n + 2);
     var kept = [0, 0, 0];
     var lastD = NaN, lastB = 0;
     var qa = 0, qPrev = pathKey(0);
-    for (var k = 1; k < NS; k++) {
+    for (var k = 1; k < PT; k++) {
       qa = qPrev; qPrev = pathKey(k);
-      var cls = errFlag[k] ? 2 : (k <= cur ? 1 : 0);
+      var cls = errFlag[ptS[k]] ? 2 : (ptT[k] <= nowT + 1e-9 ? 1 : 0);
       pathCls[k] = cls;
       if (!pathOk[k] || !pathOk[k - 1] || qa === qPrev || !keep(cls, qa < qPrev ? qa : qPrev, qa < qPrev ? qPrev : qa)) { pathBk[k] = SKIP; continue; }
       kept[cls]++;
@@ -794,7 +838,7 @@
     }
     for (var b = 1; b <= n + 1; b++) start[b] += start[b - 1];
     var fill = start.slice(0, n + 1);
-    for (k = 1; k < NS; k++) if (pathBk[k] !== SKIP) pathOrder[fill[pathBk[k]]++] = k;
+    for (k = 1; k < PT; k++) if (pathBk[k] !== SKIP) pathOrder[fill[pathBk[k]]++] = k;
     // many distinct segments: thin lines, which are much cheaper to draw
     return { start: start, thin: kept.map(function (v) { return v > 6000; }) };
   }
@@ -843,7 +887,7 @@
     ctx.fillStyle = gh.err ? COL.err : 'rgba(43,98,217,0.9)';
     ctx.strokeStyle = '#fff';
     ctx.lineWidth = 1;
-    ctx.beginPath(); ctx.arc(pathScr[k * 3], pathScr[k * 3 + 1], 2.8, 0, 7); ctx.fill(); ctx.stroke();
+    ctx.beginPath(); ctx.arc(planScr[k * 3], planScr[k * 3 + 1], 2.8, 0, 7); ctx.fill(); ctx.stroke();
   }
 
   // Each ghost's bones go into the painter's order one by one.
@@ -1105,46 +1149,25 @@
       }
       ctx.stroke();
     }
-    // the angles
+    // the angles: as executed (ptL, on the executed time), over the line
+    // from sample to sample, faint
     var cols = Math.max(1, Math.ceil(x1 - x0));
-    var dense = NS > cols * 3;
     for (j = 0; j < NJ; j++) {
       var st2 = stripOf(j, H), R2 = jointRange(j);
       var sc = (st2.y1 - st2.y0) / (R2.v1 - R2.v0);
+      var yOf = function (v) { return st2.y1 - (v - R2.v0) * sc; };
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, st2.y0, x1 - x0, st2.y1 - st2.y0); ctx.clip();
-      ctx.strokeStyle = PALETTE[j % PALETTE.length];
-      ctx.lineWidth = 1.6; ctx.lineJoin = 'round';
-      ctx.beginPath();
-      if (!dense) {
-        for (var i = 0; i < NS; i++) {
-          var v = num((S[i].links_deg || [])[j], 0);
-          var px = plotX(tOf(i), W), py = st2.y1 - (v - R2.v0) * sc;
-          if (i) ctx.lineTo(px, py); else ctx.moveTo(px, py);
-        }
-      } else {
-        var mn = new Float64Array(cols + 1).fill(Infinity), mx = new Float64Array(cols + 1).fill(-Infinity);
-        var fi = new Float64Array(cols + 1), la = new Float64Array(cols + 1);
-        for (i = 0; i < NS; i++) {
-          var vv = num((S[i].links_deg || [])[j], 0);
-          var c = clamp(Math.floor(plotX(tOf(i), W) - x0), 0, cols);
-          if (mn[c] === Infinity) fi[c] = vv;
-          if (vv < mn[c]) mn[c] = vv;
-          if (vv > mx[c]) mx[c] = vv;
-          la[c] = vv;
-        }
-        var started = false;
-        for (c = 0; c <= cols; c++) {
-          if (mn[c] === Infinity) continue;
-          var xx = x0 + c + 0.5;
-          if (started) ctx.lineTo(xx, st2.y1 - (fi[c] - R2.v0) * sc); else ctx.moveTo(xx, st2.y1 - (fi[c] - R2.v0) * sc);
-          started = true;
-          ctx.lineTo(xx, st2.y1 - (mn[c] - R2.v0) * sc);
-          ctx.lineTo(xx, st2.y1 - (mx[c] - R2.v0) * sc);
-          ctx.lineTo(xx, st2.y1 - (la[c] - R2.v0) * sc);
-        }
+      ctx.lineJoin = 'round';
+      if (EX) {
+        ctx.strokeStyle = 'rgba(90,102,118,0.38)'; ctx.lineWidth = 1;
+        var jj = j;
+        plotSeries(ctx, NS, tOf, function (i) { return num((S[i].links_deg || [])[jj], 0); }, W, x0, cols, yOf);
       }
-      ctx.stroke();
+      ctx.strokeStyle = PALETTE[j % PALETTE.length];
+      ctx.lineWidth = 1.6;
+      var jn = j;
+      plotSeries(ctx, PT, function (i) { return ptT[i]; }, function (i) { return ptL[i * NJ + jn]; }, W, x0, cols, yOf);
       ctx.restore();
     }
     // time axis
@@ -1163,6 +1186,40 @@
       ctx.fillText(fmtTick(t, T_END), x, H - 5);
     });
     ctx.textAlign = 'left';
+  }
+  // One series over time, n points (time tAt(i), value vAt(i)); binned to
+  // a column's minimum and maximum when there are many more than columns.
+  function plotSeries(ctx, n, tAt, vAt, W, x0, cols, yOf) {
+    ctx.beginPath();
+    if (n <= cols * 3) {
+      for (var i = 0; i < n; i++) {
+        var px = plotX(tAt(i), W), py = yOf(vAt(i));
+        if (i) ctx.lineTo(px, py); else ctx.moveTo(px, py);
+      }
+      ctx.stroke();
+      return;
+    }
+    var mn = new Float64Array(cols + 1).fill(Infinity), mx = new Float64Array(cols + 1).fill(-Infinity);
+    var fi = new Float64Array(cols + 1), la = new Float64Array(cols + 1);
+    for (i = 0; i < n; i++) {
+      var v = vAt(i);
+      var c = clamp(Math.floor(plotX(tAt(i), W) - x0), 0, cols);
+      if (mn[c] === Infinity) fi[c] = v;
+      if (v < mn[c]) mn[c] = v;
+      if (v > mx[c]) mx[c] = v;
+      la[c] = v;
+    }
+    var started = false;
+    for (c = 0; c <= cols; c++) {
+      if (mn[c] === Infinity) continue;
+      var xx = x0 + c + 0.5;
+      if (started) ctx.lineTo(xx, yOf(fi[c])); else ctx.moveTo(xx, yOf(fi[c]));
+      started = true;
+      ctx.lineTo(xx, yOf(mn[c]));
+      ctx.lineTo(xx, yOf(mx[c]));
+      ctx.lineTo(xx, yOf(la[c]));
+    }
+    ctx.stroke();
   }
   function timeTicks(end, maxTicks) {
     if (!(end > 0)) return [0];
@@ -1189,8 +1246,7 @@
     ctx.clearRect(0, 0, plot.width, plot.height);
     ctx.drawImage(plotBase, 0, 0);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    var t = playing ? playT : tOf(cur);
-    var x = Math.round(plotX(t, W)) + 0.5;
+    var x = Math.round(plotX(nowT, W)) + 0.5;
     ctx.strokeStyle = errFlag[cur] ? COL.err : '#1d2733';
     ctx.lineWidth = 1;
     ctx.beginPath(); ctx.moveTo(x, PL.top - 2); ctx.lineTo(x, H - PL.bottom); ctx.stroke();
@@ -1224,8 +1280,7 @@
     var y = H / 2, x0 = TR.pad, x1 = W - TR.pad;
     ctx.fillStyle = '#e1e6ed';
     roundRect(ctx, x0 - 3, y - 3, x1 - x0 + 6, 6, 3); ctx.fill();
-    var t = playing ? playT : tOf(cur);
-    var xc = trackX(t);
+    var xc = trackX(nowT);
     ctx.fillStyle = '#8fb0ee';
     roundRect(ctx, x0 - 3, y - 3, Math.max(6, xc - x0 + 3), 6, 3); ctx.fill();
     // statement boundaries
@@ -1456,7 +1511,8 @@
   var lastLineEl = null;
   function updatePanel() {
     var s = S[cur];
-    var L = s.links_deg || [];
+    var pose = displayedPose();
+    var L = pose.links;
     var near = nearOf(cur);
     for (var j = 0; j < NJ; j++) {
       var u = ui.links[j], v = num(L[j], 0);
@@ -1475,7 +1531,7 @@
     var ids = ['n', 'o', 'a'], ax = ['x', 'y', 'z'];
     for (var c = 0; c < 3; c++) for (var r = 0; r < 3; r++) $(ids[c] + '-' + ax[r]).textContent = fmt(m[r * 4 + c], 3);
 
-    var counts = s.counts || {};
+    var counts = pose.counts;
     ui.motors.forEach(function (mo) {
       var v = counts[mo.L];
       mo.v.textContent = v == null ? '\u2013' : fmt(v, 0);
@@ -1487,7 +1543,7 @@
       mo.box.classList.toggle('out', out);
     });
     if (ui.grip) {
-      var g = num(s.gripper, 0);
+      var g = Math.round(pose.g);
       var o = num(GRIP.open_counts, 0), cmax = num(GRIP.max_close_counts, 100);
       var frac = cmax === o ? 0 : clamp((g - o) / (cmax - o), 0, 1);
       ui.grip.b.textContent = fmt(g, 0);
@@ -1507,7 +1563,7 @@
     }
 
     // readouts and the statement
-    $('time-now').textContent = fmtTime(tOf(cur));
+    $('time-now').textContent = fmtTime(nowT);
     $('sample-now').textContent = String(cur);
     var info = $('view-info');
     info.textContent = '';
@@ -1547,17 +1603,30 @@
   // The page's own state, for tests and links.
   function r4(v) { var x = Math.round(v * 1e4) / 1e4; return x === 0 ? 0 : x; }
   var lastState = '';
+  // sample, line, links_deg, tip_mm, objects_mm and error are the sample's
+  // (the last done by t); t, counts and tip are the executed path's at t.
   function writeState() {
     var s = S[cur];
     var tip = fk(s.links_deg || []).tip;
     var e = s.flags && s.flags.error;
+    var counts = null, at = null;
+    if (EX) {
+      var c = EX.countsAt(nowT);
+      counts = {};
+      EX.letters.forEach(function (L) { counts[L] = r4(c[L]); });
+      var m = fk(EX.linksOf(c)).tip;
+      at = [r4(m[3]), r4(m[7]), r4(m[11])];
+    }
     var json = JSON.stringify({
       sample: cur,
       line: s.line == null ? null : s.line,
       links_deg: s.links_deg || [],
       tip_mm: [r4(tip[3]), r4(tip[7]), r4(tip[11])],
       objects_mm: OBJECTS.map(function (o) { var m = objectPose(o, cur, tip); return m ? [r4(m[3]), r4(m[7]), r4(m[11])] : null; }),
-      error: e ? { code: e.code == null ? null : e.code, message: e.message == null ? null : e.message } : null
+      error: e ? { code: e.code == null ? null : e.code, message: e.message == null ? null : e.message } : null,
+      t: Math.round(nowT * 1e6) / 1e6,
+      counts: counts,
+      tip: at
     });
     if (json !== lastState) { stateEl.textContent = json; lastState = json; }
   }
@@ -1582,21 +1651,36 @@
     if (!fromPlay && playing) setPlaying(false);
     var changed = k !== cur;
     cur = k;
-    if (!fromPlay) playT = tOf(cur);
+    nowT = tOf(cur);
+    if (!fromPlay) playT = nowT;
     if (changed || !fromPlay) { updatePanel(); writeState(); }
+    requestRender();
+    if (!fromPlay) scheduleHash();
+  }
+  // To time t of the executed path: the arm where the motors have it then.
+  function goT(t, fromPlay) {
+    t = clamp(num(t, 0), 0, T_END);
+    if (!fromPlay && playing) setPlaying(false);
+    nowT = t;
+    cur = sampleAt(t);
+    if (!fromPlay) playT = t;
+    updatePanel();
+    writeState();
     requestRender();
     if (!fromPlay) scheduleHash();
   }
   function scheduleHash() {
     clearTimeout(hashTimer);
     hashTimer = setTimeout(function () {
-      var rest = (location.hash || '').replace(/^#/, '').split('&').filter(function (p) { return p && !/^sample=/.test(p); });
-      var h = '#' + ['sample=' + cur].concat(rest).join('&');
+      var rest = (location.hash || '').replace(/^#/, '').split('&').filter(function (p) { return p && !/^(sample|t)=/.test(p); });
+      var here = atSample() ? 'sample=' + cur : 't=' + Math.round(nowT * 1e6) / 1e6;
+      var h = '#' + [here].concat(rest).join('&');
       if (location.hash === h) return;
       try { history.replaceState(null, '', h); } catch (e) { try { location.replace(h); } catch (e2) { /* no link then */ } }
     }, 300);
   }
-  function stepSample(d) { go(cur + d); }
+  // Between two samples, back is to the last one done.
+  function stepSample(d) { go(d < 0 && !atSample() ? cur : cur + d); }
   // Statement steps: forward to the end of this statement (or the next one's),
   // back to the end of the previous one (the start of this one).
   function stepSeg(d) {
@@ -1623,11 +1707,6 @@
     }
     return lo;
   }
-  function nearestAt(t) {
-    var k = sampleAt(t);
-    if (k + 1 < NS && Math.abs(tOf(k + 1) - t) < Math.abs(t - tOf(k))) k++;
-    return k;
-  }
 
   function setPlaying(on) {
     if (on === playing) return;
@@ -1635,12 +1714,14 @@
     $('icon-play').hidden = on;
     $('icon-pause').hidden = !on;
     if (on) {
-      if (cur >= NS - 1) { cur = 0; updatePanel(); }
-      playT = tOf(cur);
+      if (cur >= NS - 1) { cur = 0; nowT = 0; updatePanel(); }
+      playT = nowT;
       lastNow = performance.now();
       requestAnimationFrame(tick);
     } else {
-      playT = tOf(cur);
+      // paused where it is, between samples too
+      nowT = playT;
+      cur = sampleAt(nowT);
       updatePanel(); writeState(); scheduleHash();
       requestRender();
     }
@@ -1656,7 +1737,7 @@
       setPlaying(false);
       return;
     }
-    go(sampleAt(playT), true);
+    goT(playT, true);
     requestAnimationFrame(tick);
   }
 
@@ -1753,7 +1834,7 @@
       var on = false;
       function at(e) {
         var r = canvas.getBoundingClientRect();
-        go(nearestAt(toT(e.clientX - r.left)));
+        goT(toT(e.clientX - r.left));
       }
       canvas.addEventListener('pointerdown', function (e) { on = true; try { canvas.setPointerCapture(e.pointerId); } catch (err) { /* as above */ } at(e); });
       canvas.addEventListener('pointermove', function (e) { if (on) at(e); });
@@ -1766,8 +1847,10 @@
     window.addEventListener('hashchange', function () {
       var v = /(?:^#|[#&;])view=(persp|top|front|side)\b/.exec(location.hash || '');
       if (v && v[1] !== cam.mode) setMode(v[1]);
+      var t = hashTime();
+      if (t != null) { if (Math.abs(t - nowT) > 1e-9) goT(t); return; }
       var k = hashSample();
-      if (k != null && k !== cur) go(k);
+      if (k != null && (k !== cur || !atSample())) go(k);
     });
     if (window.ResizeObserver) {
       // only a real change of size redraws (the first report is the size already drawn)
@@ -1803,6 +1886,13 @@
     requestRender();
   }
 
+  // #t=SECONDS: a time of the executed path (clamped to the program's).
+  function hashTime() {
+    var m = /(?:^#|[#&;])t=([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)/.exec(location.hash || '');
+    if (!m) return null;
+    var t = parseFloat(m[1]);
+    return isFinite(t) ? clamp(t, 0, T_END) : null;
+  }
   function hashSample() {
     var m = /(?:^#|[#&;])sample=(-?\d+)/.exec(location.hash || '');
     if (!m) return null;
@@ -1817,15 +1907,18 @@
   fitView();
   var v0 = /(?:^#|[#&;])view=(persp|top|front|side)\b/.exec(location.hash || '');
   if (v0) setMode(v0[1]);
-  var k0 = hashSample();
-  cur = k0 == null ? 0 : k0;
-  playT = tOf(cur);
+  var t0 = hashTime(), k0 = hashSample();
+  cur = t0 != null ? sampleAt(t0) : k0 == null ? 0 : k0;
+  nowT = t0 != null ? t0 : tOf(cur);
+  playT = nowT;
   updatePanel();
   renderAll();
   writeState();
   // For tests and for other pages that embed this one.
   window.rhinoViewer = {
     go: function (k) { go(k); return cur; },
+    seek: function (t) { goT(t); return nowT; },
+    time: function () { return nowT; },
     sample: function () { return cur; },
     play: function () { setPlaying(true); },
     pause: function () { setPlaying(false); },
