@@ -168,6 +168,7 @@ pub mod codes {
         COLLISION = "E0613": "a link, a finger or a carried part touches an object or the table during a motion";
         LINE_TOLERANCE = "E0614": "a MOVES line cannot be held within its tolerance at the arm's counts";
         EXECUTED_LIMIT = "E0615": "a link leaves its range between two samples, as the controller runs the motors";
+        SQUEEZE = "E0616": "a CLOSE closes the fingers past the part they take";
         MISSING_END = "W0201": "the program runs off its end without END";
         UNREACHABLE = "W0202": "statements that never run";
         ROBOT_MISMATCH = "W0501": "the world file names another robot than the profile in use";

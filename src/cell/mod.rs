@@ -349,6 +349,15 @@ impl Checker<'_> {
                 }
             }
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
+            if last_of_op && matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) && self.carried.is_some() {
+                // A tighter CLOSE on the part already held.
+                let (q, closed) = self.links(&counts.map(|c| c as f64));
+                let tip = self.arm3d.set(&q, closed);
+                if let (Some((i, _)), Some(body)) = (self.carried, self.arm3d.bodies.last()) {
+                    let solids = body.solids.clone();
+                    self.squeezes(seg.op, i, &solids, &tip, closed);
+                }
+            }
             if last_of_op && matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) && self.carried.is_none() {
                 let taken = self.grasp(&counts, seg.op);
                 // What it was known to take, unless it let a part go first.
@@ -787,6 +796,8 @@ impl Checker<'_> {
         let tip = self.arm3d.set(&q, closed);
         match self.choose(&tip) {
             Some((i, mm, deg)) if self.within_grasp(mm, deg) => {
+                let solids = self.placed[i].clone();
+                self.squeezes(op, i, &solids, &tip, closed);
                 let offset = tip.inverse().then(&self.poses[i]);
                 self.carried = Some((i, offset));
                 self.placed[i].clear();
@@ -809,6 +820,24 @@ impl Checker<'_> {
                 self.report.grips_nothing(op, other);
                 None
             }
+        }
+    }
+
+    /// The fingers, `closed` counts closed with the tip at `tip`, close
+    /// narrower than part `i` (its `solids`) is across the jaw: the Mark III
+    /// closes by count, so its motor stalls there or crushes the part. An
+    /// error at the CLOSE `op`, with the count at which the fingers meet it.
+    fn squeezes(&mut self, op: usize, i: usize, solids: &[Solid], tip: &Pose, closed: f64) {
+        let y = tip.axis(1);
+        let reach = |d: V| solids.iter().map(|s| s.extent(d)).fold(f64::NEG_INFINITY, f64::max);
+        // Half the part's width across the jaw: a part off the jaw's centre
+        // is pushed by the finger that meets it first until both do.
+        let half = (reach(y) + reach([-y[0], -y[1], -y[2]])) / 2.0;
+        let f = self.profile.body.fingers;
+        let past = half - f.half_gap(closed);
+        if past > CONTACT_MM && half < f.open_gap_mm / 2.0 {
+            let meet = ((f.open_gap_mm / 2.0 - half) / f.mm_per_count + 1e-9).floor();
+            self.report.squeeze(op, i, past, closed, meet);
         }
     }
 

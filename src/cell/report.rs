@@ -184,6 +184,24 @@ impl<'a> Reporter<'a> {
         self.push(op, d);
     }
 
+    /// A CLOSE at `op` whose fingers, `closed` counts from open, close `past`
+    /// mm a side narrower than part `i`; they meet it at `meet` counts.
+    pub(super) fn squeeze(&mut self, op: usize, i: usize, past: f64, closed: f64, meet: f64) {
+        let o = &self.objects[i];
+        let d = Diagnostic::error(
+            codes::SQUEEZE,
+            format!(
+                "this CLOSE closes the fingers {past:.1} mm into `{}` on each side: they meet it at {meet:.0} counts closed, and it closes {closed:.0}",
+                o.name
+            ),
+        )
+        .with_label(self.ir.ops[op].span, format!("the fingers meet `{}` at {meet:.0} counts", o.name))
+        .with_label(o.span, "this part")
+        .with_note("the Mark III closes the gripper by count, not by force: past the part its motor stalls or crushes it")
+        .with_help(format!("close to where the fingers meet the part: CLOSE {meet:.0}"));
+        self.push(op, d);
+    }
+
     fn push(&mut self, op: usize, d: Diagnostic) {
         match self.ir.ops.get(op) {
             Some(op) => self.shown.push(op, d),
