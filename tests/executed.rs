@@ -2,8 +2,8 @@
 //! an oracle of this file's own: for random joint moves and straight lines
 //! past a ball in the cell, compiled to a drive file, the samples are
 //! replayed here as a Mark III runs them (each motor from its command's
-//! carriage return, largest step first, at its speed; a millisecond at a
-//! time, without the compiler's model) and wherever the compiler said the
+//! carriage return, largest step first, at its speed; every 2 ms (under
+//! a third of a count at the XR-2's speed), without the compiler's model) and wherever the compiler said the
 //! move is clean, the fingertips (each finger's tip face, at its corners
 //! and centre), the wrist and the elbow stay above the table and out of
 //! the ball all along the way; along a `MOVES` the tip stays within the
@@ -19,6 +19,7 @@ use rhino::robot;
 use rhino_drive::{DriveFile, MOTORS};
 
 mod common;
+use common::mark3::executed;
 
 /// A small deterministic generator (xorshift64*): the same cases each run.
 struct Rng(u64);
@@ -31,33 +32,6 @@ impl Rng {
         let u = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
         lo + (hi - lo) * u
     }
-}
-
-/// The counts every millisecond of one sample from `from` by `steps`, as a
-/// Mark III runs it: commands largest step first (ties F to A), each
-/// `3 + digits` characters then a 3-character query and reply before the
-/// next; each motor from its carriage return on at `speed`.
-fn executed(from: &[i64; MOTORS], steps: &[i64; MOTORS], char_s: f64, speed: f64) -> Vec<[f64; MOTORS]> {
-    let mut order: Vec<usize> = (0..MOTORS).rev().filter(|&m| steps[m] != 0).collect();
-    order.sort_by_key(|&m| std::cmp::Reverse(steps[m].abs()));
-    let mut starts = [0.0; MOTORS];
-    let mut clock = 0.0;
-    for &m in &order {
-        let chars = 3.0 + if steps[m].abs() < 10 { 1.0 } else { 2.0 };
-        starts[m] = clock + chars * char_s;
-        clock += (chars + 3.0) * char_s;
-    }
-    let end = order.iter().map(|&m| starts[m] + steps[m].abs() as f64 / speed).fold(0.0, f64::max);
-    let n = (end / 1e-3).ceil() as usize;
-    (0..=n)
-        .map(|k| {
-            let t = (k as f64 * 1e-3).min(end);
-            std::array::from_fn(|m| {
-                let run = ((t - starts[m]) * speed).clamp(0.0, steps[m].abs() as f64);
-                from[m] as f64 + run * steps[m].signum() as f64
-            })
-        })
-        .collect()
 }
 
 /// The corners and centre of each finger's tip face, the gripper open, in
@@ -96,7 +70,17 @@ fn compile(world: &str, program: &str) -> (Option<DriveFile>, Vec<&'static str>)
 }
 
 #[test]
-fn wherever_the_compiler_finds_a_move_clean_its_executed_path_is() {
+fn wherever_the_compiler_finds_a_joint_move_clean_its_executed_path_is() {
+    cases(false);
+}
+
+#[test]
+fn wherever_the_compiler_finds_a_straight_line_clean_its_executed_path_is() {
+    cases(true);
+}
+
+/// 300 cases of joint moves (`line` false) or of `MOVES` (true).
+fn cases(line: bool) {
     let profile = robot::load_builtin("xr2").unwrap();
     let arm = Arm::new(&profile);
     let to_links = CountsToLinks::new(&profile).unwrap();
@@ -104,15 +88,14 @@ fn wherever_the_compiler_finds_a_move_clean_its_executed_path_is() {
     let (char_s, speed) = (c.char_seconds(c.baud), c.counts_per_second);
     let tol = profile.line_tolerance_mm;
     let mut rng = Rng(0x005e_ed0f_ba11_ba11);
-    let (mut clean, mut refused, mut points) = ([0usize; 2], [0usize; 2], 0usize);
+    let (mut clean, mut refused, mut points) = (0usize, 0usize, 0usize);
     let mut tried = 0;
-    while clean[0] + refused[0] < 300 || clean[1] + refused[1] < 300 {
+    if line {
+        rng.range(0.0, 1.0);
+    }
+    while clean + refused < 300 {
         tried += 1;
-        assert!(tried < 5000, "only {clean:?} clean and {refused:?} refused of {tried}");
-        let line = tried % 2 == 1;
-        if clean[usize::from(line)] + refused[usize::from(line)] >= 300 {
-            continue;
-        }
+        assert!(tried < 2500, "only {clean} clean and {refused} refused of {tried}");
         let (r, th) = (rng.range(180.0, 380.0), rng.range(-1.2, 1.2));
         let a = [r * th.cos(), r * th.sin(), rng.range(40.0, 160.0)];
         let (r2, th2) = (r + rng.range(-60.0, 60.0), th + rng.range(-0.3, 0.3));
@@ -149,16 +132,16 @@ fn wherever_the_compiler_finds_a_move_clean_its_executed_path_is() {
             // Refused: out of reach, into the ball or the table, beyond the
             // tolerance; nothing to hold to the oracle but that it said why.
             assert!(!errors.is_empty());
-            refused[usize::from(line)] += 1;
+            refused += 1;
             continue;
         };
-        clean[usize::from(line)] += 1;
+        clean += 1;
         let centre = Vector3::from(ball);
         let mut counts = file.header.start_counts.map(i64::from);
         for (si, seg) in file.segments.iter().enumerate() {
             for steps in &seg.steps {
                 let steps = steps.map(i64::from);
-                for at in executed(&counts, &steps, char_s, speed) {
+                for at in executed(&counts, &steps, char_s, speed, 2e-3) {
                     let q = to_links.links_f(&at);
                     let p = arm.points(&q);
                     let tool = arm.fk(&q);
@@ -182,9 +165,9 @@ fn wherever_the_compiler_finds_a_move_clean_its_executed_path_is() {
             }
         }
     }
-    eprintln!("clean {clean:?}, refused {refused:?} (MOVE, MOVES) of {tried}; {points} points");
-    assert!(clean[0] >= 100 && clean[1] >= 100, "too few clean cases to hold anything: {clean:?}");
-    assert!(refused[0] >= 30, "too few moves into the ball: {refused:?}");
+    eprintln!("clean {clean}, refused {refused} of {tried}; {points} points");
+    assert!(clean >= 100, "too few clean cases to hold anything: {clean}");
+    assert!(refused >= 30, "too few moves into the ball: {refused}");
 }
 
 /// The README's figures for `examples/pins_straight.rpl`: the worst
@@ -236,7 +219,7 @@ fn pins_straight_figures() {
             let to = seg.target.map(|m| Vector3::new(m[3], m[7], m[11]));
             for steps in &seg.steps {
                 let steps = steps.map(i64::from);
-                for at in executed(&counts, &steps, c.char_seconds(c.baud), c.counts_per_second) {
+                for at in executed(&counts, &steps, c.char_seconds(c.baud), c.counts_per_second, 1e-3) {
                     if let (rhino_drive::SegmentKind::Moves, Some(to)) = (seg.kind, to) {
                         let tip = arm.points(&to_links.links_f(&at)).tcp.coords;
                         worst = worst.max(off_segment(&tip, &from, &to));

@@ -18,6 +18,9 @@ use rhino::motion::line::{self, Line};
 use rhino::robot;
 use rhino_drive::{MOTORS, Motor};
 
+mod common;
+use common::mark3::executed;
+
 /// Distance from `p` to the segment `a`–`b`, by projection.
 fn off_segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     let ab = b - a;
@@ -36,32 +39,6 @@ impl Rng {
         let u = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
         r.start + (r.end - r.start) * u
     }
-}
-
-/// The counts along one step from `from` by `steps` as a Mark III runs
-/// it, every millisecond and at its end: commands largest step first (ties
-/// F to A), each `step_chars` characters then a 3-character query and
-/// reply before the next; each motor from its carriage return on at
-/// `speed` counts a second.
-fn executed(from: &[i64; MOTORS], steps: &[i64; MOTORS], char_s: f64, speed: f64) -> Vec<[f64; MOTORS]> {
-    let mut order: Vec<usize> = (0..MOTORS).rev().filter(|&m| steps[m] != 0).collect();
-    order.sort_by_key(|&m| std::cmp::Reverse(steps[m].abs()));
-    let mut starts = [0.0; MOTORS];
-    let mut clock = 0.0;
-    for &m in &order {
-        let chars = 3.0 + if steps[m].abs() < 10 { 1.0 } else { 2.0 };
-        starts[m] = clock + chars * char_s;
-        clock += (chars + 3.0) * char_s;
-    }
-    let end = order.iter().map(|&m| starts[m] + steps[m].abs() as f64 / speed).fold(0.0, f64::max);
-    let at = |t: f64| -> [f64; MOTORS] {
-        std::array::from_fn(|m| {
-            let run = ((t - starts[m]) * speed).clamp(0.0, steps[m].abs() as f64);
-            from[m] as f64 + run * steps[m].signum() as f64
-        })
-    };
-    let n = (end / 1e-3).ceil() as usize;
-    (0..=n).map(|k| at((k as f64 * 1e-3).min(end))).collect()
 }
 
 /// A pose with the gripper pointing straight down, turned `yaw` about the
@@ -129,7 +106,7 @@ fn every_sample_and_the_whole_executed_path_stay_within_the_tolerance_of_the_lin
             let off = off_segment(&tip.translation.vector, &a, &b);
             assert!(off <= 1e-3, "line {tried}, sample {k}: the tip is {off} mm off the line");
             let steps: [i64; MOTORS] = std::array::from_fn(|m| p.counts[k][m] - prev[m]);
-            for c in executed(&prev, &steps, char_s, speed) {
+            for c in executed(&prev, &steps, char_s, speed, 1e-3) {
                 let at = arm.fk(&to_links.links_f(&c)).translation.vector;
                 let off = off_segment(&at, &a, &b);
                 worst = worst.max(off);

@@ -59,19 +59,8 @@ pub(super) struct Rule {
 
 impl Rule {
     pub(super) fn new(profile: &Profile, to_links: &CountsToLinks) -> Rule {
-        let per_count: [Links; MOTORS] = std::array::from_fn(|m| {
-            let mut unit = [0.0; MOTORS];
-            unit[m] = 1.0;
-            to_links.links_f(&unit)
-        });
-        let rounding = |j: usize| 0.5 * per_count.iter().map(|c| c[j].abs()).sum::<f64>();
-        let joints = &profile.drive.joints;
-        Rule {
-            lo: std::array::from_fn(|j| joints[j].min_deg.to_radians() - rounding(j)),
-            hi: std::array::from_fn(|j| joints[j].max_deg.to_radians() + rounding(j)),
-            per_count,
-            gripper: profile.drive.gripper.motor.index(),
-        }
+        let (lo, hi) = to_links.rounded_ranges(profile);
+        Rule { lo, hi, per_count: to_links.per_count(), gripper: profile.drive.gripper.motor.index() }
     }
 
     /// Every link within its range over the box of the counts `c`: a

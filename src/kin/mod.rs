@@ -227,4 +227,27 @@ impl CountsToLinks {
     pub fn links(&self, counts: &[i64; rhino_drive::MOTORS]) -> Links {
         self.links_f(&counts.map(|c| c as f64))
     }
+
+    /// Per motor (by index), the links' turn per count (radians): the map
+    /// is linear, so this is all of it.
+    pub fn per_count(&self) -> [Links; rhino_drive::MOTORS] {
+        std::array::from_fn(|m| {
+            let mut unit = [0.0; rhino_drive::MOTORS];
+            unit[m] = 1.0;
+            self.links_f(&unit)
+        })
+    }
+
+    /// Each link's range (radians) in `profile`, widened by what rounding
+    /// a sample's counts can move it (half a count of every motor): a
+    /// target within its range may have its rounded counts that far past.
+    pub fn rounded_ranges(&self, profile: &Profile) -> (Links, Links) {
+        let per_count = self.per_count();
+        let rounding = |j: usize| 0.5 * per_count.iter().map(|c| c[j].abs()).sum::<f64>();
+        let joints = &profile.drive.joints;
+        (
+            std::array::from_fn(|j| joints[j].min_deg.to_radians() - rounding(j)),
+            std::array::from_fn(|j| joints[j].max_deg.to_radians() + rounding(j)),
+        )
+    }
 }

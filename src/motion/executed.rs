@@ -46,20 +46,8 @@ impl StepPath {
     pub fn new(profile: &Profile) -> Option<StepPath> {
         let c = &profile.drive.controller;
         let to_links = CountsToLinks::new(profile)?;
-        let per_count: [Links; MOTORS] = std::array::from_fn(|m| {
-            let mut unit = [0.0; MOTORS];
-            unit[m] = 1.0;
-            to_links.links_f(&unit)
-        });
-        let rounding = |j: usize| 0.5 * per_count.iter().map(|c| c[j].abs()).sum::<f64>();
-        let joints = &profile.drive.joints;
-        Some(StepPath {
-            protocol: c.kind.protocol(),
-            timing: Timing::of(c, c.baud),
-            to_links,
-            lo: std::array::from_fn(|j| joints[j].min_deg.to_radians() - rounding(j)),
-            hi: std::array::from_fn(|j| joints[j].max_deg.to_radians() + rounding(j)),
-        })
+        let (lo, hi) = to_links.rounded_ranges(profile);
+        Some(StepPath { protocol: c.kind.protocol(), timing: Timing::of(c, c.baud), to_links, lo, hi })
     }
 
     /// The link that goes farthest past its range on the executed step

@@ -1,6 +1,8 @@
 //! Expected-output files shared by the snapshot tests: compare, or rewrite
 //! under `RHINO_BLESS=1`.
 
+pub mod mark3;
+
 use std::path::{Path, PathBuf};
 
 use rhino::pipeline::{self, Options, Source};
