@@ -128,3 +128,32 @@ fn a_define_with_mid_is_the_midpoint_of_its_two_frames() {
     assert!(w.is_none());
     assert_eq!(diags.0.iter().map(|d| d.code).collect::<Vec<_>>(), ["E0402"]);
 }
+
+/// A frame defined from itself is a cycle of one (E0309), underlined at
+/// the name that refers back, with a help; never "not a frame", and never
+/// "did you mean" the frame itself for another name it gives.
+#[test]
+fn a_frame_defined_from_itself_is_a_cycle_of_one() {
+    let cases = [
+        ("[frames.a]\ndefine = \"a\"\n", vec!["E0309"]),
+        ("[frames.a]\ndefine = \"A b\"\n[frames.b]\ntranslate = [1, 0, 0]\n", vec!["E0309"]),
+        ("[frames.a]\ndefine = \"a b\"\n", vec!["E0309", "E0308"]),
+        ("[frames.a]\ndefine = \"a mid a\"\n", vec!["E0309"]),
+    ];
+    for (text, codes) in cases {
+        let mut map = SourceMap::new();
+        let (file, _) = map.add("w.toml", text.as_bytes().to_vec());
+        let (w, diags) = load(&map, file);
+        assert!(w.is_none(), "{text}");
+        let got: Vec<&str> = diags.0.iter().map(|d| d.code).collect();
+        assert_eq!(got, codes, "{text}");
+        let cycle = &diags.0[0];
+        assert_eq!(cycle.message, "frame `a` is defined from itself, a cycle of one: a -> a", "{text}");
+        let label = &cycle.labels[0];
+        assert_eq!(&text[label.span.start as usize..label.span.end as usize].to_lowercase(), "a", "{text}");
+        assert!(cycle.help.as_deref().is_some_and(|h| h.contains("other frames")), "{text}");
+        for d in &diags.0[1..] {
+            assert!(!d.help.as_deref().unwrap_or("").contains("`a`"), "{text}: {:?}", d.help);
+        }
+    }
+}

@@ -65,9 +65,17 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             Some(Form::Direct(t)) => done[i] = Some(*t),
             None => broken[i] = true,
             Some(Form::Define(names, ..)) => {
+                // A frame composed of itself: a cycle of one, said as such.
+                let own: Vec<Span> = names.iter().filter(|(n, _)| key(n) == p.key).map(|(_, s)| *s).collect();
+                if !own.is_empty() {
+                    diags.push(self_cycle(&p.name, &own));
+                    broken[i] = true;
+                }
                 for (n, s) in names {
                     if !index.contains_key(&key(n)) {
-                        let help = did_you_mean(n, pending.iter().map(|p| p.name.as_str()));
+                        // Not the frame itself: it cannot be what was meant.
+                        let others = pending.iter().filter(|o| o.key != p.key).map(|o| o.name.as_str());
+                        let help = did_you_mean(n, others);
                         diags.push(
                             Diagnostic::error(
                                 codes::DEFINE_UNKNOWN,
@@ -193,6 +201,20 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             t.map(|transform| Frame { name: p.name, key: p.key, span: p.span, transform, offset: p.offset })
         })
         .collect()
+}
+
+/// E0309 for a frame whose define names itself (at each place it does).
+fn self_cycle(name: &str, own: &[Span]) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        codes::DEFINE_CYCLE,
+        format!("frame `{name}` is defined from itself, a cycle of one: {name} -> {name}"),
+    );
+    for s in own {
+        d = d.with_label(*s, format!("`{name}` refers to itself here"));
+    }
+    d.with_help(format!(
+        "compose `{name}` of other frames only, or define it directly (position + rpy, n o a p, or translate)"
+    ))
 }
 
 fn mid_ambiguous(name: &str, names: &[(String, Span)], whole: Span) -> Diagnostic {
