@@ -1,7 +1,9 @@
 //! `rhino lsp` driven over its standard input and output by a scripted
 //! client, as an editor drives it: initialize, open a program with an
 //! error, read the diagnostics, fix it, read none, hover, go to a frame's
-//! definition, complete, open a broken world file, shut down.
+//! definition, complete, open a broken world file, shut down. And raw
+//! bytes, as no editor would send them: lengths past any buffer, messages
+//! over the bound, bodies that are not messages, a pipe that closes.
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
@@ -12,7 +14,8 @@ use serde_json::{Value, json};
 
 struct Client {
     child: Child,
-    stdin: ChildStdin,
+    /// `None` once closed.
+    stdin: Option<ChildStdin>,
     messages: mpsc::Receiver<Value>,
     next_id: i64,
 }
@@ -55,16 +58,56 @@ impl Client {
             .current_dir(dir)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
             .spawn()
             .unwrap();
         let (stdin, stdout) = (child.stdin.take().unwrap(), child.stdout.take().unwrap());
-        Client { child, stdin, messages: reader(stdout), next_id: 1 }
+        Client { child, stdin: Some(stdin), messages: reader(stdout), next_id: 1 }
+    }
+
+    fn raw(&mut self, bytes: &[u8]) {
+        let stdin = self.stdin.as_mut().expect("the pipe is open");
+        stdin.write_all(bytes).unwrap();
+        stdin.flush().unwrap();
+    }
+
+    /// The next message that is not a notification of diagnostics.
+    fn next_other(&self) -> Value {
+        loop {
+            let m = self.next();
+            if m["method"] != "textDocument/publishDiagnostics" {
+                return m;
+            }
+        }
+    }
+
+    /// Waits for the server to exit (within 20 s): its status and what it
+    /// wrote on standard error.
+    fn exited(mut self) -> (std::process::ExitStatus, String) {
+        let start = std::time::Instant::now();
+        let status = loop {
+            if let Some(s) = self.child.try_wait().unwrap() {
+                break s;
+            }
+            if start.elapsed() > Duration::from_secs(20) {
+                self.child.kill().unwrap();
+                panic!("the server did not exit within 20 s");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        let mut err = String::new();
+        self.child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+        (status, err)
+    }
+
+    fn initialize(&mut self) {
+        self.request("initialize", json!({"processId": null, "rootUri": null, "capabilities": {}}));
+        self.notify("initialized", json!({}));
     }
 
     fn send(&mut self, message: Value) {
         let body = message.to_string();
-        write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();
-        self.stdin.flush().unwrap();
+        self.raw(format!("Content-Length: {}\r\n\r\n{body}", body.len()).as_bytes());
     }
 
     fn notify(&mut self, method: &str, params: Value) {
@@ -200,4 +243,163 @@ fn a_scripted_editor_session() {
     c.notify("exit", Value::Null);
     let status = c.child.wait().unwrap();
     assert!(status.success(), "{status}");
+}
+
+/// A Content-Length past any buffer (18446744073709551615, 10^12) is not
+/// allocated: the server reads as far as the input goes, and when the
+/// pipe closes it exits (status 1: no shutdown), no panic, no abort.
+#[test]
+fn a_length_past_any_buffer_ends_with_the_input_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    for n in ["18446744073709551615", "1000000000000"] {
+        let mut c = Client::start(dir.path());
+        c.raw(format!("Content-Length: {n}\r\n\r\n{{\"jsonrpc\": \"2.0\"}}").as_bytes());
+        c.stdin = None;
+        let (status, err) = c.exited();
+        assert_eq!(status.code(), Some(1), "{n}: {err}");
+        assert!(err.contains("the input ended inside a message"), "{n}: {err}");
+        assert!(!err.contains("panicked"), "{n}: {err}");
+    }
+}
+
+/// Malformed messages are answered as JSON-RPC says (ParseError with id
+/// null, InvalidRequest with the id when there is one) and the server goes
+/// on; a message over 64 MiB is skipped by exactly its bytes, and said; an
+/// `exit` ends it while the pipe stays open.
+#[test]
+fn malformed_messages_are_answered_and_the_server_serves_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut c = Client::start(dir.path());
+    c.initialize();
+    let hover = json!({"textDocument": {"uri": "file:///nowhere.rpl"}, "position": {"line": 0, "character": 0}});
+
+    let frame = |body: &str| format!("Content-Length: {}\r\n\r\n{body}", body.len());
+    let cases: [(String, i64, Value); 5] = [
+        (frame("{bad"), -32700, Value::Null),
+        (frame("\"just a string\""), -32600, Value::Null),
+        (frame(r#"{"jsonrpc": "2.0", "id": 7, "method": 5}"#), -32600, json!(7)),
+        (frame(r#"{"jsonrpc": "2.0", "id": "x", "params": {}}"#), -32600, json!("x")),
+        ("Content-Length: twelve\r\n\r\n{}".to_string(), -32700, Value::Null),
+    ];
+    for (bytes, code, id) in cases {
+        c.raw(bytes.as_bytes());
+        let m = c.next_other();
+        assert_eq!(m["error"]["code"], code, "{bytes:?}: {m}");
+        assert_eq!(m["id"], id, "{bytes:?}: {m}");
+        // Still serving.
+        assert_eq!(c.request("textDocument/hover", hover.clone()), Value::Null, "after {bytes:?}");
+    }
+
+    let over = (64 << 20) + 1;
+    c.raw(format!("Content-Length: {over}\r\n\r\n").as_bytes());
+    let chunk = vec![b' '; 1 << 20];
+    for _ in 0..64 {
+        c.raw(&chunk);
+    }
+    c.raw(b" ");
+    let m = c.next_other();
+    assert_eq!(m["method"], "window/showMessage", "{m}");
+    assert!(m["params"]["message"].as_str().unwrap().contains(&over.to_string()), "{m}");
+    assert_eq!(c.request("textDocument/hover", hover), Value::Null);
+
+    // `exit` without `shutdown`: status 1, and it does not wait for the pipe.
+    c.notify("exit", Value::Null);
+    let (status, err) = c.exited();
+    assert_eq!(status.code(), Some(1), "{err}");
+}
+
+/// The client's pipe closing ends the server, initialized or not.
+#[test]
+fn a_closed_pipe_ends_the_server() {
+    let dir = tempfile::tempdir().unwrap();
+    for initialized in [false, true] {
+        let mut c = Client::start(dir.path());
+        if initialized {
+            c.initialize();
+        }
+        c.stdin = None;
+        let (status, err) = c.exited();
+        assert_eq!(status.code(), Some(1), "{err}");
+        assert!(err.contains("without `shutdown`"), "{err}");
+    }
+}
+
+/// A 50 MB document is taken quickly and in bounded memory: kept, and
+/// not checked (one warning says so); the server answers on.
+#[test]
+fn a_huge_document_is_not_checked_as_it_is_edited() {
+    let dir = tempfile::tempdir().unwrap();
+    let dir = dir.path().canonicalize().unwrap();
+    let program = dir.join("huge.rpl");
+    let program_uri = uri(&program);
+    let mut c = Client::start(&dir);
+    c.initialize();
+    let text = "MOVE pin1\n".repeat(5_000_000);
+    let start = std::time::Instant::now();
+    let doc = json!({"uri": program_uri, "languageId": "rpl", "version": 1, "text": text});
+    c.notify("textDocument/didOpen", json!({"textDocument": doc}));
+    let diags = c.diagnostics(&program_uri);
+    assert_eq!(diags.len(), 1, "{diags:?}");
+    assert_eq!(diags[0]["severity"], 2, "{diags:?}");
+    assert!(diags[0]["message"].as_str().unwrap().contains("not checked"), "{diags:?}");
+    assert!(start.elapsed() < Duration::from_secs(10), "{:?}", start.elapsed());
+    let status = std::fs::read_to_string(format!("/proc/{}/status", c.child.id())).unwrap();
+    let peak_kb: u64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .map(|v| v.trim().trim_end_matches("kB").trim().parse().unwrap())
+        .unwrap();
+    assert!(peak_kb < 400 << 10, "peak {peak_kb} kB");
+    assert_eq!(c.request("shutdown", Value::Null), Value::Null);
+    c.notify("exit", Value::Null);
+    let (status, err) = c.exited();
+    assert!(status.success(), "{err}");
+}
+
+/// A real client, where one is installed: Neovim (0.7 or later, headless)
+/// starts `rhino lsp`, shows its diagnostic, and stops it with `shutdown`
+/// and `exit` (status 0).
+#[test]
+fn neovim_shows_the_diagnostics_and_stops_the_server() {
+    if Command::new("nvim").arg("--version").output().is_err() {
+        eprintln!("nvim is not installed: skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let dir = dir.path().canonicalize().unwrap();
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/pins.world.toml"), dir.join("cell.world.toml"))
+        .unwrap();
+    std::fs::write(dir.join("cell.rpl"), "1 MOVE PIN9 APPROACH\n2 END\n").unwrap();
+    let script = r#"
+local out = assert(io.open('out.txt', 'w'))
+vim.cmd('edit cell.rpl')
+local exited = nil
+local id = vim.lsp.start_client({
+  name = 'rhino', cmd = { vim.env.RHINO, 'lsp' }, root_dir = vim.fn.getcwd(),
+  on_exit = function(code, signal) exited = code end,
+})
+vim.lsp.buf_attach_client(0, id)
+vim.wait(20000, function() return #vim.diagnostic.get(0) > 0 end, 50)
+for _, d in ipairs(vim.diagnostic.get(0)) do
+  out:write(string.format('diagnostic %d:%d %s\n', d.lnum, d.col, tostring(d.code)))
+end
+vim.lsp.stop_client(id)
+vim.wait(20000, function() return exited ~= nil end, 50)
+out:write('exit ' .. tostring(exited) .. '\n')
+out:close()
+vim.cmd('qa!')
+"#;
+    std::fs::write(dir.join("t.lua"), script).unwrap();
+    let status = Command::new("nvim")
+        .args(["--headless", "--clean", "-u", "NONE", "-c", "luafile t.lua"])
+        .current_dir(&dir)
+        .env("RHINO", env!("CARGO_BIN_EXE_rhino"))
+        .env("XDG_CACHE_HOME", &dir)
+        .env("XDG_STATE_HOME", &dir)
+        .stdin(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success(), "{status}");
+    let out = std::fs::read_to_string(dir.join("out.txt")).unwrap();
+    assert_eq!(out, "diagnostic 0:7 E0401\nexit 0\n");
 }

@@ -24,8 +24,19 @@ use super::features::{self, WorldText};
 use super::text::{path_of, uri_of};
 use crate::pipeline::{self, Options, Source};
 
-/// The largest file read from the disk for a run, as the CLI's bound.
-const MAX_FILE_BYTES: u64 = 64 << 20;
+/// The largest document checked (open, or read from the disk for a
+/// run): a check runs on every change, and its time and memory grow with
+/// the text. A larger document is kept (hover and definition work on it)
+/// and gets one warning instead; `rhino check` checks files up to 64 MiB.
+pub(crate) const MAX_CHECKED_BYTES: usize = 1 << 20;
+
+/// Why a file is not checked: its size.
+fn too_large(bytes: usize) -> String {
+    format!(
+        "{bytes} bytes are more than the language server checks as a file is edited ({} MiB): `rhino check` checks it",
+        MAX_CHECKED_BYTES >> 20
+    )
+}
 
 struct Doc {
     uri: Uri,
@@ -51,8 +62,11 @@ impl Server {
     /// A document's text: the open one, else the file's.
     fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
         match self.docs.get(path) {
+            Some(doc) if doc.text.len() > MAX_CHECKED_BYTES => {
+                Err(std::io::Error::new(std::io::ErrorKind::InvalidData, too_large(doc.text.len())))
+            }
             Some(doc) => Ok(doc.text.clone().into_bytes()),
-            None => rhino_drive::read_regular(path, MAX_FILE_BYTES),
+            None => rhino_drive::read_regular(path, MAX_CHECKED_BYTES as u64),
         }
     }
 
@@ -101,7 +115,14 @@ impl Server {
 
     fn publish(&self, path: &Path) -> Option<Notification> {
         let doc = self.docs.get(path)?;
-        let diagnostics = if is_program(path) {
+        let diagnostics = if (is_program(path) || is_world(path)) && doc.text.len() > MAX_CHECKED_BYTES {
+            vec![Diagnostic {
+                message: format!("not checked: {}", too_large(doc.text.len())),
+                severity: Some(lsp_types::DiagnosticSeverity::WARNING),
+                source: Some("rhino".into()),
+                ..Diagnostic::default()
+            }]
+        } else if is_program(path) {
             let program = Source { path: path.to_path_buf(), bytes: doc.text.clone().into_bytes() };
             self.check(program, &Options::default(), path)
         } else if is_world(path) {
