@@ -84,6 +84,21 @@ fn a_pipe_is_written_into_not_replaced() {
     assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
 }
 
+/// A named pipe that nothing reads is refused at once, not waited on
+/// forever (opening it to write would block until a reader came).
+#[test]
+fn a_named_pipe_nothing_reads_is_refused_not_waited_on() {
+    let (_keep, dir) = pins();
+    assert!(Command::new("mkfifo").arg(dir.join("out.fifo")).status().unwrap().success());
+    let o = Command::new("timeout")
+        .current_dir(&dir)
+        .args(["20", env!("CARGO_BIN_EXE_rhino"), "compile", "pins.rpl", "-o", "out.fifo"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("a named pipe that nothing reads"), "{}", stderr(&o));
+}
+
 /// A character device is written through, never replaced by a file. Made
 /// in the test's folder (`mknod` needs root: elsewhere the test says it
 /// did not run), never the machine's own `/dev/null`.

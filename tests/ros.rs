@@ -138,6 +138,21 @@ fn pins_monitor(interactive: bool) -> Monitor {
     m
 }
 
+/// A SAVE names a file, never a folder: `.`, `sub/`, `/` and a bare
+/// `.rpl` are refused with what a name must be, and nothing is written.
+#[test]
+fn a_save_name_is_a_file_name() {
+    let mut m = pins_monitor(false);
+    for bad in ["SAVE .", "SAVE ..", "SAVE sub/", "SAVE /", "SAVE .rpl", "SAVE cell/."] {
+        let r = m.execute(bad);
+        assert!(!r.ok, "{bad}: {}", r.text);
+        assert!(r.text.contains("a program is saved under a file name"), "{bad}: {}", r.text);
+    }
+    let r = m.execute("SAVE cell/pins2");
+    assert!(r.ok, "{}", r.text);
+    assert!(r.text.contains("cell/pins2.rpl") && r.text.contains("cell/pins2.world.toml"), "{}", r.text);
+}
+
 /// At a terminal, what needs the person comes back as an effect: the
 /// question before destroying work, the line to edit in place, the frame
 /// to ask for; the state is unchanged until the answer.

@@ -62,7 +62,8 @@ pub fn within(path: &Path, dir: &Path) -> std::io::Result<()> {
 
 /// Writes `bytes` to `path`: atomically over a regular file (through a
 /// symbolic link, to the file it names) or to a new one; straight into a
-/// character device or a pipe. Whatever is refused is left as it was.
+/// character device or a pipe (a named pipe only once something reads it:
+/// see [`open_fifo`]). Whatever is refused is left as it was.
 pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     write_with(path, |file| file.write_all(bytes))
 }
@@ -96,6 +97,8 @@ pub fn write_with(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::io
     let kind = meta.file_type();
     if kind.is_dir() {
         refuse("it is a directory: name a file in it".into())
+    } else if kind.is_fifo() && !is_stdout(path) {
+        write(&mut open_fifo(path)?)
     } else if kind.is_char_device() || kind.is_fifo() {
         write(&mut std::fs::OpenOptions::new().write(true).open(path)?)
     } else if !kind.is_file() {
@@ -105,6 +108,29 @@ pub fn write_with(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::io
     } else {
         rhino_drive::write_atomically_with(path, write)
     }
+}
+
+/// A named pipe, opened for writing once a reader has it open (waited for
+/// half a second): opened plainly, its writer would wait for a reader
+/// forever.
+fn open_fifo(path: &Path) -> std::io::Result<std::fs::File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    for _ in 0..50 {
+        match std::fs::OpenOptions::new().write(true).custom_flags(libc::O_NONBLOCK).open(path) {
+            Ok(probe) => {
+                // A reader is there: the plain open returns at once.
+                let file = std::fs::OpenOptions::new().write(true).open(path);
+                drop(probe);
+                return file;
+            }
+            Err(e) if e.raw_os_error() == Some(libc::ENXIO) => std::thread::sleep(std::time::Duration::from_millis(10)),
+            Err(e) => return Err(e),
+        }
+    }
+    Err(Error::new(
+        ErrorKind::InvalidInput,
+        "it is a named pipe that nothing reads: writing it would wait for a reader forever; start the reader first, or name a file",
+    ))
 }
 
 /// Is `path` this process's standard output (`/dev/stdout`, `/proc/self/fd/1`,

@@ -16,6 +16,21 @@ fn program_name(arg: &str) -> PathBuf {
     PathBuf::from(arg.strip_suffix(".rpl").unwrap_or(arg))
 }
 
+/// A SAVE's name: a file's, not a folder's (`sub/`, `.`, `..`, `/`) and
+/// not empty once its `.rpl` is taken off (`.rpl`): `NAME.rpl` and
+/// `NAME.world.toml` are written beside each other.
+fn save_name(arg: &str) -> Result<PathBuf, String> {
+    let name = program_name(arg);
+    // As written: a path's own parsing drops a last `.` (`cell/.` is `cell`).
+    let file = name.to_str().and_then(|n| n.rsplit('/').next()).unwrap_or_default();
+    if file.is_empty() || file == "." || file == ".." {
+        return Err(format!(
+            "SAVE {arg}: a program is saved under a file name (SAVE pins, SAVE cell/pins), not a folder's; it writes NAME.rpl and NAME.world.toml"
+        ));
+    }
+    Ok(name)
+}
+
 impl Monitor {
     pub(crate) fn list(&mut self, arg: Option<&str>) -> Reply {
         let (word, rest) = arg.map_or(("", ""), |a| a.split_once(char::is_whitespace).unwrap_or((a, "")));
@@ -60,7 +75,12 @@ impl Monitor {
     }
 
     pub(crate) fn save(&mut self, arg: Option<&str>, confirmed: bool) -> Reply {
-        let Some(name) = arg.map(program_name).or_else(|| self.name.clone()) else {
+        let name = match arg.map(save_name) {
+            Some(Ok(name)) => Some(name),
+            Some(Err(why)) => return Reply::fail(why),
+            None => self.name.clone(),
+        };
+        let Some(name) = name else {
             return Reply::fail("SAVE needs a name the first time: SAVE pins");
         };
         let (rpl, wpath) = (with_ext(&name, "rpl"), with_ext(&name, "world.toml"));
