@@ -143,8 +143,11 @@ const BOUND: f64 = 3.0 * CHAR + 2e-3;
 
 /// The host's latency only delays: no run starts earlier, relative to the
 /// file's first command, than the model says, but for the clocks' rounding
-/// and a controller that reads a byte a little late.
-const EARLY: f64 = 0.5e-3;
+/// and a controller that reads a byte a little late (0.5 ms), and for one
+/// tie: where a poll falls due just as a motor may go ahead, the player
+/// whose clock ran a little late sends the motor first, where the model
+/// polls first (a poll's round trip, 3 characters, earlier).
+const EARLY: f64 = 3.0 * CHAR + 0.5e-3;
 
 /// How far apart the model's and the controller's times are, seconds.
 #[derive(Clone, Copy, Debug, Default)]

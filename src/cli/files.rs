@@ -118,7 +118,9 @@ fn open_fifo(path: &Path) -> std::io::Result<std::fs::File> {
     for _ in 0..50 {
         match std::fs::OpenOptions::new().write(true).custom_flags(libc::O_NONBLOCK).open(path) {
             Ok(probe) => {
-                // A reader is there: the plain open returns at once.
+                // A reader is there: the plain open returns at once (the
+                // probe keeps the pipe open meanwhile; a reader that leaves
+                // in between leaves it waiting for the next, as any writer).
                 let file = std::fs::OpenOptions::new().write(true).open(path);
                 drop(probe);
                 return file;

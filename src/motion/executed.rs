@@ -28,6 +28,8 @@ pub struct StepPath {
     /// its range may have its rounded counts that far past it.
     lo: Links,
     hi: Links,
+    /// Per motor, the links' turn per count.
+    per_count: [Links; MOTORS],
 }
 
 /// A link past its range on the executed path of a step.
@@ -47,17 +49,25 @@ impl StepPath {
         let c = &profile.drive.controller;
         let to_links = CountsToLinks::new(profile)?;
         let (lo, hi) = to_links.rounded_ranges(profile);
-        Some(StepPath { protocol: c.kind.protocol(), timing: Timing::of(c, c.baud), to_links, lo, hi })
+        let per_count = to_links.per_count();
+        Some(StepPath { protocol: c.kind.protocol(), timing: Timing::of(c, c.baud), to_links, lo, hi, per_count })
     }
 
-    /// The link that goes farthest past its range on the executed step
-    /// from `a` to `b`, if any does. The links are linear in the counts,
-    /// so along each leg they are at their extremes at its corners.
+    /// The link that goes farthest past its range anywhere in the box of
+    /// counts between `a` and `b`, if any does: whatever the timing (a late
+    /// command, a retry, a motor faster or slower than the profile says),
+    /// each motor is between its two counts, and the links are linear in
+    /// the counts, so each is at its extremes at the box's corners.
     pub fn excess(&self, a: &Counts, b: &Counts) -> Option<Excess> {
         let mut worst: Option<(f64, Excess)> = None;
-        for (_, c) in self.corners(a, b) {
-            let q = self.links(&c);
-            for (j, &angle) in q.iter().enumerate() {
+        for j in 0..self.lo.len() {
+            let (mut least, mut most) = (0.0, 0.0);
+            for (m, k) in self.per_count.iter().enumerate() {
+                let (x, y) = (k[j] * a[m] as f64, k[j] * b[m] as f64);
+                least += x.min(y);
+                most += x.max(y);
+            }
+            for angle in [least, most] {
                 let past = (self.lo[j] - angle).max(angle - self.hi[j]);
                 if past > 0.0 && worst.is_none_or(|(w, _)| past > w) {
                     worst = Some((past, Excess { joint: j, angle, range: (self.lo[j], self.hi[j]) }));
@@ -126,7 +136,7 @@ pub(super) fn limit_diagnostic(
     crate::diag::Diagnostic::error(
         crate::diag::codes::EXECUTED_LIMIT,
         format!(
-            "the {} link leaves its range {lo} to {hi}° during this move, by {past:.1}°, as the controller runs its motors one after another",
+            "the {} link may leave its range {lo} to {hi}° during this move, by {past:.1}°, as the controller runs its motors one after another",
             j.name
         ),
     )
@@ -135,7 +145,7 @@ pub(super) fn limit_diagnostic(
         format!("between samples {k} and {} of {n} (t = {t:.2} s): {} at {deg:.1}°", k + 1, j.name),
     )
     .with_note(
-        "each motor runs its own count at its own speed, so between two samples the arm is not on the straight line between them: a coupled link swings while one motor has stopped and another still runs",
+        "each motor runs its own count at its own speed from when its command is through the line, so between two samples each motor may be anywhere between its two counts: a coupled link swings while one motor has stopped and another still runs",
     )
     .with_help("keep the move farther from the link's limit, or split it with a MOVE to a pose between")
 }

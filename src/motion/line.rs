@@ -270,10 +270,6 @@ impl Setup<'_> {
             self.push(&a, &b, out);
             return Ok(());
         }
-        let (ca, cb) = (self.counts(&a.q), self.counts(&b.q));
-        if ca.iter().zip(&cb).all(|(x, y)| (x - y).abs() <= 1) {
-            return Err(Fault::Tolerance { at_mm: line.mm(a.s), achievable_mm: self.worst(line, &a, &b) });
-        }
         let scale = line.length.max(line.angle * LEVER_MM);
         if depth >= 60 || (b.s - a.s) * scale < FINEST_MM {
             return Err(jump(self.arm, line, &a, &b));
@@ -283,6 +279,12 @@ impl Setup<'_> {
             Ok(q) => Point { s, q },
             Err(_) => return Err(jump(self.arm, line, &a, &b)),
         };
+        // A step of a count a motor at most that no point between splits
+        // (the midpoint's counts are one end's): as near as the counts come.
+        let (ca, cb, cm) = (self.counts(&a.q), self.counts(&b.q), self.counts(&m.q));
+        if ca.iter().zip(&cb).all(|(x, y)| (x - y).abs() <= 1) && (cm == ca || cm == cb) {
+            return Err(Fault::Tolerance { at_mm: line.mm(a.s), achievable_mm: self.worst(line, &a, &b) });
+        }
         self.refine(line, a, m, config, depth + 1, out)?;
         self.refine(line, m, b, config, depth + 1, out)
     }

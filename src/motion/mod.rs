@@ -360,15 +360,29 @@ impl Planner<'_> {
         (counts, fractions)
     }
 
-    /// The table and the link ranges all along the executed path of the
-    /// samples `samples` from `start`, as the controller runs each step's
-    /// motors (a staircase in counts, not the line between the samples).
+    /// The table all along the executed path of the samples `samples` from
+    /// `start`, as the controller runs each step's motors (a staircase in
+    /// counts, not the line between the samples), and the link ranges over
+    /// each step's box of counts.
     fn check_executed(&mut self, index: usize, op: &Op, target: Option<&Target>, start: &Counts, samples: &[Counts]) {
         if let Some(dip) = table::lowest(self.arm, &self.path, start, samples) {
             let t = self.time_if_shown(op, codes::BELOW_TABLE, start, &samples[..=dip.sample]);
             let d = frame_labels(target, table::diagnostic(&dip, samples.len(), t, op.span));
             self.report(index, op, d, Some(dip.sample));
         }
+        self.check_ranges_between(index, op, target, start, samples);
+    }
+
+    /// Every link within its range over the box of counts of every step of
+    /// `samples` from `start` (E0615 at the first step that leaves it).
+    fn check_ranges_between(
+        &mut self,
+        index: usize,
+        op: &Op,
+        target: Option<&Target>,
+        start: &Counts,
+        samples: &[Counts],
+    ) {
         let mut prev = *start;
         for (k, s) in samples.iter().enumerate() {
             if let Some(e) = self.path.excess(&prev, s) {

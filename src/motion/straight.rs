@@ -71,7 +71,8 @@ impl Planner<'_> {
         let Some(&end) = planned.links.last() else {
             return State { config: Some(config), ..state };
         };
-        // The table and the link ranges, all along every step as executed.
+        // The table all along every step as executed, the link ranges over
+        // each step's box.
         let n = planned.counts.len();
         if let Some(dip) = table::lowest(self.arm, &self.path, &state.counts, &planned.counts) {
             let t = self.time_if_shown(op, codes::BELOW_TABLE, &state.counts, &planned.counts[..=dip.sample]);
@@ -85,6 +86,7 @@ impl Planner<'_> {
             }
             self.report(index, op, frame_labels(Some(target), d), Some(dip.sample));
         }
+        self.check_ranges_between(index, op, Some(target), &state.counts, &planned.counts);
         let counts = *planned.counts.last().expect("as many counts as links");
         let (samples, fractions, links) = (planned.counts, planned.fractions, planned.links);
         let seg = Segment::new(index, SegmentKind::Moves, state.links, end, samples, fractions, links);

@@ -59,7 +59,7 @@ impl Trace {
 
     /// The sample under way at `t`: the first not done.
     pub fn sample_at(&self, t: f64) -> usize {
-        self.samples.partition_point(|s| s.t < t).min(self.samples.len().saturating_sub(1))
+        self.samples.partition_point(|s| s.t <= t).min(self.samples.len().saturating_sub(1))
     }
 }
 

@@ -70,12 +70,12 @@ impl Controller {
 
     /// The fastest motor's speed, counts a second.
     pub fn fastest(&self) -> f64 {
-        self.motor_counts_per_second.iter().copied().fold(self.counts_per_second, f64::max)
+        self.motor_counts_per_second.iter().copied().fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// The slowest motor's speed, counts a second.
     pub fn slowest(&self) -> f64 {
-        self.motor_counts_per_second.iter().copied().fold(self.counts_per_second, f64::min)
+        self.motor_counts_per_second.iter().copied().fold(f64::INFINITY, f64::min)
     }
 
     /// Seconds one character takes at `baud`.
