@@ -315,7 +315,10 @@ fn a_box_past_a_link_range_takes_the_bit() {
     let xr2 = std::fs::read_to_string(root.join("src/robot/xr2.toml")).unwrap();
     let elbow = xr2.find("name = \"elbow\"").unwrap();
     let at = elbow + xr2[elbow..].find("min_deg = -135.0").unwrap();
-    let cut = format!("{}min_deg = -1.0{}", &xr2[..at], &xr2[at + "min_deg = -135.0".len()..]);
+    // The first step's box (D 0..48, E 0..40) reaches the elbow -4.4°, in
+    // range (every step's box is held to the ranges, E0615); the box of the
+    // first three samples (E to 80 while D may still be at 0) -8.8°, past it.
+    let cut = format!("{}min_deg = -6.0{}", &xr2[..at], &xr2[at + "min_deg = -135.0".len()..]);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("elbow.toml");
     std::fs::write(&path, cut).unwrap();
