@@ -460,7 +460,7 @@ impl Checker<'_> {
     /// is a straight line in counts, walked as one.
     fn step(&mut self, from: &[i64; MOTORS], to: &[i64; MOTORS], at: (usize, usize), hits: &mut OpHits) {
         let c = &self.profile.drive.controller;
-        let steps = std::array::from_fn(|m| (to[m] - from[m]).clamp(-128, 127) as i8);
+        let steps = crate::motion::interp::step(from, to);
         let t0 = self.t;
         let executed = execution::alone(c.kind.protocol(), &steps, execution::Timing::of(c, c.baud));
         let dt = executed.done;

@@ -84,7 +84,7 @@ impl StepPath {
     /// The corners of the step from `a` to `b` as executed (the first is
     /// `a`, the last `b`), each with the time from the step's start.
     pub fn corners(&self, a: &Counts, b: &Counts) -> Vec<(f64, [f64; MOTORS])> {
-        let steps: [i8; MOTORS] = std::array::from_fn(|m| (b[m] - a[m]).clamp(-128, 127) as i8);
+        let steps = super::interp::step(a, b);
         let run = execution::alone(self.protocol, &steps, self.timing);
         let start = a.map(|c| c as f64);
         let mut corners = execution::corners(&start, &run.runs);

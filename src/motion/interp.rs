@@ -98,6 +98,12 @@ pub fn single(m: Motor, target: i64, start: &Counts, max_step: i64) -> Vec<Count
 }
 
 /// The link angles a fraction of the way from `from` to `to`.
+/// The step of each motor from counts `from` to `to`, as a sample sends it
+/// (held to a signed byte: a planned step is within ±95 anyway).
+pub fn step(from: &Counts, to: &Counts) -> [i8; MOTORS] {
+    std::array::from_fn(|m| (to[m] - from[m]).clamp(-128, 127) as i8)
+}
+
 pub fn lerp(from: &Links, to: &Links, f: f64) -> Links {
     std::array::from_fn(|i| if f >= 1.0 { to[i] } else { from[i] + (to[i] - from[i]) * f })
 }

@@ -20,7 +20,7 @@ use nalgebra::{Isometry3, Point3, UnitQuaternion};
 use rhino_drive::{JOINTS, Motor};
 
 use super::executed::StepPath;
-use super::interp::{self, Counts};
+use super::interp::Counts;
 use crate::kin::{Arm, IkError, Links, Violation, wrap};
 
 /// The least distance (mm) from the waist axis at which a line may pass
@@ -126,8 +126,6 @@ pub struct Planned {
     pub fractions: Vec<f64>,
     pub links: Vec<Links>,
     pub counts: Vec<Counts>,
-    /// Per sample: the links halfway through the step that ends at it.
-    pub midpoints: Vec<Links>,
 }
 
 /// What a line is planned with.
@@ -193,7 +191,7 @@ pub fn plan(setup: &Setup<'_>, line: &Line, start: &Links, config: (bool, bool))
                 if setup.fits(line, &cur, &grid[mid]) { good = mid } else { bad = mid }
             }
         }
-        setup.push(&cur, &grid[good], &mut out);
+        setup.push(&grid[good], &mut out);
         cur = grid[good];
         i = good;
     }
@@ -206,7 +204,6 @@ pub fn plan(setup: &Setup<'_>, line: &Line, start: &Links, config: (bool, bool))
             kept.fractions.push(out.fractions[k]);
             kept.links.push(out.links[k]);
             kept.counts.push(out.counts[k]);
-            kept.midpoints.push(out.midpoints[k]);
         }
     }
     Ok(kept)
@@ -249,11 +246,10 @@ impl Setup<'_> {
         worst
     }
 
-    fn push(&self, a: &Point, b: &Point, out: &mut Planned) {
+    fn push(&self, b: &Point, out: &mut Planned) {
         out.fractions.push(b.s);
         out.links.push(b.q);
         out.counts.push(self.counts(&b.q));
-        out.midpoints.push(interp::lerp(&a.q, &b.q, 0.5));
     }
 
     /// The steps from `a` to `b`, halved until each fits.
@@ -267,7 +263,7 @@ impl Setup<'_> {
         out: &mut Planned,
     ) -> Result<(), Fault> {
         if self.fits(line, &a, &b) {
-            self.push(&a, &b, out);
+            self.push(&b, out);
             return Ok(());
         }
         let scale = line.length.max(line.angle * LEVER_MM);

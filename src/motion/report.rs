@@ -39,7 +39,7 @@ impl Planner<'_> {
         samples
             .iter()
             .map(|s| {
-                let steps = std::array::from_fn(|m| (s[m] - prev[m]).clamp(-128, 127) as i8);
+                let steps = super::interp::step(&prev, s);
                 prev = *s;
                 rhino_drive::sample_seconds(&steps, c, c.baud)
             })

@@ -1,6 +1,6 @@
 //! MOVES in the planner: the target checked as a MOVE's is, then the line
 //! ([`super::line`]) planned from the current state in its configuration,
-//! its samples and step midpoints checked against the table, and each way
+//! its steps checked against the table as executed, and each way
 //! a line can fail told with where along it and by how much.
 
 use rhino_drive::SegmentKind;

@@ -181,7 +181,7 @@ impl<'a> Builder<'a> {
         error: Option<Error>,
     ) {
         if !self.samples.is_empty() {
-            let steps: [i8; MOTORS] = std::array::from_fn(|m| (counts[m] - self.counts[m]).clamp(-128, 127) as i8);
+            let steps = crate::motion::interp::step(&self.counts, &counts);
             self.steps.push(steps);
         }
         self.counts = counts;
