@@ -73,6 +73,7 @@ struct Distinct {
     bytes: EncodedSegment,
     line: u32,
     text: String,
+    kind: SegmentKind,
     /// Its samples' steps, for the estimated run time.
     steps: Vec<[i8; MOTORS]>,
 }
@@ -141,6 +142,7 @@ pub(crate) fn encode(
                 bytes: EncodedSegment::new(&view),
                 line,
                 text: text.to_string(),
+                kind: seg.kind,
                 steps: steps.clone(),
             });
             (distinct.len() - 1) as u32
@@ -180,6 +182,23 @@ impl Encoded {
         let timing = rhino_drive::controller::execution::Timing::of(c, c.baud);
         let samples = self.order.iter().flat_map(|&i| self.distinct[i as usize].steps.iter());
         rhino_drive::controller::execution::total_seconds(c.kind.protocol(), timing, samples, |k| self.ahead.get(k))
+    }
+
+    /// [`rhino_drive::line_cost`] of the file: each distinct segment
+    /// costed once, times its uses.
+    pub fn line_cost(&self) -> lines::LineCost {
+        let mut uses = vec![0u64; self.distinct.len()];
+        for &i in &self.order {
+            uses[i as usize] += 1;
+        }
+        let c = &self.header.profile.controller;
+        let mut sum = lines::LineCost::default();
+        for (d, n) in self.distinct.iter().zip(uses) {
+            if let Some(cost) = lines::LineCost::of_segment(d.kind, &d.steps, c) {
+                sum.add(&cost, n);
+            }
+        }
+        sum
     }
 
     /// [`rhino_drive::dump::cycle_text`] of the file.

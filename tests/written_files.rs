@@ -1,7 +1,7 @@
 //! The law between the compiler and the reader: every drive file the
 //! compiler writes, its own verified reader accepts (and the player then
 //! plays). Checked over generated programs of every statement kind:
-//! labels, jumps back and forward, nested repeats, cycles that move only
+//! labels, jumps back and forward, lines, nested repeats, cycles that move only
 //! once, gripper commands that move nothing.
 
 use std::path::Path;
@@ -18,6 +18,7 @@ fn statement() -> impl Strategy<Value = String> {
     prop_oneof![
         4 => prop::sample::select(vec!["a", "b", "c"]).prop_map(|f| format!("MOVE {f}")),
         1 => Just("MOVE a MID b".to_string()),
+        2 => prop::sample::select(vec!["a", "b", "c"]).prop_map(|f| format!("MOVES {f}")),
         2 => prop::sample::select(vec![0u32, 10, 30, 50]).prop_map(|n| format!("CLOSE {n}")),
         2 => Just("OPEN".to_string()),
         1 => Just("RESET".to_string()),
@@ -67,6 +68,10 @@ fn same_file(file: &rhino_drive::DriveFile, encoded: &rhino::emit::Encoded) -> R
     prop_assert_eq!(&encoded.header(), &&file.header);
     prop_assert!(encoded.to_bytes() == rhino_drive::encode(file), "the bytes differ");
     prop_assert_eq!(encoded.estimate_seconds().to_bits(), rhino_drive::estimate_seconds(file).to_bits());
+    // The lines' cost: summed per distinct segment there, in order here.
+    let (a, b) = (encoded.line_cost(), rhino_drive::line_cost(file));
+    prop_assert_eq!((a.lines, a.samples, a.free_samples), (b.lines, b.samples, b.free_samples));
+    prop_assert!((a.seconds - b.seconds).abs() < 1e-6 && (a.free_seconds - b.free_seconds).abs() < 1e-6);
     prop_assert_eq!(encoded.cycle_text(), rhino_drive::dump::cycle_text(file));
     Ok(())
 }

@@ -42,7 +42,8 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         drive::counted(h.sample_count, "sample"),
         drive::duration_text(file.estimate_seconds()),
         file.cycle_text().map_or(String::new(), |c| format!(" a pass, cycling from {c}")),
-    ) + &outcome.summary.as_ref().map(rhino::render::moved).unwrap_or_default();
+    ) + &lines_text(&file.line_cost())
+        + &outcome.summary.as_ref().map(rhino::render::moved).unwrap_or_default();
     // Written to standard output (`-o /dev/stdout`): the summary must not
     // run into the file's bytes.
     if super::files::is_stdout(&out) {
@@ -53,4 +54,13 @@ pub fn run(inputs: &Inputs, output: Option<PathBuf>) -> Result<ExitCode, ExitCod
         super::emit(&outcome, format, &summary, true);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What the program's lines cost, if it has any: `  3 MOVES lines: 34
+/// samples, 5.20 s; 8 samples, 2.10 s with no line to hold`.
+fn lines_text(cost: &drive::lines::LineCost) -> String {
+    if cost.lines == 0 {
+        return String::new();
+    }
+    format!("  {} {}: {}\n", cost.lines, if cost.lines == 1 { "MOVES line" } else { "MOVES lines" }, cost.text())
 }

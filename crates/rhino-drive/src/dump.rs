@@ -5,7 +5,8 @@
 //! this text.
 
 use super::format::*;
-use super::{command, estimate_seconds, hex, profile_sha256};
+use super::lines::LineCost;
+use super::{command, estimate_seconds, hex, line_cost, profile_sha256};
 
 /// The order in which a sample's commands go to the controller: the waist
 /// first, the gripper last.
@@ -90,6 +91,10 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
         super::duration_text(estimate_seconds(file)),
         cycle_text(file).map_or(String::new(), |c| format!(", cycling from {c}"))
     )?;
+    let lines = line_cost(file);
+    if lines.lines > 0 {
+        writeln!(out, "# lines      {} MOVES: {}", lines.lines, lines.text())?;
+    }
     let ahead = file.ahead.count();
     if ahead > 0 {
         writeln!(out, "# ahead      {} (>): a motor done may start the next sample", super::counted(ahead, "sample"))?;
@@ -99,7 +104,10 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
         if h.cycle_start == Some(i as u32) {
             writeln!(out, "\n# cycle: from here to the end, repeated until stopped")?;
         }
-        let kind = seg.kind.name();
+        let kind = match LineCost::of_segment(seg.kind, &seg.steps, c) {
+            Some(cost) => format!("{}: {}", seg.kind.name(), cost.text()),
+            None => seg.kind.name().to_string(),
+        };
         writeln!(out, "\n# segment {i}, line {}: {} ({kind})", seg.line, seg.text)?;
         for steps in &seg.steps {
             let mark = if file.ahead.get(sample) { " >" } else { "" };

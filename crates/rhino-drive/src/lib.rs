@@ -19,7 +19,7 @@
 //! - [`controller`], the seam: a [`controller::Protocol`] per
 //!   [`ControllerKind`];
 //! - views: [`dump::text`] (the golden files),
-//!   [`estimate_seconds`], [`command`], [`duration_text`], [`counted`],
+//!   [`estimate_seconds`], [`lines::LineCost`] (what holding lines costs), [`command`], [`duration_text`], [`counted`],
 //!   [`sha256`];
 //! - [`Encoder`], which writes a file as it is made (what [`encode`] does
 //!   into memory), a segment at a time ([`SegmentView`], [`EncodedSegment`]);
@@ -34,6 +34,7 @@ pub mod controller;
 pub mod dump;
 mod format;
 mod legacy;
+pub mod lines;
 mod motor;
 mod profile;
 pub mod verify;
@@ -152,6 +153,19 @@ pub fn estimate_seconds(file: &DriveFile) -> f64 {
         samples,
         |k| file.ahead.get(k),
     )
+}
+
+/// What the file's `MOVES` lines cost against the same motions with no
+/// line to hold ([`lines`]).
+pub fn line_cost(file: &DriveFile) -> lines::LineCost {
+    let c = &file.header.profile.controller;
+    let mut sum = lines::LineCost::default();
+    for seg in &file.segments {
+        if let Some(cost) = lines::LineCost::of_segment(seg.kind, &seg.steps, c) {
+            sum.add(&cost, 1);
+        }
+    }
+    sum
 }
 
 /// The time one sample takes played alone (no motor ahead into it or out
