@@ -169,6 +169,7 @@ pub mod codes {
         LINE_TOLERANCE = "E0614": "a MOVES line cannot be held within its tolerance at the arm's counts";
         EXECUTED_LIMIT = "E0615": "a link leaves its range between two samples, as the controller runs the motors";
         SQUEEZE = "E0616": "a CLOSE closes the fingers past the part they take";
+        GRASP_PUSH = "E0617": "a finger presses into the part a CLOSE takes, deeper than the world file allows, before the CLOSE";
         MISSING_END = "W0201": "the program runs off its end without END";
         UNREACHABLE = "W0202": "statements that never run";
         ROBOT_MISMATCH = "W0501": "the world file names another robot than the profile in use";
@@ -178,5 +179,6 @@ pub mod codes {
         CLEARANCE = "W0604": "a link passes an object nearer than the cell's clearance";
         GRIPS_NOTHING = "W0605": "a CLOSE takes no movable object";
         FLOATING = "W0606": "a part released where nothing holds it up";
+        CELL_UNSETTLED = "W0607": "a cycle whose passes keep leaving the parts otherwise than they found them";
     }
 }

@@ -174,6 +174,38 @@ impl Bits {
         });
     }
 
+    /// A cycle's pass walked again: its bits are set afresh, and the bits
+    /// so far given back, for [`Bits::end_pass`].
+    pub(super) fn begin_pass(&mut self) -> Vec<u64> {
+        std::mem::take(&mut self.words)
+    }
+
+    /// After a pass walked again from sample `from`: a bit from the sample
+    /// before it on stays set only if the pass set it too (the sample
+    /// before's box spans the step into the pass).
+    pub(super) fn end_pass(&mut self, kept: Vec<u64>, from: usize) {
+        let pass = std::mem::replace(&mut self.words, kept);
+        let lo = from.saturating_sub(1);
+        for (w, word) in self.words.iter_mut().enumerate() {
+            let mask = match (lo / 64).cmp(&w) {
+                std::cmp::Ordering::Less => u64::MAX,
+                std::cmp::Ordering::Equal => u64::MAX << (lo % 64),
+                std::cmp::Ordering::Greater => 0,
+            };
+            *word &= !mask | pass.get(w).copied().unwrap_or(0);
+        }
+    }
+
+    #[cfg(test)]
+    pub(super) fn set_for_test(&mut self, s: usize) {
+        self.or_at(s, 1);
+    }
+
+    #[cfg(test)]
+    pub(super) fn get_for_test(&self, s: usize) -> bool {
+        self.words.get(s / 64).is_some_and(|w| w >> (s % 64) & 1 == 1)
+    }
+
     /// The bits the segment being walked set (for the reuse to copy).
     pub(super) fn walked(&self) -> SegmentBits {
         self.walked.clone()

@@ -332,3 +332,26 @@ fn a_box_past_a_link_range_takes_the_bit() {
     }
     assert_eq!(first, [true, false]);
 }
+
+/// A cycle's pass walked again in the cell the last left keeps a bit from
+/// the sample before the cycle on only where it set it too; the bits
+/// before stay as the first pass set them.
+#[test]
+fn a_pass_walked_again_keeps_only_the_bits_it_sets_too() {
+    let profile = robot::load_builtin("xr2").unwrap();
+    let to_links = CountsToLinks::new(&profile).unwrap();
+    let mut b = ahead::Bits::new(ahead::Rule::new(&profile, &to_links));
+    let first: Vec<usize> = vec![3, 10, 69, 70, 71, 130, 200];
+    for &s in &first {
+        b.set_for_test(s);
+    }
+    let kept = b.begin_pass();
+    // The cycle from sample 70: the pass walked again sets 69 and 130, and
+    // 140, which the first pass did not.
+    for s in [69, 130, 140] {
+        b.set_for_test(s);
+    }
+    b.end_pass(kept, 70);
+    let got: Vec<usize> = (0..256).filter(|&s| b.get_for_test(s)).collect();
+    assert_eq!(got, vec![3, 10, 69, 130]);
+}

@@ -2,25 +2,31 @@
 //! carried part against every object and the table, between samples too;
 //! what CLOSE takes and where OPEN leaves it. Entry: [`check`].
 //!
-//! Between two samples the motors' counts move on a straight line (as the
-//! simulator draws them). The motion is walked by conservative advancement,
+//! Between two samples the arm goes as the controller runs the motors
+//! (`rhino_drive::controller::execution`): from corner to corner of a
+//! staircase in counts, each leg a straight line. Each leg is walked by
+//! conservative advancement,
 //! each body on its own: from a checked point, the next is as far on as no
 //! point of the body can close its gap to anything (less the clearance, for
 //! a link), nor cross a plane between it and a near solid, before it
 //! ([`Budget`]), and never more than 1 mm of motion once a gap is under
 //! that. A budget runs on across samples. So a contact that falls between
 //! two checks and is missed is at most half that stride deeper than the
-//! tolerance ([`CONTACT_MM`]): 0.6 mm.
+//! tolerance ([`CONTACT_MM`]): 0.6 mm. A contact's depth is the deepest
+//! the checks measured (chosen by depth, not by where they fall).
 //!
 //! Where the arm starts is measured too (a body that never moves, as the
 //! base, only there). A cycling program is checked over the passes its
-//! motion holds; a part a pass moves is not followed into the passes
-//! after them.
+//! motion holds, and then pass after pass while one leaves the cell
+//! otherwise than it found it (a part it moved is where the next pass
+//! finds it), up to [`CELL_PASSES`] more; a motor goes ahead only where it
+//! may in every pass walked.
 //!
 //! What may touch (everything else is an error):
 //! - the base link and the table (it stands on it);
-//! - the fingers and the object a CLOSE takes, during that CLOSE and the
-//!   motion just before it (the last approach);
+//! - the fingers and the object a CLOSE takes, during that CLOSE, and in
+//!   the motion just before it (the last approach) by up to the world
+//!   file's `grasp_contact_mm`;
 //! - the fingers and the gripper's housing and the part they carry;
 //! - the fingers and the part an OPEN releases, during that OPEN.
 
@@ -205,6 +211,9 @@ struct Checker<'a> {
     stale: bool,
     /// The samples' bits, when they are asked for.
     ahead: Option<ahead::Bits>,
+    /// Walking a cycle's pass past those the motion holds: the objects'
+    /// paths (what the views show) are not extended.
+    following: bool,
 }
 
 /// A segment's samples (by their id), its start, the carried part and
@@ -298,6 +307,7 @@ pub(crate) fn check_walk(
         version: 0,
         stale: false,
         ahead,
+        following: false,
     };
     c.run(motion);
 
@@ -313,10 +323,81 @@ impl Checker<'_> {
         let mut current = OpHits { op: motion.segments.first().map_or(0, |s| s.op), ..OpHits::default() };
         let start = Where { sample: 0, samples, fraction: 0.0, t: 0.0 };
         self.evaluate(&counts.map(|c| c as f64), start, &mut current);
+        let Some(k) = motion.cycle_from else {
+            self.walk_segments(motion, 0, &mut counts, current, None);
+            return;
+        };
+        let mut found = None;
+        self.walk_segments(motion, 0, &mut counts, current, Some((k, &mut found)));
+        // The passes the motion holds, and then more while a pass leaves
+        // the cell otherwise than it found it: the next runs in the cell
+        // the last one left, until one leaves it as it found it.
+        let (first_sample, samples) = (self.sample_of(motion, k), self.sample);
+        let mut pass = 1;
+        while let Some(cell) = found.take()
+            && !cell.same(&self.cell())
+        {
+            if pass > CELL_PASSES {
+                self.report.pass = 1;
+                self.report.unsettled(motion.segments[k].op, pass);
+                break;
+            }
+            pass += 1;
+            self.report.pass = pass;
+            self.following = true;
+            // This pass's bits are its own, at the file's samples: a motor
+            // goes ahead only where it may in every pass.
+            self.sample = first_sample;
+            let kept = self.ahead.as_mut().map(ahead::Bits::begin_pass);
+            found = Some(self.cell());
+            let next = OpHits { op: motion.segments[k].op, ..OpHits::default() };
+            self.walk_segments(motion, k, &mut counts, next, None);
+            if let (Some(b), Some(kept)) = (self.ahead.as_mut(), kept) {
+                b.end_pass(kept, first_sample);
+            }
+        }
+        (self.report.pass, self.following, self.sample) = (1, false, samples);
+    }
+
+    /// The sample segment `k` starts at.
+    fn sample_of(&self, motion: &Motion, k: usize) -> usize {
+        motion.segments[..k].iter().map(|s| s.samples().len()).sum()
+    }
+
+    /// Where every object is and what is carried: a cycle's pass that
+    /// leaves it so repeats.
+    fn cell(&self) -> Cell {
+        let poses = self.poses.iter().map(|p| p.to_isometry()).collect();
+        Cell { poses, carried: self.carried.map(|(i, o)| (i, o.to_isometry())) }
+    }
+
+    /// The motion's segments from `from` on, from `counts`, the hits of
+    /// the op under way in `current`; `cycle`: the segment a cycle starts
+    /// at, and where to keep the cell as it finds it.
+    fn walk_segments(
+        &mut self,
+        motion: &Motion,
+        from: usize,
+        counts: &mut [i64; MOTORS],
+        mut current: OpHits,
+        mut cycle: Option<(usize, &mut Option<Cell>)>,
+    ) {
         let mut pending: Option<OpHits> = None;
-        for (si, seg) in motion.segments.iter().enumerate() {
-            let new_op = si == 0 || motion.segments[si - 1].op != seg.op;
-            if new_op && si > 0 {
+        for (si, seg) in motion.segments.iter().enumerate().skip(from) {
+            if let Some((k, found)) = cycle.as_mut()
+                && *k == si
+            {
+                **found = Some(self.cell());
+            }
+            // The segment before a pass's first is the last of the pass
+            // before.
+            let before = if si == from && self.following {
+                motion.segments.last()
+            } else {
+                si.checked_sub(1).map(|i| &motion.segments[i])
+            };
+            let new_op = before.is_none_or(|b| b.op != seg.op);
+            if new_op && before.is_some() {
                 self.finish_op(&mut pending, std::mem::take(&mut current), None);
             }
             current.op = seg.op;
@@ -324,24 +405,24 @@ impl Checker<'_> {
                 let next = self.will_take(motion, si);
                 self.grip(next);
             }
-            let key = self.clean_key(seg, &counts);
+            let key = self.clean_key(seg, counts);
             if let Some(done) = self.clean.get(&key).filter(|_| self.reuse) {
                 // Checked clean before from the same start in the same cell:
                 // the same samples meet the same nothing.
                 if let Some(b) = self.ahead.as_mut() {
-                    b.skip(self.sample, &counts, seg.samples(), &done.ahead, seg.kind == SegmentKind::Moves);
+                    b.skip(self.sample, counts, seg.samples(), &done.ahead, seg.kind == SegmentKind::Moves);
                 }
                 self.t += done.dt;
                 self.sample += seg.samples().len();
                 self.budgets.clone_from(&done.budgets);
-                counts = seg.end_counts();
+                *counts = seg.end_counts();
                 // The bodies are placed at the end only when next needed.
                 self.stale = true;
                 self.forget();
             } else {
                 let (t0, found, near) = (self.t, current.contacts.len(), current.near.is_some());
                 let version = self.version;
-                self.walk(seg, &mut counts, &mut current);
+                self.walk(seg, counts, &mut current);
                 let clean = current.contacts.len() == found && current.near.is_some() == near && !near;
                 if clean && self.version == version {
                     let ahead = self.ahead.as_ref().map(ahead::Bits::walked).unwrap_or_default();
@@ -359,7 +440,7 @@ impl Checker<'_> {
                 }
             }
             if last_of_op && matches!(self.ir.ops[seg.op].kind, OpKind::Close(_)) && self.carried.is_none() {
-                let taken = self.grasp(&counts, seg.op);
+                let taken = self.grasp(counts, seg.op);
                 // What it was known to take, unless it let a part go first.
                 debug_assert!(
                     current.released.is_some() || taken == self.gripped,
@@ -554,6 +635,35 @@ impl Checker<'_> {
                 reach = r;
             }
         }
+    }
+}
+
+/// How many passes of a cycle are followed past the first, while each
+/// leaves the cell otherwise than it found it.
+const CELL_PASSES: usize = 4;
+
+/// Where every object is and what is carried, as a pass of a cycle finds
+/// it and leaves it.
+struct Cell {
+    poses: Vec<Isometry3<f64>>,
+    carried: Option<(usize, Isometry3<f64>)>,
+}
+
+impl Cell {
+    /// The same but for rounding (a part put back where it was taken is
+    /// placed again through the tip, a few ulps off).
+    fn same(&self, other: &Cell) -> bool {
+        let near = |a: &Isometry3<f64>, b: &Isometry3<f64>| {
+            let d = a.inverse() * b;
+            d.translation.vector.norm() < 1e-6 && d.rotation.angle() < 1e-9
+        };
+        self.poses.len() == other.poses.len()
+            && self.poses.iter().zip(&other.poses).all(|(a, b)| near(a, b))
+            && match (&self.carried, &other.carried) {
+                (None, None) => true,
+                (Some((i, a)), Some((j, b))) => i == j && near(a, b),
+                _ => false,
+            }
     }
 }
 
@@ -810,7 +920,13 @@ impl Checker<'_> {
                 let carried_body = self.arm3d.bodies.len() - 1;
                 self.budgets[carried_body] = self.measure(carried_body).0;
                 self.version += 1;
-                self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
+                if !self.following {
+                    self.paths[i].push(Placement {
+                        from_sample: self.sample,
+                        pose: offset.to_isometry(),
+                        carried: true,
+                    });
+                }
                 Some(i)
             }
             // A world without a part to take models no parts (its objects,
@@ -910,7 +1026,9 @@ impl Checker<'_> {
         self.hulls[i] = self.objects[i].hull_at(&pose);
         self.forget();
         self.version += 1;
-        self.paths[i].push(Placement { from_sample: self.sample, pose: pose.to_isometry(), carried: false });
+        if !self.following {
+            self.paths[i].push(Placement { from_sample: self.sample, pose: pose.to_isometry(), carried: false });
+        }
         let lowered: Vec<Solid> = self.placed[i]
             .iter()
             .map(|s| Solid { pose: Pose { t: geom::sub(s.pose.t, [0.0, 0.0, REST_MM]), ..s.pose }, ..*s })

@@ -12,16 +12,38 @@ use crate::world::object::{CellSettings, Object};
 /// as many of the deepest.
 const MEASURED: usize = 16;
 
+/// Each contact's exact depth (a costly search), for the first ones, which
+/// find the first that counts, and for the deepest by the walk's own
+/// measure, which find how deep it goes: chosen by their depth, not by
+/// where they fall, so a contact met more often is not measured shallower.
+/// A touch within the tolerance is none. In the order they happened.
+fn measured<'h>(candidates: &[&'h Hit]) -> Vec<(&'h Hit, f64)> {
+    let n = candidates.len();
+    let mut deepest: Vec<usize> = (0..n).collect();
+    deepest.sort_by(|&a, &b| candidates[a].distance.total_cmp(&candidates[b].distance).then(a.cmp(&b)));
+    let mut chosen: Vec<usize> = (0..n.min(MEASURED)).chain(deepest.into_iter().take(MEASURED)).collect();
+    chosen.sort_unstable();
+    chosen.dedup();
+    chosen
+        .into_iter()
+        .map(|i| (candidates[i], candidates[i].depth()))
+        .filter(|(_, depth)| *depth > CONTACT_MM)
+        .collect()
+}
+
 pub(super) struct Reporter<'a> {
     ir: &'a Ir,
     objects: &'a [Object],
     settings: CellSettings,
     shown: crate::repeats::PerStatement,
+    /// Which pass of a cycle is walked: past the first, what is found is
+    /// in the cell the pass before left.
+    pub(super) pass: usize,
 }
 
 impl<'a> Reporter<'a> {
     pub(super) fn new(ir: &'a Ir, objects: &'a [Object], settings: CellSettings) -> Reporter<'a> {
-        Reporter { ir, objects, settings, shown: Default::default() }
+        Reporter { ir, objects, settings, shown: Default::default(), pass: 1 }
     }
 
     fn name(&self, object: Option<usize>) -> String {
@@ -52,22 +74,23 @@ impl<'a> Reporter<'a> {
         hits.contacts.sort_by(|a, b| {
             (a.sample, a.fraction).partial_cmp(&(b.sample, b.fraction)).unwrap_or(std::cmp::Ordering::Equal)
         });
+        // The fingers on the part a CLOSE takes next or there (its last
+        // approach) may press into it as far as the world file allows; on
+        // the part an OPEN lets go, during that OPEN, at any depth.
+        let grasping = |h: &&Hit| h.grasp.is_some() && h.grasp == taken && h.grasp != hits.released;
         let allowed = |h: &&Hit| h.grasp.is_some() && (h.grasp == taken || h.grasp == hits.released);
-        // Each contact's exact depth (a costly search): a touch within the
-        // tolerance is none. Measured for the first contacts, which find
-        // the first that counts, and for contacts spread evenly over the
-        // rest (the last one among them), which find how deep it goes.
+        let presses: Vec<&Hit> = hits.contacts.iter().filter(grasping).collect();
+        let deepest = measured(&presses).into_iter().fold(None, |best: Option<(&Hit, f64)>, x| match best {
+            Some(b) if b.1 >= x.1 => Some(b),
+            _ => Some(x),
+        });
+        if let Some((h, depth)) = deepest
+            && depth > self.settings.grasp_contact_mm
+        {
+            self.presses(hits.op, h, depth);
+        }
         let candidates: Vec<&Hit> = hits.contacts.iter().filter(|h| !allowed(h)).collect();
-        let n = candidates.len();
-        let spread = (0..MEASURED).map(|k| if MEASURED > 1 { k * (n.saturating_sub(1)) / (MEASURED - 1) } else { 0 });
-        let mut chosen: Vec<usize> = (0..n.min(MEASURED)).chain(spread.filter(|&i| i < n)).collect();
-        chosen.sort_unstable();
-        chosen.dedup();
-        let contacts: Vec<(&Hit, f64)> = chosen
-            .into_iter()
-            .map(|i| (candidates[i], candidates[i].depth()))
-            .filter(|(_, depth)| *depth > CONTACT_MM)
-            .collect();
+        let contacts = measured(&candidates);
         // A program that never moves has no op to point at: what touches
         // where the arm stands is told at the object alone.
         let op = self.ir.ops.get(hits.op);
@@ -133,6 +156,34 @@ impl<'a> Reporter<'a> {
             }
             self.push(hits.op, d.with_note("`[cell] clearance_mm` in the world file sets the clearance"));
         }
+    }
+
+    /// The fingers press `depth` mm into the part a CLOSE takes, in its
+    /// last approach (`h` where they first press deepest), deeper than the
+    /// cell allows.
+    fn presses(&mut self, op: usize, h: &Hit, depth: f64) {
+        let Some(i) = h.object else { return };
+        let o = &self.objects[i];
+        let allow = self.settings.grasp_contact_mm;
+        let mut d = Diagnostic::error(
+            codes::GRASP_PUSH,
+            format!(
+                "the {} presses {depth:.1} mm into `{}` before the CLOSE takes it, where the cell allows {allow} mm",
+                h.body, o.name
+            ),
+        );
+        if let Some(at) = self.ir.ops.get(op) {
+            d = d.with_label(at.span, format!("presses deepest {}", Self::at(h)));
+        }
+        let d = d
+            .with_label(o.span, "this part")
+            .with_note("a finger that presses into a part before it closes pushes the part off its place")
+            .with_note(format!("`[cell] grasp_contact_mm` in the world file sets how deep it may press ({allow} mm)"))
+            .with_help(format!(
+                "approach `{}` with the fingers open around it, or raise `[cell] grasp_contact_mm` in the world file",
+                o.name
+            ));
+        self.push(op, d);
     }
 
     /// A CLOSE at `op` that took nothing; `nearest`: the movable object
@@ -202,7 +253,25 @@ impl<'a> Reporter<'a> {
         self.push(op, d);
     }
 
+    /// A cycle whose every pass followed leaves the cell otherwise than it
+    /// found it: `passes` of them.
+    pub(super) fn unsettled(&mut self, op: usize, passes: usize) {
+        let d = Diagnostic::warning(
+            codes::CELL_UNSETTLED,
+            format!("after {passes} passes this cycle still leaves the parts otherwise than it found them"),
+        )
+        .with_label(self.ir.ops[op].span, "each pass from here moves a part the next finds elsewhere")
+        .with_note(format!("the work cell is checked over {passes} passes; the passes after them are not"))
+        .with_help("bring every part the cycle moves back to where the cycle takes it, or end the program");
+        self.push(op, d);
+    }
+
     fn push(&mut self, op: usize, d: Diagnostic) {
+        let d = if self.pass > 1 {
+            d.with_note(format!("in the cycle's pass {}, in the cell pass {} left", self.pass, self.pass - 1))
+        } else {
+            d
+        };
         match self.ir.ops.get(op) {
             Some(op) => self.shown.push(op, d),
             None => self.shown.push_plain(d),
@@ -211,5 +280,43 @@ impl<'a> Reporter<'a> {
 
     pub(super) fn finish(self) -> Diagnostics {
         self.shown.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn contact(distance: f64) -> Hit {
+        Hit {
+            body: "right finger".into(),
+            object: Some(0),
+            sample: 0,
+            samples: 1,
+            fraction: 0.5,
+            t: 0.0,
+            distance,
+            grasp: None,
+            solids: None,
+        }
+    }
+
+    /// However many contacts an op has and wherever the deepest falls
+    /// among them, it is measured: the depth reported is the deepest.
+    #[test]
+    fn the_deepest_contact_is_measured_wherever_it_falls() {
+        for n in [1usize, 5, 33, 100, 1000] {
+            for at in [0, n / 3, n / 2 + 1, n - 1] {
+                let hits: Vec<Hit> =
+                    (0..n).map(|i| contact(if i == at.min(n - 1) { -4.0 } else { -0.5 - i as f64 * 1e-4 })).collect();
+                let refs: Vec<&Hit> = hits.iter().collect();
+                let got = measured(&refs);
+                let deepest = got.iter().map(|h| h.1).fold(0.0, f64::max);
+                assert_eq!(deepest, 4.0, "{n} contacts, the deepest at {at}");
+                // The first that counts is still among them.
+                assert!(std::ptr::eq(got[0].0, &hits[0]), "{n} contacts");
+                assert!(got.len() <= 2 * MEASURED);
+            }
+        }
     }
 }

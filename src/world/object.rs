@@ -24,7 +24,7 @@ use crate::suggest::did_you_mean;
 const OBJECT_KEYS: &[&str] =
     &["shape", "size", "radius", "height", "at", "position", "rpy", "grasp", "movable", "holes"];
 const HOLE_KEYS: &[&str] = &["at", "diameter", "depth"];
-const CELL_KEYS: &[&str] = &["clearance_mm", "grasp_mm", "grasp_deg"];
+const CELL_KEYS: &[&str] = &["clearance_mm", "grasp_mm", "grasp_deg", "grasp_contact_mm"];
 const SHAPES: &[&str] = &["box", "cylinder", "sphere"];
 
 /// How far two objects may overlap where the world file puts them: what a
@@ -95,11 +95,14 @@ pub struct CellSettings {
     /// how little turned, for a CLOSE to take it.
     pub grasp_mm: f64,
     pub grasp_deg: f64,
+    /// How deep a finger may press into the part a CLOSE takes, in the
+    /// motion just before it (the last approach).
+    pub grasp_contact_mm: f64,
 }
 
 impl Default for CellSettings {
     fn default() -> Self {
-        CellSettings { clearance_mm: 5.0, grasp_mm: 2.0, grasp_deg: 2.0 }
+        CellSettings { clearance_mm: 5.0, grasp_mm: 2.0, grasp_deg: 2.0, grasp_contact_mm: 1.0 }
     }
 }
 
@@ -111,6 +114,7 @@ pub(super) fn settings(file: FileId, t: &DeTable<'_>, diags: &mut Diagnostics) -
             "clearance_mm" => &mut s.clearance_mm,
             "grasp_mm" => &mut s.grasp_mm,
             "grasp_deg" => &mut s.grasp_deg,
+            "grasp_contact_mm" => &mut s.grasp_contact_mm,
             other => {
                 diags.push(super::unknown_key(file, k, other, CELL_KEYS, "in [cell]"));
                 continue;
