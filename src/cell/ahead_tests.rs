@@ -154,6 +154,12 @@ fn pins_loop(passes: usize) -> String {
     format!("REPEAT {passes}\n{}\nAGAIN\nEND\n", body.join("\n"))
 }
 
+/// Each pass takes pin1 into hole1 and back: the passes after the first
+/// find the cell as it found it, and skip what they repeat.
+const ROUND_TRIP: &str = "REPEAT 3\nMOVE PIN1 APPROACH\nMOVES PIN1 GRASP\nCLOSE 30\nMOVES PIN1 DEPART\n\
+    MOVE HOLE1 APPROACH\nMOVES HOLE1 INSERT\nOPEN\nMOVES HOLE1 DEPART\nMOVES HOLE1 INSERT\nCLOSE 30\n\
+    MOVES HOLE1 DEPART\nMOVE PIN1 APPROACH\nMOVES PIN1 GRASP\nOPEN\nMOVES PIN1 DEPART\nAGAIN\nEND\n";
+
 /// A segment skipped as checked clean before copies the bits its walk
 /// set: the bits are the same as walking every segment, and the check
 /// finds what it finds without the bits.
@@ -172,7 +178,9 @@ fn the_bits_are_the_same_with_the_reuse_and_without() {
     let (a, b) = ("position = [300, 0, 200]\nrpy = [180, 0, -170]", "position = [300, 0, 200]\nrpy = [180, 0, 170]");
     std::fs::write(&roll, format!("[frames.a]\n{a}\n\n[frames.b]\n{b}\n")).unwrap();
     let world = root.join("examples/pins.world.toml");
+    let straight = root.join("examples/pins_straight.world.toml");
     let cases = [
+        (ROUND_TRIP.to_string(), straight.as_path()),
         (pins_loop(5), bare.as_path()),
         (BACK_AND_FORTH.to_string(), near.as_path()),
         (BACK_AND_FORTH.to_string(), world.as_path()),

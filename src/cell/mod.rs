@@ -38,6 +38,7 @@ pub mod geom;
 #[cfg(test)]
 mod geom_tests;
 mod report;
+mod state;
 #[cfg(test)]
 mod tests;
 
@@ -204,8 +205,10 @@ struct Checker<'a> {
     /// Segments checked clean (a loop's passes that start alike are
     /// checked once).
     clean: crate::hash::FastMap<CleanKey, Clean>,
-    /// Counts every change of the objects' places (a part taken or left).
-    version: u64,
+    /// Where the parts are, as a number ([`state::Cells::id`]): the same
+    /// cell, the same number.
+    cell: u64,
+    cells: state::Cells,
     /// The bodies are not where the counts reached put them (a segment
     /// was skipped).
     stale: bool,
@@ -217,7 +220,7 @@ struct Checker<'a> {
 }
 
 /// A segment's samples (by their id), its start, the carried part and
-/// how, the part the fingers may touch, the objects' version, and (for
+/// how, the part the fingers may touch, where the parts are, and (for
 /// the bits) the step before it.
 type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, Option<usize>, u64, Option<[i8; MOTORS]>, bool);
 
@@ -277,6 +280,7 @@ pub(crate) fn check_walk(
     let Some(to_links) = CountsToLinks::new(profile) else { return (CellRun::default(), Diagnostics::default()) };
     let objects = &world.objects;
     let poses: Vec<Pose> = objects.iter().map(|o| Pose::from_isometry(&o.pose)).collect();
+    let cells = state::Cells::new(&poses);
     let ahead = how.ahead.then(|| ahead::Bits::new(ahead::Rule::new(profile, &to_links)));
     let mut c = Checker {
         ir,
@@ -304,11 +308,13 @@ pub(crate) fn check_walk(
         between: how.between,
         reuse: how.reuse,
         clean: Default::default(),
-        version: 0,
+        cell: 0,
+        cells,
         stale: false,
         ahead,
         following: false,
     };
+    c.recell();
     c.run(motion);
 
     let samples = c.sample;
@@ -335,7 +341,7 @@ impl Checker<'_> {
         let (first_sample, samples) = (self.sample_of(motion, k), self.sample);
         let mut pass = 1;
         while let Some(cell) = found.take()
-            && !cell.same(&self.cell())
+            && cell != self.cell
         {
             if pass > CELL_PASSES {
                 self.report.pass = 1;
@@ -349,7 +355,7 @@ impl Checker<'_> {
             // goes ahead only where it may in every pass.
             self.sample = first_sample;
             let kept = self.ahead.as_mut().map(ahead::Bits::begin_pass);
-            found = Some(self.cell());
+            found = Some(self.cell);
             let next = OpHits { op: motion.segments[k].op, ..OpHits::default() };
             self.walk_segments(motion, k, &mut counts, next, None);
             if let (Some(b), Some(kept)) = (self.ahead.as_mut(), kept) {
@@ -364,11 +370,9 @@ impl Checker<'_> {
         motion.segments[..k].iter().map(|s| s.samples().len()).sum()
     }
 
-    /// Where every object is and what is carried: a cycle's pass that
-    /// leaves it so repeats.
-    fn cell(&self) -> Cell {
-        let poses = self.poses.iter().map(|p| p.to_isometry()).collect();
-        Cell { poses, carried: self.carried.map(|(i, o)| (i, o.to_isometry())) }
+    /// The parts were taken or left: the cell's number afresh.
+    fn recell(&mut self) {
+        self.cell = self.cells.id(&self.poses, self.carried);
     }
 
     /// The motion's segments from `from` on, from `counts`, the hits of
@@ -380,14 +384,14 @@ impl Checker<'_> {
         from: usize,
         counts: &mut [i64; MOTORS],
         mut current: OpHits,
-        mut cycle: Option<(usize, &mut Option<Cell>)>,
+        mut cycle: Option<(usize, &mut Option<u64>)>,
     ) {
         let mut pending: Option<OpHits> = None;
         for (si, seg) in motion.segments.iter().enumerate().skip(from) {
             if let Some((k, found)) = cycle.as_mut()
                 && *k == si
             {
-                **found = Some(self.cell());
+                **found = Some(self.cell);
             }
             // The segment before a pass's first is the last of the pass
             // before.
@@ -421,10 +425,10 @@ impl Checker<'_> {
                 self.forget();
             } else {
                 let (t0, found, near) = (self.t, current.contacts.len(), current.near.is_some());
-                let version = self.version;
+                let cell = self.cell;
                 self.walk(seg, counts, &mut current);
                 let clean = current.contacts.len() == found && current.near.is_some() == near && !near;
-                if clean && self.version == version {
+                if clean && self.cell == cell {
                     let ahead = self.ahead.as_ref().map(ahead::Bits::walked).unwrap_or_default();
                     self.clean.insert(key, Clean { dt: self.t - t0, budgets: self.budgets.clone(), ahead });
                 }
@@ -493,7 +497,7 @@ impl Checker<'_> {
 
     /// What a segment's check depends on: its samples, where it starts, what
     /// is carried and how, what the fingers may touch, and where the objects
-    /// are (by their version); and its bits, on the step before it.
+    /// are (by the cell's number); and its bits, on the step before it.
     fn clean_key(&self, seg: &crate::motion::Segment, start: &[i64; MOTORS]) -> CleanKey {
         let carried = self.carried.map(|(i, o)| {
             let mut bits = [0u64; 12];
@@ -505,7 +509,7 @@ impl Checker<'_> {
         // A step is within ±95 counts (the reader's largest).
         let before = self.ahead.as_ref().and_then(|b| b.prev).map(|p| std::array::from_fn(|m| (start[m] - p[m]) as i8));
         let prev_moves = self.ahead.as_ref().is_some_and(|b| b.prev_moves);
-        (seg.samples_id(), *start, carried, self.gripped, self.version, before, prev_moves)
+        (seg.samples_id(), *start, carried, self.gripped, self.cell, before, prev_moves)
     }
 
     /// An op's hits are reported once the next op is known: finger contacts
@@ -641,31 +645,6 @@ impl Checker<'_> {
 /// How many passes of a cycle are followed past the first, while each
 /// leaves the cell otherwise than it found it.
 const CELL_PASSES: usize = 4;
-
-/// Where every object is and what is carried, as a pass of a cycle finds
-/// it and leaves it.
-struct Cell {
-    poses: Vec<Isometry3<f64>>,
-    carried: Option<(usize, Isometry3<f64>)>,
-}
-
-impl Cell {
-    /// The same but for rounding (a part put back where it was taken is
-    /// placed again through the tip, a few ulps off).
-    fn same(&self, other: &Cell) -> bool {
-        let near = |a: &Isometry3<f64>, b: &Isometry3<f64>| {
-            let d = a.inverse() * b;
-            d.translation.vector.norm() < 1e-6 && d.rotation.angle() < 1e-9
-        };
-        self.poses.len() == other.poses.len()
-            && self.poses.iter().zip(&other.poses).all(|(a, b)| near(a, b))
-            && match (&self.carried, &other.carried) {
-                (None, None) => true,
-                (Some((i, a)), Some((j, b))) => i == j && near(a, b),
-                _ => false,
-            }
-    }
-}
 
 /// How far past this a pair is not looked at by its slab: far pairs
 /// only bound the stride by their gap.
@@ -908,7 +887,7 @@ impl Checker<'_> {
             Some((i, mm, deg)) if self.within_grasp(mm, deg) => {
                 let solids = self.placed[i].clone();
                 self.squeezes(op, i, &solids, &tip, closed);
-                let offset = tip.inverse().then(&self.poses[i]);
+                let offset = self.cells.snap(i, true, tip.inverse().then(&self.poses[i]));
                 self.carried = Some((i, offset));
                 self.placed[i].clear();
                 self.hulls[i] = None;
@@ -919,7 +898,7 @@ impl Checker<'_> {
                 self.fit();
                 let carried_body = self.arm3d.bodies.len() - 1;
                 self.budgets[carried_body] = self.measure(carried_body).0;
-                self.version += 1;
+                self.recell();
                 if !self.following {
                     self.paths[i].push(Placement {
                         from_sample: self.sample,
@@ -1019,13 +998,14 @@ impl Checker<'_> {
     /// recorded in `hits` at `here`.
     fn release(&mut self, op: usize, at: &[i64; MOTORS], here: Where, hits: &mut OpHits) -> Option<usize> {
         let (i, _) = self.carried.take()?;
-        let pose = self.poses[i];
+        let pose = self.cells.snap(i, false, self.poses[i]);
+        self.poses[i] = pose;
         self.arm3d.release();
         self.grip(Some(i));
         self.placed[i] = self.objects[i].solids_at(&pose).collect();
         self.hulls[i] = self.objects[i].hull_at(&pose);
         self.forget();
-        self.version += 1;
+        self.recell();
         if !self.following {
             self.paths[i].push(Placement { from_sample: self.sample, pose: pose.to_isometry(), carried: false });
         }
