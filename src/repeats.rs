@@ -13,6 +13,8 @@ pub(crate) struct PerStatement {
     /// Per (statement, code): the diagnostic's index and how many times.
     seen: HashMap<(StmtId, &'static str), (usize, usize)>,
     diags: Vec<Diagnostic>,
+    /// Every diagnostic pushed, shown or counted.
+    pushed: usize,
 }
 
 impl PerStatement {
@@ -23,6 +25,7 @@ impl PerStatement {
 
     /// `d` at `op`: shown, with the loop iterations it is in, or counted.
     pub(crate) fn push(&mut self, op: &Op, mut d: Diagnostic) {
+        self.pushed += 1;
         let key = (op.stmt, d.code);
         if let Some((_, count)) = self.seen.get_mut(&key) {
             *count += 1;
@@ -40,7 +43,13 @@ impl PerStatement {
 
     /// A diagnostic of the whole program (not at one op).
     pub(crate) fn push_plain(&mut self, d: Diagnostic) {
+        self.pushed += 1;
         self.diags.push(d);
+    }
+
+    /// How many diagnostics were pushed, shown or counted.
+    pub(crate) fn pushed(&self) -> usize {
+        self.pushed
     }
 
     /// Every diagnostic, each repeated one with its count.

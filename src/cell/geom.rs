@@ -163,6 +163,19 @@ impl Shape {
     }
 }
 
+/// The bits of `s` (its shape, its size and its pose), appended to `out`:
+/// two solids with the same bits are the same solid.
+pub(crate) fn solid_bits(s: &Solid, out: &mut Vec<u64>) {
+    let (kind, size) = match s.shape {
+        Shape::Box { half } => (0, half),
+        Shape::Cylinder { radius, half_height } => (1, [radius, half_height, 0.0]),
+        Shape::Sphere { radius } => (2, [radius, 0.0, 0.0]),
+        Shape::Capsule { half_length, radius } => (3, [half_length, radius, 0.0]),
+    };
+    out.push(kind);
+    out.extend(size.iter().chain(s.pose.r.iter().flatten()).chain(&s.pose.t).map(|x| x.to_bits()));
+}
+
 /// A solid where it is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Solid {

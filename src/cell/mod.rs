@@ -217,6 +217,11 @@ struct Checker<'a> {
     /// Walking a cycle's pass past those the motion holds: the objects'
     /// paths (what the views show) are not extended.
     following: bool,
+    /// The part the segment being walked let go, if any.
+    released: Option<Released>,
+    /// CLOSEs that took a part saying nothing, by the cell and the counts:
+    /// the part, where it is held, and its budget there.
+    grasps: crate::hash::FastMap<(u64, [i64; MOTORS]), (usize, Pose, Budget)>,
 }
 
 /// A segment's samples (by their id), its start, the carried part and
@@ -231,6 +236,16 @@ struct Clean {
     dt: f64,
     budgets: Vec<Budget>,
     ahead: ahead::SegmentBits,
+    /// The part the segment let go, where, and at which of its samples:
+    /// the same segment from the same cell lets it go there again.
+    released: Option<Released>,
+}
+
+#[derive(Clone, Copy)]
+struct Released {
+    object: usize,
+    pose: Pose,
+    sample: usize,
 }
 
 /// How [`check_walk`] walks: between samples or at them alone, skipping
@@ -313,6 +328,8 @@ pub(crate) fn check_walk(
         stale: false,
         ahead,
         following: false,
+        released: None,
+        grasps: Default::default(),
     };
     c.recell();
     c.run(motion);
@@ -412,25 +429,39 @@ impl Checker<'_> {
             let key = self.clean_key(seg, counts);
             if let Some(done) = self.clean.get(&key).filter(|_| self.reuse) {
                 // Checked clean before from the same start in the same cell:
-                // the same samples meet the same nothing.
+                // the same samples meet the same nothing, and let go the
+                // same part at the same place.
                 if let Some(b) = self.ahead.as_mut() {
                     b.skip(self.sample, counts, seg.samples(), &done.ahead, seg.kind == SegmentKind::Moves);
                 }
-                self.t += done.dt;
-                self.sample += seg.samples().len();
+                let (dt, released) = (done.dt, done.released);
                 self.budgets.clone_from(&done.budgets);
+                if let Some(r) = released {
+                    let budgets = std::mem::take(&mut self.budgets);
+                    self.let_go(r.object, r.pose, self.sample + r.sample);
+                    self.budgets = budgets;
+                    current.released = Some(r.object);
+                }
+                self.t += dt;
+                self.sample += seg.samples().len();
                 *counts = seg.end_counts();
                 // The bodies are placed at the end only when next needed.
                 self.stale = true;
                 self.forget();
             } else {
                 let (t0, found, near) = (self.t, current.contacts.len(), current.near.is_some());
-                let cell = self.cell;
+                let (cell, said, first) = (self.cell, self.report.said(), self.sample);
+                self.released = None;
                 self.walk(seg, counts, &mut current);
                 let clean = current.contacts.len() == found && current.near.is_some() == near && !near;
-                if clean && self.cell == cell {
+                // A segment that let a part go is reused only if it said
+                // nothing of it (a part left floating is warned about).
+                let released = self.released.take().map(|r| Released { sample: r.sample - first, ..r });
+                let same_cell = self.cell == cell || released.is_some() && self.report.said() == said;
+                if clean && same_cell {
                     let ahead = self.ahead.as_ref().map(ahead::Bits::walked).unwrap_or_default();
-                    self.clean.insert(key, Clean { dt: self.t - t0, budgets: self.budgets.clone(), ahead });
+                    let budgets = self.budgets.clone();
+                    self.clean.insert(key, Clean { dt: self.t - t0, budgets, ahead, released });
                 }
             }
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
@@ -769,8 +800,10 @@ impl Checker<'_> {
         if self.bounds.len() != bodies * parts || self.travel.len() != bodies {
             self.bounds = vec![Bound { gap: f64::NEG_INFINITY, travel: 0.0 }; bodies * parts];
             self.travel = vec![0.0; bodies];
-            self.budgets.resize(bodies, Budget::default());
         }
+        // A body carried or let go since (a segment skipped may have let a
+        // part go): a new one is measured before it moves.
+        self.budgets.resize(bodies, Budget::default());
     }
 
     /// Body `bi` placed at `counts`, measured, its contacts and near pass
@@ -882,29 +915,29 @@ impl Checker<'_> {
     /// the tip, within the cell's tolerance, is taken.
     fn grasp(&mut self, counts: &[i64; MOTORS], op: usize) -> Option<usize> {
         let (q, closed) = self.links(&counts.map(|c| c as f64));
+        // The same CLOSE in the same cell, taken before saying nothing,
+        // takes the same part the same way.
+        let key = (self.cell, *counts);
+        if let Some(&(i, offset, ref budget)) = self.grasps.get(&key).filter(|_| self.reuse) {
+            let budget = budget.clone();
+            self.take(i, offset, &q, closed);
+            let carried_body = self.arm3d.bodies.len() - 1;
+            self.budgets[carried_body] = budget;
+            return Some(i);
+        }
         let tip = self.arm3d.set(&q, closed);
         match self.choose(&tip) {
             Some((i, mm, deg)) if self.within_grasp(mm, deg) => {
                 let solids = self.placed[i].clone();
+                let said = self.report.said();
                 self.squeezes(op, i, &solids, &tip, closed);
                 let offset = self.cells.snap(i, true, tip.inverse().then(&self.poses[i]));
-                self.carried = Some((i, offset));
-                self.placed[i].clear();
-                self.hulls[i] = None;
-                self.arm3d.carry(i, &self.objects[i], &offset);
+                self.take(i, offset, &q, closed);
                 // The part's solids where the tip is, measured before it moves.
-                self.arm3d.set(&q, closed);
-                self.forget();
-                self.fit();
                 let carried_body = self.arm3d.bodies.len() - 1;
                 self.budgets[carried_body] = self.measure(carried_body).0;
-                self.recell();
-                if !self.following {
-                    self.paths[i].push(Placement {
-                        from_sample: self.sample,
-                        pose: offset.to_isometry(),
-                        carried: true,
-                    });
+                if self.report.said() == said {
+                    self.grasps.insert(key, (i, offset, self.budgets[carried_body].clone()));
                 }
                 Some(i)
             }
@@ -997,18 +1030,10 @@ impl Checker<'_> {
     /// body is measured again there (against the part too), what it meets
     /// recorded in `hits` at `here`.
     fn release(&mut self, op: usize, at: &[i64; MOTORS], here: Where, hits: &mut OpHits) -> Option<usize> {
-        let (i, _) = self.carried.take()?;
+        let (i, _) = self.carried?;
         let pose = self.cells.snap(i, false, self.poses[i]);
-        self.poses[i] = pose;
-        self.arm3d.release();
-        self.grip(Some(i));
-        self.placed[i] = self.objects[i].solids_at(&pose).collect();
-        self.hulls[i] = self.objects[i].hull_at(&pose);
-        self.forget();
-        self.recell();
-        if !self.following {
-            self.paths[i].push(Placement { from_sample: self.sample, pose: pose.to_isometry(), carried: false });
-        }
+        self.let_go(i, pose, self.sample);
+        self.released = Some(Released { object: i, pose, sample: self.sample });
         let lowered: Vec<Solid> = self.placed[i]
             .iter()
             .map(|s| Solid { pose: Pose { t: geom::sub(s.pose.t, [0.0, 0.0, REST_MM]), ..s.pose }, ..*s })
@@ -1027,6 +1052,39 @@ impl Checker<'_> {
             self.report.floating(op, i, low);
         }
         Some(i)
+    }
+}
+
+impl Checker<'_> {
+    /// Part `i` is taken, held at `offset` in the tip's frame, the arm at
+    /// links `q` with the gripper `closed`.
+    fn take(&mut self, i: usize, offset: Pose, q: &Links, closed: f64) {
+        self.carried = Some((i, offset));
+        self.placed[i].clear();
+        self.hulls[i] = None;
+        self.arm3d.carry(i, &self.objects[i], &offset);
+        self.arm3d.set(q, closed);
+        self.forget();
+        self.fit();
+        self.recell();
+        if !self.following {
+            self.paths[i].push(Placement { from_sample: self.sample, pose: offset.to_isometry(), carried: true });
+        }
+    }
+
+    /// The carried part `i` is let go at `pose`, at sample `sample`.
+    fn let_go(&mut self, i: usize, pose: Pose, sample: usize) {
+        self.carried = None;
+        self.poses[i] = pose;
+        self.arm3d.release();
+        self.grip(Some(i));
+        self.placed[i] = self.objects[i].solids_at(&pose).collect();
+        self.hulls[i] = self.objects[i].hull_at(&pose);
+        self.forget();
+        self.recell();
+        if !self.following {
+            self.paths[i].push(Placement { from_sample: sample, pose: pose.to_isometry(), carried: false });
+        }
     }
 }
 

@@ -17,7 +17,7 @@ const MEASURED: usize = 16;
 /// measure, which find how deep it goes: chosen by their depth, not by
 /// where they fall, so a contact met more often is not measured shallower.
 /// A touch within the tolerance is none. In the order they happened.
-fn measured<'h>(candidates: &[&'h Hit]) -> Vec<(&'h Hit, f64)> {
+fn measured<'h>(candidates: &[&'h Hit], depths: &mut Depths) -> Vec<(&'h Hit, f64)> {
     let n = candidates.len();
     let mut deepest: Vec<usize> = (0..n).collect();
     deepest.sort_by(|&a, &b| candidates[a].distance.total_cmp(&candidates[b].distance).then(a.cmp(&b)));
@@ -26,9 +26,27 @@ fn measured<'h>(candidates: &[&'h Hit]) -> Vec<(&'h Hit, f64)> {
     chosen.dedup();
     chosen
         .into_iter()
-        .map(|i| (candidates[i], candidates[i].depth()))
+        .map(|i| (candidates[i], depths.of(candidates[i])))
         .filter(|(_, depth)| *depth > CONTACT_MM)
         .collect()
+}
+
+/// Contacts' exact depths, by the two bodies' solids: a loop's passes meet
+/// the same contacts, where the arm is at the same counts, and each is
+/// measured once.
+#[derive(Default)]
+pub(super) struct Depths(std::collections::HashMap<Vec<u64>, f64>);
+
+impl Depths {
+    fn of(&mut self, h: &Hit) -> f64 {
+        let Some((a, b)) = &h.solids else { return h.depth() };
+        let mut key = Vec::with_capacity((a.len() + b.len()) * 17 + 1);
+        key.push(a.len() as u64);
+        for s in a.iter().chain(b) {
+            super::geom::solid_bits(s, &mut key);
+        }
+        *self.0.entry(key).or_insert_with(|| h.depth())
+    }
 }
 
 pub(super) struct Reporter<'a> {
@@ -36,6 +54,7 @@ pub(super) struct Reporter<'a> {
     objects: &'a [Object],
     settings: CellSettings,
     shown: crate::repeats::PerStatement,
+    depths: Depths,
     /// Which pass of a cycle is walked: past the first, what is found is
     /// in the cell the pass before left.
     pub(super) pass: usize,
@@ -43,7 +62,7 @@ pub(super) struct Reporter<'a> {
 
 impl<'a> Reporter<'a> {
     pub(super) fn new(ir: &'a Ir, objects: &'a [Object], settings: CellSettings) -> Reporter<'a> {
-        Reporter { ir, objects, settings, shown: Default::default(), pass: 1 }
+        Reporter { ir, objects, settings, shown: Default::default(), depths: Depths::default(), pass: 1 }
     }
 
     fn name(&self, object: Option<usize>) -> String {
@@ -80,17 +99,18 @@ impl<'a> Reporter<'a> {
         let grasping = |h: &&Hit| h.grasp.is_some() && h.grasp == taken && h.grasp != hits.released;
         let allowed = |h: &&Hit| h.grasp.is_some() && (h.grasp == taken || h.grasp == hits.released);
         let presses: Vec<&Hit> = hits.contacts.iter().filter(grasping).collect();
-        let deepest = measured(&presses).into_iter().fold(None, |best: Option<(&Hit, f64)>, x| match best {
-            Some(b) if b.1 >= x.1 => Some(b),
-            _ => Some(x),
-        });
+        let deepest =
+            measured(&presses, &mut self.depths).into_iter().fold(None, |best: Option<(&Hit, f64)>, x| match best {
+                Some(b) if b.1 >= x.1 => Some(b),
+                _ => Some(x),
+            });
         if let Some((h, depth)) = deepest
             && depth > self.settings.grasp_contact_mm
         {
             self.presses(hits.op, h, depth);
         }
         let candidates: Vec<&Hit> = hits.contacts.iter().filter(|h| !allowed(h)).collect();
-        let contacts = measured(&candidates);
+        let contacts = measured(&candidates, &mut self.depths);
         // A program that never moves has no op to point at: what touches
         // where the arm stands is told at the object alone.
         let op = self.ir.ops.get(hits.op);
@@ -278,6 +298,12 @@ impl<'a> Reporter<'a> {
         }
     }
 
+    /// How many diagnostics have been said so far (to tell a segment that
+    /// said nothing).
+    pub(super) fn said(&self) -> usize {
+        self.shown.pushed()
+    }
+
     pub(super) fn finish(self) -> Diagnostics {
         self.shown.finish()
     }
@@ -310,7 +336,7 @@ mod tests {
                 let hits: Vec<Hit> =
                     (0..n).map(|i| contact(if i == at.min(n - 1) { -4.0 } else { -0.5 - i as f64 * 1e-4 })).collect();
                 let refs: Vec<&Hit> = hits.iter().collect();
-                let got = measured(&refs);
+                let got = measured(&refs, &mut Depths::default());
                 let deepest = got.iter().map(|h| h.1).fold(0.0, f64::max);
                 assert_eq!(deepest, 4.0, "{n} contacts, the deepest at {at}");
                 // The first that counts is still among them.

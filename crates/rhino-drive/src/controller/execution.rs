@@ -158,11 +158,21 @@ pub fn total_seconds<'a>(
 ) -> f64 {
     let mut e = protocol.executor(timing);
     let mut next = samples.clone().skip(1);
+    // A sample no motor goes ahead into or out of takes the time it takes
+    // alone, whatever came before (nothing is under way when it starts):
+    // timed once per distinct step, a loop's samples cost a lookup.
+    let mut alone_seconds: std::collections::HashMap<[i8; MOTORS], f64> = Default::default();
+    let (mut before, mut into) = (0.0, false);
     for (k, s) in samples.enumerate() {
-        let after = next.next();
-        e.sample(s, after.filter(|_| ahead(k as u64)));
+        let go = next.next().filter(|_| ahead(k as u64));
+        if go.is_none() && !into {
+            before += *alone_seconds.entry(*s).or_insert_with(|| alone(protocol, s, timing).done);
+        } else {
+            e.sample(s, go);
+        }
+        into = go.is_some();
     }
-    e.now()
+    before + e.now()
 }
 
 #[cfg(test)]
@@ -193,5 +203,27 @@ mod tests {
         assert_eq!(c[2].1[5], 9.0);
         assert_eq!(c[2].1[4], -4.0);
         assert!((counts_at(&[0.0; MOTORS], &runs, 0.7)[4] + 2.0).abs() < 1e-12);
+    }
+
+    /// The total, with the samples timed alone looked up, is the executor's
+    /// own run over every sample, whatever the bits.
+    #[test]
+    fn the_total_is_every_sample_executed_in_turn() {
+        let c = crate::xr2().controller;
+        let timing = Timing::of(&c, c.baud);
+        let protocol = c.kind.protocol();
+        // A loop's samples: a few steps over and over, the bits in runs.
+        let steps: [[i8; MOTORS]; 4] =
+            [[0, 0, 0, 12, -40, 48], [0, -21, 0, 48, 40, -12], [30, 0, 0, 0, 0, 0], [0, 0, 0, 3, 3, 50]];
+        let samples: Vec<[i8; MOTORS]> = (0..400).map(|k| steps[(k * 7 + k / 5) % 4]).collect();
+        for pattern in [0u64, 1, 0b0110, 0b1011_0111] {
+            let bit = |k: u64| pattern >> (k % 8) & 1 == 1;
+            let mut e = protocol.executor(timing);
+            for (k, s) in samples.iter().enumerate() {
+                e.sample(s, samples.get(k + 1).filter(|_| bit(k as u64)));
+            }
+            let total = total_seconds(protocol, timing, samples.iter(), bit);
+            assert!((total - e.now()).abs() < 1e-9 * e.now(), "pattern {pattern:b}: {total} against {}", e.now());
+        }
     }
 }
