@@ -39,6 +39,7 @@
 pub mod cell;
 pub mod diag;
 pub mod emit;
+pub mod geom;
 pub(crate) mod hash;
 pub mod kin;
 pub mod lower;

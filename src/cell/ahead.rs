@@ -36,9 +36,10 @@
 
 use rhino_drive::{Ahead, JOINTS, MOTORS};
 
+use super::Checker;
 use super::bodies::Kind;
-use super::geom::{self, Solid, V};
-use super::{Checker, body_distance, quick_gap};
+use super::measure::{body_distance, quick_gap};
+use crate::geom::{self, Solid, V};
 use crate::kin::{CountsToLinks, Links};
 use crate::motion::Counts;
 use crate::robot::Profile;

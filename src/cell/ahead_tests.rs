@@ -9,10 +9,10 @@ use proptest::test_runner::{Config, TestRunner};
 use rhino_drive::{Ahead, MOTORS};
 
 use super::bodies::{Arm3d, Kind};
-use super::geom::{self, V};
 use super::tests::{BACK_AND_FORTH, PASSING, planned_at};
 use super::{Walk, ahead};
 use crate::diag::Diagnostics;
+use crate::geom::{self, V};
 use crate::kin::{self, CountsToLinks, Links};
 use crate::motion::Counts;
 use crate::robot;

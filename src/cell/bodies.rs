@@ -3,7 +3,7 @@
 //! how far any point of each can move when the links turn, for the
 //! conservative advancement of the check.
 
-use super::geom::{self, Pose, Shape, Solid, V};
+use crate::geom::{self, Pose, Shape, Solid, V};
 use crate::kin::{Arm, Links};
 use crate::robot::Profile;
 use crate::robot::body::{BodyFrame, joints_moving};

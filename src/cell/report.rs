@@ -43,7 +43,7 @@ impl Depths {
         let mut key = Vec::with_capacity((a.len() + b.len()) * 17 + 1);
         key.push(a.len() as u64);
         for s in a.iter().chain(b) {
-            super::geom::solid_bits(s, &mut key);
+            crate::geom::solid_bits(s, &mut key);
         }
         *self.0.entry(key).or_insert_with(|| h.depth())
     }

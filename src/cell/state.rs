@@ -6,7 +6,7 @@
 //! one the part had before is taken as that one ([`Cells::snap`]), so the
 //! cell repeats exactly.
 
-use super::geom::Pose;
+use crate::geom::Pose;
 use crate::hash::FastMap;
 
 /// How far apart two poses may be and be one: far below a count's

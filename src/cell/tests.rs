@@ -118,10 +118,10 @@ fn no_point_moves_more_than_the_stride() {
                 let dc = if turn < 0.0 { turn * c0 } else { turn * 40.0 };
                 let closed = |t: f64| c0 + dc * t;
                 // Along the axes, and one direction drawn at random.
-                let drawn = super::geom::scale(d, 1.0 / super::geom::norm(d).max(1e-9));
+                let drawn = crate::geom::scale(d, 1.0 / crate::geom::norm(d).max(1e-9));
                 let directions = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0], drawn];
                 let mut a = super::bodies::Arm3d::new(&profile, &arm);
-                let points = |a: &super::bodies::Arm3d<'_>, i: usize| -> Vec<super::geom::V> {
+                let points = |a: &super::bodies::Arm3d<'_>, i: usize| -> Vec<crate::geom::V> {
                     a.bodies[i]
                         .solids
                         .iter()
@@ -152,7 +152,7 @@ fn no_point_moves_more_than_the_stride() {
                         let qt: [f64; 5] = std::array::from_fn(|j| q[j] + dq[j] * t);
                         a.set(&qt, closed(t));
                         for (p0, p) in start.iter().zip(points(&a, i)) {
-                            let moved = super::geom::norm(super::geom::sub(p, *p0));
+                            let moved = crate::geom::norm(crate::geom::sub(p, *p0));
                             prop_assert!(
                                 moved <= stride * (1.0 + 1e-9),
                                 "{} moved {moved} > {stride}",
@@ -164,7 +164,7 @@ fn no_point_moves_more_than_the_stride() {
                                 a.bodies[i].name
                             );
                             for (n, speed) in directions.iter().zip(speeds) {
-                                let across = super::geom::dot(*n, super::geom::sub(p, *p0));
+                                let across = crate::geom::dot(*n, crate::geom::sub(p, *p0));
                                 let most = reach.over_along(speed, t);
                                 prop_assert!(
                                     across <= most + 1e-9 * (1.0 + most.abs()),

@@ -9,8 +9,8 @@ use nalgebra::Isometry3;
 use serde::Serialize;
 
 use super::{Pose, Trace, pose};
-use crate::cell::geom::{Shape, Solid};
 use crate::cell::{CellRun, Placement as CellPlacement};
+use crate::geom::{Shape, Solid};
 use crate::world::World;
 
 #[derive(Clone, Debug, Serialize)]

@@ -16,8 +16,8 @@ use toml::de::{DeTable, DeValue};
 
 use super::value::{self, span};
 use super::{Frame, bound};
-use crate::cell::geom::{self, Pose, Shape, Solid};
 use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::geom::{self, Pose, Shape, Solid};
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
 

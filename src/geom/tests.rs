@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 
-use super::geom::{self, Pose, Shape, Solid, V};
+use super::{self as geom, Pose, Shape, Solid, V};
 
 /// Golden-section search of a convex function on [lo, hi], written anew.
 fn least(lo: f64, hi: f64, f: &dyn Fn(f64) -> f64) -> f64 {
