@@ -10,6 +10,7 @@
 use nalgebra::Isometry3;
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::geom;
 use crate::lower::ir::{Ir, Pose};
 use crate::name::Name;
 use crate::span::Span;
@@ -60,7 +61,7 @@ pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Target>>, Diagnostics) {
             continue;
         };
         let transform = match (pose, &frames[..]) {
-            (Pose::Mid(_), [a, b]) => match midpoint(&a.transform, &b.transform) {
+            (Pose::Mid(_), [a, b]) => match geom::midpoint(&a.transform, &b.transform) {
                 Some(mid) => mid,
                 None => {
                     diags.push(ambiguous(pose));
@@ -76,18 +77,6 @@ pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Target>>, Diagnostics) {
         out.push(Target { transform, frames: frames.into_iter().map(FrameRef::from).collect() });
     }
     if diags.has_errors() { (None, diags) } else { (Some(out), diags) }
-}
-
-/// Position midpoint, rotation slerp at one half; `None` when the rotations
-/// are opposite and the halfway rotation is not unique.
-pub fn midpoint(a: &Isometry3<f64>, b: &Isometry3<f64>) -> Option<Isometry3<f64>> {
-    let p = a.translation.vector.lerp(&b.translation.vector, 0.5);
-    // Opposite rotations (180° apart) have no unique halfway rotation.
-    if a.rotation.angle_to(&b.rotation) > std::f64::consts::PI - 1e-6 {
-        return None;
-    }
-    let r = a.rotation.try_slerp(&b.rotation, 0.5, 1e-9)?;
-    Some(Isometry3::from_parts(p.into(), r))
 }
 
 /// The span of a pose as written, from its first frame name to its last.

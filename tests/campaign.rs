@@ -11,7 +11,12 @@
 //!   file's final counts, having executed every command exactly once;
 //! - no motor ever travels more counts than the file holds for it;
 //! - a run that stops says where the arm is, truly, and how to go on, and
-//!   doing so reaches the file's end or an explicit "home and start over".
+//!   doing so reaches the file's end or an explicit "home and start over";
+//! - an arm at neither of the two places the player offers for a command
+//!   it cannot settle is short of that command alone (a digit lost): the
+//!   player was right of every other motor, and said to home it.
+//!
+//! The summary counts the trials that completed and those homed, by why.
 //!
 //! `cargo test --test campaign` runs a few trials; the long form,
 //! `cargo test --release --test campaign -- --ignored`, runs trials for
@@ -115,7 +120,8 @@ fn advice_args(line: &str) -> Option<Vec<String>> {
 
 enum Next {
     Done,
-    HomeAndStartOver,
+    /// Why the operator homes the arm.
+    HomeAndStartOver(&'static str),
     Run(Vec<String>),
 }
 
@@ -132,7 +138,7 @@ fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
     // A reply to no question of the resume stands against either answer:
     // the operator who cannot tell from the arm homes it and starts over.
     if all.contains("--despite-reply") {
-        return Next::HomeAndStartOver;
+        return Next::HomeAndStartOver("a reply to no question of the resume");
     }
     // A question about a command the controller cannot settle: look at
     // the arm, and answer it truly.
@@ -153,7 +159,30 @@ fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
         } else if truth == without {
             Next::Run(pick("--assume-not-sent"))
         } else {
-            Next::HomeAndStartOver
+            // Neither place: the command arrived short (a digit lost). The
+            // player must have said so could be, and to home; and it must
+            // have been right of every other motor, and of this one's
+            // direction and reach.
+            assert!(
+                all.lines().any(|l| l.contains("Otherwise home it and start over") && l.trim_end().ends_with("--home")),
+                "the arm at neither place offered, and the player did not say to home it:\n{all}"
+            );
+            let moved: Vec<usize> = (0..6).filter(|&m| truth[m] != without[m]).collect();
+            let ok = match moved[..] {
+                [] => false,
+                [m] => {
+                    let (got, full) = (truth[m] - without[m], with[m] - without[m]);
+                    with.iter().zip(&without).enumerate().all(|(k, (a, b))| k == m || a == b)
+                        && got.signum() == full.signum()
+                        && got.abs() < full.abs()
+                }
+                _ => false,
+            };
+            assert!(
+                ok,
+                "the arm at {truth:?}, at neither place offered ({without:?}, {with:?}), nor short of the command's one motor:\n{all}"
+            );
+            Next::HomeAndStartOver("the arm short of a command")
         };
     }
     for line in all.lines().rev() {
@@ -169,7 +198,8 @@ fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
     panic!("the player stopped without saying how to go on:\n{all}");
 }
 
-fn run_trial(index: u64, trial: &Trial) {
+/// How the trial ended: `completed`, or why the arm was homed.
+fn run_trial(index: u64, trial: &Trial) -> &'static str {
     let mut rig = Rig::new(&format!("campaign-{index}"), "pins", 1000.0);
     if trial.ahead {
         rig.file = rig.ahead_file();
@@ -264,11 +294,11 @@ fn run_trial(index: u64, trial: &Trial) {
                     "trial {index} {trial:?}: completed with the arm elsewhere:\n{out}"
                 );
                 assert_eq!(vc.finish(), last, "trial {index} {trial:?}");
-                return;
+                return "completed";
             }
-            Next::HomeAndStartOver => {
+            Next::HomeAndStartOver(why) => {
                 vc.finish();
-                return;
+                return why;
             }
             Next::Run(next) => args = next,
         }
@@ -289,13 +319,18 @@ fn campaign(trials: Option<u64>, seconds: u64) {
     }
     let started = Instant::now();
     let mut i = skip;
+    let mut ends: std::collections::BTreeMap<&str, u64> = Default::default();
     while trials.is_none_or(|n| i < skip + n) && started.elapsed() < Duration::from_secs(seconds) {
         let trial = draw(&mut rng);
         eprintln!("trial {i}: {trial:?}");
-        run_trial(i, &trial);
+        *ends.entry(run_trial(i, &trial)).or_default() += 1;
         i += 1;
     }
     eprintln!("{} trials in {:.0} s", i - skip, started.elapsed().as_secs_f64());
+    for (how, n) in &ends {
+        let how = if *how == "completed" { how.to_string() } else { format!("homed and started over: {how}") };
+        eprintln!("  {n:>5}  {how}");
+    }
 }
 
 #[test]

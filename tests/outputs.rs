@@ -101,14 +101,17 @@ fn a_named_pipe_nothing_reads_is_refused_not_waited_on() {
 
 /// A character device is written through, never replaced by a file. Made
 /// in the test's folder (`mknod` needs root: elsewhere the test says it
-/// did not run), never the machine's own `/dev/null`.
+/// did not run, and under `CI=true` fails), never the machine's own `/dev/null`.
 #[test]
 fn a_character_device_is_written_through() {
     let (_keep, dir) = pins();
     let dev = dir.join("null");
     let made = Command::new("mknod").arg(&dev).args(["c", "1", "3"]).output().unwrap();
     if !made.status.success() {
-        eprintln!("skipped: mknod needs root ({})", String::from_utf8_lossy(&made.stderr).trim());
+        let why = String::from_utf8_lossy(&made.stderr).trim().to_string();
+        // CI runs as root: there the test must run.
+        assert!(std::env::var("CI").ok().as_deref() != Some("true"), "mknod failed under CI=true: {why}");
+        eprintln!("skipped: mknod needs root ({why})");
         return;
     }
     let o = rhino_in(&dir, &["compile", "pins.rpl", "-o", "null"]);

@@ -309,6 +309,8 @@ fn at_a_terminal_ctrl_c_drops_the_line_and_new_asks_for_the_vectors() {
 fn robot_plays_through_rhino_play_and_fails_with_it() {
     let player = Path::new(env!("CARGO_BIN_EXE_rhino")).with_file_name("rhino-play");
     if !player.exists() {
+        // `cargo test` builds the workspace's binaries: CI must run this.
+        assert!(std::env::var("CI").ok().as_deref() != Some("true"), "{} is not built under CI=true", player.display());
         eprintln!("skipped: {} is not built (cargo build -p rhino-play)", player.display());
         return;
     }
@@ -316,6 +318,9 @@ fn robot_plays_through_rhino_play_and_fails_with_it() {
     let (out, code) = ros(dir.path(), &["pins"], "RUN\nROBOT --port /nonexistent/tty --yes\n");
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("compiled pins.rpl -> pins.rhd"), "{out}");
+    // The player's own refusal, passed through: the cause, not a status.
+    assert!(out.contains("error: where the arm on /nonexistent/tty is, is not known"), "{out}");
+    assert!(out.contains("--port /nonexistent/tty --home"), "{out}");
     assert!(out.contains("error: rhino-play ended with status 1"), "{out}");
     assert!(dir.path().join("pins.rhd").exists());
 }

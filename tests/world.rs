@@ -1,7 +1,7 @@
 //! World file semantics that a dump cannot show at a glance.
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use rhino::resolve::midpoint;
+use rhino::geom::midpoint;
 use rhino::source::SourceMap;
 use rhino::world::{World, load};
 

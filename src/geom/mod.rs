@@ -1,5 +1,6 @@
 //! Geometry, the ground floor that the world, the work cell, the trace
-//! and the views stand on: convex solids placed in space, their exact
+//! and the views stand on: the halfway pose between two frames, and
+//! convex solids placed in space, their exact
 //! signed distance functions and support points, and the distance between
 //! two of them. Plain `[f64; 3]` arithmetic: it runs in the inner loop of
 //! the collision check, debug builds (the tests) included.
@@ -12,10 +13,12 @@
 //! collision check reports as the penetration depth.
 
 mod distance;
+mod pose;
 #[cfg(test)]
 mod tests;
 
 pub(crate) use distance::*;
+pub use pose::midpoint;
 
 pub(crate) type V = [f64; 3];
 

@@ -9,6 +9,7 @@
 //! itself (raw mode, the event loop, restoring it) is the CLI's.
 
 mod labels;
+mod palette;
 mod panel;
 mod scene;
 mod shown;
@@ -24,7 +25,7 @@ use ratatui::widgets::Paragraph;
 pub use state::{Action, SPEEDS, State};
 
 use crate::trace::Trace;
-use views::{ARM, ERROR, NEAR};
+use palette::{ARM, ERROR, NEAR};
 
 /// The smallest screen the simulator draws on.
 pub const MIN_SIZE: (u16, u16) = (80, 24);

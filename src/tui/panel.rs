@@ -7,8 +7,8 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
+use super::palette::{ARM, ERROR, NEAR};
 use super::shown::Shown;
-use super::views::{ARM, ERROR, NEAR};
 use crate::trace::{Pose, Sample, Trace};
 
 const DIM: Color = Color::DarkGray;

@@ -12,22 +12,11 @@ use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Circle, Context, Line, Points, Rectangle};
 
 use super::labels::{Grid, Label};
+use super::palette::{ARM, CARRIED, ERROR, FRAME, NEAR, OBJECT, PATH, PLANNED, TABLE, TARGET};
 use super::scene::{BASE_RADIUS_MM, Part, Skeleton, facing, object_edges, origin};
 use super::shown::Shown;
 use super::state::State;
 use crate::trace::{Sample, Trace};
-
-pub(super) const ARM: Color = Color::LightGreen;
-pub(super) const NEAR: Color = Color::Yellow;
-pub(super) const ERROR: Color = Color::Red;
-const TABLE: Color = Color::DarkGray;
-const PATH: Color = Color::Gray;
-/// The straight line from sample to sample, under the executed path.
-const PLANNED: Color = Color::DarkGray;
-const FRAME: Color = Color::Yellow;
-const TARGET: Color = Color::Cyan;
-const OBJECT: Color = Color::Blue;
-const CARRIED: Color = Color::LightCyan;
 
 /// The base's height on the table, as the page draws it.
 const BASE_HEIGHT_MM: f64 = 26.0;

@@ -126,7 +126,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             }
             let parts: Vec<Isometry3<f64>> = deps(u).iter().map(|&d| done[d].expect("settled before")).collect();
             let t = match &pending[u].form {
-                Some(Form::Define(names, whole, true)) => match crate::resolve::midpoint(&parts[0], &parts[1]) {
+                Some(Form::Define(names, whole, true)) => match crate::geom::midpoint(&parts[0], &parts[1]) {
                     Some(t) => t,
                     None => {
                         diags.push(mid_ambiguous(&pending[u].name, names, *whole));

@@ -8,6 +8,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
+mod absent;
 mod checks;
 
 use super::arm;
@@ -228,22 +229,24 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
     let points_here = state.journal.as_ref().is_some_and(|j| canonical(j) == canonical(&opts.journal));
     let (name, port) = (opts.drive_path.display(), &opts.port);
     let start = if opts.resume {
-        let loaded = journal::load(&opts.journal)?;
+        if !points_here {
+            return Err(absent::refusal(opts, &file, &store, &state, &sha));
+        }
+        let loaded = journal::load(&opts.journal).map_err(|e| match e {
+            // The state points here, so the journal was whole once: only
+            // it said where the arm is.
+            JournalError::Read { .. } | JournalError::NotAJournal { .. } => Refused::Position(format!(
+                "{e}, and the arm's state `{}` says only it knows where the arm on {port} is: where the arm is, is not known. Home it: {} --home",
+                store.path().display(),
+                command_line(&opts.drive_path, port, &opts.repeat)
+            )),
+            e => e.into(),
+        })?;
         if loaded.header.file_sha256 != sha {
             return Err(JournalError::OtherFile { path: opts.journal.clone() }.into());
         }
         check_arm(opts, &file, &store, &state)?;
         let plan = journal::plan(&opts.journal, &loaded, &file)?;
-        if !points_here {
-            let why = match &state.journal {
-                Some(j) => format!("a later run's journal, `{}`, does", j.display()),
-                None => "the arm has been moved or homed since".to_string(),
-            };
-            return Err(Refused::Position(format!(
-                "the journal `{}` no longer says where the arm on {port} is: {why}. Start the file again (see --go-to-start and --home)",
-                opts.journal.display()
-            )));
-        }
         if opts.cycles.is_some() && opts.cycles != loaded.header.cycles {
             let was = loaded.header.cycles.map_or("until stopped".to_string(), |n| n.to_string());
             return Err(Refused::Position(format!(
