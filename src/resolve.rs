@@ -42,41 +42,51 @@ impl From<&Frame> for FrameRef {
 
 /// One target per [`crate::lower::ir::PoseId`], in order.
 pub fn resolve(ir: &Ir, world: &World) -> (Option<Vec<Target>>, Diagnostics) {
+    let (each, diags) = resolve_each(ir, world);
+    (each.into_iter().collect(), diags)
+}
+
+/// [`resolve`], pose by pose: `None` for each pose that did not resolve
+/// (its errors in the diagnostics), so that what does not depend on it can
+/// still be checked.
+pub fn resolve_each(ir: &Ir, world: &World) -> (Vec<Option<Target>>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let mut out = Vec::with_capacity(ir.poses.len());
     for pose in &ir.poses {
-        // Every name is looked up, so that every unknown one is reported.
-        let found: Vec<Option<&Frame>> = pose
-            .frames()
-            .iter()
-            .map(|n| {
-                let f = world.get(&n.key);
-                if f.is_none() {
-                    diags.push(unknown(n, world));
-                }
-                f
-            })
-            .collect();
-        let Some(frames) = found.into_iter().collect::<Option<Vec<&Frame>>>() else {
-            continue;
-        };
-        let transform = match (pose, &frames[..]) {
-            (Pose::Mid(_), [a, b]) => match geom::midpoint(&a.transform, &b.transform) {
-                Some(mid) => mid,
-                None => {
-                    diags.push(ambiguous(pose));
-                    continue;
-                }
-            },
-            _ => frames.iter().fold(Isometry3::identity(), |acc, f| acc * f.transform),
-        };
-        if !bound::within(&transform) {
-            diags.push(beyond(pose, &transform, &frames));
-            continue;
-        }
-        out.push(Target { transform, frames: frames.into_iter().map(FrameRef::from).collect() });
+        out.push(resolve_one(pose, world, &mut diags));
     }
-    if diags.has_errors() { (None, diags) } else { (Some(out), diags) }
+    (out, diags)
+}
+
+fn resolve_one(pose: &Pose, world: &World, diags: &mut Diagnostics) -> Option<Target> {
+    // Every name is looked up, so that every unknown one is reported.
+    let found: Vec<Option<&Frame>> = pose
+        .frames()
+        .iter()
+        .map(|n| {
+            let f = world.get(&n.key);
+            if f.is_none() {
+                diags.push(unknown(n, world));
+            }
+            f
+        })
+        .collect();
+    let frames = found.into_iter().collect::<Option<Vec<&Frame>>>()?;
+    let transform = match (pose, &frames[..]) {
+        (Pose::Mid(_), [a, b]) => match geom::midpoint(&a.transform, &b.transform) {
+            Some(mid) => mid,
+            None => {
+                diags.push(ambiguous(pose));
+                return None;
+            }
+        },
+        _ => frames.iter().fold(Isometry3::identity(), |acc, f| acc * f.transform),
+    };
+    if !bound::within(&transform) {
+        diags.push(beyond(pose, &transform, &frames));
+        return None;
+    }
+    Some(Target { transform, frames: frames.into_iter().map(FrameRef::from).collect() })
 }
 
 /// The span of a pose as written, from its first frame name to its last.

@@ -63,6 +63,10 @@ fn draw(rng: &mut Rng) -> Trial {
             for _ in 0..1 + rng.below(3) {
                 faults.extend(["--drop-byte".to_string(), (2 + rng.below(2500)).to_string()]);
             }
+            // A controller that holds a move whose CR is lost.
+            if rng.below(2) == 0 {
+                faults.push("--hold-partial".to_string());
+            }
         }
         2 => faults.extend(["--garbage-every".to_string(), (3 + rng.below(12)).to_string()]),
         3 => faults.extend([
@@ -186,6 +190,10 @@ fn follow(o: &Output, start: &[i64; 6], log: &[String]) -> Next {
         };
     }
     for line in all.lines().rev() {
+        // No reply: the controller was not switched off, so it answers again.
+        if let Some(i) = line.find("once it answers: ") {
+            return Next::Run(advice_args(&line[i..]).unwrap());
+        }
         if line.contains("with --resume") {
             return Next::Run(vec!["--resume".into()]);
         }

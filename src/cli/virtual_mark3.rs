@@ -61,6 +61,12 @@ pub struct Mark3Args {
     /// Fault: hang up after N received bytes, once the next `X?` is answered.
     #[arg(long, value_name = "N", value_parser = whole, allow_negative_numbers = true)]
     hangup_after: Option<u64>,
+    /// A move whose carriage return is lost takes every byte after it as
+    /// its own until a carriage return comes, answering nothing
+    /// meanwhile (a real Mark III's behaviour here is not documented;
+    /// without this, the byte that breaks a move starts afresh).
+    #[arg(long)]
+    hold_partial: bool,
 }
 
 /// Counts a second: a finite number above 0.
@@ -158,6 +164,7 @@ fn config(args: &Mark3Args) -> Result<Config, String> {
             garbage_every: args.garbage_every,
             late,
             hangup_after: args.hangup_after,
+            hold_partial: args.hold_partial,
         },
         log_times: args.log_times,
     })

@@ -10,6 +10,8 @@ mod report;
 mod straight;
 use report::frame_labels;
 mod table;
+mod unresolved;
+pub use unresolved::check_unresolved;
 mod unsolved;
 
 use std::sync::Arc;
@@ -169,6 +171,11 @@ struct Planner<'a> {
     /// is planned once and copied: exact, not an approximation.
     planned: FastMap<(OpKind, StateKey), (std::ops::Range<usize>, State)>,
     reuse: bool,
+    /// Poses the world could not resolve, by index: checked around, not
+    /// planned (see [`check_unresolved`]); empty when every one resolved.
+    unresolved: &'a [bool],
+    /// An unresolved MOVE left the arm where nothing says.
+    lost: bool,
     /// Diagnostics reported so far, repeats included.
     reports: usize,
     failures: Vec<Failure>,
@@ -181,11 +188,19 @@ const CYCLE_PASSES: usize = 4;
 /// The motion of the whole program; with errors (see
 /// [`Motion::failures`]), what of it could be planned.
 pub fn plan(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm) -> (Motion, Diagnostics) {
-    plan_with(ir, targets, profile, arm, true)
+    plan_with(ir, targets, &[], profile, arm, true)
 }
 
-/// [`plan`], with the reuse of earlier plans (`Planner::planned`) on or off.
-fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: bool) -> (Motion, Diagnostics) {
+/// [`plan`], with the reuse of earlier plans (`Planner::planned`) on or
+/// off, and the poses left unresolved.
+fn plan_with(
+    ir: &Ir,
+    targets: &[Target],
+    unresolved: &[bool],
+    profile: &Profile,
+    arm: &Arm,
+    reuse: bool,
+) -> (Motion, Diagnostics) {
     let d = &profile.drive;
     let mut start = [0; MOTORS];
     let open = i64::from(d.gripper.open_counts);
@@ -210,6 +225,8 @@ fn plan_with(ir: &Ir, targets: &[Target], profile: &Profile, arm: &Arm, reuse: b
         shown: Default::default(),
         planned: FastMap::default(),
         reuse,
+        unresolved,
+        lost: false,
         reports: 0,
         failures: Vec::new(),
     };
@@ -295,23 +312,17 @@ impl Planner<'_> {
     }
 
     fn plan_op(&mut self, index: usize, op: &Op, state: State) -> State {
+        if !self.unresolved.is_empty()
+            && let Some(after) = self.around_unresolved(index, op, state)
+        {
+            return after;
+        }
         match &op.kind {
             OpKind::Move(pid) => self.move_to(index, op, &self.targets[pid.0 as usize], state),
             OpKind::Moves(pid) => self.moves_to(index, op, &self.targets[pid.0 as usize], state),
             OpKind::Open => self.gripper(index, self.open, state),
             OpKind::Close(n) => {
-                let max = i64::from(self.profile.drive.gripper.max_close_counts);
-                if i64::from(*n) > max {
-                    let d = Diagnostic::error(
-                        codes::CLOSE_TOO_FAR,
-                        format!("CLOSE {n} is beyond the gripper's largest close amount, {max} counts"),
-                    )
-                    .with_label(op.span, format!("at most CLOSE {max}"))
-                    .with_note(format!(
-                        "the robot profile `{}` sets gripper.max_close_counts = {max}",
-                        self.profile.name()
-                    ));
-                    self.report(index, op, d, None);
+                if !self.close_within(index, op, *n) {
                     return state;
                 }
                 self.gripper(index, self.open + i64::from(*n), state)
@@ -333,6 +344,22 @@ impl Planner<'_> {
                 State { links: home, counts, config: None }
             }
         }
+    }
+
+    /// Whether `CLOSE n` is within the gripper's travel (E0606 if not).
+    fn close_within(&mut self, index: usize, op: &Op, n: u32) -> bool {
+        let max = i64::from(self.profile.drive.gripper.max_close_counts);
+        if i64::from(n) <= max {
+            return true;
+        }
+        let d = Diagnostic::error(
+            codes::CLOSE_TOO_FAR,
+            format!("CLOSE {n} is beyond the gripper's largest close amount, {max} counts"),
+        )
+        .with_label(op.span, format!("at most CLOSE {max}"))
+        .with_note(format!("the robot profile `{}` sets gripper.max_close_counts = {max}", self.profile.name()));
+        self.report(index, op, d, None);
+        false
     }
 
     fn gripper(&mut self, index: usize, target: i64, state: State) -> State {

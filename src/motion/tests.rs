@@ -18,7 +18,8 @@ fn both(program: &str, world_text: &str) -> [(crate::motion::Motion, usize); 2] 
     let profile = robot::load_builtin("xr2").unwrap();
     let arm = kin::Arm::new(&profile);
     [true, false].map(|reuse| {
-        let (m, d) = crate::motion::plan_with(ir.as_ref().unwrap(), targets.as_ref().unwrap(), &profile, &arm, reuse);
+        let (m, d) =
+            crate::motion::plan_with(ir.as_ref().unwrap(), targets.as_ref().unwrap(), &[], &profile, &arm, reuse);
         (m, d.0.len())
     })
 }

@@ -7,6 +7,9 @@
 //!
 //! A stage whose input had errors is not run: errors are collected within
 //! a stage (every bad line, every bad frame), not cascaded across stages.
+//! The one exception is the motion's checks where some MOVE's frame did
+//! not resolve: those that do not depend on it still run
+//! (`motion::check_unresolved`), as a compiler reports independent errors.
 
 mod inputs;
 
@@ -349,15 +352,21 @@ impl Run {
         }
         let targets = match &world {
             Some((world, _)) => {
-                let (targets, diags) = resolve::resolve(&ir, world);
+                let (each, diags) = resolve::resolve_each(&ir, world);
                 self.out.diags.extend(diags.0);
-                targets?
+                each
             }
             None => Vec::new(),
         };
         let profile =
             self.profile(inputs.robot, world.as_ref().map(|(w, p)| (w, p.as_path())), files, opts.allow_robot_path)?;
         let arm = kin::Arm::new(&profile);
+        if targets.iter().any(Option::is_none) {
+            // What does not depend on the poses that failed is still checked.
+            self.out.diags.extend(motion::check_unresolved(&ir, &targets, &profile, &arm).0);
+            return None;
+        }
+        let targets: Vec<resolve::Target> = targets.into_iter().flatten().collect();
         let (motion, diags) = motion::plan(&ir, &targets, &profile, &arm);
         let mut unplayable = diags.has_errors();
         self.out.diags.extend(diags.0);

@@ -164,6 +164,19 @@ impl Host<'_> {
         Ok(bits)
     }
 
+    /// Ends a command the controller may hold half of, without running
+    /// it (see `Protocol::cancel_partial`): after the replies owed to an
+    /// earlier process are waited out (the strays kept as evidence are
+    /// theirs alone), and before anything is asked. Whatever the
+    /// controller says to it is waited out and dropped.
+    pub fn cancel_partial(&mut self) -> Result<(), HostError> {
+        self.line.settle(&mut self.log)?;
+        self.log.info(format_args!("  cancel of a half command: {:?}", self.protocol.cancel_partial()));
+        self.line.send(self.protocol.cancel_partial())?;
+        std::thread::sleep(self.timing.reply_timeout);
+        Ok(self.line.settle(&mut self.log)?)
+    }
+
     /// Waits out every reply still owed: before a command, so that its
     /// confirmation is its own.
     pub fn settle(&mut self) -> Result<(), HostError> {

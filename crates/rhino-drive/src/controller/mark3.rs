@@ -67,6 +67,13 @@ impl Protocol for Mark3 {
         b"I"
     }
 
+    /// CAN, then CR. A bare CR would run a held `D+4` (of a `D+48` cut
+    /// short); CAN is no byte of any command, so what is held before it
+    /// is malformed whatever its state, and the CR ends it.
+    fn cancel_partial(&self) -> &'static [u8] {
+        b"\x18\r"
+    }
+
     fn switches(&self, reply: &[u8]) -> Option<u8> {
         match reply {
             [b @ 32..=95] => Some(b - 32),

@@ -55,6 +55,12 @@ pub trait Protocol: Sync {
     /// The bytes that ask for the limit switches (the probe, too).
     fn switch_query(&self) -> &'static [u8];
 
+    /// Bytes that end a command the controller may hold half of (its
+    /// terminator lost on the line, or the host stopped mid-write)
+    /// without running it: made malformed, then terminated. Sent before
+    /// a resume's probe.
+    fn cancel_partial(&self) -> &'static [u8];
+
     /// The switch bits a reply carries (a set bit: that switch open).
     fn switches(&self, reply: &[u8]) -> Option<u8>;
 

@@ -71,8 +71,10 @@ pub enum Refused {
     Profile(String),
     #[error("{0}")]
     Position(String),
-    #[error("no reply on {port} at {settings}: is the controller on and in host mode?")]
-    NoController { port: String, settings: String },
+    #[error(
+        "no reply on {port} at {settings}: is the controller on and in host mode? {where_}. Switching the controller off and on loses where the arm is (its motors hold nothing while it is off, and a command under way is lost): after that, home it: {command} --home. Otherwise, once it answers: {command}{again}"
+    )]
+    NoController { port: String, settings: String, where_: String, command: String, again: &'static str },
     #[error("{0}")]
     Unsettled(String),
     #[error("{0}; where the arm is, is not known: home it again with --home")]
@@ -337,6 +339,31 @@ impl Prepared {
         matches!(self.start, Start::Home)
     }
 
+    /// The probe got no reply: where the arm is, as far as this run
+    /// knows, and how to go on.
+    fn no_controller(&self) -> Refused {
+        let (where_, again) = match &self.start {
+            Start::Known(c) => (format!("The arm is at {}, at rest, as the arm's state records", counts_text(c)), ""),
+            Start::Home => ("Where the arm is, is not known: homing finds it".to_string(), " --home"),
+            Start::Resume { loaded, standing } => match Plan::new(&self.file, loaded.header.base, loaded.header.cycles)
+            {
+                Ok(plan) => {
+                    let mut w = report::where_if(&plan, standing);
+                    w[..1].make_ascii_uppercase();
+                    (w, " --resume")
+                }
+                Err(_) => ("Where the arm is, the journal says".to_string(), " --resume"),
+            },
+        };
+        Refused::NoController {
+            port: self.port.clone(),
+            settings: settings_text(&self.file, self.baud),
+            where_,
+            command: self.command_line(),
+            again,
+        }
+    }
+
     /// The sample the run resumes at, if it resumes.
     pub fn resuming_at(&self) -> Option<u64> {
         match &self.start {
@@ -372,8 +399,14 @@ impl Prepared {
     /// answers, that its switches agree with where the arm is said to be,
     /// and what became of a command a killed run left pending.
     pub fn probe(mut self, host: &mut Host) -> Result<Ready, Refused> {
-        let settings = settings_text(&self.file, self.baud);
-        let bits = host.switches().map_err(|_| Refused::NoController { port: self.port.clone(), settings })?;
+        // A resume follows a stop that may have cut a command short on
+        // the line: a controller holding half of it answers nothing until
+        // it is ended. Only the journal's unsettled command can be held
+        // (each one before it was confirmed), and the cancel never runs it.
+        if matches!(self.start, Start::Resume { .. }) {
+            host.cancel_partial().map_err(|_| self.no_controller())?;
+        }
+        let bits = host.switches().map_err(|_| self.no_controller())?;
         // The first question waited out the replies an earlier process
         // may have been owed: what came then answers nothing of this run.
         let strays = host.line.strays().to_vec();

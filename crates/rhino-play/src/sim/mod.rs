@@ -98,6 +98,9 @@ pub struct Faults {
     pub late: Option<Late>,
     /// After this many received bytes, hang up at the next answered `X?`.
     pub hangup_after: Option<u64>,
+    /// A move broken before its carriage return is held until one comes,
+    /// and nothing is answered meanwhile (see [`Parser`]).
+    pub hold_partial: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -262,7 +265,7 @@ pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log:
             .map(|i| Axis { stall_at: stall_at(i), switch_at: config.switches[i], ..Axis::at(config.start[i]) })
             .collect(),
         last: start,
-        parser: Parser::default(),
+        parser: Parser::new(config.faults.hold_partial),
         received: 0,
         replies: 0,
         line: LineState::Up,

@@ -1,6 +1,9 @@
 //! The Mark III's command syntax, one byte at a time. A malformed command
 //! is reported and dropped, and the byte that broke it starts afresh, as a
-//! controller reading a noisy line would.
+//! controller reading a noisy line would; or, holding half commands (what
+//! a real one does is not documented: this is the worse case), a move
+//! whose carriage return is lost takes every byte after it as its own
+//! until a carriage return comes, and answers nothing meanwhile.
 
 use rhino_drive::Motor;
 
@@ -21,12 +24,20 @@ enum State {
     Letter(Motor),
     /// A motor letter, a sign and digits so far.
     Number { motor: Motor, negative: bool, digits: String },
+    /// A move broken before its carriage return, held until one comes.
+    Held(String),
 }
 
 #[derive(Default)]
 pub struct Parser {
     state: State,
+    /// Hold a broken move until a carriage return, rather than start
+    /// afresh at the byte that broke it.
+    hold_partial: bool,
 }
+
+/// At most this much of a held command is kept for the log.
+const HELD_MAX: usize = 32;
 
 /// Upper-case letters only, as the controller reads them.
 fn motor(byte: u8) -> Option<Motor> {
@@ -34,6 +45,11 @@ fn motor(byte: u8) -> Option<Motor> {
 }
 
 impl Parser {
+    /// A parser that holds a broken move to its carriage return, or not.
+    pub fn new(hold_partial: bool) -> Parser {
+        Parser { hold_partial, ..Parser::default() }
+    }
+
     pub fn feed(&mut self, byte: u8) -> Vec<Event> {
         let mut out = Vec::new();
         self.step(byte, &mut out);
@@ -67,10 +83,24 @@ impl Parser {
                     let n: i64 = digits.parse().expect("digits");
                     out.push(Event::Move { motor, counts: if negative { -n } else { n } });
                 }
+                _ if self.hold_partial => {
+                    let sign = if negative { '-' } else { '+' };
+                    self.state = State::Held(format!("{motor}{sign}{digits}"));
+                    self.step(byte, out);
+                }
                 _ => {
                     let sign = if negative { '-' } else { '+' };
                     out.push(Event::Error(format!("unterminated move {motor}{sign}{digits}")));
                     self.step(byte, out);
+                }
+            },
+            State::Held(mut text) => match byte {
+                b'\r' => out.push(Event::Error(format!("malformed command {text:?}, held to its carriage return"))),
+                _ => {
+                    if text.len() < HELD_MAX {
+                        text.push(byte as char);
+                    }
+                    self.state = State::Held(text);
                 }
             },
         }
@@ -108,6 +138,35 @@ mod tests {
         let e = all(b"F-12F?");
         assert!(matches!(&e[0], Event::Error(m) if m.contains("unterminated")));
         assert_eq!(e[1], Event::Query { motor: m('F') });
+    }
+
+    fn held(bytes: &[u8]) -> Vec<Event> {
+        let mut p = Parser::new(true);
+        bytes.iter().flat_map(|b| p.feed(*b)).collect()
+    }
+
+    #[test]
+    fn a_held_half_move_answers_nothing_until_its_carriage_return() {
+        // Its CR lost: the query after it is taken as part of it.
+        assert_eq!(held(b"F-12F?F?I"), vec![]);
+        let e = held(b"F-12F?\rF?");
+        assert!(matches!(&e[0], Event::Error(m) if m.contains("F-12F?")), "{e:?}");
+        assert_eq!(e[1], Event::Query { motor: m('F') });
+        // Complete moves are moves still.
+        assert_eq!(held(b"E+40\r"), vec![Event::Move { motor: m('E'), counts: 40 }]);
+    }
+
+    #[test]
+    fn the_cancel_ends_a_held_half_move_without_running_it() {
+        let cancel = rhino_drive::ControllerKind::Mark3.protocol().cancel_partial();
+        for parse in [all as fn(&[u8]) -> Vec<Event>, held] {
+            for half in [&b"D+4"[..], b"D+", b"D", b"D+48D?D?", b""] {
+                let bytes = [half, cancel, b"I"].concat();
+                let e = parse(&bytes);
+                assert!(e.iter().all(|e| !matches!(e, Event::Move { .. })), "{half:?}: {e:?}");
+                assert_eq!(e.last(), Some(&Event::Limits), "{half:?}: {e:?}");
+            }
+        }
     }
 
     #[test]
