@@ -105,6 +105,8 @@ pub mod codes {
     codes! {
         NOT_UTF8 = "E0001": "a file is not UTF-8 text";
         NO_WORLD = "E0002": "a program that moves has no world file";
+        PAGE_TOO_LONG = "E0003": "a simulator page would hold more samples than one page holds";
+        PAGE_WINDOW = "E0004": "the samples asked of a simulator page are not within the motion";
         UNEXPECTED_CHAR = "E0101": "a character that is not part of the language";
         UNEXPECTED_TOKEN = "E0102": "a statement is not of the form the grammar allows";
         NUMBER_RANGE = "E0103": "a number is too large";

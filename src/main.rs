@@ -118,9 +118,20 @@ enum Command {
         #[command(flatten)]
         inputs: Inputs,
         /// Write the page here (one file, no network needed to open it)
-        /// instead of showing the motion on the terminal.
+        /// instead of showing the motion on the terminal. A page holds at
+        /// most 1,000,000 samples (its file stays within some tens of MB,
+        /// and a browser opens it in seconds): a longer motion is refused,
+        /// and --from and --to make the page of a part of it.
         #[arg(long)]
         html: Option<PathBuf>,
+        /// The page's first sample, by its number in the whole motion as
+        /// `rhino trace` numbers them (0 is the start); default 0.
+        #[arg(long, value_name = "SAMPLE", requires = "html")]
+        from: Option<usize>,
+        /// The page's last sample, by its number (past the end: the last);
+        /// default the last.
+        #[arg(long, value_name = "SAMPLE", requires = "html")]
+        to: Option<usize>,
     },
     /// A static picture of a program's motion (or a drive file's), for a
     /// report: the link angles over time, a panel a joint with its limit band
@@ -223,7 +234,7 @@ fn main() -> ExitCode {
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
         Command::Ros(args) => cli::ros::run(&args),
         Command::Trace { inputs, format, executed, output } => cli::trace::run(&inputs, format, executed, output),
-        Command::Sim { inputs, html } => cli::trace::sim(&inputs, html),
+        Command::Sim { inputs, html, from, to } => cli::trace::sim(&inputs, html, from, to),
         Command::Plot { inputs, output, counts, view, width, height } => {
             cli::plot::run(&inputs, &cli::plot::PlotArgs { output, counts, view, width, height })
         }

@@ -312,15 +312,10 @@ fn a_screenshot_of_the_page_shows_the_arm() {
     }
 }
 
-/// The README's figures for a long program: the page of pins × 1000
-/// (60,000 samples), its size and how long headless Chromium takes to
-/// have it ready (median of five). Run with
-/// `cargo test --release --test viewer -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn a_long_programs_page_size_and_time_to_ready() {
-    let Some(chromium) = chromium() else { return };
-    let dir = scratch("long");
+/// pins × `passes`: the pins body repeated, in a world of its frames
+/// alone (after the first pass the pins would be in their holes), which
+/// compiles: `rhino check` says so.
+fn long_program(dir: &Path, passes: usize) -> PathBuf {
     let root = env!("CARGO_MANIFEST_DIR");
     let pins = std::fs::read_to_string(format!("{root}/examples/pins.rpl")).unwrap();
     let body: Vec<&str> = pins
@@ -328,23 +323,198 @@ fn a_long_programs_page_size_and_time_to_ready() {
         .map(|l| l.trim_start_matches(|c: char| c.is_ascii_digit()).trim())
         .filter(|l| *l != "END")
         .collect();
-    let program = format!("REPEAT 1000\n{}\nAGAIN\nEND\n", body.join("\n"));
-    std::fs::write(dir.join("long.rpl"), program).unwrap();
-    std::fs::copy(format!("{root}/examples/pins.world.toml"), dir.join("long.world.toml")).unwrap();
-    let (html, trace) = page(&dir, &[dir.join("long.rpl").to_str().unwrap()]);
-    let samples = trace["samples"].as_array().unwrap().len();
+    let program = dir.join("long.rpl");
+    std::fs::write(&program, format!("REPEAT {passes}\n{}\nAGAIN\nEND\n", body.join("\n"))).unwrap();
+    let world = std::fs::read(format!("{root}/examples/pins.world.toml")).unwrap();
+    std::fs::write(dir.join("long.world.toml"), common::frames_only(&world)).unwrap();
+    let o = common::rhino(&["check", program.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "pins × {passes} must compile: {}", String::from_utf8_lossy(&o.stderr));
+    program
+}
+
+/// `data-ready-ms` of the page opened at `#FRAGMENT`: the milliseconds
+/// from navigation to the first drawing.
+fn ready_ms(chromium: &Path, dir: &Path, html: &Path, fragment: &str) -> f64 {
+    let url = format!("file://{}#{fragment}", html.display());
+    let o = browser(chromium, dir, &["--dump-dom", "--virtual-time-budget=5000"], &url);
+    let dom = String::from_utf8_lossy(&o.stdout);
+    let at = dom.find("data-ready-ms=\"").expect("the page got ready") + "data-ready-ms=\"".len();
+    dom[at..at + dom[at..].find('"').unwrap()].parse().unwrap()
+}
+
+/// The README's figures for a long program: the page of pins × 1000
+/// (60,000 samples, a program that compiles), its size (held to 1 MB) and
+/// how long headless Chromium takes to have it ready (medians of five:
+/// the whole run of `--dump-dom`, and the page's own `data-ready-ms`),
+/// printed. `cargo test --release --test viewer a_long -- --nocapture`.
+#[test]
+fn a_long_programs_page_size_and_time_to_ready() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("long");
+    let program = long_program(&dir, 1000);
+    let html = dir.join("page.html");
+    let t = std::time::Instant::now();
+    let o = common::rhino(&["sim", program.to_str().unwrap(), "--html", html.to_str().unwrap()]);
+    let written = t.elapsed().as_secs_f64();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let last = state(&chromium, &dir, &html, usize::MAX >> 1);
+    let samples = last["sample"].as_u64().unwrap() as usize + 1;
+    assert!(samples > 50_000, "{samples} samples");
     let bytes = std::fs::metadata(&html).unwrap().len();
-    let mut times: Vec<f64> = (0..5)
-        .map(|_| {
-            let t = std::time::Instant::now();
-            state(&chromium, &dir, &html, samples / 2);
-            t.elapsed().as_secs_f64()
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut runs = Vec::new();
+    let mut ready = Vec::new();
+    for _ in 0..5 {
+        let t = std::time::Instant::now();
+        ready.push(ready_ms(&chromium, &dir, &html, &format!("sample={}", samples / 2)));
+        runs.push(t.elapsed().as_secs_f64());
+    }
     eprintln!(
-        "{samples} samples: page {:.1} MB, ready in {:.2} s (median of 5 --dump-dom runs)",
+        "pins × 1000, {samples} samples: page {:.2} MB (written in {written:.2} s), ready {:.0} ms after navigation, \
+         {:.2} s the whole --dump-dom run (medians of 5)",
         bytes as f64 / 1e6,
-        times[2]
+        median(ready),
+        median(runs),
     );
+    assert!(bytes <= 1_000_000, "the page of pins × 1000 is {bytes} bytes");
+    // The middle sample, where the trace has it.
+    let s = state(&chromium, &dir, &html, samples / 2);
+    assert_eq!(s["sample"].as_u64(), Some((samples / 2) as u64), "{s}");
+}
+
+/// `--from K --to L`: the page of samples K to L, numbered as in the whole
+/// motion (`#sample=K` is the program's sample K, a sample before the part
+/// opens its first), agreeing with the whole trace's samples.
+#[test]
+fn a_part_of_a_program_is_a_page_of_its_own() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("part");
+    let program = long_program(&dir, 3);
+    let program = program.to_str().unwrap();
+    let html = dir.join("part.html");
+    let o = common::rhino(&["sim", program, "--html", html.to_str().unwrap(), "--from", "70", "--to", "130"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = common::rhino(&["trace", program]);
+    let trace: Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [70, 100, 130] {
+        agrees(&chromium, &dir, &html, &trace, k);
+    }
+    assert_eq!(state(&chromium, &dir, &html, 0)["sample"], 70);
+    assert_eq!(state(&chromium, &dir, &html, 500)["sample"], 130);
+}
+
+/// A part that starts past the end, or ends before it starts, is refused
+/// with its code and writes nothing.
+#[test]
+fn a_part_outside_the_motion_is_refused() {
+    let dir = scratch("outside");
+    let html = dir.join("page.html");
+    let h = html.to_str().unwrap();
+    for (args, code) in [(["--from", "5000", "--to", "6000"], "E0004"), (["--from", "30", "--to", "20"], "E0004")] {
+        let o = common::rhino(&[&["sim", "examples/pins.rpl", "--html", h], &args[..]].concat());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("[{code}]")) && err.contains("Help:"), "{err}");
+        assert!(!html.exists());
+    }
+}
+
+/// Past a million samples the page is refused, before the trace is made
+/// (no gigabytes spent), with a diagnostic that says how to make the page
+/// of a part; an older page there is left as it was. The part it
+/// suggests is made.
+#[test]
+fn a_page_past_a_million_samples_is_refused_and_a_part_is_made() {
+    let dir = scratch("million");
+    let program = long_program(&dir, 17_000);
+    let program = program.to_str().unwrap();
+    let html = dir.join("page.html");
+    std::fs::write(&html, "an older page").unwrap();
+    let o = common::rhino(&["sim", program, "--html", html.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("[E0003]") && err.contains("1,000,000") && err.contains("--from 0 --to 999999"), "{err}");
+    assert_eq!(std::fs::read_to_string(&html).unwrap(), "an older page");
+    let o = common::rhino(&["sim", program, "--html", html.to_str().unwrap(), "--from", "999000"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.starts_with("<!DOCTYPE html>") && page.len() < 1_000_000, "{} bytes", page.len());
+}
+
+/// Lays the page out in a window of `w` × `h` and reports, once it is
+/// ready, what scrolls sideways or sticks out of the window and which of
+/// the page's regions (and the controls in its bars) overlap: the page
+/// with a script added that writes it into `<pre id="layout">`. Also
+/// takes a screenshot, `shot-W×H.png` in `dir`, to look at.
+fn layout(chromium: &Path, dir: &Path, html: &Path, w: u32, h: u32) -> (Vec<String>, PathBuf) {
+    let page = std::fs::read_to_string(html).unwrap();
+    let probe = r#"<pre id="layout"></pre><script>
+(function () {
+  function report() {
+    if (document.body.getAttribute('data-ready') !== '1') return setTimeout(report, 20);
+    var out = [], W = window.innerWidth;
+    var name = function (e) { return e.id ? '#' + e.id : e.tagName.toLowerCase() + (e.className ? '.' + String(e.className).split(' ')[0] : ''); };
+    if (document.documentElement.scrollWidth > W) out.push('the page is ' + document.documentElement.scrollWidth + ' px wide in a window of ' + W);
+    document.querySelectorAll('#app *').forEach(function (e) {
+      var cs = getComputedStyle(e);
+      if ((cs.overflowX === 'auto' || cs.overflowX === 'scroll') && e.scrollWidth > e.clientWidth + 1 && e.offsetParent !== null)
+        out.push(name(e) + ' scrolls sideways: ' + e.scrollWidth + ' px in ' + e.clientWidth);
+    });
+    var rect = function (e) { return e.getBoundingClientRect(); };
+    var shown = function (e) { var r = rect(e); return r.width > 0 && r.height > 0 && getComputedStyle(e).visibility !== 'hidden'; };
+    var meet = function (a, b) { return Math.min(a.right, b.right) - Math.max(a.left, b.left) > 0.5 && Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top) > 0.5; };
+    var groups = [['#bar', '#view-wrap', '#plot-wrap', '#timeline', '#panel'], ['#bar > *'], ['#timeline > *'], ['.transport > *'], ['#panel > *']];
+    groups.forEach(function (g) {
+      var els = [];
+      g.forEach(function (q) { document.querySelectorAll(q).forEach(function (e) { if (shown(e)) els.push(e); }); });
+      els.forEach(function (e, i) {
+        var r = rect(e);
+        if (r.right > W + 0.5 || r.left < -0.5) out.push(name(e) + ' sticks out of the window: ' + Math.round(r.left) + ' to ' + Math.round(r.right) + ' of ' + W);
+        var p = e.parentElement, pr = rect(p);
+        if (g[0].indexOf('>') > 0 && (r.right > pr.right + 0.5 || r.left < pr.left - 0.5)) out.push(name(e) + ' sticks out of ' + name(p));
+        for (var j = i + 1; j < els.length; j++) if (meet(r, rect(els[j]))) out.push(name(e) + ' overlaps ' + name(els[j]));
+      });
+    });
+    document.getElementById('layout').textContent = JSON.stringify(out);
+  }
+  report();
+})();
+</script>
+</body>"#;
+    let probed = dir.join(format!("probed-{w}x{h}.html"));
+    std::fs::write(&probed, page.replacen("</body>", probe, 1)).unwrap();
+    let url = format!("file://{}#sample=30", probed.display());
+    let size = format!("--window-size={w},{h}");
+    let o = browser(chromium, dir, &["--dump-dom", &size, "--virtual-time-budget=5000"], &url);
+    let dom = String::from_utf8_lossy(&o.stdout);
+    let start = dom.find("<pre id=\"layout\">").expect("the probe ran") + "<pre id=\"layout\">".len();
+    let text = dom[start..start + dom[start..].find("</pre>").unwrap()].replace("&quot;", "\"").replace("&gt;", ">");
+    let found: Vec<String> = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+    let shot = dir.join(format!("shot-{w}x{h}.png"));
+    let arg = format!("--screenshot={}", shot.display());
+    browser(chromium, dir, &[&arg, &size, "--virtual-time-budget=5000"], &url);
+    (found, shot)
+}
+
+/// At 1280×800, 1920×1080 and in a narrow window (880×700) nothing of the
+/// page overlaps, sticks out or scrolls sideways (the diagnostics list of
+/// a program with none had a sideways scroll bar), and the screenshot
+/// shows the arm.
+#[test]
+fn the_page_fits_large_and_narrow_windows() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("sizes");
+    let (html, _) = page(&dir, &["examples/pins.rpl"]);
+    let mut bad = Vec::new();
+    for (w, h) in [(1280, 800), (1920, 1080), (880, 700)] {
+        let (found, shot) = layout(&chromium, &dir, &html, w, h);
+        eprintln!("{w}×{h}: {}", shot.display());
+        bad.extend(found.into_iter().map(|f| format!("{w}×{h}: {f}")));
+        let (drawn, all, arm) = drawn_pixels(&shot);
+        assert!(drawn * 20 > all && arm > 300, "{w}×{h}: {drawn} of {all} pixels drawn, {arm} of the arm");
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
 }

@@ -1,11 +1,12 @@
 //! `rhino trace` and `rhino sim --html`: the trace of a program (through
 //! the pipeline, errors and all) or of a drive file, written out.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use rhino::pipeline::Options;
-use rhino::trace::{self, Trace};
+use rhino::trace::{self, Trace, Window};
 
 use crate::Inputs;
 
@@ -25,22 +26,35 @@ fn is_drive_file(path: &Path) -> bool {
 /// nothing can be traced (an unreadable file: exit 2; errors before the
 /// motion: exit 1), with the diagnostics already printed.
 pub fn load(inputs: &Inputs) -> Result<(Trace, u8), ExitCode> {
+    load_part(inputs, Window::ALL, None)
+}
+
+/// [`load`], of the samples `window` holds, refused (exit 2) when they
+/// are more than `max`, or when the window starts past the end: each
+/// counted before the trace is made.
+fn load_part(inputs: &Inputs, window: Window, max: Option<usize>) -> Result<(Trace, u8), ExitCode> {
     if is_drive_file(&inputs.program) {
         let bytes = super::read(&inputs.program, "drive file")?;
         let file = rhino_drive::read(&bytes).map_err(|e| {
             eprintln!("error: {} is refused: {e}", inputs.program.display());
             ExitCode::from(1)
         })?;
+        drop(bytes);
+        fits(inputs, window, max, trace::drive_samples(&file))?;
         let name = inputs.program.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
-        let trace = Trace::from_drive(&name, &file).ok_or_else(|| {
+        let trace = Trace::from_drive_part(&name, &file, window).ok_or_else(|| {
             eprintln!("error: {}: its profile's coupling cannot be inverted", inputs.program.display());
             ExitCode::from(1)
         })?;
         return Ok((trace, 0));
     }
-    let outcome = super::run_with(inputs, Options { trace: true, ..Options::default() })?;
+    let opts = Options { trace: true, trace_window: window, trace_max_samples: max, ..Options::default() };
+    let outcome = super::run_with(inputs, opts)?;
     super::emit(&outcome, super::format(inputs.message_format), "", true);
     let code = super::exit_code(&outcome);
+    if let Some(total) = outcome.trace_samples {
+        fits(inputs, window, max, total)?;
+    }
     match outcome.trace {
         Some(t) => Ok((t, code)),
         None => {
@@ -51,6 +65,82 @@ pub fn load(inputs: &Inputs) -> Result<(Trace, u8), ExitCode> {
             Err(ExitCode::from(code.max(1)))
         }
     }
+}
+
+/// Refuses (exit 2) a window that starts past the trace's `total`
+/// samples, or that holds more than `max` of them, with a diagnostic that
+/// says how to make the page of a part.
+fn fits(inputs: &Inputs, window: Window, max: Option<usize>, total: usize) -> Result<(), ExitCode> {
+    use rhino::diag::{Diagnostic, codes};
+    let name = inputs.program_name();
+    let name = name.display();
+    let last = total.saturating_sub(1);
+    let numbering =
+        format!("samples are numbered as `rhino trace` numbers them: 0 is the start, {} the last", thousands(last));
+    let refused = if window.from > last {
+        Some(
+            Diagnostic::error(
+                codes::PAGE_WINDOW,
+                format!(
+                    "--from {} is past the end of {name}'s motion, whose last sample is {}",
+                    thousands(window.from),
+                    thousands(last)
+                ),
+            )
+            .with_note(numbering)
+            .with_help(format!("give --from a sample from 0 to {}", thousands(last))),
+        )
+    } else if let Some(max) = max.filter(|max| window.len_of(total) > *max) {
+        let what = if window == Window::ALL {
+            format!("{name}'s motion has {} samples", thousands(total))
+        } else {
+            format!(
+                "samples {} to {} of {name}'s motion are {}",
+                thousands(window.from),
+                thousands(window.to.min(last)),
+                thousands(window.len_of(total))
+            )
+        };
+        let to = (window.from + max - 1).min(last);
+        Some(
+            Diagnostic::error(
+                codes::PAGE_TOO_LONG,
+                format!("{what}, more than the {} samples one simulator page holds", thousands(max)),
+            )
+            .with_note(format!(
+                "a browser holds every sample of a page and the executed path between them: \
+                 past {} samples it takes many seconds and gigabytes to open one",
+                thousands(max)
+            ))
+            .with_note(numbering)
+            .with_help(format!(
+                "make the page of a part of at most {} samples with --from and --to: \
+                 `rhino sim {name} --html PAGE.html --from {} --to {}`",
+                thousands(max),
+                window.from,
+                to
+            )),
+        )
+    } else {
+        None
+    };
+    let Some(d) = refused else { return Ok(()) };
+    let map = rhino::source::SourceMap::default();
+    let _ = rhino::render::render(&mut std::io::stderr().lock(), &map, [&d], super::format(inputs.message_format));
+    Err(ExitCode::from(2))
+}
+
+/// `1234567` as `1,234,567`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
 }
 
 /// Writes `text` to `output` (atomically) or to standard output.
@@ -118,10 +208,17 @@ pub fn run(
     Ok(ExitCode::from(code))
 }
 
-/// `rhino sim FILE --html OUT.html`: the page, written even when the
-/// program has errors (they are the simulator's business), never when an
-/// input cannot be read.
-pub fn sim(inputs: &Inputs, html: Option<PathBuf>) -> Result<ExitCode, ExitCode> {
+/// `rhino sim FILE --html OUT.html [--from K] [--to L]`: the page (of
+/// samples K to L), written even when the program has errors (they are
+/// the simulator's business), never when an input cannot be read or the
+/// page would hold more than [`rhino::viewer::MAX_SAMPLES`]. Written as it
+/// is made, atomically.
+pub fn sim(
+    inputs: &Inputs,
+    html: Option<PathBuf>,
+    from: Option<usize>,
+    to: Option<usize>,
+) -> Result<ExitCode, ExitCode> {
     let Some(html) = html else {
         use std::io::IsTerminal;
         if !std::io::stdout().is_terminal() {
@@ -132,7 +229,27 @@ pub fn sim(inputs: &Inputs, html: Option<PathBuf>) -> Result<ExitCode, ExitCode>
         }
         return super::sim_terminal::run(inputs);
     };
-    let (trace, code) = load(inputs)?;
-    write(Some(&html), &rhino::viewer::page(&trace))?;
+    let window = Window { from: from.unwrap_or(0), to: to.unwrap_or(usize::MAX) };
+    if window.from > window.to {
+        use rhino::diag::{Diagnostic, codes};
+        let d = Diagnostic::error(
+            codes::PAGE_WINDOW,
+            format!("--from {} --to {} asks for a page whose first sample is after its last", window.from, window.to),
+        )
+        .with_help("give --to a sample at or after --from's");
+        let map = rhino::source::SourceMap::default();
+        let _ = rhino::render::render(&mut std::io::stderr().lock(), &map, [&d], super::format(inputs.message_format));
+        return Err(ExitCode::from(2));
+    }
+    let (trace, code) = load_part(inputs, window, Some(rhino::viewer::MAX_SAMPLES))?;
+    super::files::write_with(&html, |file| {
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
+        rhino::viewer::write(&trace, &mut out)?;
+        out.flush()
+    })
+    .map_err(|e| {
+        eprintln!("error: cannot write `{}`: {e}", html.display());
+        super::io_failure()
+    })?;
     Ok(ExitCode::from(code))
 }

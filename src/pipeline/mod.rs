@@ -93,6 +93,12 @@ pub struct Options {
     /// Build the trace of the motion, errors and all, when the run gets
     /// as far as planning it.
     pub trace: bool,
+    /// Which of the trace's samples to keep (a part of a long motion).
+    pub trace_window: crate::trace::Window,
+    /// Build no trace that would keep more samples than this, or none
+    /// when the window starts past the end ([`Outcome::trace_samples`]
+    /// says how many the whole trace has, to say why).
+    pub trace_max_samples: Option<usize>,
     /// Let the world file's `robot` name a profile outside the world
     /// file's folder (an absolute path, or one through `..`).
     pub allow_robot_path: bool,
@@ -108,6 +114,8 @@ impl Default for Options {
             drive: false,
             encode: false,
             trace: false,
+            trace_window: crate::trace::Window::ALL,
+            trace_max_samples: None,
             allow_robot_path: false,
         }
     }
@@ -177,8 +185,12 @@ pub struct Outcome {
     pub drive: Option<DriveFile>,
     /// With [`Options::encode`], when every stage ran without errors.
     pub encoded: Option<emit::Encoded>,
-    /// With [`Options::trace`], when the run got as far as the motion.
+    /// With [`Options::trace`], when the run got as far as the motion
+    /// (and the window is within the limit).
     pub trace: Option<Trace>,
+    /// With [`Options::trace`], when the run got as far as the motion: how
+    /// many samples the whole trace has (counted before it is made).
+    pub trace_samples: Option<usize>,
 }
 
 impl Outcome {
@@ -207,6 +219,7 @@ pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Out
             drive: None,
             encoded: None,
             trace: None,
+            trace_samples: None,
         },
         no_world: false,
     };
@@ -387,7 +400,13 @@ impl Run {
                 cell: cell_run.as_ref(),
                 diags: &self.out.diags,
             };
-            self.out.trace = Some(Trace::from_motion(&run));
+            let total = run.samples();
+            self.out.trace_samples = Some(total);
+            let window = opts.trace_window;
+            let fits = opts.trace_max_samples.is_none_or(|max| window.len_of(total) <= max);
+            if window.from < total && fits {
+                self.out.trace = Some(Trace::from_motion(&run, window));
+            }
         }
         if unplayable {
             return None;

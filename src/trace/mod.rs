@@ -28,6 +28,7 @@ use crate::robot::Profile;
 use rhino_drive::{self as drive, JOINTS, Limit, MOTORS, Motor, SegmentKind};
 
 pub use csv::{csv, executed_csv};
+pub use drive_file::drive_samples;
 pub use executed::{ExecutedPoint, Run, executed};
 pub use joint_trajectory::{JointTrajectory, joint_trajectory};
 pub use objects::{Object, Part, Placement};
@@ -60,6 +61,52 @@ pub struct Trace {
     /// The gripper's fingers, as the profile gives them (a drive file's
     /// trace: the XR-2's).
     pub fingers: crate::robot::body::Fingers,
+    /// For the trace of a part ([`Window`]): where it sits in the whole.
+    /// Its samples and segments keep their numbers (`index`), and so do
+    /// the references to them (`segment`, `first_sample`, a note's
+    /// `sample`, a placement's `from_sample`, `failed_target`,
+    /// `cycle_start`): `samples[k]` is sample `first_sample + k`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub part: Option<PartOf>,
+}
+
+/// Which samples a trace holds, by their numbers in the whole trace
+/// (sample 0 is the start): `from..=to`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Window {
+    pub from: usize,
+    pub to: usize,
+}
+
+impl Window {
+    /// Every sample.
+    pub const ALL: Window = Window { from: 0, to: usize::MAX };
+
+    pub fn contains(&self, k: usize) -> bool {
+        self.from <= k && k <= self.to
+    }
+
+    /// The samples it holds of a trace of `total`.
+    pub fn len_of(&self, total: usize) -> usize {
+        (self.to.min(total.saturating_sub(1)) + 1).saturating_sub(self.from)
+    }
+
+    /// Whether it holds some of `lo..=hi`.
+    fn meets(&self, lo: usize, hi: usize) -> bool {
+        lo <= self.to && hi >= self.from
+    }
+}
+
+/// Where the trace of a part sits in the whole trace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct PartOf {
+    /// The number of its first sample.
+    pub first_sample: usize,
+    /// The number of its first segment (that of its first sample).
+    pub first_segment: usize,
+    /// How many samples and segments the whole trace has.
+    pub samples: usize,
+    pub segments: usize,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -154,21 +201,67 @@ fn by_letter<T: Copy>(values: &[T; MOTORS]) -> BTreeMap<String, T> {
 }
 
 /// What every trace shares: the profile, the start, and how samples are
-/// made from links and counts.
+/// made from links and counts. Each sample is timed by the controller's
+/// execution as the next comes (its ahead bit may let a motor start the
+/// next meanwhile), and kept only within the window: a part of a long
+/// motion costs the part.
 pub(crate) struct Builder<'a> {
     profile: &'a Profile,
     arm: &'a Arm,
+    window: Window,
+    /// The samples made within the window.
     samples: Vec<Sample>,
+    /// How many samples were made, within the window or not.
+    made: usize,
     counts: [i64; MOTORS],
-    /// Each sample's steps from the one before (none for the start).
-    steps: Vec<[i8; MOTORS]>,
+    executor: Box<dyn drive::controller::execution::Executor>,
+    /// The last sample's steps from the one before, not yet timed.
+    pending: Option<[i8; MOTORS]>,
+    /// How many samples after the start were timed.
+    timed: usize,
+    /// Whether motors go ahead after sample k (the start is 0).
+    ahead: &'a dyn Fn(u64) -> bool,
 }
 
 impl<'a> Builder<'a> {
-    pub(crate) fn new(profile: &'a Profile, arm: &'a Arm, start: [i64; MOTORS]) -> Self {
-        let mut b = Builder { profile, arm, samples: Vec::new(), counts: start, steps: Vec::new() };
+    pub(crate) fn new(
+        profile: &'a Profile,
+        arm: &'a Arm,
+        start: [i64; MOTORS],
+        window: Window,
+        ahead: &'a dyn Fn(u64) -> bool,
+    ) -> Self {
+        let c = &profile.drive.controller;
+        let executor = c.kind.protocol().executor(drive::controller::execution::Timing::of(c, c.baud));
+        let mut b = Builder {
+            profile,
+            arm,
+            window,
+            samples: Vec::new(),
+            made: 0,
+            counts: start,
+            executor,
+            pending: None,
+            timed: 0,
+            ahead,
+        };
         b.sample(None, None, &[0.0; JOINTS], start, None);
         b
+    }
+
+    /// Whether the next sample is one the trace keeps (else [`Builder::skip`] it).
+    pub(crate) fn keeps_next(&self) -> bool {
+        self.window.contains(self.made)
+    }
+
+    /// Whether the trace keeps a segment whose samples start at `first`,
+    /// `samples` of them (none: a MOVE that could not be planned, flagged
+    /// on the sample before).
+    pub(crate) fn keeps_segment(&self, first: usize, samples: usize) -> bool {
+        match samples {
+            0 => self.window.contains(first.saturating_sub(1)),
+            n => self.window.meets(first, first + n - 1),
+        }
     }
 
     /// Adds the sample that brings the motors to `counts`, at links `q`.
@@ -180,11 +273,11 @@ impl<'a> Builder<'a> {
         counts: [i64; MOTORS],
         error: Option<Error>,
     ) {
-        if !self.samples.is_empty() {
-            let steps = crate::motion::interp::step(&self.counts, &counts);
-            self.steps.push(steps);
+        let index = self.made;
+        self.skip(counts);
+        if !self.window.contains(index) {
+            return;
         }
-        self.counts = counts;
         let joints = &self.profile.drive.joints;
         let near_limit = (0..JOINTS)
             .filter(|&i| {
@@ -196,7 +289,7 @@ impl<'a> Builder<'a> {
             .map(|i| joints[i].name.clone())
             .collect();
         self.samples.push(Sample {
-            index: self.samples.len(),
+            index,
             t: 0.0,
             runs: Vec::new(),
             segment,
@@ -209,37 +302,61 @@ impl<'a> Builder<'a> {
         });
     }
 
+    /// Makes the sample that brings the motors to `counts` without keeping
+    /// it: it is timed, as every sample is.
+    pub(crate) fn skip(&mut self, counts: [i64; MOTORS]) {
+        if self.made > 0 {
+            let steps = crate::motion::interp::step(&self.counts, &counts);
+            if let Some(before) = self.pending.replace(steps) {
+                self.time(before, Some(&steps));
+            }
+        }
+        self.counts = counts;
+        self.made += 1;
+    }
+
+    /// Times the next sample not yet timed, whose steps are `steps`, with
+    /// the steps of the one after it when there is one.
+    fn time(&mut self, steps: [i8; MOTORS], next: Option<&[i8; MOTORS]>) {
+        let k = self.timed;
+        let next = next.filter(|_| (self.ahead)(k as u64));
+        let done = self.executor.sample(&steps, next);
+        self.timed += 1;
+        if self.window.contains(k + 1) {
+            let s = &mut self.samples[k + 1 - self.window.from];
+            s.t = done.done;
+            s.runs = done.runs.iter().map(Run::of).collect();
+        }
+    }
+
     /// Marks the last sample with `error`: where the arm stops when the next
     /// move cannot be planned at all.
     pub(crate) fn flag_last(&mut self, error: Error) {
-        if let Some(s) = self.samples.last_mut() {
+        if self.made > 0
+            && self.window.contains(self.made - 1)
+            && let Some(s) = self.samples.last_mut()
+        {
             s.flags.error = Some(error);
         }
     }
 
     pub(crate) fn next_index(&self) -> usize {
-        self.samples.len()
+        self.made
     }
 
-    /// The trace, each sample timed by the controller's execution, motors
-    /// going ahead after sample k (counting the start as 0) where `ahead(k)`.
-    pub(crate) fn finish(
-        mut self,
-        source: SourceText,
-        frames: Vec<Frame>,
-        parts: Parts,
-        ahead: &dyn Fn(u64) -> bool,
-    ) -> Trace {
-        let c = &self.profile.drive.controller;
-        let mut e = c.kind.protocol().executor(drive::controller::execution::Timing::of(c, c.baud));
-        for k in 0..self.steps.len() {
-            // The file's samples are the trace's from 1 on.
-            let next = self.steps.get(k + 1).filter(|_| ahead(k as u64));
-            let done = e.sample(&self.steps[k], next);
-            let s = &mut self.samples[k + 1];
-            s.t = done.done;
-            s.runs = done.runs.iter().map(Run::of).collect();
+    /// The trace: the samples kept, each timed.
+    pub(crate) fn finish(mut self, source: SourceText, frames: Vec<Frame>, parts: Parts) -> Trace {
+        if let Some(last) = self.pending.take() {
+            self.time(last, None);
         }
+        let whole = self.window.from == 0 && self.window.to >= self.made.saturating_sub(1);
+        let part = (!whole).then(|| PartOf {
+            first_sample: self.window.from,
+            first_segment: parts.segments.first().map_or(0, |g| g.index),
+            samples: self.made,
+            segments: parts.total_segments,
+        });
+        let failed_target = parts.failed_target.filter(|f| parts.segments.iter().any(|g| g.index == f.segment));
         Trace {
             format: FORMAT,
             source,
@@ -249,10 +366,11 @@ impl<'a> Builder<'a> {
             segments: parts.segments,
             samples: self.samples,
             diagnostics: parts.diagnostics,
-            failed_target: parts.failed_target,
+            failed_target,
             cycle_start: parts.cycle_start,
             objects: parts.objects,
             fingers: self.profile.body.fingers,
+            part,
         }
     }
 }
@@ -260,7 +378,10 @@ impl<'a> Builder<'a> {
 /// The rest of a trace, as its maker gathers it.
 #[derive(Default)]
 pub(crate) struct Parts {
+    /// The segments the window keeps.
     pub segments: Vec<Segment>,
+    /// How many segments the whole trace has.
+    pub total_segments: usize,
     pub diagnostics: Vec<Note>,
     pub failed_target: Option<FailedTarget>,
     pub cycle_start: Option<usize>,

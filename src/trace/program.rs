@@ -2,7 +2,7 @@
 //! planned, up to and including the first statement that fails, with the
 //! pose it asked for.
 
-use super::{Builder, Error, FailedTarget, Frame, Note, Parts, Segment, SourceText, Trace, kind, pose};
+use super::{Builder, Error, FailedTarget, Frame, Note, Parts, Segment, SourceText, Trace, Window, kind, pose};
 use crate::diag::{Diagnostic, Severity};
 use crate::kin::Arm;
 use crate::lower::ir::Ir;
@@ -44,10 +44,29 @@ fn places(world: &World, targets: &[Target]) -> Vec<Frame> {
         .collect()
 }
 
+impl ProgramRun<'_> {
+    /// How many samples its trace has (the start, and the samples up to
+    /// and including the failing statement's), counted without making it.
+    pub(crate) fn samples(&self) -> usize {
+        let first = self.motion.failures.first();
+        let mut n = 1;
+        for (si, seg) in self.motion.segments.iter().enumerate() {
+            if first.is_some_and(|f| (f.sample.is_none() && si == f.segment) || si > f.segment) {
+                break;
+            }
+            n += seg.samples().len();
+        }
+        n
+    }
+}
+
 impl Trace {
-    pub(crate) fn from_motion(run: &ProgramRun) -> Trace {
+    /// The trace of the samples of `run` that `window` holds.
+    pub(crate) fn from_motion(run: &ProgramRun, window: Window) -> Trace {
         let (map, motion, ir) = (run.map, run.motion, run.ir);
-        let mut b = Builder::new(run.profile, run.arm, motion.start);
+        let ahead = run.cell.and_then(|c| c.ahead.as_ref());
+        let ahead = |k| ahead.is_some_and(|a| a.get(k));
+        let mut b = Builder::new(run.profile, run.arm, motion.start, window, &ahead);
         let mut parts = Parts::default();
         let first = motion.failures.first();
         let line_of = |op: usize| map.line_col(ir.ops[op].span.file, ir.ops[op].span.start as usize).0 as u32;
@@ -56,12 +75,16 @@ impl Trace {
         // Where each failure's sample falls in the trace, for the notes.
         let mut at: Option<usize> = None;
         let unplanned = |parts: &mut Parts, b: &mut Builder, f: &crate::motion::Failure| {
-            let index = parts.segments.len();
+            let index = parts.total_segments;
+            parts.total_segments += 1;
             let error = Error { code: f.code, message: f.message.clone() };
             b.flag_last(error.clone());
             if let Some(pose) = target_of(f.op) {
                 parts.failed_target =
                     Some(FailedTarget { segment: index, pose, code: f.code, message: f.message.clone() });
+            }
+            if !b.keeps_segment(b.next_index(), 0) {
+                return;
             }
             parts.segments.push(Segment {
                 index,
@@ -88,14 +111,22 @@ impl Trace {
             let failing = first.filter(|f| f.segment == si && f.sample.is_some());
             let error = failing.map(|f| Error { code: f.code, message: f.message.clone() });
             let (line, first_sample) = (line_of(seg.op), b.next_index());
+            parts.total_segments += 1;
             for (k, counts) in seg.samples().iter().enumerate() {
-                let q = seg.links_at(k);
-                let flag =
-                    failing.filter(|f| f.sample.is_some_and(|s| k >= s)).map(|_| error.clone().expect("failing"));
                 if failing.is_some_and(|f| f.sample == Some(k)) {
                     at = Some(b.next_index());
                 }
+                if !b.keeps_next() {
+                    b.skip(*counts);
+                    continue;
+                }
+                let q = seg.links_at(k);
+                let flag =
+                    failing.filter(|f| f.sample.is_some_and(|s| k >= s)).map(|_| error.clone().expect("failing"));
                 b.sample(Some(si), Some(line), &q, *counts, flag);
+            }
+            if !b.keeps_segment(first_sample, seg.samples().len()) {
+                continue;
             }
             parts.segments.push(Segment {
                 index: si,
@@ -136,7 +167,6 @@ impl Trace {
         };
         let frames = run.world.map(|w| places(w, run.targets)).unwrap_or_default();
         parts.objects = run.world.map(|w| super::objects::objects(w, run.cell)).unwrap_or_default();
-        let ahead = run.cell.and_then(|c| c.ahead.as_ref());
-        b.finish(source, frames, parts, &|k| ahead.is_some_and(|a| a.get(k)))
+        b.finish(source, frames, parts)
     }
 }

@@ -98,33 +98,131 @@ var rhinoExecuted = (function () {
       return q;
     }
     // Every time the path turns (a motor starts or stops) and every
-    // sample's time, in order.
+    // sample's time, in order (for a part, from its first sample's time).
     function corners() {
-      var ts = [];
-      for (var i = 0; i < NS; i++) {
-        ts.push(tOf(i));
+      var n = NS;
+      for (var i = 0; i < NS; i++) n += 2 * (S[i].runs || []).length;
+      var ts = new Float64Array(n), at = 0;
+      for (i = 0; i < NS; i++) {
+        ts[at++] = tOf(i);
         var runs = S[i].runs || [];
-        for (var r = 0; r < runs.length; r++) ts.push(fin(runs[r].start, 0), fin(runs[r].end, 0));
+        for (var r = 0; r < runs.length; r++) { ts[at++] = fin(runs[r].start, 0); ts[at++] = fin(runs[r].end, 0); }
       }
-      ts.sort(function (x, y) { return x - y; });
+      ts.sort();
+      var from = T.part ? tOf(0) : -Infinity;
       var out = [];
-      for (i = 0; i < ts.length; i++) if (!out.length || ts[i] - out[out.length - 1] > 1e-9) out.push(ts[i]);
+      for (i = 0; i < n; i++) if (ts[i] >= from && (!out.length || ts[i] - out[out.length - 1] > 1e-9)) out.push(ts[i]);
       return out;
+    }
+    // The samples as arrays, made once for the path: each sample's time and
+    // counts (NL letters), and its runs (where each starts in the run
+    // arrays; the letter's place, start, end, step).
+    function tables() {
+      var NL = LET.length, nr = 0, i, r;
+      for (i = 0; i < NS; i++) nr += (S[i].runs || []).length;
+      var tb = {
+        NL: NL, t: new Float64Array(NS), base: new Float64Array(NS * NL), first: new Uint32Array(NS + 1),
+        L: new Int32Array(nr), s: new Float64Array(nr), e: new Float64Array(nr), step: new Float64Array(nr),
+        jm: new Int32Array(jointMotor.map(function (L) { return LET.indexOf(L); }))
+      };
+      var at = 0;
+      for (i = 0; i < NS; i++) {
+        var c = S[i].counts || {}, runs = S[i].runs || [];
+        tb.t[i] = tOf(i);
+        for (var l = 0; l < NL; l++) tb.base[i * NL + l] = fin(c[LET[l]], 0);
+        tb.first[i] = at;
+        for (r = 0; r < runs.length; r++, at++) {
+          tb.L[at] = LET.indexOf(String(runs[r].motor));
+          tb.s[at] = fin(runs[r].start, 0);
+          tb.e[at] = fin(runs[r].end, tb.s[at]);
+          tb.step[at] = fin(runs[r].step, 0);
+        }
+      }
+      tb.first[NS] = at;
+      return tb;
+    }
+    // The last sample done by t, on the tables' times (as doneBy).
+    function doneIn(tt, t) {
+      var lo = 0, hi = NS;
+      while (lo < hi) { var mid = (lo + hi) >> 1; if (tt[mid] <= t) lo = mid + 1; else hi = mid; }
+      return Math.max(0, lo - 1);
+    }
+    // countsAt(t) into cnt (by the letters' places) and the joint motors'
+    // counts per degree into a, as linksOf takes them: the same sums in the
+    // same order. Gives the last sample done.
+    function countsInto(tb, t, cnt, a) {
+      var NL = tb.NL, d = doneIn(tb.t, t), i, r, l;
+      for (l = 0; l < NL; l++) cnt[l] = tb.base[d * NL + l];
+      for (i = d + 1; i <= d + 2 && i < NS; i++) {
+        for (r = tb.first[i]; r < tb.first[i + 1]; r++) {
+          var L = tb.L[r];
+          if (L < 0) continue;
+          var s0 = tb.s[r], e = tb.e[r], step = tb.step[r];
+          cnt[L] += t <= s0 ? 0 : t >= e ? step : step * (t - s0) / (e - s0);
+        }
+      }
+      // (the counts are finite, so fin would leave them as they are)
+      for (i = 0; i < NJ; i++) a[i] = (tb.jm[i] < 0 ? 0 : cnt[tb.jm[i]]) / perDeg[i];
+      return d;
+    }
+    // A long program passes the same points again and again: the links and
+    // the tip at each joint-counts vector seen (the same bits give the same
+    // sums), for up to cap of them, in an open-addressed table.
+    function memo(cap) {
+      var size = 2;
+      while (size < 2 * cap) size *= 2;
+      var W = 2 * NJ, V = NJ + 3;
+      return { cap: cap, size: size, W: W, V: V, slot: new Int32Array(size).fill(-1), keys: new Uint32Array(cap * W), vals: new Float64Array(cap * V), used: 0 };
+    }
+    function slotOf(m, bits) {
+      var h = 0, k, W = m.W;
+      for (k = 0; k < W; k++) { h = Math.imul(h ^ bits[k], -1640531535); h ^= h >>> 15; }
+      h = Math.imul(h ^ (h >>> 16), -2048144789);
+      h ^= h >>> 13;
+      for (var at = h & (m.size - 1); ; at = (at + 1) & (m.size - 1)) {
+        var e = m.slot[at];
+        if (e < 0) return at;
+        for (k = 0; k < W && m.keys[e * W + k] === bits[k]; k++);
+        if (k === W) return at;
+      }
     }
     // The path at every corner: n points, each its time, the sample under
     // way then (the first not done), its link angles (n × joints) and its
-    // tip's position by tipOf(links).
-    function path(tipOf) {
-      var ts = corners(), n = ts.length;
+    // tip's position, which tipInto(links, xyz, at) writes into xyz[at..].
+    function path(tipInto) {
+      var ts = corners(), n = ts.length, tb = tables(), m = memo(Math.min(n, 1 << 18));
+      var cnt = new Float64Array(tb.NL), a = new Float64Array(NJ), bits = new Uint32Array(a.buffer), q = new Array(NJ);
       var out = { n: n, t: new Float64Array(ts), sample: new Uint32Array(n), links: new Float64Array(n * NJ), xyz: new Float64Array(n * 3) };
-      for (var i = 0; i < n; i++) {
-        var t = ts[i], d = doneBy(t);
-        out.sample[i] = tOf(d) >= t - 1e-9 ? d : Math.min(d + 1, NS - 1);
-        var L = linksOf(countsAt(t)), p = tipOf(L);
-        for (var k = 0; k < NJ; k++) out.links[i * NJ + k] = L[k];
-        out.xyz[i * 3] = p[0]; out.xyz[i * 3 + 1] = p[1]; out.xyz[i * 3 + 2] = p[2];
+      var links = out.links, xyz = out.xyz;
+      for (var p = 0; p < n; p++) {
+        var t = ts[p], d = countsInto(tb, t, cnt, a);
+        out.sample[p] = tb.t[d] >= t - 1e-9 ? d : Math.min(d + 1, NS - 1);
+        var at = slotOf(m, bits), e = m.slot[at], k;
+        if (e >= 0) {
+          for (k = 0; k < NJ; k++) links[p * NJ + k] = m.vals[e * m.V + k];
+          for (k = 0; k < 3; k++) xyz[p * 3 + k] = m.vals[e * m.V + NJ + k];
+          continue;
+        }
+        linksInto(a, q);
+        for (k = 0; k < NJ; k++) links[p * NJ + k] = q[k];
+        tipInto(q, xyz, p * 3);
+        if (m.used < m.cap) {
+          e = m.used++;
+          m.slot[at] = e;
+          for (k = 0; k < m.W; k++) m.keys[e * m.W + k] = bits[k];
+          for (k = 0; k < NJ; k++) m.vals[e * m.V + k] = q[k];
+          for (k = 0; k < 3; k++) m.vals[e * m.V + NJ + k] = xyz[p * 3 + k];
+        }
       }
       return out;
+    }
+    // The links from the joint motors' counts per degree, as linksOf.
+    function linksInto(a, q) {
+      for (var i = 0; i < NJ; i++) {
+        var v = 0;
+        for (var j = 0; j < NJ; j++) v += inv[i][j] * a[j];
+        q[i] = v;
+      }
     }
     return {
       path: path,

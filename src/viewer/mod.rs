@@ -1,78 +1,125 @@
 //! The graphic simulator's page: `page.html` with its style, its scripts
-//! (`executed.js`, the executed path off the trace's runs; `page.js`, the
-//! rest) and the trace inlined, one file that opens from the file system with no
-//! network (see `README.md` here for the page's contract).
+//! (`executed.js`, the executed path off the trace's runs; the page's
+//! modules in `page/`; `decode.js`, which reads the trace and starts the
+//! page) and the trace inlined, compressed (`encode`), one file that opens
+//! from the file system with no network (see `README.md` here for the
+//! page's contract). Written as it goes, never whole in memory.
+
+mod encode;
+
+use std::io::{self, BufWriter, Write};
 
 use crate::trace::Trace;
 
 const HTML: &str = include_str!("page.html");
 const CSS: &str = include_str!("page.css");
-const JS: &str = include_str!("page.js");
 const EXECUTED_JS: &str = include_str!("executed.js");
+const DECODE_JS: &str = include_str!("decode.js");
 
-/// The trace as the page embeds it, lean: the per-sample tip poses left
-/// out (the page computes them from the profile, as it must to be tested
-/// against ours), as are sample numbers (their place says them) and empty
-/// flags; angles and times (the runs' too) to a millionth. Every `<` is written `\u003c`,
-/// so that no text of the program can end the script element it sits in.
-fn embedded(trace: &Trace) -> String {
-    let micro = |x: f64| serde_json::json!((x * 1e6).round() / 1e6);
-    let mut value = serde_json::to_value(trace).expect("a trace serializes");
-    if let Some(samples) = value.get_mut("samples").and_then(|s| s.as_array_mut()) {
-        for (s, sample) in samples.iter_mut().zip(&trace.samples) {
-            let Some(o) = s.as_object_mut() else { continue };
-            o.remove("tip");
-            o.remove("index");
-            if sample.flags.near_limit.is_empty() && sample.flags.error.is_none() {
-                o.remove("flags");
-            }
-            o.insert("t".into(), micro(sample.t));
-            let runs = sample.runs.iter().map(|r| {
-                serde_json::json!({"motor": r.motor.to_string(), "step": r.step, "start": micro(r.start), "end": micro(r.end)})
-            });
-            o.insert("runs".into(), serde_json::Value::Array(runs.collect()));
-            o.insert(
-                "links_deg".into(),
-                serde_json::Value::Array(sample.links_deg.iter().map(|x| micro(*x)).collect()),
-            );
-        }
-    }
-    serde_json::to_string(&value).expect("JSON values serialize").replace('<', "\\u003c")
+/// The page's modules, in the order they are inlined: together they are
+/// the body of one function of the trace (`rhinoPage` in `page.html`), so
+/// each sees what those before it define.
+const MODULES: [(&str, &str); 7] = [
+    ("model.js", include_str!("page/model.js")),
+    ("scene.js", include_str!("page/scene.js")),
+    ("view.js", include_str!("page/view.js")),
+    ("overlays.js", include_str!("page/overlays.js")),
+    ("plot.js", include_str!("page/plot.js")),
+    ("panel.js", include_str!("page/panel.js")),
+    ("controls.js", include_str!("page/controls.js")),
+];
+
+/// The most samples one page holds. Its data stays small (a long program
+/// repeats its steps, and the page carries differences, compressed: the
+/// 60,000 samples of pins × 1000 take well under a megabyte), but the
+/// browser holds every sample and the executed path's corners as it
+/// draws: past a million samples a page takes many seconds and gigabytes
+/// to open, and `rhino sim --html` refuses; `--from` and `--to` make the
+/// page of a part.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// What goes where a placeholder is.
+enum Piece {
+    Text(&'static str),
+    Modules,
+    Trace,
 }
 
-/// The page, in one pass over the template: nothing substituted into it
-/// is searched again.
-pub fn page(trace: &Trace) -> String {
-    let data = embedded(trace);
-    let mut out = String::with_capacity(HTML.len() + CSS.len() + EXECUTED_JS.len() + JS.len() + data.len());
+const PLACEHOLDERS: [(&str, Piece); 5] = [
+    ("/*RHINO_CSS*/", Piece::Text(CSS)),
+    ("/*RHINO_EXECUTED_JS*/", Piece::Text(EXECUTED_JS)),
+    ("/*RHINO_JS*/", Piece::Modules),
+    ("/*RHINO_DECODE_JS*/", Piece::Text(DECODE_JS)),
+    ("/*RHINO_TRACE*/", Piece::Trace),
+];
+
+/// Writes the page of `trace` into `out`, in one pass over the template
+/// (nothing substituted into it is searched again), the trace encoded,
+/// compressed and put in base64 as it is written.
+pub fn write(trace: &Trace, out: &mut dyn Write) -> io::Result<()> {
     let mut rest = HTML;
-    let parts = [
-        ("/*RHINO_CSS*/", CSS),
-        ("/*RHINO_EXECUTED_JS*/", EXECUTED_JS),
-        ("/*RHINO_JS*/", JS),
-        ("/*RHINO_TRACE*/", data.as_str()),
-    ];
-    while let Some((at, key, with)) =
-        parts.iter().filter_map(|(k, w)| rest.find(k).map(|i| (i, *k, *w))).min_by_key(|(i, _, _)| *i)
+    while let Some((at, key, piece)) =
+        PLACEHOLDERS.iter().filter_map(|(k, p)| rest.find(k).map(|i| (i, *k, p))).min_by_key(|(i, _, _)| *i)
     {
-        out.push_str(&rest[..at]);
-        out.push_str(with);
+        out.write_all(&rest.as_bytes()[..at])?;
+        match piece {
+            Piece::Text(text) => out.write_all(text.as_bytes())?,
+            Piece::Modules => {
+                for (_, module) in MODULES {
+                    out.write_all(module.as_bytes())?;
+                }
+            }
+            Piece::Trace => trace_data(trace, out)?,
+        }
         rest = &rest[at + key.len()..];
     }
-    out.push_str(rest);
-    out
+    out.write_all(rest.as_bytes())
+}
+
+/// The trace as the page carries it: base64 of zlib's deflate of the
+/// payload (`encode::payload`), which `decode.js` reads.
+fn trace_data(trace: &Trace, out: &mut dyn Write) -> io::Result<()> {
+    let z = flate2::write::ZlibEncoder::new(encode::Base64::new(out), flate2::Compression::best());
+    let buffered = encode::payload(trace, BufWriter::with_capacity(1 << 16, z))?;
+    let z = buffered.into_inner().map_err(io::IntoInnerError::into_error)?;
+    z.finish()?.finish()?;
+    Ok(())
+}
+
+/// The page, in memory (the CLI writes it with [`write`]).
+pub fn page(trace: &Trace) -> String {
+    let mut out = Vec::new();
+    write(trace, &mut out).expect("writing into memory does not fail");
+    String::from_utf8(out).expect("the page is UTF-8")
 }
 
 #[cfg(test)]
 mod tests {
     #[test]
     fn the_template_has_each_placeholder_once_and_the_assets_none() {
-        let assets = [super::CSS, super::JS, super::EXECUTED_JS];
-        for key in ["/*RHINO_CSS*/", "/*RHINO_EXECUTED_JS*/", "/*RHINO_JS*/", "/*RHINO_TRACE*/"] {
+        let mut assets = vec![super::CSS, super::EXECUTED_JS, super::DECODE_JS];
+        assets.extend(super::MODULES.iter().map(|(_, m)| *m));
+        for (key, _) in &super::PLACEHOLDERS {
             assert_eq!(super::HTML.matches(key).count(), 1, "{key}");
             assert!(assets.iter().all(|a| !a.contains(key)), "{key}");
         }
-        assert!(!super::JS.contains("</script") && !super::EXECUTED_JS.contains("</script"));
+        for (name, js) in
+            super::MODULES.iter().chain([("executed.js", super::EXECUTED_JS), ("decode.js", super::DECODE_JS)].iter())
+        {
+            assert!(!js.contains("</script"), "{name}");
+        }
         assert!(!super::CSS.contains("</style"));
+    }
+
+    /// No source file of the page over about 400 lines: each module stays
+    /// one that can be read whole.
+    #[test]
+    fn the_pages_modules_are_short() {
+        for (name, js) in
+            super::MODULES.iter().chain([("executed.js", super::EXECUTED_JS), ("decode.js", super::DECODE_JS)].iter())
+        {
+            let lines = js.lines().count();
+            assert!(lines <= 400, "{name} has {lines} lines");
+        }
     }
 }
