@@ -9,10 +9,10 @@ use proptest::test_runner::{Config, TestRunner};
 use rhino_drive::{Ahead, MOTORS};
 
 use super::bodies::{Arm3d, Kind};
-use super::geom::{self, V};
 use super::tests::{BACK_AND_FORTH, PASSING, planned_at};
 use super::{Walk, ahead};
 use crate::diag::Diagnostics;
+use crate::geom::{self, V};
 use crate::kin::{self, CountsToLinks, Links};
 use crate::motion::Counts;
 use crate::robot;
@@ -154,6 +154,12 @@ fn pins_loop(passes: usize) -> String {
     format!("REPEAT {passes}\n{}\nAGAIN\nEND\n", body.join("\n"))
 }
 
+/// Each pass takes pin1 into hole1 and back: the passes after the first
+/// find the cell as it found it, and skip what they repeat.
+const ROUND_TRIP: &str = "REPEAT 3\nMOVE PIN1 APPROACH\nMOVES PIN1 GRASP\nCLOSE 30\nMOVES PIN1 DEPART\n\
+    MOVE HOLE1 APPROACH\nMOVES HOLE1 INSERT\nOPEN\nMOVES HOLE1 DEPART\nMOVES HOLE1 INSERT\nCLOSE 30\n\
+    MOVES HOLE1 DEPART\nMOVE PIN1 APPROACH\nMOVES PIN1 GRASP\nOPEN\nMOVES PIN1 DEPART\nAGAIN\nEND\n";
+
 /// A segment skipped as checked clean before copies the bits its walk
 /// set: the bits are the same as walking every segment, and the check
 /// finds what it finds without the bits.
@@ -172,7 +178,9 @@ fn the_bits_are_the_same_with_the_reuse_and_without() {
     let (a, b) = ("position = [300, 0, 200]\nrpy = [180, 0, -170]", "position = [300, 0, 200]\nrpy = [180, 0, 170]");
     std::fs::write(&roll, format!("[frames.a]\n{a}\n\n[frames.b]\n{b}\n")).unwrap();
     let world = root.join("examples/pins.world.toml");
+    let straight = root.join("examples/pins_straight.world.toml");
     let cases = [
+        (ROUND_TRIP.to_string(), straight.as_path()),
         (pins_loop(5), bare.as_path()),
         (BACK_AND_FORTH.to_string(), near.as_path()),
         (BACK_AND_FORTH.to_string(), world.as_path()),
@@ -331,4 +339,27 @@ fn a_box_past_a_link_range_takes_the_bit() {
         first.push(run.ahead.unwrap().get(0));
     }
     assert_eq!(first, [true, false]);
+}
+
+/// A cycle's pass walked again in the cell the last left keeps a bit from
+/// the sample before the cycle on only where it set it too; the bits
+/// before stay as the first pass set them.
+#[test]
+fn a_pass_walked_again_keeps_only_the_bits_it_sets_too() {
+    let profile = robot::load_builtin("xr2").unwrap();
+    let to_links = CountsToLinks::new(&profile).unwrap();
+    let mut b = ahead::Bits::new(ahead::Rule::new(&profile, &to_links));
+    let first: Vec<usize> = vec![3, 10, 69, 70, 71, 130, 200];
+    for &s in &first {
+        b.set_for_test(s);
+    }
+    let kept = b.begin_pass();
+    // The cycle from sample 70: the pass walked again sets 69 and 130, and
+    // 140, which the first pass did not.
+    for s in [69, 130, 140] {
+        b.set_for_test(s);
+    }
+    b.end_pass(kept, 70);
+    let got: Vec<usize> = (0..256).filter(|&s| b.get_for_test(s)).collect();
+    assert_eq!(got, vec![3, 10, 69, 130]);
 }
