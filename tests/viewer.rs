@@ -518,3 +518,23 @@ fn the_page_fits_large_and_narrow_windows() {
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
+
+/// A page whose trace is damaged (cut short, or not base64) says so and
+/// still gets ready, with the `TRACE` error in `#state`.
+#[test]
+fn a_damaged_trace_is_said_so() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("damaged");
+    let (html, _) = page(&dir, &["examples/pins.rpl"]);
+    let page = std::fs::read_to_string(&html).unwrap();
+    let open = "<script id=\"trace\" type=\"application/octet-stream\">";
+    let start = page.find(open).unwrap() + open.len();
+    let end = start + page[start..].find("</script>").unwrap();
+    for (name, data) in [("cut", &page[start..start + (end - start) / 2]), ("not-base64", "%%% not base64 %%%")] {
+        let damaged = dir.join(format!("{name}.html"));
+        std::fs::write(&damaged, format!("{}{data}{}", &page[..start], &page[end..])).unwrap();
+        let s = state_at(&chromium, &dir, &damaged, "sample=3");
+        assert_eq!(s["error"]["code"], "TRACE", "{name}: {s}");
+        assert!(s["sample"].is_null(), "{name}: {s}");
+    }
+}
