@@ -281,7 +281,9 @@ pub fn check_for_drive(
     profile: &Profile,
     arm: &Arm,
 ) -> (CellRun, Diagnostics) {
-    check_walk(ir, motion, world, profile, arm, Walk { ahead: true, ..Walk::CHECK })
+    // A controller whose motors never go ahead gets no bit to use.
+    let ahead = profile.drive.controller.kind.protocol().goes_ahead();
+    check_walk(ir, motion, world, profile, arm, Walk { ahead, ..Walk::CHECK })
 }
 
 /// How many passes of a cycle are followed past the first, while each

@@ -77,6 +77,9 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
         );
         return None;
     }
+    // An unsupported kind is reported with the controller; the motors are
+    // checked meanwhile as the Mark III's.
+    let kind = kind_of(spec.controller.get_ref()).unwrap_or(ControllerKind::Mark3);
     let mut joints = Vec::new();
     let mut motors = Vec::new();
     let mut used: Vec<(Motor, Span)> = Vec::new();
@@ -133,7 +136,7 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
             );
             continue;
         };
-        if let Some(motor) = motor(file, m, ms.get_ref(), diags) {
+        if let Some(motor) = motor(file, m, ms.get_ref(), kind, diags) {
             motors.push(motor);
         }
     }
@@ -200,7 +203,32 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
     Some(profile)
 }
 
-fn motor(file: FileId, letter: Motor, m: &schema::MotorSpec, diags: &mut Diagnostics) -> Option<drive::JointMotor> {
+/// The controller kind a profile names, if it is one supported
+/// (`controller` reports one that is not).
+fn kind_of(c: &schema::ControllerSpec) -> Option<ControllerKind> {
+    match c.kind.get_ref().as_str() {
+        "mark3" => Some(ControllerKind::Mark3),
+        "mark4" => Some(ControllerKind::Mark4),
+        _ => None,
+    }
+}
+
+/// The ports whose switches a controller reports: `C to H`.
+fn switch_ports(protocol: &dyn drive::controller::Protocol) -> String {
+    let with: Vec<Motor> = Motor::ALL.into_iter().filter(|&m| protocol.switch_bit(m).is_some()).collect();
+    match (with.first(), with.last()) {
+        (Some(a), Some(b)) => format!("{a} to {b}"),
+        _ => "none".into(),
+    }
+}
+
+fn motor(
+    file: FileId,
+    letter: Motor,
+    m: &schema::MotorSpec,
+    kind: ControllerKind,
+    diags: &mut Diagnostics,
+) -> Option<drive::JointMotor> {
     let before = diags.0.len();
     positive(file, &format!("motor {letter}'s counts_per_deg"), &m.counts_per_deg, diags);
     if let (Some(lo), Some(hi)) = (&m.min_counts, &m.max_counts) {
@@ -215,10 +243,13 @@ fn motor(file: FileId, letter: Motor, m: &schema::MotorSpec, diags: &mut Diagnos
         let counts = *sw.get_ref();
         let in_range = m.min_counts.as_ref().is_none_or(|lo| counts >= *lo.get_ref())
             && m.max_counts.as_ref().is_none_or(|hi| counts <= *hi.get_ref());
-        // The controller section is read after the motors; the one kind
-        // supported is the Mark III (the drive form's check covers others).
-        let problem = if ControllerKind::Mark3.protocol().switch_bit(letter).is_none() {
-            Some(format!("the Mark III reports no limit switch for motor {letter}: only C to H have one"))
+        let protocol = kind.protocol();
+        let problem = if protocol.switch_bit(letter).is_none() {
+            Some(format!(
+                "the {} reports no limit switch for motor {letter}: only {} have one",
+                protocol.name(),
+                switch_ports(protocol)
+            ))
         } else if counts == 0 || !in_range {
             Some(format!(
                 "motor {letter}'s switch at {counts} counts must be off the reference position and within its count limits"
@@ -265,13 +296,12 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
     let mut bad = |s: Span, msg: String, label: &str| {
         diags.push(Diagnostic::error(codes::PROFILE_CONTROLLER, msg).with_label(s, label.to_string()));
     };
-    let kind = match c.kind.get_ref().as_str() {
-        "mark3" => Some(ControllerKind::Mark3),
-        other => {
-            bad(span(file, &c.kind), format!("controller kind `{other}` is not supported"), "only \"mark3\" is");
-            None
-        }
-    };
+    let kind = kind_of(c);
+    if kind.is_none() {
+        let other = c.kind.get_ref();
+        bad(span(file, &c.kind), format!("controller kind `{other}` is not supported"), "\"mark3\" or \"mark4\"");
+    }
+    let protocol = kind.unwrap_or(ControllerKind::Mark3).protocol();
     let baud = *c.baud.get_ref();
     if !drive::BAUD.contains(&baud) {
         bad(
@@ -283,7 +313,7 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
     if !matches!(c.data_bits.get_ref(), 7 | 8) {
         bad(
             span(file, &c.data_bits),
-            format!("{} data bits: the Mark III uses 7 (8 is allowed)", c.data_bits.get_ref()),
+            format!("{} data bits: the {} uses 7 (8 is allowed)", c.data_bits.get_ref(), protocol.name()),
             "7 or 8",
         );
     }
@@ -300,17 +330,16 @@ fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics)
         bad(span(file, &c.stop_bits), format!("{} stop bits: there are 1 or 2", c.stop_bits.get_ref()), "1 or 2");
     }
     let chunk = *c.max_counts_per_command.get_ref();
-    if !(1..=95).contains(&chunk) {
+    let largest = protocol.largest_step();
+    if !(1..=i64::from(largest)).contains(&chunk) {
         diags.push(
             Diagnostic::error(
                 codes::PROFILE_CHUNK,
-                format!("max_counts_per_command is {chunk}; it must be within 1..=95"),
+                format!("max_counts_per_command is {chunk}; it must be within 1..={largest}"),
             )
             .with_label(span(file, &c.max_counts_per_command), "out of range")
-            .with_note(
-                "the controller answers a query with one printable byte, remaining counts + 32: at most 95 counts",
-            )
-            .with_help("the drivers known to work use 5 to 50"),
+            .with_note(protocol.largest_step_why())
+            .with_help(protocol.step_advice()),
         );
     }
     let speed = *c.counts_per_second.get_ref();

@@ -1,8 +1,10 @@
 //! `rhino dump --format text`: the header, then per segment its source
-//! line and statement, one line per sample with the Mark III commands it
-//! sends (and ` >` where a motor may go on to the next sample while others
-//! finish it: [`Ahead`]), and the segment's end counts. Golden files are
-//! this text.
+//! line and statement, one line per sample with the commands it sends, in
+//! the controller's own protocol
+//! ([`crate::controller::Protocol::sample_text`]: `F-12 E+40` on a Mark
+//! III, `PD,F,-19 PD,E,140 MC` on a Mark IV; and ` >` where a motor may go
+//! on to the next sample while others finish it: [`Ahead`]), and the
+//! segment's end counts. Golden files are this text.
 
 use super::format::*;
 use super::lines::LineCost;
@@ -99,6 +101,8 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
     if ahead > 0 {
         writeln!(out, "# ahead      {} (>): a motor done may start the next sample", super::counted(ahead, "sample"))?;
     }
+    let protocol = c.kind.protocol();
+    let mut at = h.start_counts;
     let mut sample = 0u64;
     for (i, seg) in file.segments.iter().enumerate() {
         if h.cycle_start == Some(i as u32) {
@@ -111,7 +115,10 @@ pub fn write_text(out: &mut dyn std::io::Write, file: &DriveFile) -> std::io::Re
         writeln!(out, "\n# segment {i}, line {}: {} ({kind})", seg.line, seg.text)?;
         for steps in &seg.steps {
             let mark = if file.ahead.get(sample) { " >" } else { "" };
-            writeln!(out, "{}{mark}", sample_commands(steps).join(" "))?;
+            writeln!(out, "{}{mark}", protocol.sample_text(&at, steps).join(" "))?;
+            for (a, s) in at.iter_mut().zip(steps) {
+                *a += i32::from(*s);
+            }
             sample += 1;
         }
         writeln!(out, "# end {}", counts_text(&seg.end_counts))?;

@@ -12,6 +12,9 @@ pub const JOINTS: usize = 5;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ControllerKind {
     Mark3,
+    /// A new variant index: readers that know only the Mark III refuse its
+    /// files (the file does not decode); Mark III files are unchanged.
+    Mark4,
 }
 
 impl ControllerKind {
@@ -19,6 +22,7 @@ impl ControllerKind {
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::Mark3 => "mark3",
+            ControllerKind::Mark4 => "mark4",
         }
     }
 }
@@ -258,6 +262,13 @@ impl Profile {
             }
         }
         let g = &self.gripper;
+        if let Some(port) = protocol.gripper().filter(|&port| port != g.motor) {
+            return Err(format!(
+                "the gripper is motor {}: the {} drives motor {port} as its gripper",
+                g.motor,
+                protocol.name()
+            ));
+        }
         if g.max_close_counts <= 0 || g.open_counts.checked_add(g.max_close_counts).is_none() {
             return Err(format!("the gripper's max_close_counts {} is not positive", g.max_close_counts));
         }
@@ -269,6 +280,14 @@ impl Profile {
         for (m, l) in Motor::driven().zip(self.limits()) {
             if l.min > l.max || !l.contains(0) {
                 return Err(format!("motor {m}'s limits {} to {} exclude the reference position", l.min, l.max));
+            }
+            if let Some(most) = protocol.position_limit().filter(|&most| l.min < -most || l.max > most) {
+                return Err(format!(
+                    "motor {m}'s limits {} to {} reach past the {}'s positions, -{most}..{most}",
+                    l.min,
+                    l.max,
+                    protocol.name()
+                ));
             }
             let switch = self.motors.iter().find(|j| j.motor == m).and_then(|j| j.switch_counts);
             if let Some(s) = switch.filter(|s| !l.contains(i64::from(*s))) {

@@ -26,6 +26,14 @@ impl Protocol for Mark3 {
         95
     }
 
+    fn largest_step_why(&self) -> &'static str {
+        "the controller answers a query with one printable byte, remaining counts + 32: at most 95 counts"
+    }
+
+    fn step_advice(&self) -> &'static str {
+        "the drivers known to work use 5 to 50"
+    }
+
     fn step_text(&self, m: Motor, step: i8) -> String {
         format!("{}{step:+}", m.letter())
     }

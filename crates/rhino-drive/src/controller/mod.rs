@@ -9,6 +9,8 @@
 pub mod execution;
 mod mark3;
 mod mark3_execution;
+pub mod mark4;
+mod mark4_execution;
 
 use crate::Motor;
 pub use crate::profile::ControllerKind;
@@ -18,6 +20,8 @@ pub use crate::profile::ControllerKind;
 pub enum Frame {
     /// One byte a reply (the Mark III's).
     Byte,
+    /// A line a reply: decimal digits, then a carriage return (the Mark IV's).
+    Line,
 }
 
 /// One controller's protocol, as the host speaks it.
@@ -27,6 +31,12 @@ pub trait Protocol: Sync {
 
     /// The most counts one step of one motor may carry.
     fn largest_step(&self) -> u8;
+
+    /// Why: a note for the profile's diagnostic.
+    fn largest_step_why(&self) -> &'static str;
+
+    /// What steps are known to work: the diagnostic's help.
+    fn step_advice(&self) -> &'static str;
 
     /// A relative step of motor `m` as the dumps write it: `F-12`.
     fn step_text(&self, m: Motor, step: i8) -> String;
@@ -61,6 +71,41 @@ pub trait Protocol: Sync {
     /// Motor `m`'s bit in those, if the controller reports its switch.
     fn switch_bit(&self, m: Motor) -> Option<u8>;
 
+    /// The motor the controller itself drives as the gripper, if it has
+    /// one of its own (the profile's gripper must then be it).
+    fn gripper(&self) -> Option<Motor> {
+        None
+    }
+
+    /// The farthest from 0 a motor's counts may be, if the controller
+    /// bounds its positions (the profile's limits must lie within).
+    fn position_limit(&self) -> Option<i32> {
+        None
+    }
+
+    /// Whether a motor done with a sample may start the next while others
+    /// finish (a file's ahead bits): the compiler sets none otherwise.
+    fn goes_ahead(&self) -> bool {
+        true
+    }
+
+    /// Whether `rhino-play` plays this controller's files.
+    fn played(&self) -> bool {
+        true
+    }
+
+    /// The commands of one sample whose motors stand at `at` (absolute
+    /// counts, A..F), as the dumps write them, in sending order. The
+    /// default: each motor's relative step, [`crate::dump::SEND_ORDER`].
+    fn sample_text(&self, at: &[i32; crate::MOTORS], steps: &[i8; crate::MOTORS]) -> Vec<String> {
+        let _ = at;
+        crate::dump::SEND_ORDER
+            .iter()
+            .filter(|&&m| steps[m] != 0)
+            .map(|&m| self.step_text(Motor::ALL[m], steps[m]))
+            .collect()
+    }
+
     /// How this controller executes samples as the player drives it: when
     /// each motor starts and stops (see [`execution`]).
     fn executor(&'static self, timing: execution::Timing) -> Box<dyn execution::Executor>;
@@ -71,6 +116,7 @@ impl ControllerKind {
     pub fn protocol(self) -> &'static dyn Protocol {
         match self {
             ControllerKind::Mark3 => &mark3::MARK3,
+            ControllerKind::Mark4 => &mark4::MARK4,
         }
     }
 }
