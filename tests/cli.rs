@@ -156,3 +156,28 @@ fn a_flood_of_errors_is_cut_at_a_hundred_and_the_rest_counted() {
     assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 100);
     assert!(String::from_utf8_lossy(&out.stderr).contains("50 more errors"));
 }
+
+/// `--robot xr4` compiles for the XR-4 on its Mark IV: the dump is the
+/// Mark IV's own commands, and the player, which does not play a Mark IV
+/// yet, refuses the file before it opens the port.
+#[test]
+fn a_program_compiled_for_the_xr4_dumps_mark_iv_commands_and_is_not_played() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("pins.rhd");
+    let o = rhino(&["compile", "examples/pins.rpl", "--robot", "xr4", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = rhino(&["dump", out.to_str().unwrap()]);
+    let dump = String::from_utf8(o.stdout).unwrap();
+    assert!(dump.contains("# controller mark4 9600 7O2"), "{dump}");
+    assert!(dump.contains("\nPD,F,-19 PD,E,99 PD,D,118 PD,B,-14 MC\n"), "{dump}");
+    assert!(dump.contains("\nGC\n") && dump.contains("\nGO\n") && !dump.contains(" >"), "{dump}");
+    let player = std::path::Path::new(env!("CARGO_BIN_EXE_rhino")).with_file_name("rhino-play");
+    let o = std::process::Command::new(player)
+        .args([out.to_str().unwrap(), "--port", "/dev/null", "--yes"])
+        .env("XDG_STATE_HOME", dir.path().join("state"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("it is for a Mark IV, which rhino-play does not play yet"), "{err}");
+}

@@ -1,5 +1,5 @@
 //! Robot profiles: the arm's geometry, limits, motors and controller, from
-//! TOML. The XR-2's is built in. Entry: [`load`]; [`builtin`] names the
+//! TOML. The XR-2's (Mark III) and the XR-4's (Mark IV) are built in. Entry: [`load`]; [`builtin`] names the
 //! built-in ones. A checked profile is the form a drive file carries
 //! ([`rhino_drive::Profile`]) and what the compiler derives from it.
 
@@ -19,7 +19,7 @@ use schema::ProfileFile;
 pub use rhino_drive::JOINTS;
 
 /// The built-in profiles, by name.
-const BUILTIN: &[(&str, &str)] = &[("xr2", include_str!("xr2.toml"))];
+const BUILTIN: &[(&str, &str)] = &[("xr2", include_str!("xr2.toml")), ("xr4", include_str!("xr4.toml"))];
 
 pub fn builtin(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| n.eq_ignore_ascii_case(name)).map(|(_, t)| *t)

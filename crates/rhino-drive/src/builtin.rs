@@ -11,11 +11,17 @@
 use super::format::{Controller, ControllerKind, Gripper, Joint, JointMotor, Motor, Parity, Profile, Tool};
 
 /// The names of the built-in profiles.
-pub const BUILTIN_NAMES: &[&str] = &["xr2"];
+pub const BUILTIN_NAMES: &[&str] = &["xr2", "xr4"];
 
 /// The built-in profile a name (in any case) calls for, if any.
 pub fn builtin_profile(name: &str) -> Option<Profile> {
-    name.eq_ignore_ascii_case("xr2").then(xr2)
+    if name.eq_ignore_ascii_case("xr2") {
+        Some(xr2())
+    } else if name.eq_ignore_ascii_case("xr4") {
+        Some(xr4())
+    } else {
+        None
+    }
 }
 
 fn joint(name: &str, d_mm: f64, a_mm: f64, alpha_deg: f64, offset_deg: f64, min_deg: f64, max_deg: f64) -> Joint {
@@ -70,6 +76,33 @@ pub fn xr2() -> Profile {
     }
 }
 
+/// The RHINO XR-4 with the Mark IV controller: `src/robot/xr4.toml`, its
+/// sources and reasoning given there. The XR-2's arm, link ranges and
+/// coupling, at the Mark IV's counts a degree, with no switch the player
+/// homes by (the Mark IV homes itself).
+pub fn xr4() -> Profile {
+    let mut p = xr2();
+    p.name = "xr4".into();
+    let counts_per_deg = [17.5, 34.9, 34.9, 34.9, 12.8];
+    for (m, k) in p.motors.iter_mut().zip(counts_per_deg) {
+        m.counts_per_deg = k;
+        m.min_counts = None;
+        m.max_counts = None;
+        m.switch_counts = None;
+    }
+    p.controller = Controller {
+        kind: ControllerKind::Mark4,
+        baud: 9600,
+        data_bits: 7,
+        parity: Parity::Odd,
+        stop_bits: 2,
+        max_counts_per_command: 120,
+        counts_per_second: 600.0,
+        motor_counts_per_second: [600.0; crate::MOTORS],
+    };
+    p
+}
+
 /// A profile's encoding, as a drive file holds it and as
 /// [`crate::profile_sha256`] hashes it.
 pub fn profile_encoding(profile: &Profile) -> Vec<u8> {
@@ -104,5 +137,21 @@ mod tests {
         bytes.push(0);
         assert!(profile_from_encoding(&bytes).unwrap_err().contains("1 bytes after"));
         assert!(profile_from_encoding(&bytes[..10]).is_err());
+    }
+
+    #[test]
+    fn the_built_in_xr4_is_sound_within_the_mark_ivs_positions() {
+        let p = xr4();
+        p.check().unwrap();
+        assert_eq!(builtin_profile("XR4"), Some(p.clone()));
+        let limits = p.limits();
+        // The wrist pitch's motor turns with the shoulder and the elbow:
+        // -315..405 degrees at 34.9 counts a degree.
+        assert_eq!((limits[2].min, limits[2].max), (-10994, 14135));
+        assert!(limits.iter().all(|l| l.min >= -32767 && l.max <= 32767));
+        let mut moved = p.clone();
+        moved.gripper.motor = Motor::from_letter('F').unwrap();
+        moved.motors[0].motor = Motor::from_letter('A').unwrap();
+        assert!(moved.check().unwrap_err().contains("drives motor A as its gripper"));
     }
 }

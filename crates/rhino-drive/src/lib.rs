@@ -39,7 +39,7 @@ mod motor;
 mod profile;
 pub mod verify;
 
-pub use builtin::{BUILTIN_NAMES, builtin_profile, profile_encoding, profile_from_encoding, xr2};
+pub use builtin::{BUILTIN_NAMES, builtin_profile, profile_encoding, profile_from_encoding, xr2, xr4};
 pub use format::*;
 pub use verify::{ReadError, read};
 
