@@ -1,0 +1,198 @@
+//! An independent oracle for the Mark IV: the host-command interpreter of
+//! a Mark IV firmware someone else wrote (rhinochip-os, `gpcore/shell.c`
+//! and what it needs, GPL), built on this machine with `cc` over a small
+//! shim of our own for its hardware (`tests/peer_mark4/shim.c`: the host
+//! line on standard input and output, a model of the motor controller on
+//! the other link). The commands our Mark IV protocol sends for the
+//! compiled `examples/pins_xr4.rpl` go through it: every one must be parsed
+//! and executed (its message to the motor controller seen, its reply
+//! given), each destination read back as sent, and the motors end at the
+//! file's counts. The peer's code is built here, for this test alone: it
+//! is never linked into `rhino` or `rhino-play`.
+//!
+//! The peer's sources: `RHINO_PEER_FIRMWARE`, else `../shared/peers/
+//! rhinochip-os` beside the checkout. Without them the test says so and
+//! passes, unless `CI` is set (`.ci/run` fetches them).
+
+mod common;
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+use rhino_drive::{self as drive, MOTORS, Motor};
+
+fn peer_sources() -> Option<PathBuf> {
+    let dir = match std::env::var_os("RHINO_PEER_FIRMWARE") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/peers/rhinochip-os")),
+    };
+    dir.join("gpcore/shell.c").is_file().then_some(dir)
+}
+
+/// Builds the peer's interpreter over the shim; the executable's path.
+fn build(peer: &std::path::Path, out: &std::path::Path) -> PathBuf {
+    let shim = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peer_mark4"));
+    let exe = out.join("peer-mark4");
+    let status = Command::new(std::env::var_os("CC").unwrap_or_else(|| "cc".into()))
+        // The firmware's `inline` functions are defined as GNU C89 has them.
+        .args(["-std=gnu99", "-fgnu89-inline", "-w", "-O1"])
+        .arg("-I")
+        .arg(&shim)
+        .arg("-I")
+        .arg(peer)
+        .arg("-o")
+        .arg(&exe)
+        .args(
+            ["gpcore/shell.c", "gpcore/controller_status.c", "gpcore/mctlcom.c", "gpcore/self_test.c"]
+                .map(|f| peer.join(f)),
+        )
+        .arg(shim.join("shim.c"))
+        .status()
+        .expect("a C compiler (`cc`, or $CC) runs");
+    assert!(status.success(), "the peer firmware's interpreter does not build");
+    exe
+}
+
+struct Peer {
+    stdin: std::process::ChildStdin,
+    replies: BufReader<std::process::ChildStdout>,
+}
+
+impl Peer {
+    fn send(&mut self, command: &str) {
+        self.stdin.write_all(format!("{command}\r").as_bytes()).unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    /// A reply: a decimal number, then a carriage return.
+    fn ask(&mut self, command: &str) -> i64 {
+        self.send(command);
+        let mut reply = Vec::new();
+        self.replies.read_until(b'\r', &mut reply).unwrap();
+        let text = String::from_utf8(reply).unwrap();
+        let number = text.strip_suffix('\r').unwrap_or_else(|| panic!("{command}: the reply {text:?} has no CR"));
+        number.parse().unwrap_or_else(|_| panic!("{command}: the reply {text:?} is not a decimal number"))
+    }
+
+    /// Polls `SA` until no motor moves; the polls it took.
+    fn settle(&mut self) -> usize {
+        for polls in 1..=1000 {
+            if self.ask("SA") == 0 {
+                return polls;
+            }
+        }
+        panic!("the motors never stopped");
+    }
+}
+
+#[test]
+fn pins_for_the_xr4_runs_on_the_peer_mark4_to_the_files_counts() {
+    let Some(peer) = peer_sources() else {
+        assert!(std::env::var_os("CI").is_none(), "CI: the peer firmware's sources are missing (RHINO_PEER_FIRMWARE)");
+        eprintln!("skipped: no peer firmware sources (set RHINO_PEER_FIRMWARE to a rhinochip-os checkout)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let exe = build(&peer, dir.path());
+    let file = common::compile_example("pins_xr4");
+    let file = drive::read(&drive::encode(&file)).unwrap();
+    let protocol = file.header.profile.controller.kind.protocol();
+    assert_eq!(protocol.name(), "Mark IV");
+
+    let mut child =
+        Command::new(&exe).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let mut peer = Peer { stdin: child.stdin.take().unwrap(), replies: BufReader::new(child.stdout.take().unwrap()) };
+    // At power-on it announces itself (the `SV` text, a line).
+    let mut banner = String::new();
+    peer.replies.read_line(&mut banner).unwrap();
+    assert!(banner.contains("V 0.1.0"), "{banner:?}");
+    // It starts under the teach pendant, which refuses every move: the
+    // host takes control first.
+    peer.send("TH");
+    assert_eq!(peer.ask("SE"), 0, "the error stack is empty");
+
+    let letter = |m: Motor| m.letter();
+    let mut at = file.header.start_counts;
+    let (mut moves, mut polls, mut gripper_closed) = (0, 0, None);
+    for seg in &file.segments {
+        for steps in &seg.steps {
+            let commands = protocol.sample_text(&at, steps);
+            for a in at.iter_mut().zip(steps) {
+                *a.0 += i32::from(*a.1);
+            }
+            for command in &commands {
+                peer.send(command);
+                if let Some(rest) = command.strip_prefix("PD,") {
+                    // Read back as sent: the destination the peer holds.
+                    let (m, n) = rest.split_once(',').unwrap();
+                    assert_eq!(peer.ask(&format!("PW,{m}")), n.parse::<i64>().unwrap(), "{command}");
+                } else {
+                    polls += peer.settle();
+                    moves += 1;
+                    match command.as_str() {
+                        "MC" => {}
+                        "GC" => gripper_closed = Some(true),
+                        "GO" => gripper_closed = Some(false),
+                        other => panic!("an unexpected command {other}"),
+                    }
+                }
+            }
+            // Where the sample ends, every motor stands at the file's
+            // counts (the gripper is not positioned: its status is checked).
+            for m in Motor::driven().filter(|&m| m != drive::controller::mark4::GRIPPER) {
+                let i = m.index();
+                assert_eq!(peer.ask(&format!("PA,{}", letter(m))), i64::from(at[i]), "motor {m} after {commands:?}");
+            }
+            if let Some(closed) = gripper_closed.filter(|_| steps[0] != 0) {
+                assert_eq!(peer.ask("GS"), i64::from(closed), "the gripper after {commands:?}");
+            }
+        }
+        assert_eq!(at, seg.end_counts, "line {}", seg.line);
+    }
+    assert!(moves > 50 && polls >= moves, "{moves} moves, {polls} polls");
+    drop(peer);
+    let mut log = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut log).unwrap();
+    assert!(child.wait().unwrap().success());
+    check_log(&log, &at);
+}
+
+/// Every host command the shell took reached the motor controller as the
+/// firmware forwards it, and the motors ended at `end`.
+fn check_log(log: &str, end: &[i32; MOTORS]) {
+    let mut taken: Vec<(&str, Vec<&str>)> = Vec::new();
+    let mut last = None;
+    for line in log.lines() {
+        if let Some(cmd) = line.strip_prefix("> ") {
+            taken.push((cmd, Vec::new()));
+        } else if let Some(msg) = line.strip_prefix("= ") {
+            if let Some((_, msgs)) = taken.last_mut() {
+                msgs.push(msg);
+            }
+        } else if let Some(f) = line.strip_prefix("final ") {
+            last = Some(f.to_string());
+        }
+    }
+    assert!(taken.len() > 100, "{} commands", taken.len());
+    for (cmd, msgs) in &taken {
+        let want: Option<String> = match cmd.split(',').collect::<Vec<_>>()[..] {
+            ["PD", m, n] => Some(format!("A{m},{n}")),
+            ["PW", m] => Some(format!("F{m}")),
+            ["PA", m] => Some(format!("R{m}")),
+            ["MC"] => Some("MC".into()),
+            ["SA"] => Some("XF".into()),
+            ["TH"] | ["SE"] | ["GC"] | ["GO"] | ["GS"] => None,
+            _ => panic!("a command the host should not have sent: {cmd}"),
+        };
+        if let Some(w) = want {
+            assert!(msgs.contains(&w.as_str()), "{cmd} did not reach the motor controller as {w}: {msgs:?}");
+        }
+    }
+    let last = last.expect("the shim's final line");
+    for m in Motor::driven().filter(|&m| m != drive::controller::mark4::GRIPPER) {
+        let n = end[m.index()];
+        assert!(last.contains(&format!(" {}{n}/{n} ", m.letter())), "motor {m} ends at {n}: {last}");
+    }
+    assert!(last.ends_with("gripper open"), "{last}");
+}
