@@ -105,3 +105,37 @@ proptest! {
         }
     }
 }
+
+/// On a Mark IV every motor of a sample starts and ends together (`MC`),
+/// so the trace's executed path from one sample to the next is the
+/// straight line in counts: halfway through a sample's runs the arm is
+/// halfway between the two samples' counts, on every motor.
+#[test]
+fn the_xr4s_executed_path_is_a_straight_line_from_sample_to_sample() {
+    let file = common::compile_example("pins_xr4");
+    let t = Trace::from_drive("pins_xr4.rhd", &file).expect("a trace of the file");
+    let counts = |s: &trace::Sample| -> Vec<f64> {
+        rhino_drive::Motor::driven().map(|m| s.counts[&m.to_string()] as f64).collect()
+    };
+    let mut coordinated = 0;
+    for w in t.samples.windows(2) {
+        let (before, s) = (&w[0], &w[1]);
+        let Some(first) = s.runs.first() else { continue };
+        if s.runs.iter().all(|r| r.motor == 'A') {
+            continue; // the gripper's own command
+        }
+        assert!(
+            s.runs.iter().all(|r| r.start == first.start && r.end == first.end),
+            "sample {}: {:?}",
+            s.index,
+            s.runs
+        );
+        let mid = t.counts_at((first.start + first.end) / 2.0);
+        let want: Vec<f64> = counts(before).iter().zip(counts(s)).map(|(a, b)| (a + b) / 2.0).collect();
+        for (m, (got, want)) in mid.iter().zip(&want).enumerate() {
+            assert!((got - want).abs() < 1e-9, "sample {} motor {m}: {got} against {want}", s.index);
+        }
+        coordinated += 1;
+    }
+    assert!(coordinated > 50, "{coordinated}");
+}
