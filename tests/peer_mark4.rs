@@ -107,8 +107,11 @@ fn pins_for_the_xr4_runs_on_the_peer_mark4_to_the_files_counts() {
     let mut banner = String::new();
     peer.replies.read_line(&mut banner).unwrap();
     assert!(banner.contains("V 0.1.0"), "{banner:?}");
-    // It starts under the teach pendant, which refuses every move: the
-    // host takes control first.
+    // It starts under the teach pendant, which refuses every move, and
+    // says nothing of it: only the read-back shows the destination not
+    // taken. The host takes control first.
+    peer.send("PD,F,5");
+    assert_eq!(peer.ask("PW,F"), 0, "a destination under the teach pendant");
     peer.send("TH");
     assert_eq!(peer.ask("SE"), 0, "the error stack is empty");
 
@@ -175,7 +178,9 @@ fn check_log(log: &str, end: &[i32; MOTORS]) {
         }
     }
     assert!(taken.len() > 100, "{} commands", taken.len());
-    for (cmd, msgs) in &taken {
+    // The destination sent before `TH` went nowhere.
+    assert_eq!(taken[0], ("PD,F,5", vec![]), "refused under the teach pendant");
+    for (cmd, msgs) in &taken[1..] {
         let want: Option<String> = match cmd.split(',').collect::<Vec<_>>()[..] {
             ["PD", m, n] => Some(format!("A{m},{n}")),
             ["PW", m] => Some(format!("F{m}")),
