@@ -172,7 +172,7 @@ fn a_program_compiled_for_the_xr4_dumps_mark_iv_commands_and_is_not_played() {
     assert!(dump.contains("\nPD,F,-19 PD,E,99 PD,D,118 PD,B,-14 MC\n"), "{dump}");
     assert!(dump.contains("\nGC\n") && dump.contains("\nGO\n") && !dump.contains(" >"), "{dump}");
     let player = std::path::Path::new(env!("CARGO_BIN_EXE_rhino")).with_file_name("rhino-play");
-    let o = std::process::Command::new(player)
+    let o = std::process::Command::new(&player)
         .args([out.to_str().unwrap(), "--port", "/dev/null", "--yes"])
         .env("XDG_STATE_HOME", dir.path().join("state"))
         .output()
@@ -180,4 +180,9 @@ fn a_program_compiled_for_the_xr4_dumps_mark_iv_commands_and_is_not_played() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("it is for a Mark IV, which rhino-play does not play yet"), "{err}");
+    // What it would send is shown all the same.
+    let o = std::process::Command::new(&player).args([out.to_str().unwrap(), "--dry-run"]).output().unwrap();
+    let shown = String::from_utf8(o.stdout).unwrap();
+    assert!(o.status.success() && shown.starts_with(&dump), "{shown}");
+    assert!(shown.contains("# estimated time: "), "{shown}");
 }
