@@ -10,9 +10,9 @@
 //! file's counts. The peer's code is built here, for this test alone: it
 //! is never linked into `rhino` or `rhino-play`.
 //!
-//! The peer's sources: `RHINO_PEER_FIRMWARE`, else `../shared/peers/
-//! rhinochip-os` beside the checkout. Without them the test says so and
-//! passes, unless `CI` is set (`.ci/run` fetches them).
+//! The peer's sources: `RHINO_PEER_FIRMWARE`, else the copy kept
+//! unchanged in `tests/peers/rhinochip-os` (see `tests/peers/README.md`).
+//! Without them the test says so and passes, unless `CI` is set.
 
 mod common;
 
@@ -25,7 +25,7 @@ use rhino_drive::{self as drive, MOTORS, Motor};
 fn peer_sources() -> Option<PathBuf> {
     let dir = match std::env::var_os("RHINO_PEER_FIRMWARE") {
         Some(d) => PathBuf::from(d),
-        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/peers/rhinochip-os")),
+        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/rhinochip-os")),
     };
     dir.join("gpcore/shell.c").is_file().then_some(dir)
 }

@@ -116,6 +116,13 @@ impl Protocol for Mark4 {
         b"RL\r"
     }
 
+    /// CAN, then CR: the peer's tokenizer refuses any byte outside its
+    /// tokens (`gpcore/shell.c`, "Other characters: error"), so a held
+    /// `PD,D,12` becomes an error, which it answers with nothing.
+    fn cancel_partial(&self) -> &'static [u8] {
+        b"\x18\r"
+    }
+
     fn switches(&self, reply: &[u8]) -> Option<u8> {
         number(reply).and_then(|n| u8::try_from(n).ok())
     }
