@@ -121,8 +121,9 @@ enum Command {
         /// instead of showing the motion on the terminal. A page holds at
         /// most 1,000,000 samples (its file stays within some tens of MB,
         /// and a browser opens it in seconds): a longer motion is refused,
-        /// and --from and --to make the page of a part of it.
-        #[arg(long)]
+        /// and --from and --to make the page of a part of it. `-o` (and
+        /// `--output`) as for `rhino compile`.
+        #[arg(long, short = 'o', visible_alias = "output")]
         html: Option<PathBuf>,
         /// The page's first sample, by its number in the whole motion as
         /// `rhino trace` numbers them (0 is the start); default 0.

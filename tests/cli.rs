@@ -186,3 +186,16 @@ fn a_program_compiled_for_the_xr4_dumps_mark_iv_commands_and_is_not_played() {
     assert!(o.status.success() && shown.starts_with(&dump), "{shown}");
     assert!(shown.contains("# estimated time: "), "{shown}");
 }
+
+/// `rhino sim PROGRAM -o page.html`, as `rhino compile -o` is written:
+/// the same page as `--html`.
+#[test]
+fn the_simulator_page_is_written_with_dash_o_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let (short, long) = (dir.path().join("short.html"), dir.path().join("long.html"));
+    for (flag, out) in [("-o", &short), ("--html", &long)] {
+        let o = rhino(&["sim", "examples/pins.rpl", flag, out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(0), "{flag}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert_eq!(std::fs::read(&short).unwrap(), std::fs::read(&long).unwrap());
+}
