@@ -1,9 +1,11 @@
-//! The normative grammar and the lexer must name the same keywords.
+//! The normative grammar, the editor grammar, the lexer, the parser and
+//! the monitor name the same keywords: `token::KEYWORDS` and its
+//! statements, `token::STATEMENT_KEYWORDS`.
 
 use std::collections::BTreeSet;
 
 use rhino::source::SourceMap;
-use rhino::syntax::token::{KEYWORDS, Token, lex};
+use rhino::syntax::token::{KEYWORDS, STATEMENT_KEYWORDS, Token, lex};
 
 fn grammar_keywords() -> BTreeSet<String> {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/grammar/rpl.ebnf")).unwrap();
@@ -15,6 +17,57 @@ fn grammar_keywords() -> BTreeSet<String> {
         }
     }
     out
+}
+
+/// The first quoted keyword of each alternative of the grammar's
+/// `statement` rule, in its order.
+fn grammar_statements() -> Vec<String> {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/grammar/rpl.ebnf")).unwrap();
+    let rule = |name: &str| -> String {
+        let start = text.find(&format!("\n{name} ")).unwrap_or_else(|| panic!("no rule `{name}`")) + 1;
+        let body = &text[start..];
+        body[..body.find(';').unwrap()].split_once('=').unwrap().1.to_string()
+    };
+    rule("statement")
+        .split('|')
+        .map(|alt| {
+            let alt = alt.trim();
+            let first = rule(alt);
+            first.split('"').nth(1).unwrap_or_else(|| panic!("`{alt}` starts with no keyword")).to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn the_statements_are_the_grammars_in_its_order() {
+    assert_eq!(grammar_statements(), STATEMENT_KEYWORDS, "grammar/rpl.ebnf's `statement` against the lexer's list");
+    for k in STATEMENT_KEYWORDS {
+        assert!(KEYWORDS.contains(k), "{k}");
+    }
+    // The monitor's statements are the lexer's: `MOVES a b` is a program line.
+    assert_eq!(rhino::monitor::STATEMENTS, STATEMENT_KEYWORDS);
+}
+
+/// Every statement keyword starts a statement for the parser, and no
+/// other keyword does: a line of one is never "not a statement".
+#[test]
+fn the_parser_starts_a_statement_at_each_statement_keyword_only() {
+    for k in KEYWORDS {
+        let line = format!("{k} a b\n");
+        let (file, _) = SourceMap::new().add("k.rpl", line.clone().into_bytes());
+        let tokens = lex(file, &line);
+        let (program, diags) = rhino::syntax::parse::parse(file, &tokens);
+        let parsed = program.stmts.first().map(|s| s.kind.keyword());
+        if STATEMENT_KEYWORDS.contains(k) {
+            let unknown = diags.0.iter().any(|d| d.message.contains("is not a statement"));
+            assert!(!unknown, "{k}: {:?}", diags.0);
+            if diags.0.is_empty() {
+                assert_eq!(parsed, Some(*k));
+            }
+        } else {
+            assert!(parsed.is_none() && !diags.0.is_empty(), "{k} starts no statement");
+        }
+    }
 }
 
 #[test]
@@ -41,6 +94,9 @@ fn every_keyword_lexes_as_a_keyword_in_any_case() {
                 "{spelling} lexes as {:?}, not as a keyword",
                 tokens[0].0
             );
+            // The token names itself as the list spells it (in the
+            // parser's "expected ..." messages).
+            assert_eq!(tokens[0].0.to_string(), *k);
         }
     }
 }
@@ -77,6 +133,8 @@ fn the_editor_grammar_names_the_same_keywords() {
         let inner = pattern.trim_start_matches("(?i)\\b").trim_start_matches('(').split(')').next().unwrap();
         inner.split('|').map(|w| w.trim_end_matches("\\b").to_ascii_uppercase()).collect()
     };
+    let statements: BTreeSet<String> = STATEMENT_KEYWORDS.iter().map(|k| k.to_string()).collect();
+    assert_eq!(words("keyword"), statements, "the editor's statement keywords");
     let mut colored = words("keyword");
     colored.extend(words("mid"));
     let lexer: BTreeSet<String> = KEYWORDS.iter().map(|k| k.to_string()).collect();

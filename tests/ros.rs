@@ -29,16 +29,52 @@ fn workdir() -> tempfile::TempDir {
     dir
 }
 
-/// `rhino ros ARGS < script` in `dir`: everything it printed, and its status.
+/// `rhino ros ARGS < script` in `dir`, its recovery files under
+/// `dir/state`: everything it printed, and its status.
 fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
-    let args: Vec<&str> = std::iter::once("ros").chain(args.iter().copied()).collect();
-    let out = common::rhino_with_stdin(dir, &args, script.as_bytes());
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(dir)
+        .arg("ros")
+        .args(args)
+        .env("NO_COLOR", "1")
+        .env("XDG_STATE_HOME", dir.join("state"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(script.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
     let mut text = String::from_utf8_lossy(&out.stdout).into_owned();
     if !out.stderr.is_empty() {
         text.push_str("--- stderr\n");
         text.push_str(&String::from_utf8_lossy(&out.stderr));
     }
     (text, out.status.code().unwrap_or(-1))
+}
+
+/// A transcript without the places that differ from run to run: the
+/// folder it ran in, and a recovery file's hash of it.
+fn placeless(text: &str, dir: &Path) -> String {
+    let text = text.replace(&dir.display().to_string(), "$DIR");
+    let mut out = String::new();
+    let mut rest = text.as_str();
+    while let Some(at) = rest.find(".toml") {
+        let (head, tail) = rest.split_at(at);
+        let hex = head.len() - head.trim_end_matches(|c: char| c.is_ascii_hexdigit()).len();
+        if hex == 16 && head[..head.len() - hex].ends_with('-') {
+            out.push_str(&head[..head.len() - hex]);
+            out.push_str("HASH");
+        } else {
+            out.push_str(head);
+        }
+        out.push_str(".toml");
+        rest = &tail[".toml".len()..];
+    }
+    out.push_str(rest);
+    out
 }
 
 #[test]
@@ -62,7 +98,7 @@ fn transcripts() {
             .unwrap_or_default();
         let dir = workdir();
         let (out, code) = ros(dir.path(), &args, &text);
-        let actual = format!("{out}--- exit {code}\n");
+        let actual = format!("{}--- exit {code}\n", placeless(&out, dir.path()));
         if let Some(f) = common::compare(&script.with_extension("out"), &actual) {
             failures.push(f);
         }
@@ -124,6 +160,9 @@ impl Disk for Memory {
     }
     fn list(&mut self, _: &Path) -> std::io::Result<Vec<String>> {
         Ok(self.0.keys().map(|p| p.display().to_string()).collect())
+    }
+    fn remove(&mut self, path: &Path) -> std::io::Result<()> {
+        self.0.remove(path).map(drop).ok_or_else(|| std::io::ErrorKind::NotFound.into())
     }
 }
 

@@ -2,20 +2,25 @@
 //! completion, a line edited in place) or reading a script. The monitor
 //! itself, its modes and commands, is `rhino::monitor`'s; here are the
 //! questions it asks, the simulator and the arm it hands over to, and the
-//! exit status.
+//! exit status. Signals and the terminal's modes are `ros_signals`'.
 
 use std::io::{self, BufRead, IsTerminal};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use crossbeam_channel::Receiver;
 use rhino::monitor::{Config, Disk, Effect, Monitor, Reply};
 use rhino::render::Format;
 use rustyline::error::ReadlineError;
 use rustyline::history::FileHistory;
-use rustyline::{CompletionType, Editor};
+use rustyline::{
+    Cmd, CompletionType, ConditionalEventHandler, Editor, Event, EventContext, EventHandler, KeyEvent, RepeatCount,
+};
 
 use super::ros_complete::Helper;
+use super::ros_signals::{self as signals, CHILD, PLAYING, SIMULATING, WRITING};
 use super::{files, out};
 
 #[derive(clap::Args)]
@@ -36,12 +41,6 @@ pub struct RosArgs {
     pub keep_going: bool,
 }
 
-/// A `rhino-play` is running: Ctrl-C is its to handle (it ends the
-/// sample in flight), not the monitor's.
-static PLAYING: AtomicBool = AtomicBool::new(false);
-/// The simulator is on the screen: a signal stops it first.
-static SIMULATING: AtomicBool = AtomicBool::new(false);
-
 /// The disk, as the monitor sees it: bounded reads of regular files,
 /// atomic writes through `files::write` (which refuses directories and
 /// special files).
@@ -54,7 +53,17 @@ impl Disk for DiskFiles {
     }
 
     fn write(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()> {
+        let _writing = WRITING.lock().unwrap_or_else(|e| e.into_inner());
         files::write(path, bytes)
+    }
+
+    fn remove(&mut self, path: &Path) -> io::Result<()> {
+        let _writing = WRITING.lock().unwrap_or_else(|e| e.into_inner());
+        std::fs::remove_file(path)
+    }
+
+    fn make_dir(&mut self, dir: &Path) -> io::Result<()> {
+        std::fs::create_dir_all(dir)
     }
 
     fn exists(&mut self, path: &Path) -> bool {
@@ -66,13 +75,23 @@ impl Disk for DiskFiles {
     }
 }
 
-/// `$XDG_DATA_HOME/rhino/history`, else `~/.local/share/rhino/history`.
-fn history_path() -> Option<PathBuf> {
-    let data = std::env::var_os("XDG_DATA_HOME")
+/// `$VAR/rhino`, else `~/DEFAULT/rhino`.
+fn xdg(var: &str, default: &str) -> Option<PathBuf> {
+    let dir = std::env::var_os(var)
         .filter(|d| !d.is_empty())
         .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")))?;
-    Some(data.join("rhino").join("history"))
+        .or_else(|| std::env::var_os("HOME").filter(|h| !h.is_empty()).map(|h| PathBuf::from(h).join(default)))?;
+    Some(dir.join("rhino"))
+}
+
+/// `$XDG_DATA_HOME/rhino/history`, else `~/.local/share/rhino/history`.
+fn history_path() -> Option<PathBuf> {
+    Some(xdg("XDG_DATA_HOME", ".local/share")?.join("history"))
+}
+
+/// `$XDG_STATE_HOME/rhino/recovery`, else `~/.local/state/rhino/recovery`.
+fn recovery_dir() -> Option<PathBuf> {
+    Some(xdg("XDG_STATE_HOME", ".local/state")?.join("recovery"))
 }
 
 pub fn run(args: &RosArgs) -> Result<ExitCode, ExitCode> {
@@ -82,21 +101,21 @@ pub fn run(args: &RosArgs) -> Result<ExitCode, ExitCode> {
         interactive,
         robot: args.robot.clone(),
         format: Format::Human { color: tty && std::env::var_os("NO_COLOR").is_none(), ascii: !tty },
+        recovery_dir: recovery_dir(),
         ..Config::default()
     };
     let mut monitor = Monitor::new(config, Box::new(DiskFiles));
-    // One handler for the process (the simulator's own is then not set).
-    let _ = ctrlc::set_handler(|| {
-        if SIMULATING.load(Ordering::SeqCst) {
-            super::sim_terminal::request_stop();
-        } else if !PLAYING.load(Ordering::SeqCst) {
-            std::process::exit(130);
-        }
-    });
+    if interactive {
+        signals::save_terminal();
+    }
+    let cancelled = signals::install(interactive);
+    if interactive {
+        monitor.set_runner(Box::new(signals::Threaded { cancelled: cancelled.clone() }));
+    }
     let opened = match (&args.name, &args.world) {
         (Some(name), world) => Some(monitor.open(name, world.as_deref())),
         (None, Some(world)) => Some(monitor.open_world(world)),
-        (None, None) => None,
+        (None, None) => monitor.start_empty().map(|text| Reply { text, ok: true, effect: Effect::None }),
     };
     if let Some(reply) = opened {
         out(&reply.text);
@@ -104,7 +123,7 @@ pub fn run(args: &RosArgs) -> Result<ExitCode, ExitCode> {
             return Err(super::io_failure());
         }
     }
-    if interactive { terminal(&mut monitor) } else { script(&mut monitor, args) }
+    if interactive { terminal(&mut monitor, &cancelled) } else { script(&mut monitor, args) }
 }
 
 /// Commands from a file or a pipe: each echoed after its prompt, nothing
@@ -163,8 +182,9 @@ fn carry_out(effect: Effect, interactive: bool) -> bool {
             SIMULATING.store(true, Ordering::SeqCst);
             let shown = super::sim_terminal::show(&trace, 0);
             SIMULATING.store(false, Ordering::SeqCst);
-            if super::sim_terminal::stop_requested() {
-                std::process::exit(130);
+            signals::leave_if_asked();
+            if super::sim_terminal::take_stop_request() {
+                out("the simulator was stopped by a signal\n");
             }
             shown.is_ok()
         }
@@ -192,8 +212,14 @@ fn play(drive: &Path, args: &[String], interactive: bool) -> bool {
         command.stdin(Stdio::null());
     }
     PLAYING.store(true, Ordering::SeqCst);
-    let status = command.status();
+    signals::restore_terminal();
+    let status = command.spawn().and_then(|mut child| {
+        CHILD.store(child.id() as i32, Ordering::SeqCst);
+        child.wait()
+    });
+    CHILD.store(0, Ordering::SeqCst);
     PLAYING.store(false, Ordering::SeqCst);
+    signals::leave_if_asked();
     match status {
         Ok(s) if s.success() => true,
         Ok(s) => {
@@ -210,13 +236,39 @@ fn play(drive: &Path, args: &[String], interactive: bool) -> bool {
     }
 }
 
-fn terminal(monitor: &mut Monitor) -> Result<ExitCode, ExitCode> {
+/// Ctrl-C at the prompt: notes whether the line was empty (the line
+/// editor then clears it, as Ctrl-C does).
+struct CtrlC(Arc<AtomicBool>);
+
+impl ConditionalEventHandler for CtrlC {
+    fn handle(&self, _: &Event, _: RepeatCount, _: bool, ctx: &EventContext) -> Option<Cmd> {
+        self.0.store(ctx.line().is_empty(), Ordering::SeqCst);
+        None
+    }
+}
+
+/// One command (or its confirmed form) run as a command runs: Ctrl-Cs
+/// from before forgotten, the terminal quiet while it runs (keys typed
+/// ahead kept for the next prompt), and what leaving by a signal says
+/// brought up to date.
+fn command(monitor: &mut Monitor, cancelled: &Receiver<()>, run: impl FnOnce(&mut Monitor) -> Reply) -> Reply {
+    signals::drain(cancelled);
+    signals::command_mode();
+    let reply = run(monitor);
+    signals::restore_terminal();
+    signals::set_note(monitor.unsaved_note());
+    reply
+}
+
+fn terminal(monitor: &mut Monitor, cancelled: &Receiver<()>) -> Result<ExitCode, ExitCode> {
     let config = rustyline::Config::builder().completion_type(CompletionType::List).auto_add_history(false).build();
     let mut editor: Editor<Helper, FileHistory> = Editor::with_config(config).map_err(|e| {
         eprintln!("error: the terminal: {e}");
         super::io_failure()
     })?;
     editor.set_helper(Some(Helper::default()));
+    let empty_line = Arc::new(AtomicBool::new(false));
+    editor.bind_sequence(KeyEvent::ctrl('C'), EventHandler::Conditional(Box::new(CtrlC(Arc::clone(&empty_line)))));
     let history = history_path();
     if let Some(h) = &history {
         if let Some(dir) = h.parent() {
@@ -225,6 +277,7 @@ fn terminal(monitor: &mut Monitor) -> Result<ExitCode, ExitCode> {
         let _ = editor.load_history(h);
     }
     out("RHINO robot operating system: WORLD, EDIT, RUN; HELP lists the commands\n");
+    signals::set_note(monitor.unsaved_note());
     loop {
         if let Some(h) = editor.helper_mut() {
             h.update(monitor.mode(), monitor.frame_names());
@@ -237,36 +290,49 @@ fn terminal(monitor: &mut Monitor) -> Result<ExitCode, ExitCode> {
                         let _ = editor.append_history(h);
                     }
                 }
-                monitor.execute(&line)
+                command(monitor, cancelled, |m| m.execute(&line))
             }
-            // Ctrl-C drops the line being typed, as in a shell.
-            Err(ReadlineError::Interrupted) => continue,
-            Err(ReadlineError::Eof) => monitor.execute("QUIT"),
+            // Ctrl-C drops the line being typed, as in a shell; at an
+            // empty prompt it says how to leave, rather than leaving.
+            Err(ReadlineError::Interrupted) => {
+                if empty_line.load(Ordering::SeqCst) {
+                    out("(Ctrl-C stops a command and clears a line; QUIT or Ctrl-D leaves the monitor)\n");
+                }
+                continue;
+            }
+            Err(ReadlineError::Eof) => command(monitor, cancelled, |m| m.execute("QUIT")),
             Err(e) => {
                 eprintln!("error: the terminal: {e}");
                 return Err(super::io_failure());
             }
         };
-        if handle(monitor, &mut editor, reply) {
+        if handle(monitor, &mut editor, cancelled, reply) {
             return Ok(ExitCode::SUCCESS);
         }
     }
 }
 
 /// Prints a reply and does what it asks; `true` to leave.
-fn handle(monitor: &mut Monitor, editor: &mut Editor<Helper, FileHistory>, reply: Reply) -> bool {
+fn handle(
+    monitor: &mut Monitor,
+    editor: &mut Editor<Helper, FileHistory>,
+    cancelled: &Receiver<()>,
+    reply: Reply,
+) -> bool {
     out(&reply.text);
     let next = match reply.effect {
         Effect::Quit => return true,
         Effect::Confirm { question, then } => match editor.readline(&format!("{question} [y/N] ")) {
-            Ok(a) if a.trim().to_ascii_lowercase().starts_with('y') => monitor.execute_confirmed(&then),
+            Ok(a) if a.trim().to_ascii_lowercase().starts_with('y') => {
+                command(monitor, cancelled, |m| m.execute_confirmed(&then))
+            }
             _ => {
                 out("not done\n");
                 return false;
             }
         },
         Effect::AskFrame { name } => match ask_frame(editor) {
-            Some(form) => monitor.execute(&format!("NEW {name} {form}")),
+            Some(form) => command(monitor, cancelled, |m| m.execute(&format!("NEW {name} {form}"))),
             None => {
                 out("NEW cancelled\n");
                 return false;
@@ -274,7 +340,7 @@ fn handle(monitor: &mut Monitor, editor: &mut Editor<Helper, FileHistory>, reply
         },
         Effect::EditLine { n, text } => match editor.readline_with_initial(&format!("{n:>4} "), (&text, "")) {
             Ok(edited) if !edited.trim().is_empty() && edited.trim() != text => {
-                monitor.execute(&format!("MODIFY {n} {edited}"))
+                command(monitor, cancelled, |m| m.execute(&format!("MODIFY {n} {edited}")))
             }
             Ok(_) => {
                 out(&format!("line {n} unchanged\n"));
@@ -290,7 +356,7 @@ fn handle(monitor: &mut Monitor, editor: &mut Editor<Helper, FileHistory>, reply
             return false;
         }
     };
-    handle(monitor, editor, next)
+    handle(monitor, editor, cancelled, next)
 }
 
 /// N, O, A and P asked in turn, as the paper's world mode asks them:

@@ -77,8 +77,10 @@ pub fn request_stop() {
     STOP.store(true, Ordering::SeqCst);
 }
 
-pub fn stop_requested() -> bool {
-    STOP.load(Ordering::SeqCst)
+/// Whether a signal stopped the simulator, the request then forgotten
+/// (the monitor shows it again after).
+pub fn take_stop_request() -> bool {
+    STOP.swap(false, Ordering::SeqCst)
 }
 
 /// The simulator on `trace` until a key or a signal ends it; `code` is

@@ -155,11 +155,17 @@ pub(crate) fn definition(program: &str, at: Position, w: &WorldText) -> Option<L
     Some(Location { uri: w.uri.clone(), range: range_of(&map, frame.span) })
 }
 
-/// The keywords, and the world's frames (with their positions).
+/// The keywords (the lexer's list: those a statement starts with, then
+/// `MID`), and the world's frames (with their positions).
 pub(crate) fn completion(w: Option<&WorldText>) -> Vec<CompletionItem> {
     let mut items: Vec<CompletionItem> = token::KEYWORDS
         .iter()
-        .map(|k| CompletionItem { label: k.to_string(), kind: Some(CompletionItemKind::KEYWORD), ..Default::default() })
+        .map(|k| CompletionItem {
+            label: k.to_string(),
+            kind: Some(CompletionItemKind::KEYWORD),
+            detail: Some(if token::is_statement_keyword(k) { "statement" } else { "inside a pose: A MID B" }.into()),
+            ..Default::default()
+        })
         .collect();
     if let Some((_, world)) = w.and_then(load) {
         items.extend(world.frames.iter().map(|f| {

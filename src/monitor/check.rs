@@ -4,14 +4,31 @@
 //! rendered as `rhino check` renders it, and kept with the program line
 //! it is about, so a line can be shown its own.
 
-use std::io;
 use std::path::{Path, PathBuf};
 
 use crate::diag::Diagnostic;
-use crate::pipeline::{self, Options, Outcome, Source};
+use crate::pipeline::{Options, Outcome, Source};
 use crate::render;
 
-use super::Monitor;
+use super::{Job, Monitor};
+
+/// Why a check gave no answer.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Stop {
+    /// Ctrl-C: the check was abandoned.
+    Cancelled,
+    /// A file it needed could not be read.
+    Failed(String),
+}
+
+impl std::fmt::Display for Stop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Stop::Cancelled => write!(f, "the check was stopped (Ctrl-C)"),
+            Stop::Failed(why) => write!(f, "{why}"),
+        }
+    }
+}
 
 /// One diagnostic of a check.
 #[derive(Clone, Debug)]
@@ -53,8 +70,9 @@ impl Monitor {
         super::with_ext(self.name.as_deref().unwrap_or(Path::new("untitled")), "rpl")
     }
 
-    /// One pipeline run on `text` and the world in memory.
-    pub(crate) fn pipeline(&mut self, text: String, drive: bool, trace: bool) -> Result<Outcome, String> {
+    /// One pipeline run on `text` and the world in memory, through the
+    /// runner.
+    pub(crate) fn pipeline(&mut self, text: String, drive: bool, trace: bool) -> Result<Outcome, Stop> {
         let opts = Options {
             world: Some(self.world.path.clone()),
             robot: self.config.robot.clone(),
@@ -67,15 +85,20 @@ impl Monitor {
         let program = Source { path: self.program_path(), bytes: text.into_bytes() };
         let world_path = self.world.path.clone();
         let world_text = self.world.text().into_bytes();
-        let disk = &mut self.disk;
-        let mut files = |path: &Path| -> io::Result<Vec<u8>> {
-            if path == world_path { Ok(world_text.clone()) } else { disk.read(path) }
+        let mut disk = self.disk_reader();
+        let files = move |path: &Path| {
+            if path == world_path { Ok(world_text.clone()) } else { disk(path) }
         };
-        pipeline::run(program, &mut files, &opts).map_err(|e| e.to_string())
+        let job = Job { program, files: Box::new(files), opts };
+        match self.runner.run(job) {
+            Some(Ok(outcome)) => Ok(outcome),
+            Some(Err(e)) => Err(Stop::Failed(e)),
+            None => Err(Stop::Cancelled),
+        }
     }
 
     /// Every diagnostic, as `rhino check` gives them (`CHECK`, `COMPILE`).
-    pub(crate) fn check_whole(&mut self, drive: bool, trace: bool) -> Result<Checked, String> {
+    pub(crate) fn check_whole(&mut self, drive: bool, trace: bool) -> Result<Checked, Stop> {
         let (text, rows) = self.program.text_without(&[]);
         let outcome = self.pipeline(text, drive, trace)?;
         let findings = self.findings(&outcome, &rows, &|_| true);
@@ -85,7 +108,7 @@ impl Monitor {
     /// Every line checked in context: lines whose syntax or structure is
     /// broken are reported, then left out, so that every other MOVE is
     /// still checked for reach and limits.
-    pub(crate) fn check_lines(&mut self) -> Result<Checked, String> {
+    pub(crate) fn check_lines(&mut self) -> Result<Checked, Stop> {
         let mut skip: Vec<u32> = Vec::new();
         let mut kept: Vec<Finding> = Vec::new();
         // A line left out can uncover another (an AGAIN whose REPEAT went).

@@ -34,6 +34,29 @@ pub(crate) enum Cmd {
     Compile,
     Robot,
     Dry,
+    Recover,
+    Discard,
+}
+
+impl Cmd {
+    /// Whether the command may change the program or the world (or write
+    /// over the files a recovery file would be taken against).
+    pub(crate) fn changes(self) -> bool {
+        matches!(
+            self,
+            Cmd::Save
+                | Cmd::New
+                | Cmd::Adjust
+                | Cmd::Define
+                | Cmd::DeleteFrame
+                | Cmd::Read
+                | Cmd::Here
+                | Cmd::Modify
+                | Cmd::DeleteLines
+                | Cmd::Renumber
+                | Cmd::Clear
+        )
+    }
 }
 
 /// Where a command can be typed: everywhere, or in one mode.
@@ -49,10 +72,17 @@ pub(crate) struct Spec {
     pub scope: Scope,
     pub usage: &'static str,
     pub what: &'static str,
+    /// Taken only typed in full, never by a prefix: so it is never typed
+    /// by accident, and `R` stays RUN, `D` DRY.
+    pub whole: bool,
 }
 
 const fn spec(cmd: Cmd, name: &'static str, scope: Scope, usage: &'static str, what: &'static str) -> Spec {
-    Spec { cmd, name, scope, usage, what }
+    Spec { cmd, name, scope, usage, what, whole: false }
+}
+
+const fn whole(cmd: Cmd, name: &'static str, usage: &'static str, what: &'static str) -> Spec {
+    Spec { cmd, name, scope: Scope::Every, usage, what, whole: true }
 }
 
 use Scope::{Every, In};
@@ -79,6 +109,13 @@ pub(crate) const COMMANDS: &[Spec] = &[
         "write name.rpl (numbered, as the paper's Table 3) and name.world.toml",
     ),
     spec(Cmd::Load, "LOAD", Every, "LOAD name", "read name.rpl and name.world.toml into memory"),
+    whole(
+        Cmd::Recover,
+        "RECOVER",
+        "RECOVER  (typed in full)",
+        "take the unsaved changes an earlier session left in its recovery file (the difference shown first)",
+    ),
+    whole(Cmd::Discard, "DISCARD", "DISCARD  (typed in full)", "drop the unsaved changes an earlier session left"),
     spec(
         Cmd::New,
         "NEW",
@@ -135,12 +172,11 @@ pub(crate) const COMMANDS: &[Spec] = &[
     spec(Cmd::Dry, "DRY", In(Mode::Run), "DRY", "the command stream the arm would get, and the time it takes"),
 ];
 
-/// The statements of the task language, typed as they are in edit mode.
-pub const STATEMENTS: &[&str] = &["MOVE", "OPEN", "CLOSE", "JUMP", "REPEAT", "AGAIN", "RESET", "END"];
+/// The statements of the task language, typed as they are in edit mode:
+/// the lexer's list, so a new statement is one here too.
+pub use crate::syntax::token::STATEMENT_KEYWORDS as STATEMENTS;
 
-pub(crate) fn is_statement(word: &str) -> bool {
-    STATEMENTS.iter().any(|s| s.eq_ignore_ascii_case(word))
-}
+pub(crate) use crate::syntax::token::is_statement_keyword as is_statement;
 
 /// The commands that can be typed in `mode`.
 pub(crate) fn available(mode: Mode) -> impl Iterator<Item = &'static Spec> {
@@ -169,7 +205,7 @@ pub(crate) fn lookup(word: &str, mode: Mode) -> Lookup {
     if let Some(s) = here.iter().find(|s| s.name == upper) {
         return Lookup::Found(s);
     }
-    let prefixed: Vec<&Spec> = here.iter().copied().filter(|s| s.name.starts_with(&upper)).collect();
+    let prefixed: Vec<&Spec> = here.iter().copied().filter(|s| !s.whole && s.name.starts_with(&upper)).collect();
     match prefixed[..] {
         [one] => return Lookup::Found(one),
         [_, _, ..] => return Lookup::Ambiguous(prefixed.iter().map(|s| s.name).collect()),
@@ -228,7 +264,7 @@ pub(crate) fn help(mode: Mode, word: Option<&str>) -> Result<String, String> {
     // Help on a command of another mode too: the user is asking about it.
     let matches: Vec<&Spec> = match lookup(word, mode) {
         Lookup::Found(s) => vec![s],
-        _ => COMMANDS.iter().filter(|s| s.name.starts_with(&upper)).collect(),
+        _ => COMMANDS.iter().filter(|s| if s.whole { s.name == upper } else { s.name.starts_with(&upper) }).collect(),
     };
     let Some(first) = matches.first() else {
         return match lookup(word, mode) {

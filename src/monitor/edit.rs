@@ -4,6 +4,7 @@
 
 use crate::diag::codes;
 
+use super::check::Stop;
 use super::commands::is_statement;
 use super::program::{parse_range, split_number};
 use super::{Effect, Monitor, Reply};
@@ -22,11 +23,17 @@ impl Monitor {
                     "line {n} needs a statement, as in `{n} MOVE PIN1 APPROACH`; DELETE {n} removes a line"
                 )));
             }
+            if let Some(refused) = self.blocked_by_recovery() {
+                return Some(refused);
+            }
             return Some(self.enter(n, text));
         }
         let first = text.split_whitespace().next().unwrap_or("");
         if !(is_statement(first) || first.contains(':')) {
             return None;
+        }
+        if let Some(refused) = self.blocked_by_recovery() {
+            return Some(refused);
         }
         Some(match self.program.next_number() {
             Some(n) => {
@@ -38,16 +45,21 @@ impl Monitor {
         })
     }
 
-    /// Stores line `n` and shows what the check says of it.
+    /// Stores line `n` (and the recovery file), then shows what the check
+    /// says of it.
     fn enter(&mut self, n: u32, text: &str) -> Reply {
         let old = self.program.set(n, text);
-        self.dirty = true;
         let mut out = match old {
             Some(old) if old != text => format!("replaced line {n} (was: {old})\n"),
             _ => String::new(),
         };
+        out.push_str(&self.changed().unwrap_or_default());
         let checked = match self.check_lines() {
             Ok(c) => c,
+            Err(Stop::Cancelled) => {
+                out.push_str(&format!("line {n} is kept, not checked: its check was stopped (Ctrl-C); CHECK in RUN mode checks the program\n"));
+                return Reply { text: out, ok: false, effect: Effect::None };
+            }
             Err(e) => return Reply::fail(format!("line {n} is kept, but could not be checked: {e}")),
         };
         let mut errors = 0;
@@ -104,8 +116,8 @@ impl Monitor {
         match self.program.remove(range) {
             0 => Reply::fail(format!("there is no {label}; LIST shows the lines")),
             k => {
-                self.dirty = true;
-                Reply::ok(format!("deleted {}\n", rhino_drive::counted(k as u64, "line")))
+                let warning = self.changed().unwrap_or_default();
+                Reply::ok(format!("deleted {}\n{warning}", rhino_drive::counted(k as u64, "line")))
             }
         }
     }
@@ -127,10 +139,10 @@ impl Monitor {
         }
         match self.program.renumber(start, step) {
             Ok(()) => {
-                self.dirty = true;
+                let warning = self.changed().unwrap_or_default();
                 let last = self.program.lines().last().map_or(start, |(n, _)| n);
                 Reply::ok(format!(
-                    "renumbered {} from {start} to {last}\n",
+                    "renumbered {} from {start} to {last}\n{warning}",
                     rhino_drive::counted(self.program.len() as u64, "line")
                 ))
             }
@@ -147,7 +159,7 @@ impl Monitor {
             return ask;
         }
         self.program.clear();
-        self.dirty = true;
-        Reply::ok(format!("erased {lines}; the world is kept\n"))
+        let warning = self.changed().unwrap_or_default();
+        Reply::ok(format!("erased {lines}; the world is kept\n{warning}"))
     }
 }

@@ -3,19 +3,25 @@
 //! [`Reply`] out. No terminal here: what needs one (a question, a line to
 //! edit in place, the simulator, the arm) comes back as an [`Effect`] for
 //! the caller (`rhino ros`) to carry out, so every command is testable
-//! with plain strings. Files go through a [`Disk`].
+//! with plain strings. Files go through a [`Disk`]; every pipeline run
+//! through a [`Runner`] (`rhino ros` runs it on a thread that Ctrl-C
+//! abandons); every change is written ahead to a recovery file
+//! (`recovery`).
 
 mod check;
 mod commands;
 mod doc;
 mod edit;
 mod program;
+mod recovery;
 mod session;
 mod world;
 
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, MutexGuard};
 
+use crate::pipeline::{self, Options, Outcome, Source};
 use crate::render::Format;
 use crate::trace::Trace;
 
@@ -51,13 +57,52 @@ impl Mode {
 }
 
 /// Where the monitor's files are read and written: the disk for `rhino
-/// ros` (atomic writes, bounded reads), memory for tests.
-pub trait Disk {
+/// ros` (atomic writes, bounded reads), memory for tests. `Send`: a check
+/// reads the robot profile through it from the thread it runs on.
+pub trait Disk: Send {
     fn read(&mut self, path: &Path) -> io::Result<Vec<u8>>;
     fn write(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()>;
     fn exists(&mut self, path: &Path) -> bool;
     /// The names of the files in a folder.
     fn list(&mut self, dir: &Path) -> io::Result<Vec<String>>;
+    /// Removes a file (the recovery file, once saved).
+    fn remove(&mut self, _path: &Path) -> io::Result<()> {
+        Err(io::ErrorKind::Unsupported.into())
+    }
+    /// Makes a folder and those above it (the recovery folder).
+    fn make_dir(&mut self, _dir: &Path) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// One run of the pipeline, owning everything it reads (the program's
+/// text, the world's, a reader for the rest), so that it can run on
+/// another thread.
+pub struct Job {
+    program: Source,
+    files: Box<dyn FnMut(&Path) -> io::Result<Vec<u8>> + Send>,
+    opts: Options,
+}
+
+impl Job {
+    pub fn run(mut self) -> Result<Outcome, String> {
+        pipeline::run(self.program, &mut self.files, &self.opts).map_err(|e| e.to_string())
+    }
+}
+
+/// Runs the monitor's checks. `None`: the run was stopped (Ctrl-C) and
+/// its result will not come; what the command changed before it stays.
+pub trait Runner {
+    fn run(&mut self, job: Job) -> Option<Result<Outcome, String>>;
+}
+
+/// Each check where it is asked for, to its end: tests, scripts, benchmarks.
+pub struct Inline;
+
+impl Runner for Inline {
+    fn run(&mut self, job: Job) -> Option<Result<Outcome, String>> {
+        Some(job.run())
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -70,6 +115,9 @@ pub struct Config {
     pub format: Format,
     pub max_ops: usize,
     pub allow_robot_path: bool,
+    /// Where the recovery files are written (`$XDG_STATE_HOME/rhino/recovery`
+    /// for `rhino ros`); `None`: none is written.
+    pub recovery_dir: Option<PathBuf>,
 }
 
 impl Default for Config {
@@ -80,6 +128,7 @@ impl Default for Config {
             format: Format::Human { color: false, ascii: true },
             max_ops: crate::lower::DEFAULT_MAX_OPS,
             allow_robot_path: false,
+            recovery_dir: None,
         }
     }
 }
@@ -149,7 +198,11 @@ pub struct Monitor {
     /// Changes since the last SAVE or LOAD.
     dirty: bool,
     config: Config,
-    disk: Box<dyn Disk>,
+    disk: Arc<Mutex<Box<dyn Disk>>>,
+    runner: Box<dyn Runner>,
+    /// A recovery file found when the program was opened, waiting for
+    /// RECOVER or DISCARD.
+    pending: Option<recovery::Pending>,
 }
 
 impl Monitor {
@@ -162,8 +215,32 @@ impl Monitor {
             name: None,
             dirty: false,
             config,
-            disk,
+            disk: Arc::new(Mutex::new(disk)),
+            runner: Box::new(Inline),
+            pending: None,
         }
+    }
+
+    /// How checks are run from now on.
+    pub fn set_runner(&mut self, runner: Box<dyn Runner>) {
+        self.runner = runner;
+    }
+
+    /// The disk, whoever used it last (a check abandoned while it read is
+    /// no reason to stop).
+    pub(crate) fn disk(&self) -> MutexGuard<'_, Box<dyn Disk>> {
+        self.disk.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// A reader of the disk that can go to another thread.
+    pub(crate) fn disk_reader(&self) -> impl FnMut(&Path) -> io::Result<Vec<u8>> + Send + 'static {
+        let disk = Arc::clone(&self.disk);
+        move |path: &Path| disk.lock().unwrap_or_else(|e| e.into_inner()).read(path)
+    }
+
+    /// A recovery file of this program waits for RECOVER or DISCARD.
+    pub fn recovery_pending(&self) -> bool {
+        self.pending.is_some()
     }
 
     pub fn mode(&self) -> Mode {
@@ -233,20 +310,34 @@ impl Monitor {
 
     fn command(&mut self, cmd: Cmd, rest: &str, confirmed: bool) -> Reply {
         let arg = (!rest.is_empty()).then_some(rest);
+        if cmd.changes()
+            && let Some(refused) = self.blocked_by_recovery()
+        {
+            return refused;
+        }
         match cmd {
             Cmd::Help => match commands::help(self.mode, arg) {
                 Ok(text) => Reply::ok(text),
                 Err(why) => Reply::fail(why),
             },
             Cmd::Quit => {
-                if self.dirty
-                    && let Some(ask) =
+                if self.dirty {
+                    if let Some(ask) =
                         self.confirm(confirmed, "unsaved changes will be lost: quit anyway?".into(), "QUIT".into())
-                {
-                    return ask;
+                    {
+                        return ask;
+                    }
+                    return Reply::ok(self.kept_note()).with(Effect::Quit);
+                }
+                // Nothing unsaved: a recovery file of this program is stale,
+                // unless it is one found at the start and not yet looked at.
+                if self.pending.is_none() {
+                    self.forget_recovery();
                 }
                 Reply::ok("").with(Effect::Quit)
             }
+            Cmd::Recover => self.recover(),
+            Cmd::Discard => self.discard(),
             Cmd::Monitor => self.switch(Mode::Monitor, rest, confirmed),
             Cmd::World => self.switch(Mode::World, rest, confirmed),
             Cmd::Edit => self.switch(Mode::Edit, rest, confirmed),
@@ -275,37 +366,46 @@ impl Monitor {
         }
     }
 
-    /// Starts with a program file (and its world) already loaded.
+    /// Starts with a program file (and its world) already loaded; a
+    /// recovery file of it is offered.
     pub fn open(&mut self, name: &Path, world: Option<&Path>) -> Reply {
-        let reply = self.load_files(name, world);
-        if !reply.ok && !self.disk.exists(&with_ext(name, "rpl")) {
+        let mut reply = self.load_files(name, world);
+        if !reply.ok && !self.disk().exists(&with_ext(name, "rpl")) {
             // A name that is not there yet: a new program of that name.
             self.name = Some(name.to_path_buf());
-            let note = match world {
-                Some(w) => return self.open_world(w),
-                None => {
-                    self.world = WorldDoc::empty(with_ext(name, "world.toml"));
-                    String::new()
-                }
-            };
-            return Reply::ok(format!("new program {}{note}\n", with_ext(name, "rpl").display()));
+            if let Some(w) = world {
+                return self.open_world(w);
+            }
+            self.world = WorldDoc::empty(with_ext(name, "world.toml"));
+            reply = Reply::ok(format!("new program {}\n", with_ext(name, "rpl").display()));
+        }
+        if reply.ok {
+            reply.text.push_str(&self.find_recovery().unwrap_or_default());
         }
         reply
     }
 
-    /// Starts with a world file and no program.
+    /// Starts with a world file and no program; a recovery file of the
+    /// program is offered.
     pub fn open_world(&mut self, world: &Path) -> Reply {
         match self.read_doc(world) {
             Ok(doc) => {
                 let frames = rhino_drive::counted(doc.names().len() as u64, "frame");
                 self.world = doc;
+                let found = self.find_recovery().unwrap_or_default();
                 Reply::ok(format!(
-                    "new program {}; world {} ({frames})\n",
+                    "new program {}; world {} ({frames})\n{found}",
                     self.program_path().display(),
                     world.display()
                 ))
             }
             Err(e) => Reply::fail(e),
         }
+    }
+
+    /// Starts with nothing loaded: what a recovery file of the untitled
+    /// program holds, if there is one.
+    pub fn start_empty(&mut self) -> Option<String> {
+        self.find_recovery()
     }
 }

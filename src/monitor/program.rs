@@ -27,6 +27,17 @@ pub(crate) fn split_number(line: &str) -> Result<(Option<u32>, &str), String> {
     Ok((Some(n), line[digits..].trim()))
 }
 
+/// LIST's range: `n`, `n-m`, or `n m` as two numbers (which DELETE does
+/// not take: there `4 6` may mean lines 4 and 6 alone).
+pub(crate) fn parse_list_range(text: &str) -> Result<RangeInclusive<u32>, String> {
+    match text.split_whitespace().collect::<Vec<_>>()[..] {
+        [a, b] if !a.contains('-') && !b.contains('-') => {
+            parse_range(&format!("{a}-{b}")).map_err(|e| e.replace(&format!("{a}-{b}"), text))
+        }
+        _ => parse_range(text),
+    }
+}
+
 /// `n` or `n-m`, both at least 0.
 pub(crate) fn parse_range(text: &str) -> Result<RangeInclusive<u32>, String> {
     let bad = || format!("`{text}` is not a line number or a range of them (`5` or `5-9`)");
@@ -91,6 +102,21 @@ impl Program {
     pub fn text_without(&self, skip: &[u32]) -> (String, Vec<u32>) {
         let kept: Vec<(&u32, &String)> = self.lines.iter().filter(|(n, _)| !skip.contains(n)).collect();
         (kept.iter().map(|(n, s)| format!("{n} {s}\n")).collect(), kept.iter().map(|(n, _)| **n).collect())
+    }
+
+    /// The inverse of [`Program::text`]: `n STATEMENT` a line, numbers
+    /// increasing; `None` for any other text.
+    pub fn from_text(text: &str) -> Option<Program> {
+        let mut program = Program::default();
+        for line in text.split_terminator('\n') {
+            let (n, statement) = line.split_once(' ')?;
+            let n: u32 = n.parse().ok()?;
+            if program.lines.keys().next_back().is_some_and(|last| *last >= n) {
+                return None;
+            }
+            program.lines.insert(n, statement.to_string());
+        }
+        Some(program)
     }
 
     pub fn listing(&self, range: RangeInclusive<u32>) -> String {
@@ -186,6 +212,27 @@ fn retarget(text: &str, map: &BTreeMap<u32, u32>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn text_reads_back_as_it_was_written() {
+        let mut p = Program::default();
+        p.set(3, "MOVE A ; a note");
+        p.set(7, "; only a comment");
+        p.set(9, "top: END");
+        assert_eq!(Program::from_text(&p.text()), Some(p));
+        assert_eq!(Program::from_text("2 END\n1 END\n"), None);
+        assert_eq!(Program::from_text("x END\n"), None);
+    }
+
+    #[test]
+    fn list_takes_a_range_as_two_numbers() {
+        assert_eq!(parse_list_range("4 6"), Ok(4..=6));
+        assert_eq!(parse_list_range(" 4-6 "), Ok(4..=6));
+        assert_eq!(parse_list_range("4"), Ok(4..=4));
+        assert!(parse_list_range("6 4").unwrap_err().contains("`6 4`: the range runs backwards"));
+        assert!(parse_list_range("4 6 8").is_err());
+        assert!(parse_range("4 6").is_err(), "DELETE 4 6 is not a range");
+    }
 
     #[test]
     fn renumbering_moves_jump_targets_with_their_lines() {

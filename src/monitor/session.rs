@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use rhino_drive as drive;
 
 use super::doc::WorldDoc;
-use super::program::{Program, parse_range};
+use super::program::{Program, parse_list_range};
 use super::{Effect, Monitor, Reply, with_ext};
 use crate::render;
 
@@ -44,7 +44,7 @@ impl Monitor {
         }
         let range = match arg {
             None => 0..=u32::MAX,
-            Some(a) => match parse_range(a) {
+            Some(a) => match parse_list_range(a) {
                 Ok(r) => r,
                 Err(e) => return Reply::fail(format!("{e}; or LIST WORLD, LIST FILES")),
             },
@@ -60,7 +60,7 @@ impl Monitor {
     }
 
     fn list_files(&mut self, dir: &Path) -> Reply {
-        let mut names = match self.disk.list(dir) {
+        let mut names = match self.disk().list(dir) {
             Ok(n) => n,
             Err(e) => return Reply::fail(format!("cannot list `{}`: {e}", dir.display())),
         };
@@ -85,17 +85,21 @@ impl Monitor {
         };
         let (rpl, wpath) = (with_ext(&name, "rpl"), with_ext(&name, "world.toml"));
         let ours = self.name.as_deref() == Some(name.as_path());
-        if !ours && (self.disk.exists(&rpl) || self.disk.exists(&wpath)) {
+        let taken = {
+            let mut disk = self.disk();
+            disk.exists(&rpl) || disk.exists(&wpath)
+        };
+        if !ours && taken {
             let question = format!("{} or {} exists: overwrite?", rpl.display(), wpath.display());
             if let Some(ask) = self.confirm(confirmed, question, format!("SAVE {}", name.display())) {
                 return ask;
             }
         }
         let kept = "the program and world in memory are kept";
-        if let Err(e) = self.disk.write(&wpath, self.world.text().as_bytes()) {
+        if let Err(e) = self.disk().write(&wpath, self.world.text().as_bytes()) {
             return Reply::fail(format!("cannot write `{}`: {e}; nothing was saved, {kept}", wpath.display()));
         }
-        if let Err(e) = self.disk.write(&rpl, self.program.text().as_bytes()) {
+        if let Err(e) = self.disk().write(&rpl, self.program.text().as_bytes()) {
             return Reply::fail(format!(
                 "cannot write `{}`: {e}; {} was written, {} was not; {kept}",
                 rpl.display(),
@@ -103,9 +107,12 @@ impl Monitor {
                 rpl.display()
             ));
         }
+        // Saved: the recovery file of the old name and of the new go.
+        self.forget_recovery();
         self.name = Some(name);
         self.world.path = wpath.clone();
         self.dirty = false;
+        self.forget_recovery();
         Reply::ok(format!(
             "saved {} ({}) and {} ({})\n",
             rpl.display(),
@@ -127,7 +134,11 @@ impl Monitor {
         {
             return ask;
         }
-        self.load_files(&name, None)
+        let mut reply = self.load_files(&name, None);
+        if reply.ok {
+            reply.text.push_str(&self.find_recovery().unwrap_or_default());
+        }
+        reply
     }
 
     /// Reads `name.rpl` and its world (`world`, else `name.world.toml`
@@ -135,7 +146,7 @@ impl Monitor {
     pub(crate) fn load_files(&mut self, name: &Path, world: Option<&Path>) -> Reply {
         let rpl = with_ext(name, "rpl");
         let kept = "what was loaded is kept";
-        let text = match self.disk.read(&rpl).map(String::from_utf8) {
+        let text = match self.disk().read(&rpl).map(String::from_utf8) {
             Ok(Ok(t)) => t,
             Ok(Err(_)) => return Reply::fail(format!("{} is not UTF-8 text; {kept}", rpl.display())),
             Err(e) => return Reply::fail(format!("cannot read `{}`: {e}; {kept}", rpl.display())),
@@ -145,7 +156,7 @@ impl Monitor {
             Err(e) => return Reply::fail(format!("{}: {e}; {kept}", rpl.display())),
         };
         let wpath = world.map_or_else(|| with_ext(name, "world.toml"), Path::to_path_buf);
-        let doc = if world.is_some() || self.disk.exists(&wpath) {
+        let doc = if world.is_some() || self.disk().exists(&wpath) {
             match self.read_doc(&wpath) {
                 Ok(d) => d,
                 Err(e) => return Reply::fail(format!("{e}; {kept}")),
@@ -194,7 +205,7 @@ impl Monitor {
     pub(crate) fn check_command(&mut self) -> Reply {
         let checked = match self.check_whole(false, false) {
             Ok(c) => c,
-            Err(e) => return Reply::fail(e),
+            Err(e) => return Reply::fail(e.to_string()),
         };
         let mut out = self.rendered(&checked);
         let program = self.program_path().display().to_string();
@@ -213,7 +224,7 @@ impl Monitor {
     pub(crate) fn sim(&mut self) -> Reply {
         let checked = match self.check_whole(false, true) {
             Ok(c) => c,
-            Err(e) => return Reply::fail(e),
+            Err(e) => return Reply::fail(e.to_string()),
         };
         let out = self.rendered(&checked);
         match checked.outcome.trace {
@@ -228,7 +239,7 @@ impl Monitor {
 
     /// The drive file of the program in memory, or why there is none.
     fn drive_file(&mut self) -> Result<drive::DriveFile, Reply> {
-        let checked = self.check_whole(true, false).map_err(Reply::fail)?;
+        let checked = self.check_whole(true, false).map_err(|e| Reply::fail(e.to_string()))?;
         let out = self.rendered(&checked);
         match checked.outcome.drive {
             Some(file) => Ok(file),
@@ -259,7 +270,7 @@ impl Monitor {
             Ok(f) => f,
             Err(r) => return r,
         };
-        if let Err(e) = self.disk.write(&path, &drive::encode(&file)) {
+        if let Err(e) = self.disk().write(&path, &drive::encode(&file)) {
             return Reply::fail(format!("cannot write the drive file `{}`: {e}", path.display()));
         }
         let h = &file.header;

@@ -15,6 +15,7 @@ use crate::render;
 use crate::syntax::token::{Token, is_keyword, is_name};
 use crate::text::fixed;
 
+use super::check::Stop;
 use super::doc::{WorldDoc, parse_form};
 use super::{Checked, Effect, Monitor, Reply};
 
@@ -97,8 +98,8 @@ impl Monitor {
             return Reply { text, ok: false, effect: Effect::None };
         }
         self.world = next;
-        self.dirty = true;
-        Reply::ok(done)
+        let warning = self.changed().unwrap_or_default();
+        Reply::ok(done + &warning)
     }
 
     pub(crate) fn new_frame(&mut self, rest: &str) -> Reply {
@@ -144,14 +145,20 @@ impl Monitor {
             Err(e) => return Reply::fail(e),
         };
         let before_t = self.transform(&name);
-        let before = self.check_lines().ok();
+        let before = match self.check_lines() {
+            Ok(c) => Some(c),
+            Err(Stop::Cancelled) => {
+                return Reply::fail(format!("ADJUST {name} stopped (Ctrl-C): the world is as it was"));
+            }
+            Err(Stop::Failed(_)) => None,
+        };
         let mut next = self.world.clone();
         next.adjust(&name, &t);
         let reply = self.change_world(next, String::new());
         if !reply.ok {
             return reply;
         }
-        let mut out = String::new();
+        let mut out = reply.text;
         for (when, t) in [("before", before_t), ("after", self.transform(&name))] {
             match t {
                 Some(t) => out.push_str(&format!("{name} {when}: {}\n{}", describe(&t), matrix(&t))),
@@ -323,7 +330,7 @@ impl Monitor {
     /// are the user's to fix in the monitor.
     pub(crate) fn read_doc(&mut self, path: &Path) -> Result<WorldDoc, String> {
         let bytes =
-            self.disk.read(path).map_err(|e| format!("cannot read the world file `{}`: {e}", path.display()))?;
+            self.disk().read(path).map_err(|e| format!("cannot read the world file `{}`: {e}", path.display()))?;
         let text = String::from_utf8(bytes).map_err(|_| format!("{} is not UTF-8 text", path.display()))?;
         WorldDoc::parse(path.to_path_buf(), &text)
     }
@@ -339,8 +346,8 @@ impl Monitor {
         let (errors, rendered) = self.world_errors(&doc);
         let frames = doc.names().len();
         self.world = doc;
-        self.dirty = true;
         let mut text: String = rendered.into_iter().map(|(_, r)| r).collect();
+        text.push_str(&self.changed().unwrap_or_default());
         text.push_str(&format!("read {rest}: {}", rhino_drive::counted(frames as u64, "frame")));
         if errors > 0 {
             text.push_str(&format!(
@@ -354,7 +361,7 @@ impl Monitor {
 
     pub(crate) fn store(&mut self, arg: Option<&str>) -> Reply {
         let path = arg.map_or_else(|| self.world.path.clone(), Into::into);
-        match self.disk.write(&path, self.world.text().as_bytes()) {
+        match self.disk().write(&path, self.world.text().as_bytes()) {
             Ok(()) => Reply::ok(format!(
                 "stored {} in {}\n",
                 rhino_drive::counted(self.world.names().len() as u64, "frame"),
@@ -371,7 +378,7 @@ impl Monitor {
         }
         let checked = match self.check_whole(false, true) {
             Ok(c) => c,
-            Err(e) => return Reply::fail(e),
+            Err(e) => return Reply::fail(e.to_string()),
         };
         let Some(last) = checked.outcome.trace.as_ref().and_then(|t| t.samples.last().cloned()) else {
             return Reply::fail("HERE needs a program whose motion can be planned: CHECK shows what stops it");

@@ -7,7 +7,7 @@ use chumsky::input::{Input, ValueInput};
 use chumsky::prelude::*;
 
 use super::ast::{Count, Name, PoseExpr, Program, Stmt, StmtKind, Target};
-use super::token::{KEYWORDS, Token};
+use super::token::{STATEMENT_KEYWORDS, Token};
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
@@ -150,8 +150,8 @@ fn unknown_statement(line: &[(Token<'_>, Span)]) -> Option<Diagnostic> {
     if matches!(next.first(), Some((Token::Colon, _))) {
         return None;
     }
-    let help = did_you_mean(word, KEYWORDS.iter().copied())
-        .unwrap_or_else(|| format!("a statement starts with one of {}", KEYWORDS[..9].join(", ")));
+    let help = did_you_mean(word, STATEMENT_KEYWORDS.iter().copied())
+        .unwrap_or_else(|| format!("a statement starts with one of {}", STATEMENT_KEYWORDS.join(", ")));
     Some(
         Diagnostic::error(codes::UNEXPECTED_TOKEN, format!("`{word}` is not a statement"))
             .with_label(*span, "expected a statement keyword here")

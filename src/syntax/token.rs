@@ -42,12 +42,33 @@ pub enum Token<'s> {
     Error,
 }
 
-/// The keywords, as `grammar/rpl.ebnf` spells them. A test keeps the
-/// grammar, this list and the lexer in step.
-pub const KEYWORDS: &[&str] = &["MOVE", "MOVES", "OPEN", "CLOSE", "JUMP", "REPEAT", "AGAIN", "RESET", "END", "MID"];
+/// The keywords once, as `grammar/rpl.ebnf` spells them: those a
+/// statement starts with, in the grammar's order, then those inside one.
+macro_rules! keywords {
+    (statements: [$($statement:literal),* $(,)?], inside: [$($inside:literal),* $(,)?] $(,)?) => {
+        /// The keywords a statement starts with (`statement = move | moves
+        /// | ...` in the grammar): what the parser expects first on a line,
+        /// what the monitor takes as a program line and the editors offer.
+        pub const STATEMENT_KEYWORDS: &[&str] = &[$($statement),*];
+        /// Every keyword: the statements' and those inside a statement
+        /// (`MID`). A test keeps the grammar, the editor grammar, this list
+        /// and the lexer in step.
+        pub const KEYWORDS: &[&str] = &[$($statement,)* $($inside),*];
+    };
+}
+
+keywords!(
+    statements: ["MOVE", "MOVES", "OPEN", "CLOSE", "JUMP", "REPEAT", "AGAIN", "RESET", "END"],
+    inside: ["MID"],
+);
 
 pub fn is_keyword(word: &str) -> bool {
     KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(word))
+}
+
+/// Whether a statement starts with `word` (in any case).
+pub fn is_statement_keyword(word: &str) -> bool {
+    STATEMENT_KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(word))
 }
 
 /// Whether `word` can name a frame or a label in a program: the lexer

@@ -49,7 +49,8 @@ pub struct Session {
 }
 
 impl Session {
-    /// `rhino ros ARGS` in `dir`, with its history under `dir/data`.
+    /// `rhino ros ARGS` in `dir`, with its history under `dir/data` and
+    /// its recovery files under `dir/state`.
     pub fn start(dir: &Path, args: &[&str]) -> Session {
         let (master, slave) = open_pty(100, 30);
         let master = File::from(master);
@@ -61,6 +62,7 @@ impl Session {
             .env("TERM", "xterm")
             .env("NO_COLOR", "1")
             .env("XDG_DATA_HOME", dir.join("data"))
+            .env("XDG_STATE_HOME", dir.join("state"))
             .stdin(Stdio::from(slave.try_clone().unwrap()))
             .stdout(Stdio::from(slave.try_clone().unwrap()))
             .stderr(Stdio::from(slave));
