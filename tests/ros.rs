@@ -9,9 +9,13 @@
 mod common;
 #[path = "ros/terminal.rs"]
 mod terminal;
+#[path = "ros/tmux.rs"]
+mod tmux;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 use rhino::monitor::{Config, Disk, Effect, Monitor};
 
@@ -357,4 +361,316 @@ fn robot_plays_through_rhino_play_and_fails_with_it() {
     assert!(out.contains("compiled pins.rpl -> pins.rhd"), "{out}");
     assert!(out.contains("error: rhino-play ended with status 1"), "{out}");
     assert!(dir.path().join("pins.rhd").exists());
+}
+
+/// `long.rpl`: the pins task 50,000 times over, whose check takes minutes
+/// (every pass planned and the cell walked), in the pins world.
+fn long_program(dir: &Path) {
+    let pins = std::fs::read_to_string(dir.join("pins.rpl")).unwrap();
+    let body: Vec<&str> =
+        pins.lines().filter_map(|l| l.split_once(' ').map(|(_, s)| s)).filter(|s| *s != "END").collect();
+    std::fs::write(dir.join("long.rpl"), format!("REPEAT 50000\n{}\nAGAIN\nEND\n", body.join("\n"))).unwrap();
+    std::fs::copy(dir.join("pins.world.toml"), dir.join("long.world.toml")).unwrap();
+}
+
+/// A person waits for the command to be under way before pressing Ctrl-C
+/// (sent sooner, it would be a key the line editor reads).
+fn under_way() {
+    std::thread::sleep(Duration::from_millis(800));
+}
+
+/// The recovery files under `dir/state`.
+fn recovery_files(dir: &Path) -> Vec<PathBuf> {
+    match std::fs::read_dir(dir.join("state/rhino/recovery")) {
+        Ok(entries) => entries.map(|e| e.unwrap().path()).collect(),
+        Err(_) => Vec::new(),
+    }
+}
+
+/// Ctrl-C while a check runs (the first one, an edited line's, CHECK,
+/// COMPILE) stops it and gives the prompt back, the program as it was
+/// with the edit in it; keys typed meanwhile are the next command. At the
+/// prompt Ctrl-C clears the line, and at an empty one says how to leave.
+#[test]
+fn at_a_terminal_ctrl_c_stops_a_long_check_and_keeps_the_program() {
+    let dir = workdir();
+    long_program(dir.path());
+    let mut t = terminal::Session::start(dir.path(), &["long"]);
+    under_way();
+    t.send("\x03");
+    t.expect("could not be checked: the check was stopped (Ctrl-C)");
+    t.expect("ROS> ");
+    under_way();
+    t.send("EDIT\r");
+    t.expect("EDIT> ");
+    t.send("3 CLOSE 25\r");
+    under_way();
+    t.send("\x03");
+    t.expect("line 3 is kept, not checked: its check was stopped (Ctrl-C)");
+    t.expect("EDIT> ");
+    t.send("RUN\r");
+    t.expect("RUN> ");
+    t.send("CHECK\r");
+    under_way();
+    // Typed while CHECK runs: LIST runs once it is stopped, and `FRA`
+    // waits on the next line.
+    t.send("LIST 3\rFRA");
+    std::thread::sleep(Duration::from_millis(200));
+    t.send("\x03");
+    t.expect("error: the check was stopped (Ctrl-C)");
+    t.expect("RUN> LIST 3");
+    t.expect("   3 CLOSE 25");
+    t.expect("RUN> FRA");
+    // Ctrl-C clears the line; a second, at the empty prompt, says how to leave.
+    std::thread::sleep(Duration::from_millis(300));
+    t.send("\x03");
+    t.expect("RUN> ");
+    std::thread::sleep(Duration::from_millis(300));
+    t.send("\x03");
+    t.expect("QUIT or Ctrl-D leaves the monitor");
+    t.send("COMPILE\r");
+    under_way();
+    t.send("\x03");
+    t.expect("error: the check was stopped (Ctrl-C)");
+    t.expect("RUN> ");
+    assert!(!dir.path().join("long.rhd").exists(), "a stopped COMPILE writes nothing");
+    t.send("LIST 1-3\r");
+    t.expect("   1 REPEAT 50000");
+    t.expect("   3 CLOSE 25");
+    t.send("QUIT\r");
+    t.expect("quit anyway? [y/N] ");
+    t.send("y\r");
+    t.expect("the unsaved changes are kept in");
+    assert_eq!(t.finish(), Some(0));
+    let kept = recovery_files(dir.path());
+    assert_eq!(kept.len(), 1, "{kept:?}");
+    assert!(std::fs::read_to_string(&kept[0]).unwrap().contains("\n3 CLOSE 25\n"));
+}
+
+/// SIGTERM and SIGHUP at the prompt (the line editor's raw mode on) put
+/// the terminal back as it was, say where the unsaved changes are, and
+/// leave with 128 + the signal; the recovery file holds the change.
+#[test]
+fn sigterm_and_sighup_at_the_prompt_put_the_terminal_back_and_keep_the_changes() {
+    if !tmux::available() {
+        eprintln!("skipped: tmux is not installed");
+        return;
+    }
+    for (signal, status, said) in [("TERM", 143, "terminated"), ("HUP", 129, "the terminal hung up")] {
+        let dir = workdir();
+        let t = tmux::Tmux::start(dir.path(), &["pins"]);
+        t.wait_for("ROS> ");
+        t.type_line("EDIT");
+        t.wait_for("EDIT> ");
+        t.type_line("3 CLOSE 25");
+        t.wait_for("replaced line 3");
+        std::thread::sleep(Duration::from_millis(500));
+        let raw = Command::new("stty").arg("-a").stdin(tty_of(&t)).output().unwrap();
+        let raw = String::from_utf8_lossy(&raw.stdout).into_owned();
+        assert!(raw.split_whitespace().any(|w| w == "-icanon"), "the line editor has the terminal raw:\n{raw}");
+        let killed = Command::new("kill").arg(format!("-{signal}")).arg(t.monitor_pid().to_string()).status().unwrap();
+        assert!(killed.success());
+        let (code, stty) = t.after();
+        assert_eq!(code, status, "{}", t.screen());
+        let words: Vec<&str> = stty.split_whitespace().collect();
+        for mode in ["icanon", "echo", "isig", "icrnl"] {
+            assert!(words.contains(&mode), "SIG{signal}: `{mode}` after the monitor:\n{stty}");
+        }
+        let screen = t.screen();
+        assert!(screen.contains(&format!("rhino ros: {said}")), "{screen}");
+        assert!(screen.contains("the unsaved changes are kept in"), "{screen}");
+        let kept = recovery_files(dir.path());
+        assert_eq!(kept.len(), 1, "{kept:?}");
+        assert!(std::fs::read_to_string(&kept[0]).unwrap().contains("\n3 CLOSE 25\n"));
+    }
+}
+
+/// The terminal tmux runs the monitor on, for `stty` to look at.
+fn tty_of(t: &tmux::Tmux) -> std::fs::File {
+    std::fs::File::open(t.pane_tty()).unwrap()
+}
+
+/// Edits, then `kill -9`: the next `rhino ros` says what it found and
+/// RECOVER takes it; SAVE then writes the program and world byte for byte
+/// as the monitor had them, and the recovery file is gone.
+#[test]
+fn after_kill_9_recover_gives_back_the_edited_program_byte_for_byte() {
+    let edits = ["EDIT", "3 CLOSE 25", "DELETE 8", "MOVES PIN1 APPROACH", "WORLD", "NEW spot translate = [0, 0, 5]"];
+    let mut expected = pins_monitor(false);
+    for line in edits {
+        expected.execute(line);
+    }
+    let dir = workdir();
+    let mut t = terminal::Session::start(dir.path(), &["pins"]);
+    t.expect("ROS> ");
+    for (line, answer) in
+        edits.iter().zip(["EDIT> ", "replaced line 3", "deleted 1 line", "18 MOVES", "WORLD> ", "new frame spot"])
+    {
+        t.send(&format!("{line}\r"));
+        t.expect(answer);
+    }
+    t.expect("WORLD> ");
+    t.kill();
+    let mut t = terminal::Session::start(dir.path(), &["pins"]);
+    t.expect("found unsaved changes to pins.rpl");
+    t.expect("the program has 2 lines added and 2 removed against pins.rpl");
+    t.expect("RECOVER shows the difference and takes them; DISCARD drops them");
+    t.expect("ROS> ");
+    // Until RECOVER or DISCARD, nothing changes the program.
+    t.send("EDIT 5 OPEN\r");
+    t.expect("RECOVER takes them, DISCARD drops them");
+    t.send("RECOVER\r");
+    t.expect("-3 CLOSE 30");
+    t.expect("+3 CLOSE 25");
+    t.expect("+[frames.spot]");
+    t.expect("recovered 17 lines and the world (11 frames): SAVE writes them");
+    t.send("SAVE\r");
+    t.expect("saved pins.rpl (17 lines)");
+    t.send("QUIT\r");
+    assert_eq!(t.finish(), Some(0));
+    assert_eq!(std::fs::read_to_string(dir.path().join("pins.rpl")).unwrap(), expected.program().text());
+    assert_eq!(std::fs::read_to_string(dir.path().join("pins.world.toml")).unwrap(), expected.world().text());
+    assert!(recovery_files(dir.path()).is_empty());
+}
+
+/// Files in memory that two monitors share, one after the other, as two
+/// runs of `rhino ros` share the disk.
+#[derive(Clone, Default)]
+struct Shared(Arc<Mutex<std::collections::BTreeMap<PathBuf, Vec<u8>>>>);
+
+impl Disk for Shared {
+    fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>> {
+        self.0.lock().unwrap().get(path).cloned().ok_or_else(|| std::io::ErrorKind::NotFound.into())
+    }
+    fn write(&mut self, path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+        self.0.lock().unwrap().insert(path.to_path_buf(), bytes.to_vec());
+        Ok(())
+    }
+    fn exists(&mut self, path: &Path) -> bool {
+        self.0.lock().unwrap().contains_key(path)
+    }
+    fn list(&mut self, _: &Path) -> std::io::Result<Vec<String>> {
+        Ok(Vec::new())
+    }
+    fn remove(&mut self, path: &Path) -> std::io::Result<()> {
+        self.0.lock().unwrap().remove(path).map(drop).ok_or_else(|| std::io::ErrorKind::NotFound.into())
+    }
+}
+
+impl Shared {
+    fn pins() -> Shared {
+        let disk = Shared::default();
+        for name in ["pins.rpl", "pins.world.toml"] {
+            let bytes = std::fs::read(format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+            disk.0.lock().unwrap().insert(name.into(), bytes);
+        }
+        disk
+    }
+
+    fn monitor(&self) -> (Monitor, String) {
+        let config = Config { recovery_dir: Some("/state/recovery".into()), ..Config::default() };
+        let mut m = Monitor::new(config, Box::new(self.clone()));
+        let r = m.open(Path::new("pins"), None);
+        assert!(r.ok, "{}", r.text);
+        (m, r.text)
+    }
+
+    fn recovery(&self) -> Vec<String> {
+        let files = self.0.lock().unwrap();
+        files
+            .iter()
+            .filter(|(p, _)| p.starts_with("/state/recovery"))
+            .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
+            .collect()
+    }
+}
+
+/// Every change is in the recovery file before its reply; SAVE and a QUIT
+/// with nothing unsaved remove it; a QUIT that leaves changes keeps it.
+#[test]
+fn every_change_is_written_ahead_and_saving_removes_it() {
+    let disk = Shared::pins();
+    let (mut m, _) = disk.monitor();
+    assert!(disk.recovery().is_empty(), "nothing changed yet");
+    let changes = [
+        ("EDIT 3 CLOSE 25", "\n3 CLOSE 25\n"),
+        ("DELETE 8", "\n7 OPEN\n9 MOVE"),
+        ("RENUMBER 10 10", "\n10 MOVE PIN1 APPROACH\n"),
+        ("WORLD NEW spot translate = [0, 0, 5]", "[frames.spot]"),
+        ("ADJUST spot translate = [0, 0, 6]", "translate = [0, 0, 6]"),
+        ("DEFINE above = spot spot", "[frames.above]"),
+        ("DELETE above", "translate = [0, 0, 6]"),
+    ];
+    for (line, held) in changes {
+        assert!(m.execute(line).ok, "{line}");
+        let kept = disk.recovery();
+        assert_eq!(kept.len(), 1);
+        assert!(kept[0].contains(held), "{line}: {held:?} in\n{}", kept[0]);
+    }
+    assert!(!disk.recovery()[0].contains("[frames.above]"));
+    let r = m.execute("SAVE");
+    assert!(r.ok, "{}", r.text);
+    assert!(disk.recovery().is_empty(), "saved: no recovery file");
+    // An unsaved change, then QUIT: kept, and said so.
+    m.execute("EDIT 200 OPEN");
+    let r = m.execute("QUIT");
+    assert!(matches!(r.effect, Effect::Quit));
+    assert!(r.text.contains("the unsaved changes are kept in /state/recovery/pins-"), "{}", r.text);
+    assert_eq!(disk.recovery().len(), 1);
+    // The next monitor finds it; DISCARD drops it, and then changes are taken.
+    let (mut m, said) = disk.monitor();
+    assert!(said.contains("found unsaved changes to pins.rpl"), "{said}");
+    assert!(said.contains("the program has 1 line added against pins.rpl"), "{said}");
+    assert!(!m.execute("EDIT 201 OPEN").ok, "refused until RECOVER or DISCARD");
+    assert!(!m.execute("SAVE").ok, "SAVE would write over what the recovery file is held against");
+    assert!(m.execute("LIST").ok, "looking is fine");
+    assert!(!m.execute("DIS").ok, "DISCARD is typed in full");
+    assert!(m.execute("DISCARD").ok);
+    assert!(disk.recovery().is_empty());
+    assert!(m.execute("201 OPEN").ok);
+    // A QUIT with nothing unsaved leaves no recovery file behind.
+    assert!(m.execute("SAVE").ok);
+    assert!(m.execute("QUIT").ok);
+    assert!(disk.recovery().is_empty());
+}
+
+/// RECOVER takes the program and the world exactly as they were written
+/// ahead, comments and layout of the world included.
+#[test]
+fn recover_takes_the_program_and_world_as_written() {
+    let disk = Shared::pins();
+    let (mut m, _) = disk.monitor();
+    for line in ["EDIT 3 CLOSE 25 ; tighter", "0 top: OPEN", "WORLD ADJUST pin1 position = [301, -80, 40]"] {
+        assert!(m.execute(line).ok, "{line}");
+    }
+    let (program, world) = (m.program().text(), m.world().text());
+    drop(m);
+    let (mut m, said) = disk.monitor();
+    assert!(said.contains("RECOVER shows the difference"), "{said}");
+    let r = m.execute("RECOVER");
+    assert!(r.ok, "{}", r.text);
+    assert!(r.text.contains("+0 top: OPEN") && r.text.contains("-position = [300, -80, 40]"), "{}", r.text);
+    assert_eq!(m.program().text(), program);
+    assert_eq!(m.world().text(), world);
+    assert!(m.unsaved());
+    assert!(!m.execute("RECOVER").ok, "once");
+}
+
+/// `MOVES a b` without a number is a program line in EDIT mode, as every
+/// statement keyword of the lexer is; LIST takes `4 6` as `4-6`.
+#[test]
+fn every_statement_keyword_is_a_program_line_and_list_takes_two_numbers() {
+    let mut m = pins_monitor(false);
+    assert!(m.execute("EDIT").ok);
+    let r = m.execute("MOVES PIN1 APPROACH");
+    assert!(r.text.starts_with("  18 MOVES PIN1 APPROACH\n"), "{}", r.text);
+    assert_eq!(m.program().get(18), Some("MOVES PIN1 APPROACH"));
+    for word in rhino::syntax::token::STATEMENT_KEYWORDS {
+        let before = m.program().len();
+        m.execute(&format!("{} x", word.to_ascii_lowercase()));
+        assert_eq!(m.program().len(), before + 1, "{word} is a statement");
+    }
+    let r = m.execute("LIST 4 6");
+    assert_eq!(r.text, m.execute("LIST 4-6").text);
+    assert_eq!(r.text.lines().count(), 3, "{}", r.text);
 }

@@ -112,11 +112,14 @@ pub fn run(args: &RosArgs) -> Result<ExitCode, ExitCode> {
     if interactive {
         monitor.set_runner(Box::new(signals::Threaded { cancelled: cancelled.clone() }));
     }
+    // The first check runs as a command does: Ctrl-C stops it.
+    signals::command_mode();
     let opened = match (&args.name, &args.world) {
         (Some(name), world) => Some(monitor.open(name, world.as_deref())),
         (None, Some(world)) => Some(monitor.open_world(world)),
         (None, None) => monitor.start_empty().map(|text| Reply { text, ok: true, effect: Effect::None }),
     };
+    signals::restore_terminal();
     if let Some(reply) = opened {
         out(&reply.text);
         if !reply.ok {

@@ -113,6 +113,12 @@ impl Session {
         }
     }
 
+    /// `kill -9`: no handler runs, nothing is put back.
+    pub fn kill(&mut self) {
+        self.child.kill().unwrap();
+        self.child.wait().unwrap();
+    }
+
     pub fn finish(&mut self) -> Option<i32> {
         let deadline = Instant::now() + PATIENCE;
         loop {
