@@ -88,6 +88,31 @@ pub fn render<'a>(
     Ok(())
 }
 
+/// Each of `diags` rendered on its own, as [`render`] renders it, from
+/// one cache of the sources: a check that keeps each diagnostic with its
+/// line reads the files once, not once a diagnostic.
+pub fn render_each(map: &SourceMap, diags: &[&Diagnostic], format: Format) -> Vec<String> {
+    let text = |out: Vec<u8>| String::from_utf8_lossy(&out).into_owned();
+    match format {
+        Format::Human { color, ascii } => {
+            if diags.is_empty() {
+                return Vec::new();
+            }
+            let mut cache = ariadne::sources(map.files().map(|(_, f)| (f.name.clone(), printable(&f.text))));
+            diags
+                .iter()
+                .map(|d| {
+                    let mut out = Vec::new();
+                    // Rendering into memory cannot fail.
+                    let _ = human(&mut out, map, &mut cache, d, color, ascii);
+                    text(out)
+                })
+                .collect()
+        }
+        Format::Json => diags.iter().map(|d| format!("{}\n", to_json(map, d))).collect(),
+    }
+}
+
 /// `checked pins.rpl: 17 statements, 12 motions, 59 samples for xr2, 0
 /// warnings`, and where a cycle starts: the line `rhino check` and the
 /// monitor's CHECK end with.

@@ -49,8 +49,15 @@ fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    child.stdin.take().unwrap().write_all(script.as_bytes()).unwrap();
+    // Written from a thread: a long script fills the pipe while the
+    // monitor's answers fill the other.
+    let mut stdin = child.stdin.take().unwrap();
+    let script = script.to_string();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(script.as_bytes());
+    });
     let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
     let mut text = String::from_utf8_lossy(&out.stdout).into_owned();
     if !out.stderr.is_empty() {
         text.push_str("--- stderr\n");
@@ -673,4 +680,194 @@ fn every_statement_keyword_is_a_program_line_and_list_takes_two_numbers() {
     let r = m.execute("LIST 4 6");
     assert_eq!(r.text, m.execute("LIST 4-6").text);
     assert_eq!(r.text.lines().count(), 3, "{}", r.text);
+}
+
+/// The pins monitor with its program cleared, in EDIT mode.
+fn empty_pins_editor() -> Monitor {
+    let mut m = pins_monitor(false);
+    assert!(m.execute("EDIT CLEAR").ok);
+    m
+}
+
+/// Lines appended together get, each, the reply they get one at a time:
+/// clean ones, warnings, errors of every stage, lines after END, loops
+/// (entered one at a time), and a stop at the first failure that leaves
+/// the lines after it out of the program.
+#[test]
+fn lines_appended_together_get_the_replies_they_get_one_by_one() {
+    let table3: Vec<&str> = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/pins.rpl"))
+        .unwrap()
+        .leak()
+        .lines()
+        .filter_map(|l| l.split_once(' ').map(|(_, s)| s))
+        .collect();
+    let mixed = [
+        "MOVE PIN1 APPROACH",
+        "MOVE PIN1 GRASP",
+        "CLOSE 30",
+        "MOVE PIN1 DEPART",
+        "MOVES HOLE1 APPROACH",
+        "MOVE HOLE1 INSERT",
+        "OPEN",
+        "CLOSE 20",
+        "MOVE PIN1 APROACH",
+        "OPEN",
+        "place: MOVE HOLE2 APPROACH",
+        "12 CLOSE 300",
+        "MOVE PIN2 APPROACH",
+        "RESET",
+        "END",
+        "MOVE PIN2 GRASP",
+    ];
+    let far = ["MOVE PIN1 APPROACH", "MOVE HOLE1 DEPART", "20 MOVE PIN1 DEPART", "30 OPEN", "OPEN"];
+    let looped = ["MOVE PIN1 APPROACH", "REPEAT 2", "MOVE HOLE1 APPROACH", "OPEN", "AGAIN", "MOVE PIN1 DEPART"];
+    let scripts: [&[&str]; 4] = [&table3, &mixed, &far, &looped];
+    for (i, script) in scripts.iter().enumerate() {
+        let lines: Vec<String> = script.iter().map(|l| l.to_string()).collect();
+        for stop in [false, true] {
+            let mut alone = empty_pins_editor();
+            let mut expected = Vec::new();
+            for line in &lines {
+                let r = alone.execute(line);
+                expected.push((r.text, r.ok));
+                if stop && !expected.last().unwrap().1 {
+                    break;
+                }
+            }
+            let mut together = empty_pins_editor();
+            assert_eq!(together.appends(&lines), lines.len(), "script {i}");
+            let got: Vec<(String, bool)> =
+                together.execute_appends(&lines, stop).into_iter().map(|r| (r.text, r.ok)).collect();
+            assert_eq!(got.len(), expected.len(), "script {i}, stop {stop}");
+            for (k, (g, e)) in got.iter().zip(&expected).enumerate() {
+                assert_eq!(g, e, "script {i}, stop {stop}, line {k}: {}", lines[k]);
+            }
+            assert_eq!(together.program().text(), alone.program().text(), "script {i}, stop {stop}");
+        }
+    }
+    // What is not an append ends the run.
+    let mut m = empty_pins_editor();
+    let lines: Vec<String> = ["OPEN", "5 OPEN", "LIST", "OPEN"].iter().map(|l| l.to_string()).collect();
+    assert_eq!(m.appends(&lines), 2);
+    let lines: Vec<String> = ["OPEN", "1 OPEN"].iter().map(|l| l.to_string()).collect();
+    assert_eq!(m.appends(&lines), 1, "line 1 again replaces it");
+    assert!(m.execute("RUN").ok);
+    assert_eq!(m.appends(&lines), 0, "not in EDIT mode");
+}
+
+/// A monitor in the world of `tests/ui/cell_grasp_push`, whose last
+/// approach presses 8 mm into the pin, with the cell allowing 10 mm: the
+/// touch is the CLOSE's grasp, and a collision without it.
+fn grasp_push_editor() -> Monitor {
+    let mut disk = Memory::default();
+    let ui = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/ui/cell_grasp_push.world.toml");
+    let mut world = std::fs::read_to_string(ui).unwrap();
+    world.push_str("\n[cell]\ngrasp_contact_mm = 10\n");
+    disk.0.insert("push.world.toml".into(), world.into_bytes());
+    disk.0.insert("push.rpl".into(), Vec::new());
+    let mut m = Monitor::new(Config::default(), Box::new(disk));
+    assert!(m.open(Path::new("push"), None).ok);
+    assert!(m.execute("EDIT").ok);
+    m
+}
+
+/// What is found at a motion can depend on the line after it: the touch
+/// of a CLOSE's last approach. Typed one by one, the approach is a
+/// collision until the CLOSE comes; typed together, each line is still
+/// told what it was told alone; and the approach entered again once the
+/// CLOSE follows it is checked with the CLOSE (not only up to itself).
+#[test]
+fn a_close_after_its_approach_is_checked_with_it() {
+    let lines: Vec<String> =
+        ["MOVE PIN1 HIGH_SIDE", "MOVE PIN1 SIDE", "MOVE PIN1 GRASP", "CLOSE 30", "MOVE PIN1 HIGH_SIDE"]
+            .iter()
+            .map(|l| l.to_string())
+            .collect();
+    let mut alone = grasp_push_editor();
+    let expected: Vec<(String, bool)> = lines
+        .iter()
+        .map(|l| {
+            let r = alone.execute(l);
+            (r.text, r.ok)
+        })
+        .collect();
+    assert!(!expected[2].1 && expected[2].0.contains("E0613"), "{:?}", expected[2]);
+    assert!(expected[3].1, "{:?}", expected[3]);
+    let mut together = grasp_push_editor();
+    let got: Vec<(String, bool)> =
+        together.execute_appends(&lines, false).into_iter().map(|r| (r.text, r.ok)).collect();
+    assert_eq!(got, expected);
+    // Line 3 again, with the CLOSE after it: its touch is the grasp.
+    let again = alone.execute("3 MOVE PIN1 GRASP");
+    assert!(again.ok, "{}", again.text);
+    assert!(!again.text.contains("E0613"), "{}", again.text);
+    assert!(alone.execute("RUN").ok);
+    let check = alone.execute("CHECK");
+    assert!(check.ok, "{}", check.text);
+}
+
+/// The script's program lines, `n` of them, cycling through the pins
+/// world's moves.
+fn typed(n: usize) -> Vec<String> {
+    let moves = ["MOVE PIN1 APPROACH", "MOVE HOLE1 DEPART", "MOVES PIN2 APPROACH", "MOVE HOLE2 APPROACH", "OPEN"];
+    (0..n).map(|i| moves[i % moves.len()].to_string()).collect()
+}
+
+/// Lines appended together cost the checks a few passes over the program,
+/// not one each: 10,000 lines run through at most twice as many lines
+/// checked, and each is told what it is told alone (compared on the first
+/// 300, one by one).
+#[test]
+fn appending_many_lines_checks_each_a_bounded_number_of_times() {
+    let mut alone = empty_pins_editor();
+    let few = typed(300);
+    let expected: Vec<String> = few.iter().map(|l| alone.execute(l).text).collect();
+    let mut together = empty_pins_editor();
+    let got: Vec<String> = together.execute_appends(&few, true).into_iter().map(|r| r.text).collect();
+    assert_eq!(got, expected);
+
+    let mut m = empty_pins_editor();
+    let lines = typed(10_000);
+    let before = m.lines_checked();
+    let replies = m.execute_appends(&lines, true);
+    assert_eq!(replies.len(), lines.len());
+    assert!(replies.iter().all(|r| r.ok));
+    let work = m.lines_checked() - before;
+    assert!(work <= 2 * lines.len() as u64, "{work} lines checked for {} appended", lines.len());
+    assert_eq!(m.program().lines().count(), lines.len());
+}
+
+/// An edit in the middle of a program that runs straight through checks
+/// the lines up to it, not the rest.
+#[test]
+fn an_edited_line_is_checked_up_to_itself() {
+    let mut m = pins_monitor(false);
+    assert!(m.execute("EDIT").ok);
+    let before = m.lines_checked();
+    let r = m.execute("5 MOVE HOLE1 DEPART");
+    assert!(r.ok, "{}", r.text);
+    assert_eq!(m.lines_checked() - before, 5);
+}
+
+/// 10,000 program lines typed into a script (piped in, as `rhino ros <
+/// session.ros`) in the pins world with its objects, checked as they
+/// come, and the whole checked at the end; prints the time it took. Not
+/// run by default: `cargo test --release --test ros -- --ignored
+/// --nocapture ten_thousand`.
+#[test]
+#[ignore]
+fn ten_thousand_lines_typed_into_a_script() {
+    let dir = workdir();
+    let mut script = String::from("EDIT\nCLEAR\n");
+    for line in typed(10_000) {
+        script.push_str(&line);
+        script.push('\n');
+    }
+    script.push_str("END\nRUN\nCHECK\n");
+    let start = std::time::Instant::now();
+    let (out, code) = ros(dir.path(), &["pins"], &script);
+    let took = start.elapsed();
+    assert_eq!(code, 0, "{}", &out[out.len().saturating_sub(3000)..]);
+    assert!(out.contains("10000 OPEN"), "every line entered");
+    println!("10,000 lines typed into a script: {:.2} s", took.as_secs_f64());
 }

@@ -84,6 +84,11 @@ pub struct CellRun {
     /// whether a motor may go on to the next sample while others finish it
     /// (see `cell::ahead`). `None` from [`check`].
     pub ahead: Option<Ahead>,
+    /// The ops, other than a CLOSE, whose fingers touch the part the CLOSE
+    /// after them takes (within `grasp_contact_mm`, as its last approach):
+    /// without that CLOSE the touch is a collision, so what is found at
+    /// them depends on a later statement.
+    pub approaches: Vec<usize>,
 }
 
 impl CellRun {

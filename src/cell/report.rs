@@ -5,7 +5,7 @@
 
 use super::{CONTACT_MM, Hit, OpHits, REST_MM};
 use crate::diag::{Diagnostic, Diagnostics, codes};
-use crate::lower::ir::Ir;
+use crate::lower::ir::{Ir, OpKind};
 use crate::world::object::{CellSettings, Object};
 
 /// How many of one op's contacts are measured exactly: the first ones and
@@ -58,11 +58,22 @@ pub(super) struct Reporter<'a> {
     /// Which pass of a cycle is walked: past the first, what is found is
     /// in the cell the pass before left.
     pub(super) pass: usize,
+    /// The ops other than a CLOSE whose fingers touched the part a CLOSE
+    /// after them takes: allowed there only as that CLOSE's last approach.
+    pub(super) approaches: Vec<usize>,
 }
 
 impl<'a> Reporter<'a> {
     pub(super) fn new(ir: &'a Ir, objects: &'a [Object], settings: CellSettings) -> Reporter<'a> {
-        Reporter { ir, objects, settings, shown: Default::default(), depths: Depths::default(), pass: 1 }
+        Reporter {
+            ir,
+            objects,
+            settings,
+            shown: Default::default(),
+            depths: Depths::default(),
+            pass: 1,
+            approaches: Vec::new(),
+        }
     }
 
     fn name(&self, object: Option<usize>) -> String {
@@ -99,6 +110,12 @@ impl<'a> Reporter<'a> {
         let grasping = |h: &&Hit| h.grasp.is_some() && h.grasp == taken && h.grasp != hits.released;
         let allowed = |h: &&Hit| h.grasp.is_some() && (h.grasp == taken || h.grasp == hits.released);
         let presses: Vec<&Hit> = hits.contacts.iter().filter(grasping).collect();
+        if !presses.is_empty()
+            && self.ir.ops.get(hits.op).is_some_and(|o| !matches!(o.kind, OpKind::Close(_)))
+            && !self.approaches.contains(&hits.op)
+        {
+            self.approaches.push(hits.op);
+        }
         let deepest =
             measured(&presses, &mut self.depths).into_iter().fold(None, |best: Option<(&Hit, f64)>, x| match best {
                 Some(b) if b.1 >= x.1 => Some(b),
@@ -304,8 +321,9 @@ impl<'a> Reporter<'a> {
         self.shown.pushed()
     }
 
-    pub(super) fn finish(self) -> Diagnostics {
-        self.shown.finish()
+    /// The diagnostics, and [`Reporter::approaches`].
+    pub(super) fn finish(self) -> (Diagnostics, Vec<usize>) {
+        (self.shown.finish(), self.approaches)
     }
 }
 

@@ -58,7 +58,8 @@ pub(crate) fn check_walk(
     c.run(motion);
 
     let samples = c.sample;
-    (CellRun { paths: c.paths, ahead: c.ahead.map(|b| b.ahead(samples)) }, c.report.finish())
+    let (diags, approaches) = c.report.finish();
+    (CellRun { paths: c.paths, ahead: c.ahead.map(|b| b.ahead(samples)), approaches }, diags)
 }
 
 impl Checker<'_> {

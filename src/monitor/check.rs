@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use crate::diag::Diagnostic;
 use crate::pipeline::{Options, Outcome, Source};
 use crate::render;
+use crate::span::Span;
 
 use super::{Job, Monitor};
 
@@ -38,7 +39,8 @@ pub struct Finding {
     pub error: bool,
     pub code: &'static str,
     pub message: String,
-    /// As `rhino check` prints it.
+    /// As `rhino check` prints it; empty for one not shown (the check of
+    /// an entered line renders that line's alone).
     pub rendered: String,
 }
 
@@ -46,6 +48,9 @@ pub struct Checked {
     pub findings: Vec<Finding>,
     /// The last run: its summary, drive file and trace.
     pub outcome: Outcome,
+    /// The lines whose findings depend on a line after them
+    /// ([`Outcome::depends_on_later`]).
+    pub later: Vec<u32>,
 }
 
 impl Checked {
@@ -99,21 +104,57 @@ impl Monitor {
 
     /// Every diagnostic, as `rhino check` gives them (`CHECK`, `COMPILE`).
     pub(crate) fn check_whole(&mut self, drive: bool, trace: bool) -> Result<Checked, Stop> {
-        let (text, rows) = self.program.text_without(&[]);
+        let (text, rows) = self.program.text_without(&[], None);
+        self.lines_checked += rows.len() as u64;
         let outcome = self.pipeline(text, drive, trace)?;
-        let findings = self.findings(&outcome, &rows, &|_| true);
-        Ok(Checked { findings, outcome })
+        let findings = self.findings(&outcome, &rows, &|_| true, None);
+        let later = later_lines(&outcome, &rows);
+        Ok(Checked { findings, outcome, later })
     }
 
     /// Every line checked in context: lines whose syntax or structure is
     /// broken are reported, then left out, so that every other MOVE is
     /// still checked for reach and limits.
     pub(crate) fn check_lines(&mut self) -> Result<Checked, Stop> {
+        self.check_lines_of(None, None)
+    }
+
+    /// What the check says of line `n`, the line just entered, rendered
+    /// for it alone. In a program where every statement runs once, in
+    /// order (no REPEAT, AGAIN or JUMP), what is found at a line depends
+    /// on the lines before it, so the program is checked up to line `n`:
+    /// an edit costs the lines before it, not the whole program. But for
+    /// one thing: a motion's fingers may touch the part the CLOSE after it
+    /// takes, which without that CLOSE is a collision; so a line the check
+    /// up to it finds an error at, with lines after it, is checked again
+    /// with them.
+    pub(crate) fn check_line(&mut self, n: u32) -> Result<Checked, Stop> {
+        if !self.straight() {
+            return self.check_lines_of(Some(n), None);
+        }
+        let checked = self.check_lines_of(Some(n), Some(n))?;
+        let after = self.program.last_number().is_some_and(|last| last > n);
+        if after && checked.on_line(n).any(|f| f.error) {
+            return self.check_lines_of(Some(n), None);
+        }
+        Ok(checked)
+    }
+
+    /// How many program lines the checks have run through, all told: the
+    /// work they did, which appending a line at a time keeps linear.
+    pub fn lines_checked(&self) -> u64 {
+        self.lines_checked
+    }
+
+    /// The lines up to `upto` (all of them with `None`) checked, the
+    /// findings rendered for line `shown` alone if given.
+    fn check_lines_of(&mut self, shown: Option<u32>, upto: Option<u32>) -> Result<Checked, Stop> {
         let mut skip: Vec<u32> = Vec::new();
         let mut kept: Vec<Finding> = Vec::new();
         // A line left out can uncover another (an AGAIN whose REPEAT went).
         for _ in 0..3 {
-            let (text, rows) = self.program.text_without(&skip);
+            let (text, rows) = self.program.text_without(&skip, upto);
+            self.lines_checked += rows.len() as u64;
             let outcome = self.pipeline(text, false, false)?;
             let broken: Vec<u32> = outcome
                 .diags
@@ -122,37 +163,49 @@ impl Monitor {
                 .filter_map(|d| row_of(&outcome, d).and_then(|r| rows.get(r - 1).copied()))
                 .collect();
             if broken.is_empty() {
-                let mut findings = self.findings(&outcome, &rows, &|_| true);
+                let mut findings = self.findings(&outcome, &rows, &|_| true, shown);
                 kept.append(&mut findings);
                 kept.sort_by_key(|f| f.line);
-                return Ok(Checked { findings: kept, outcome });
+                let later = later_lines(&outcome, &rows);
+                return Ok(Checked { findings: kept, outcome, later });
             }
-            kept.extend(self.findings(&outcome, &rows, &|d| blocks_planning(d)));
+            kept.extend(self.findings(&outcome, &rows, &|d| blocks_planning(d), shown));
             skip.extend(broken);
         }
-        let (text, rows) = self.program.text_without(&skip);
+        let (text, rows) = self.program.text_without(&skip, upto);
+        self.lines_checked += rows.len() as u64;
         let outcome = self.pipeline(text, false, false)?;
-        kept.extend(self.findings(&outcome, &rows, &|d| !blocks_planning(d)));
+        kept.extend(self.findings(&outcome, &rows, &|d| !blocks_planning(d), shown));
         kept.sort_by_key(|f| f.line);
-        Ok(Checked { findings: kept, outcome })
+        let later = later_lines(&outcome, &rows);
+        Ok(Checked { findings: kept, outcome, later })
     }
 
-    fn findings(&self, outcome: &Outcome, rows: &[u32], keep: &dyn Fn(&Diagnostic) -> bool) -> Vec<Finding> {
-        outcome
+    /// The diagnostics `keep` keeps, as findings; rendered only those on
+    /// line `shown` when it is given (the rest are not shown).
+    fn findings(
+        &self,
+        outcome: &Outcome,
+        rows: &[u32],
+        keep: &dyn Fn(&Diagnostic) -> bool,
+        shown: Option<u32>,
+    ) -> Vec<Finding> {
+        let kept: Vec<(&Diagnostic, Option<u32>)> = outcome
             .diags
             .iter()
             .filter(|d| keep(d))
-            .map(|d| {
-                let mut out = Vec::new();
-                // Rendering into memory cannot fail.
-                let _ = render::render(&mut out, &outcome.map, std::slice::from_ref(d), self.config.format);
-                Finding {
-                    line: row_of(outcome, d).and_then(|r| rows.get(r - 1).copied()),
-                    error: d.is_error(),
-                    code: d.code,
-                    message: d.message.clone(),
-                    rendered: String::from_utf8_lossy(&out).into_owned(),
-                }
+            .map(|d| (d, row_of(outcome, d).and_then(|r| rows.get(r - 1).copied())))
+            .collect();
+        let shown_here = |line: Option<u32>| shown.is_none_or(|n| line == Some(n));
+        let to_render: Vec<&Diagnostic> = kept.iter().filter(|(_, l)| shown_here(*l)).map(|(d, _)| *d).collect();
+        let mut rendered = render::render_each(&outcome.map, &to_render, self.config.format).into_iter();
+        kept.into_iter()
+            .map(|(d, line)| Finding {
+                line,
+                error: d.is_error(),
+                code: d.code,
+                message: d.message.clone(),
+                rendered: if shown_here(line) { rendered.next().unwrap_or_default() } else { String::new() },
             })
             .collect()
     }
@@ -160,7 +213,16 @@ impl Monitor {
 
 /// The 1-based row of the program's text a diagnostic points at.
 fn row_of(outcome: &Outcome, d: &Diagnostic) -> Option<usize> {
-    let span = d.primary_span()?;
+    row_at(outcome, d.primary_span()?)
+}
+
+/// The 1-based row of the program's text at `span`.
+fn row_at(outcome: &Outcome, span: Span) -> Option<usize> {
     let (program, _) = outcome.map.files().next()?;
     (span.file == program).then(|| outcome.map.line_col(span.file, span.start as usize).0)
+}
+
+/// The program lines of [`Outcome::depends_on_later`].
+fn later_lines(outcome: &Outcome, rows: &[u32]) -> Vec<u32> {
+    outcome.depends_on_later.iter().filter_map(|&s| row_at(outcome, s).and_then(|r| rows.get(r - 1).copied())).collect()
 }

@@ -4,7 +4,7 @@
 
 use crate::diag::codes;
 
-use super::check::Stop;
+use super::check::{Finding, Stop};
 use super::commands::is_statement;
 use super::program::{parse_range, split_number};
 use super::{Effect, Monitor, Reply};
@@ -47,14 +47,14 @@ impl Monitor {
 
     /// Stores line `n` (and the recovery file), then shows what the check
     /// says of it.
-    fn enter(&mut self, n: u32, text: &str) -> Reply {
+    pub(crate) fn enter(&mut self, n: u32, text: &str) -> Reply {
         let old = self.program.set(n, text);
         let mut out = match old {
             Some(old) if old != text => format!("replaced line {n} (was: {old})\n"),
             _ => String::new(),
         };
         out.push_str(&self.changed().unwrap_or_default());
-        let checked = match self.check_lines() {
+        let checked = match self.check_line(n) {
             Ok(c) => c,
             Err(Stop::Cancelled) => {
                 out.push_str(&format!("line {n} is kept, not checked: its check was stopped (Ctrl-C); CHECK in RUN mode checks the program\n"));
@@ -62,9 +62,14 @@ impl Monitor {
             }
             Err(e) => return Reply::fail(format!("line {n} is kept, but could not be checked: {e}")),
         };
+        Self::verdict(n, out, checked.on_line(n))
+    }
+
+    /// What the check says of line `n` (its `findings`), after `out`.
+    pub(crate) fn verdict<'a>(n: u32, mut out: String, findings: impl Iterator<Item = &'a Finding>) -> Reply {
         let mut errors = 0;
         // A program being typed has no END yet: that warning is CHECK's.
-        for f in checked.on_line(n).filter(|f| f.code != codes::MISSING_END) {
+        for f in findings.filter(|f| f.code != codes::MISSING_END) {
             errors += usize::from(f.error);
             out.push_str(&f.rendered);
         }

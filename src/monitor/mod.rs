@@ -8,6 +8,7 @@
 //! abandons); every change is written ahead to a recovery file
 //! (`recovery`).
 
+mod batch;
 mod check;
 mod commands;
 mod doc;
@@ -75,12 +76,15 @@ pub trait Disk: Send {
     }
 }
 
+/// A reader of the files a run needs, that can go to another thread.
+type JobFiles = Box<dyn FnMut(&Path) -> io::Result<Vec<u8>> + Send>;
+
 /// One run of the pipeline, owning everything it reads (the program's
 /// text, the world's, a reader for the rest), so that it can run on
 /// another thread.
 pub struct Job {
     program: Source,
-    files: Box<dyn FnMut(&Path) -> io::Result<Vec<u8>> + Send>,
+    files: JobFiles,
     opts: Options,
 }
 
@@ -203,6 +207,8 @@ pub struct Monitor {
     /// A recovery file found when the program was opened, waiting for
     /// RECOVER or DISCARD.
     pending: Option<recovery::Pending>,
+    /// [`Monitor::lines_checked`].
+    lines_checked: u64,
 }
 
 impl Monitor {
@@ -218,6 +224,7 @@ impl Monitor {
             disk: Arc::new(Mutex::new(disk)),
             runner: Box::new(Inline),
             pending: None,
+            lines_checked: 0,
         }
     }
 

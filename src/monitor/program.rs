@@ -67,6 +67,10 @@ impl Program {
         self.lines.iter().map(|(n, s)| (*n, s.as_str()))
     }
 
+    pub fn last_number(&self) -> Option<u32> {
+        self.lines.keys().next_back().copied()
+    }
+
     /// The number an unnumbered statement gets: one past the last.
     pub fn next_number(&self) -> Option<u32> {
         match self.lines.keys().next_back() {
@@ -98,9 +102,11 @@ impl Program {
     }
 
     /// The text without the lines in `skip` (lines whose syntax is broken,
-    /// so the rest can still be checked for reach and limits).
-    pub fn text_without(&self, skip: &[u32]) -> (String, Vec<u32>) {
-        let kept: Vec<(&u32, &String)> = self.lines.iter().filter(|(n, _)| !skip.contains(n)).collect();
+    /// so the rest can still be checked for reach and limits), up to line
+    /// `upto` if given; with the numbers of the lines it has.
+    pub fn text_without(&self, skip: &[u32], upto: Option<u32>) -> (String, Vec<u32>) {
+        let kept: Vec<(&u32, &String)> =
+            self.lines.range(..=upto.unwrap_or(u32::MAX)).filter(|(n, _)| !skip.contains(n)).collect();
         (kept.iter().map(|(n, s)| format!("{n} {s}\n")).collect(), kept.iter().map(|(n, _)| **n).collect())
     }
 

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use crate::diag::{Diagnostic, Severity, codes};
 use crate::lower::{self, ir};
 use crate::source::SourceMap;
-use crate::span::FileId;
+use crate::span::{FileId, Span};
 use crate::syntax::{ast, parse, token};
 use crate::trace::{ProgramRun, Trace};
 use crate::{cell, emit, kin, motion, resolve, world};
@@ -179,6 +179,12 @@ pub struct Outcome {
     pub encoded: Option<emit::Encoded>,
     /// With [`Options::trace`], when the run got as far as the motion.
     pub trace: Option<Trace>,
+    /// The statements whose findings depend on one after them: a motion
+    /// whose fingers touch the part the CLOSE after it takes (its last
+    /// approach, allowed for that CLOSE alone). Elsewhere what is found at
+    /// a statement of a program that runs straight through (no loop, no
+    /// jump) is what the program ending with it would give.
+    pub depends_on_later: Vec<Span>,
 }
 
 impl Outcome {
@@ -207,6 +213,7 @@ pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Out
             drive: None,
             encoded: None,
             trace: None,
+            depends_on_later: Vec::new(),
         },
         no_world: false,
     };
@@ -368,6 +375,7 @@ impl Run {
                 // A trace is timed as the drive file will be played: with its bits.
                 let check = if opts.drive || opts.encode || opts.trace { cell::check_for_drive } else { cell::check };
                 let (run, diags) = check(&ir, &motion, w, &profile, &arm);
+                self.out.depends_on_later = run.approaches.iter().map(|&i| ir.ops[i].span).collect();
                 unplayable |= diags.has_errors();
                 self.out.diags.extend(diags.0);
                 Some(run)
