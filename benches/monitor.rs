@@ -29,14 +29,16 @@ impl Disk for Examples {
     }
 }
 
-/// Table 3 in EDIT mode, with `extra` lines entered first.
+/// Table 3 in EDIT mode, with `extra` lines entered first (a REPEAT is
+/// in error until its AGAIN comes).
 fn table3(extra: &[&str]) -> Monitor {
     let mut m = Monitor::new(Config::default(), Box::new(Examples));
     assert!(m.open(Path::new("pins"), None).ok);
     assert!(m.execute("EDIT").ok);
     for line in extra {
-        assert!(m.execute(line).ok, "{line}");
+        m.execute(line);
     }
+    assert!(m.execute("RUN").ok && m.execute("CHECK").ok && m.execute("EDIT").ok, "{extra:?}");
     m
 }
 
