@@ -76,7 +76,7 @@ fn a_failing_program_is_traced_to_its_failure() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
 
     /// For any two reachable poses, the program's trace and the trace of
     /// its drive file agree: the same samples, the same counts, and tips

@@ -106,7 +106,7 @@ fn no_point_moves_more_than_the_stride() {
     use proptest::test_runner::{Config, TestRunner};
     let profile = robot::load_builtin("xr2").unwrap();
     let arm = kin::Arm::new(&profile);
-    let mut runner = TestRunner::new(Config { cases: 64, ..Config::default() });
+    let mut runner = TestRunner::new(Config { cases: 1000, ..Config::default() });
     let q = prop::array::uniform5(-1.5..1.5f64);
     let dq = prop::array::uniform5(-0.3..0.3f64);
     runner

@@ -102,6 +102,9 @@ fn solid() -> impl Strategy<Value = Solid> {
 }
 
 proptest! {
+    // Each case's oracle is a brute-force search: the distance test's 40
+    // cases take 8 s in a debug build, and 100 cases took the block's
+    // tests 79 s, more than the suite's budget allows them.
     #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
 
     /// Apart: the same gap, within 1e-6 mm, either way round.
