@@ -295,6 +295,11 @@ impl Planner<'_> {
     /// reused, so every diagnostic and its count of repeats stays as if
     /// each op were planned anew.
     fn op(&mut self, index: usize, op: &Op, state: State) -> State {
+        // Around an unresolved pose nothing is reused or kept: the state
+        // does not say that the arm is lost.
+        if self.around(op) {
+            return self.plan_op(index, op, state);
+        }
         let key = (op.kind.clone(), state.key());
         if let Some((range, after)) = self.planned.get(&key).cloned() {
             for k in range {
@@ -312,10 +317,8 @@ impl Planner<'_> {
     }
 
     fn plan_op(&mut self, index: usize, op: &Op, state: State) -> State {
-        if !self.unresolved.is_empty()
-            && let Some(after) = self.around_unresolved(index, op, state)
-        {
-            return after;
+        if self.around(op) {
+            return self.around_unresolved(index, op, state);
         }
         match &op.kind {
             OpKind::Move(pid) => self.move_to(index, op, &self.targets[pid.0 as usize], state),

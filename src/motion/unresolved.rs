@@ -26,28 +26,30 @@ pub fn check_unresolved(ir: &Ir, targets: &[Option<Target>], profile: &Profile, 
     // Never read for an unresolved pose: a stand-in keeps the indices.
     let stand_in = || Target { transform: nalgebra::Isometry3::identity(), frames: Vec::new() };
     let targets: Vec<Target> = targets.iter().map(|t| t.clone().unwrap_or_else(stand_in)).collect();
-    // Reuse keys on the state alone, which does not say the arm is lost.
-    plan_with(ir, &targets, &unresolved, profile, arm, false).1
+    plan_with(ir, &targets, &unresolved, profile, arm, true).1
 }
 
 impl Planner<'_> {
-    /// The op planned around unresolved poses, or `None` to plan it as
-    /// always (the arm's pose is known and the op's own pose resolved).
-    pub(super) fn around_unresolved(&mut self, index: usize, op: &Op, state: State) -> Option<State> {
+    /// Whether `op` is planned around an unresolved pose: its own, or
+    /// one before it that left the arm where nothing says. Every other op
+    /// is planned (and reused) as always.
+    pub(super) fn around(&self, op: &Op) -> bool {
+        !self.unresolved.is_empty() && (self.lost || op.kind.pose().is_some_and(|p| self.unresolved[p.0 as usize]))
+    }
+
+    /// An op for which [`Planner::around`] holds.
+    pub(super) fn around_unresolved(&mut self, index: usize, op: &Op, state: State) -> State {
         let pid = op.kind.pose().map(|p| p.0 as usize);
         if let Some(k) = pid
             && self.unresolved[k]
         {
             self.lost = true;
-            return Some(state);
-        }
-        if !self.lost {
-            return None;
+            return state;
         }
         if let Some(k) = pid {
-            return Some(self.arrive(index, op, &self.targets[k], state));
+            return self.arrive(index, op, &self.targets[k], state);
         }
-        Some(match &op.kind {
+        match &op.kind {
             OpKind::Move(_) | OpKind::Moves(_) => state,
             OpKind::Reset => {
                 self.lost = false;
@@ -57,11 +59,11 @@ impl Planner<'_> {
             OpKind::Open => State { counts: self.with_gripper(&state.counts, self.open), ..state },
             OpKind::Close(n) => {
                 if !self.close_within(index, op, *n) {
-                    return Some(state);
+                    return state;
                 }
                 State { counts: self.with_gripper(&state.counts, self.open + i64::from(*n)), ..state }
             }
-        })
+        }
     }
 
     /// A MOVE from a pose not known: its target alone, with a MOVE's
