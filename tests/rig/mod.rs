@@ -276,7 +276,9 @@ pub fn in_samples(log: &[String], samples: &[Vec<String>], whole: bool) -> Resul
 /// player sends them (`D+48 E+40 B-21 F-12`).
 pub fn sent_order(line: &str) -> Vec<String> {
     let mut steps = [0i8; rhino_drive::MOTORS];
-    for c in line.split(' ').filter(|c| *c != ">") {
+    // A sample whose steps are all 0 (a test's own file, clamped at a
+    // limit) is an empty line, or ` >` alone.
+    for c in line.split(' ').filter(|c| !c.is_empty() && *c != ">") {
         let m = rhino_drive::Motor::from_letter(c.chars().next().unwrap()).unwrap();
         steps[m.index()] = c[1..].parse().unwrap();
     }
