@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use rhino_drive::DriveFile;
-use rhino_play::journal::{Header, Journal, Record};
+use rhino_play::journal::{Journal, Record};
 use rhino_play::state::ArmState;
 use rig::{Rig, moves, serial, text};
 
@@ -216,14 +216,8 @@ fn counts_in_the_arms_state_beyond_its_limits_are_refused_naming_the_file_and_li
 /// arm's state points at: what `--resume` reads.
 fn journal_with(rig: &Rig, cycles: Option<u64>, base: [i64; 6]) -> PathBuf {
     rig.at_start();
-    let path = rig.file.with_extension("rhd.journal");
-    let header = Header {
-        file_sha256: rhino_drive::hex(&rhino_drive::sha256(&std::fs::read(&rig.file).unwrap())),
-        drive_path: rig.file.display().to_string(),
-        cycles,
-        base,
-    };
-    let mut j = Journal::create(&path, &header).unwrap();
+    let path = rig.journal_path();
+    let mut j = Journal::create(&path, &rig.journal_header(cycles, Some(base))).unwrap();
     j.record(Record::Intent { sample: 0, motor: rhino_drive::Motor::from_letter('D').unwrap(), step: 48 }).unwrap();
     let mut state = rig.store().load().unwrap();
     state = ArmState { counts: None, journal: Some(std::fs::canonicalize(&path).unwrap()), ..state };

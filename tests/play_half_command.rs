@@ -7,7 +7,7 @@
 
 mod rig;
 
-use rhino_play::journal::{Header, Journal, Record};
+use rhino_play::journal::{Journal, Record};
 use rhino_play::state::ArmState;
 use rig::{Rig, moves, serial, text};
 
@@ -83,15 +83,8 @@ fn no_reply_says_where_the_arm_is_and_the_ways_on() {
     }
 
     // A run that stopped with a command unsettled: the two places.
-    let journal = rig.file.with_extension("rhd.journal");
-    let f = rhino_drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
-    let header = Header {
-        file_sha256: rhino_drive::hex(&rhino_drive::sha256(&std::fs::read(&rig.file).unwrap())),
-        drive_path: rig.file.display().to_string(),
-        cycles: None,
-        base: f.header.start_counts.map(i64::from),
-    };
-    let mut j = Journal::create(&journal, &header).unwrap();
+    let journal = rig.journal_path();
+    let mut j = Journal::create(&journal, &rig.journal_header(None, None)).unwrap();
     let (commands, _, _) = rig.dump();
     let first = &commands[0];
     let motor = rhino_drive::Motor::from_letter(first.chars().next().unwrap()).unwrap();

@@ -6,26 +6,9 @@
 
 mod rig;
 
-use std::path::PathBuf;
-
-use rhino_play::journal::{Header, Journal};
+use rhino_play::journal::Journal;
 use rhino_play::state::ArmState;
 use rig::{Rig, serial, text};
-
-/// The journal path the rig's runs use.
-fn journal_path(rig: &Rig) -> PathBuf {
-    rig.file.with_extension("rhd.journal")
-}
-
-fn header(rig: &Rig) -> Header {
-    let f = rhino_drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
-    Header {
-        file_sha256: rhino_drive::hex(&rhino_drive::sha256(&std::fs::read(&rig.file).unwrap())),
-        drive_path: rig.file.display().to_string(),
-        cycles: None,
-        base: f.header.start_counts.map(i64::from),
-    }
-}
 
 /// `rhino-play --resume`, refused before the port is opened, saying `says`.
 fn resume_refused(rig: &Rig, says: &[&str]) -> String {
@@ -42,7 +25,7 @@ fn resume_refused(rig: &Rig, says: &[&str]) -> String {
 #[test]
 fn a_resume_with_no_run_begun_says_so_where_the_arm_is_and_how_to_start() {
     let rig = Rig::new("never-started", "pins", 1000.0);
-    let journal = journal_path(&rig);
+    let journal = rig.journal_path();
     let start_cmd = format!("Start the run with: rhino-play {} --port {}", rig.file.display(), rig.port);
     let kinds: [(&str, &dyn Fn()); 4] = [
         ("there is no journal", &|| {
@@ -50,12 +33,12 @@ fn a_resume_with_no_run_begun_says_so_where_the_arm_is_and_how_to_start() {
         }),
         ("cut short as it was created", &|| std::fs::write(&journal, b"").unwrap()),
         ("cut short as it was created", &|| {
-            Journal::create(&journal, &header(&rig)).unwrap();
+            Journal::create(&journal, &rig.journal_header(None, None)).unwrap();
             let bytes = std::fs::read(&journal).unwrap();
             std::fs::write(&journal, &bytes[..bytes.iter().position(|&b| b == b'\n').unwrap() / 2]).unwrap();
         }),
         ("records nothing sent", &|| {
-            Journal::create(&journal, &header(&rig)).unwrap();
+            Journal::create(&journal, &rig.journal_header(None, None)).unwrap();
         }),
     ];
     for (what, make) in kinds {
@@ -92,8 +75,8 @@ fn a_resume_after_a_homing_cut_short_says_to_home() {
 fn a_journal_the_state_points_at_that_is_gone_says_to_home() {
     let rig = Rig::new("never-started-gone", "pins", 1000.0);
     rig.at_start();
-    let journal = journal_path(&rig);
-    Journal::create(&journal, &header(&rig)).unwrap();
+    let journal = rig.journal_path();
+    Journal::create(&journal, &rig.journal_header(None, None)).unwrap();
     let state = rig.store().load().unwrap();
     let key = std::fs::canonicalize(&journal).unwrap();
     rig.store().save(&ArmState { counts: None, journal: Some(key), ..state }).unwrap();

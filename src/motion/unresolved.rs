@@ -92,7 +92,7 @@ impl Planner<'_> {
 
     /// The arm at `links`, the gripper as in `state`.
     fn at_links(&self, state: &State, links: &Links, config: Option<(bool, bool)>) -> State {
-        let real = Arm::motor_counts(self.arm, links);
+        let real = self.arm.motor_counts(links);
         let mut counts = state.counts;
         for (j, m) in self.motors.iter().enumerate() {
             counts[m.index()] = real[j].round() as i64;

@@ -192,6 +192,24 @@ impl Rig {
         self.store().save(&state).unwrap();
     }
 
+    /// The journal the rig's runs keep, beside its file.
+    pub fn journal_path(&self) -> PathBuf {
+        self.file.with_extension("rhd.journal")
+    }
+
+    /// A journal header for the rig's file, from `base` (else the file's
+    /// start), with `cycles`.
+    pub fn journal_header(&self, cycles: Option<u64>, base: Option<[i64; 6]>) -> rhino_play::journal::Header {
+        let bytes = std::fs::read(&self.file).unwrap();
+        let f = rhino_drive::read(&bytes).unwrap();
+        rhino_play::journal::Header {
+            file_sha256: rhino_drive::hex(&rhino_drive::sha256(&bytes)),
+            drive_path: self.file.display().to_string(),
+            cycles,
+            base: base.unwrap_or(f.header.start_counts.map(i64::from)),
+        }
+    }
+
     /// The arm-state store of the rig's port.
     pub fn store(&self) -> rhino_play::state::Store {
         rhino_play::state::Store::under(&self.dir.join("state"), &self.port)
