@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use rhino::pipeline::Options;
 use rhino::trace::{self, Trace, Window};
+use rhino::viewer::Page;
 
 use crate::Inputs;
 
@@ -29,10 +30,38 @@ pub fn load(inputs: &Inputs) -> Result<(Trace, u8), ExitCode> {
     load_part(inputs, Window::ALL, None)
 }
 
+/// What a program or drive file is loaded as: its trace, or the
+/// simulator's page of it (made with no sample kept).
+trait Loaded: Sized {
+    const PAGE: bool;
+    fn of_drive(name: &str, file: &rhino_drive::DriveFile, window: Window) -> Option<Self>;
+    fn of_outcome(outcome: &mut rhino::pipeline::Outcome) -> Option<Self>;
+}
+
+impl Loaded for Trace {
+    const PAGE: bool = false;
+    fn of_drive(name: &str, file: &rhino_drive::DriveFile, window: Window) -> Option<Self> {
+        Trace::from_drive_part(name, file, window)
+    }
+    fn of_outcome(outcome: &mut rhino::pipeline::Outcome) -> Option<Self> {
+        outcome.trace.take()
+    }
+}
+
+impl Loaded for Page {
+    const PAGE: bool = true;
+    fn of_drive(name: &str, file: &rhino_drive::DriveFile, window: Window) -> Option<Self> {
+        Page::of_drive(name, file, window)
+    }
+    fn of_outcome(outcome: &mut rhino::pipeline::Outcome) -> Option<Self> {
+        outcome.page.take()
+    }
+}
+
 /// [`load`], of the samples `window` holds, refused (exit 2) when they
 /// are more than `max`, or when the window starts past the end: each
 /// counted before the trace is made.
-fn load_part(inputs: &Inputs, window: Window, max: Option<usize>) -> Result<(Trace, u8), ExitCode> {
+fn load_part<L: Loaded>(inputs: &Inputs, window: Window, max: Option<usize>) -> Result<(L, u8), ExitCode> {
     if is_drive_file(&inputs.program) {
         let bytes = super::read(&inputs.program, "drive file")?;
         let file = rhino_drive::read(&bytes).map_err(|e| {
@@ -42,20 +71,26 @@ fn load_part(inputs: &Inputs, window: Window, max: Option<usize>) -> Result<(Tra
         drop(bytes);
         fits(inputs, window, max, trace::drive_samples(&file))?;
         let name = inputs.program.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
-        let trace = Trace::from_drive_part(&name, &file, window).ok_or_else(|| {
+        let trace = L::of_drive(&name, &file, window).ok_or_else(|| {
             eprintln!("error: {}: its profile's coupling cannot be inverted", inputs.program.display());
             ExitCode::from(1)
         })?;
         return Ok((trace, 0));
     }
-    let opts = Options { trace: true, trace_window: window, trace_max_samples: max, ..Options::default() };
-    let outcome = super::run_with(inputs, opts)?;
+    let opts = Options {
+        trace: true,
+        trace_window: window,
+        trace_max_samples: max,
+        trace_page: L::PAGE,
+        ..Options::default()
+    };
+    let mut outcome = super::run_with(inputs, opts)?;
     super::emit(&outcome, super::format(inputs.message_format), "", true);
     let code = super::exit_code(&outcome);
     if let Some(total) = outcome.trace_samples {
         fits(inputs, window, max, total)?;
     }
-    match outcome.trace {
+    match L::of_outcome(&mut outcome) {
         Some(t) => Ok((t, code)),
         None => {
             eprintln!(
@@ -241,10 +276,10 @@ pub fn sim(
         let _ = rhino::render::render(&mut std::io::stderr().lock(), &map, [&d], super::format(inputs.message_format));
         return Err(ExitCode::from(2));
     }
-    let (trace, code) = load_part(inputs, window, Some(rhino::viewer::MAX_SAMPLES))?;
+    let (page, code) = load_part::<Page>(inputs, window, Some(rhino::viewer::MAX_SAMPLES))?;
     super::files::write_with(&html, |file| {
         let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
-        rhino::viewer::write(&trace, &mut out)?;
+        rhino::viewer::write_page(&page, &mut out)?;
         out.flush()
     })
     .map_err(|e| {

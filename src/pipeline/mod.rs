@@ -102,6 +102,10 @@ pub struct Options {
     /// when the window starts past the end ([`Outcome::trace_samples`]
     /// says how many the whole trace has, to say why).
     pub trace_max_samples: Option<usize>,
+    /// With [`Options::trace`]: make the simulator's page of the trace
+    /// ([`Outcome::page`]) as it is made, keeping no sample, rather than
+    /// the trace.
+    pub trace_page: bool,
     /// Let the world file's `robot` name a profile outside the world
     /// file's folder (an absolute path, or one through `..`).
     pub allow_robot_path: bool,
@@ -119,6 +123,7 @@ impl Default for Options {
             trace: false,
             trace_window: crate::trace::Window::ALL,
             trace_max_samples: None,
+            trace_page: false,
             allow_robot_path: false,
         }
     }
@@ -191,6 +196,8 @@ pub struct Outcome {
     /// With [`Options::trace`], when the run got as far as the motion
     /// (and the window is within the limit).
     pub trace: Option<Trace>,
+    /// With [`Options::trace_page`], where [`Outcome::trace`] would be.
+    pub page: Option<crate::viewer::Page>,
     /// With [`Options::trace`], when the run got as far as the motion: how
     /// many samples the whole trace has (counted before it is made).
     pub trace_samples: Option<usize>,
@@ -228,6 +235,7 @@ pub fn run(program: Source, files: &mut dyn Files, opts: &Options) -> Result<Out
             drive: None,
             encoded: None,
             trace: None,
+            page: None,
             trace_samples: None,
             depends_on_later: Vec::new(),
         },
@@ -422,7 +430,11 @@ impl Run {
             let window = opts.trace_window;
             let fits = opts.trace_max_samples.is_none_or(|max| window.len_of(total) <= max);
             if window.from < total && fits {
-                self.out.trace = Some(Trace::from_motion(&run, window));
+                if opts.trace_page {
+                    self.out.page = Some(crate::viewer::Page::of_motion(&run, window));
+                } else {
+                    self.out.trace = Some(Trace::from_motion(&run, window));
+                }
             }
         }
         if unplayable {

@@ -2,7 +2,7 @@
 //! Link angles come from the counts, the profile's coupling inverted, and
 //! the tip from the file's own profile's forward kinematics.
 
-use super::{Builder, Parts, Segment, SourceText, Trace, Window, kind};
+use super::{Builder, Kept, Parts, Segment, Sink, SourceText, Trace, Window, kind};
 use crate::kin::{Arm, CountsToLinks};
 use crate::robot::Profile;
 use rhino_drive::DriveFile;
@@ -21,12 +21,19 @@ impl Trace {
 
     /// The trace of the samples of `file` that `window` holds.
     pub fn from_drive_part(name: &str, file: &DriveFile, window: Window) -> Option<Trace> {
+        let (trace, kept) = Trace::from_drive_into(name, file, window, Kept::default())?;
+        Some(trace.with(kept))
+    }
+
+    /// [`Trace::from_drive_part`], its samples and segments given to
+    /// `sink` as they are made (the trace returned has none).
+    pub fn from_drive_into<S: Sink>(name: &str, file: &DriveFile, window: Window, sink: S) -> Option<(Trace, S)> {
         let profile = Profile::from_drive(file.header.profile.clone());
         let arm = Arm::new(&profile);
         let to_links = CountsToLinks::new(&profile)?;
         let start = file.header.start_counts.map(i64::from);
         let ahead = |k| file.ahead.get(k);
-        let mut b = Builder::new(&profile, &arm, start, window, &ahead);
+        let mut b = Builder::new(&profile, &arm, start, window, &ahead, sink);
         let mut parts = Parts::default();
         let mut counts = start;
         let mut lines: Vec<String> = Vec::new();
@@ -45,7 +52,7 @@ impl Trace {
             parts.total_segments += 1;
             if b.keeps_segment(first_sample, seg.steps.len()) {
                 let target = seg.target.map(|m| std::array::from_fn(|r| std::array::from_fn(|c| m[r * 4 + c])));
-                parts.segments.push(Segment {
+                b.segment(Segment {
                     index: si,
                     line: seg.line,
                     text: seg.text.clone(),

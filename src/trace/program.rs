@@ -2,7 +2,9 @@
 //! planned, up to and including the first statement that fails, with the
 //! pose it asked for.
 
-use super::{Builder, Error, FailedTarget, Frame, Note, Parts, Segment, SourceText, Trace, Window, kind, pose};
+use super::{
+    Builder, Error, FailedTarget, Frame, Kept, Note, Parts, Segment, Sink, SourceText, Trace, Window, kind, pose,
+};
 use crate::diag::{Diagnostic, Severity};
 use crate::kin::Arm;
 use crate::lower::ir::Ir;
@@ -63,10 +65,17 @@ impl ProgramRun<'_> {
 impl Trace {
     /// The trace of the samples of `run` that `window` holds.
     pub(crate) fn from_motion(run: &ProgramRun, window: Window) -> Trace {
+        let (trace, kept) = Trace::from_motion_into(run, window, Kept::default());
+        trace.with(kept)
+    }
+
+    /// [`Trace::from_motion`], its samples and segments given to `sink`
+    /// as they are made (the trace returned has none).
+    pub(crate) fn from_motion_into<S: Sink>(run: &ProgramRun, window: Window, sink: S) -> (Trace, S) {
         let (map, motion, ir) = (run.map, run.motion, run.ir);
         let ahead = run.cell.and_then(|c| c.ahead.as_ref());
         let ahead = |k| ahead.is_some_and(|a| a.get(k));
-        let mut b = Builder::new(run.profile, run.arm, motion.start, window, &ahead);
+        let mut b = Builder::new(run.profile, run.arm, motion.start, window, &ahead, sink);
         let mut parts = Parts::default();
         let first = motion.failures.first();
         let line_of = |op: usize| map.line_col(ir.ops[op].span.file, ir.ops[op].span.start as usize).0 as u32;
@@ -74,7 +83,7 @@ impl Trace {
         let target_of = |op: usize| ir.ops[op].kind.pose().map(|pid| pose(&run.targets[pid.0 as usize].transform));
         // Where each failure's sample falls in the trace, for the notes.
         let mut at: Option<usize> = None;
-        let unplanned = |parts: &mut Parts, b: &mut Builder, f: &crate::motion::Failure| {
+        let unplanned = |parts: &mut Parts, b: &mut Builder<S>, f: &crate::motion::Failure| {
             let index = parts.total_segments;
             parts.total_segments += 1;
             let error = Error { code: f.code, message: f.message.clone() };
@@ -86,7 +95,7 @@ impl Trace {
             if !b.keeps_segment(b.next_index(), 0) {
                 return;
             }
-            parts.segments.push(Segment {
+            b.segment(Segment {
                 index,
                 line: line_of(f.op),
                 text: text_of(f.op),
@@ -128,7 +137,7 @@ impl Trace {
             if !b.keeps_segment(first_sample, seg.samples().len()) {
                 continue;
             }
-            parts.segments.push(Segment {
+            b.segment(Segment {
                 index: si,
                 line,
                 text: text_of(seg.op),

@@ -7,15 +7,16 @@
 //! `DecompressionStream('deflate')` (`decode.js`). See `README.md` here for
 //! the layout, field by field.
 //!
-//! Written as it goes: nothing here holds more than a buffer and the
-//! tables of distinct flags and statements.
+//! Made as the trace is ([`Columns`] is a trace's sink): what a page of
+//! a long motion holds in memory is its columns, a few bytes a sample,
+//! and the tables of distinct flags and statements; never the samples.
 
 use std::collections::HashMap;
 use std::io::{self, Write};
 
 use serde::Serialize;
 
-use crate::trace::{Error, Flags, Pose, Trace};
+use crate::trace::{Error, Flags, Pose, Sample, Segment, Sink, Trace};
 
 /// The layout's name, which `decode.js` checks.
 pub(crate) const ENCODING: &str = "rhino-page 1";
@@ -28,26 +29,26 @@ struct Layout<'a> {
     segments: usize,
     runs: usize,
     /// The motors of each sample's `counts`, one column each, in order.
-    letters: Vec<&'a str>,
+    letters: &'a [String],
     /// Link angles per sample, one column each.
     joints: usize,
     /// The distinct non-empty flags; a sample's column holds its index
     /// here plus one (0: no flags).
-    flags: Vec<&'a Flags>,
+    flags: &'a [Flags],
     /// The distinct statements (a segment less its number and first
     /// sample); a segment's column holds its index here.
-    statements: Vec<Statement<'a>>,
+    statements: &'a [Statement],
 }
 
 /// A segment less what tells it from another run of the same statement.
 #[derive(Serialize)]
-struct Statement<'a> {
+struct Statement {
     line: u32,
-    text: &'a str,
+    text: String,
     kind: &'static str,
     samples: usize,
-    target: &'a Option<Pose>,
-    error: &'a Option<Error>,
+    target: Option<Pose>,
+    error: Option<Error>,
 }
 
 /// The trace's other fields, as `rhino trace` writes them.
@@ -83,47 +84,198 @@ fn motor_code(c: char) -> u64 {
     (c as u64).saturating_sub('A' as u64)
 }
 
-/// Integers into a writer: LEB128, signed ones zigzagged first.
-struct Varints<W: Write> {
-    out: W,
-    buf: Vec<u8>,
+/// One column of integers: LEB128, signed ones zigzagged first.
+#[derive(Default)]
+struct Column {
+    bytes: Vec<u8>,
+    /// The value before, for [`Column::delta`].
+    last: i64,
 }
 
-impl<W: Write> Varints<W> {
-    fn new(out: W) -> Self {
-        Varints { out, buf: Vec::with_capacity(1 << 16) }
-    }
-
-    fn uint(&mut self, mut v: u64) -> io::Result<()> {
+impl Column {
+    fn uint(&mut self, mut v: u64) {
         while v >= 0x80 {
-            self.buf.push((v as u8) | 0x80);
+            self.bytes.push((v as u8) | 0x80);
             v >>= 7;
         }
-        self.buf.push(v as u8);
-        if self.buf.len() >= (1 << 16) - 16 {
-            self.out.write_all(&self.buf)?;
-            self.buf.clear();
+        self.bytes.push(v as u8);
+    }
+
+    fn int(&mut self, v: i64) {
+        self.uint(((v << 1) ^ (v >> 63)) as u64);
+    }
+
+    /// The value's difference from the one before (the first's from 0).
+    fn delta(&mut self, v: i64) {
+        self.int(v.wrapping_sub(self.last));
+        self.last = v;
+    }
+}
+
+/// A trace's samples and segments as the page carries them, column by
+/// column, each column's integers encoded as they come.
+pub struct Columns {
+    samples: usize,
+    segments: usize,
+    runs: usize,
+    letters: Vec<String>,
+    joints: usize,
+    flags: Vec<Flags>,
+    flag_of: HashMap<String, u32>,
+    statements: Vec<Statement>,
+    statement_of: HashMap<String, u32>,
+    // The samples' columns.
+    t: Column,
+    runs_of: Column,
+    segment: Column,
+    line: Column,
+    gripper: Column,
+    flag: Column,
+    links: Vec<Column>,
+    counts: Vec<Column>,
+    // The runs', sample by sample.
+    motor: Column,
+    step: Column,
+    start: Column,
+    length: Column,
+    // The segments'.
+    statement: Column,
+    index: Column,
+    first_sample: Column,
+    /// The number the next segment would have, were none left out; and
+    /// the first sample it would start at.
+    next_segment: Option<usize>,
+    next_sample: usize,
+}
+
+impl Columns {
+    /// The columns of a trace whose first sample is `first_sample`.
+    pub fn new(first_sample: usize) -> Self {
+        Columns {
+            samples: 0,
+            segments: 0,
+            runs: 0,
+            letters: Vec::new(),
+            joints: 0,
+            flags: Vec::new(),
+            flag_of: HashMap::new(),
+            statements: Vec::new(),
+            statement_of: HashMap::new(),
+            t: Column::default(),
+            runs_of: Column::default(),
+            segment: Column::default(),
+            line: Column::default(),
+            gripper: Column::default(),
+            flag: Column::default(),
+            links: Vec::new(),
+            counts: Vec::new(),
+            motor: Column::default(),
+            step: Column::default(),
+            start: Column::default(),
+            length: Column::default(),
+            statement: Column::default(),
+            index: Column::default(),
+            first_sample: Column::default(),
+            next_segment: None,
+            next_sample: first_sample,
         }
-        Ok(())
     }
 
-    fn int(&mut self, v: i64) -> io::Result<()> {
-        self.uint(((v << 1) ^ (v >> 63)) as u64)
-    }
-
-    /// Each value's difference from the one before (the first's from 0).
-    fn deltas(&mut self, values: impl Iterator<Item = i64>) -> io::Result<()> {
-        let mut last = 0i64;
-        for v in values {
-            self.int(v.wrapping_sub(last))?;
-            last = v;
+    /// The columns of a trace's own samples and segments.
+    pub fn of(trace: &Trace) -> Self {
+        let mut c = Columns::new(trace.part.map_or(0, |p| p.first_sample));
+        for s in &trace.samples {
+            c.sample(s.clone());
         }
-        Ok(())
+        for g in &trace.segments {
+            c.segment(g.clone());
+        }
+        c
     }
 
-    fn into_inner(mut self) -> io::Result<W> {
-        self.out.write_all(&self.buf)?;
-        Ok(self.out)
+    /// How many bytes the columns hold.
+    pub fn len(&self) -> usize {
+        self.all().map(|c| c.bytes.len()).sum()
+    }
+
+    /// Whether they hold no sample.
+    pub fn is_empty(&self) -> bool {
+        self.samples == 0
+    }
+
+    /// Every column, in the payload's order.
+    fn all(&self) -> impl Iterator<Item = &Column> {
+        let samples = [&self.t, &self.runs_of, &self.segment, &self.line, &self.gripper, &self.flag];
+        let runs = [&self.motor, &self.step, &self.start, &self.length];
+        let segments = [&self.statement, &self.index, &self.first_sample];
+        samples.into_iter().chain(&self.links).chain(&self.counts).chain(runs).chain(segments)
+    }
+}
+
+impl Sink for Columns {
+    fn sample(&mut self, s: Sample) {
+        if self.samples == 0 {
+            self.letters = s.counts.keys().cloned().collect();
+            self.joints = s.links_deg.len();
+            self.links = (0..self.joints).map(|_| Column::default()).collect();
+            self.counts = (0..self.letters.len()).map(|_| Column::default()).collect();
+        }
+        self.samples += 1;
+        let t = micros(s.t);
+        self.t.delta(t);
+        self.runs_of.uint(s.runs.len() as u64);
+        self.segment.delta(s.segment.map_or(0, |k| k as i64 + 1));
+        self.line.delta(s.line.map_or(0, |l| i64::from(l) + 1));
+        self.gripper.delta(s.gripper);
+        let flag = if no_flags(&s.flags) {
+            0
+        } else {
+            let key = serde_json::to_string(&s.flags).expect("flags serialize");
+            let next = self.flags.len() as u32 + 1;
+            *self.flag_of.entry(key).or_insert_with(|| {
+                self.flags.push(s.flags);
+                next
+            })
+        };
+        self.flag.uint(u64::from(flag));
+        for (column, q) in self.links.iter_mut().zip(&s.links_deg) {
+            column.delta(micros(*q));
+        }
+        for (column, l) in self.counts.iter_mut().zip(&self.letters) {
+            column.delta(s.counts.get(l).copied().unwrap_or(0));
+        }
+        self.runs += s.runs.len();
+        for r in &s.runs {
+            self.motor.uint(motor_code(r.motor));
+            self.step.int(i64::from(r.step));
+            self.start.int(micros(r.start) - t);
+            self.length.int(micros(r.end) - micros(r.start));
+        }
+    }
+
+    fn segment(&mut self, g: Segment) {
+        self.segments += 1;
+        let st = Statement {
+            line: g.line,
+            text: g.text,
+            kind: g.kind,
+            samples: g.samples,
+            target: g.target,
+            error: g.error,
+        };
+        let key = serde_json::to_string(&st).expect("a statement serializes");
+        let next = self.statements.len() as u32;
+        let k = *self.statement_of.entry(key).or_insert_with(|| {
+            self.statements.push(st);
+            next
+        });
+        self.statement.uint(u64::from(k));
+        // The first segment kept is the part's first.
+        let expected = *self.next_segment.get_or_insert(g.index);
+        self.index.int(g.index as i64 - expected as i64);
+        self.next_segment = Some(expected + 1);
+        self.first_sample.int(g.first_sample as i64 - self.next_sample as i64);
+        self.next_sample = g.first_sample + g.samples;
     }
 }
 
@@ -197,50 +349,10 @@ impl<W: Write> Write for Base64<W> {
     }
 }
 
-/// Writes the trace's payload (header, a zero byte, the columns),
-/// uncompressed, into `out`, and gives it back.
-pub(crate) fn payload<W: Write>(trace: &Trace, out: W) -> io::Result<W> {
-    let samples = &trace.samples;
-    let mut flags: Vec<&Flags> = Vec::new();
-    let mut flag_of: HashMap<String, u32> = HashMap::new();
-    let mut flag_column: Vec<u32> = Vec::with_capacity(samples.len());
-    for s in samples {
-        if no_flags(&s.flags) {
-            flag_column.push(0);
-            continue;
-        }
-        let key = serde_json::to_string(&s.flags).map_err(io::Error::other)?;
-        let next = flags.len() as u32 + 1;
-        let k = *flag_of.entry(key).or_insert_with(|| {
-            flags.push(&s.flags);
-            next
-        });
-        flag_column.push(k);
-    }
-    drop(flag_of);
-    let mut statements: Vec<Statement> = Vec::new();
-    let mut statement_of: HashMap<String, u32> = HashMap::new();
-    let mut statement_column: Vec<u32> = Vec::with_capacity(trace.segments.len());
-    for g in &trace.segments {
-        let st = Statement {
-            line: g.line,
-            text: &g.text,
-            kind: g.kind,
-            samples: g.samples,
-            target: &g.target,
-            error: &g.error,
-        };
-        let key = serde_json::to_string(&st).map_err(io::Error::other)?;
-        let next = statements.len() as u32;
-        let k = *statement_of.entry(key).or_insert_with(|| {
-            statements.push(st);
-            next
-        });
-        statement_column.push(k);
-    }
-    drop(statement_of);
-    let letters: Vec<&str> = samples.first().map(|s| s.counts.keys().map(String::as_str).collect()).unwrap_or_default();
-    let joints = samples.first().map_or(0, |s| s.links_deg.len());
+/// Writes the payload (header, a zero byte, the columns) of `trace`'s
+/// other fields and `columns`, its samples and segments, uncompressed,
+/// into `out`, and gives it back.
+pub(crate) fn payload<W: Write>(trace: &Trace, columns: &Columns, mut out: W) -> io::Result<W> {
     let header = Header {
         format: trace.format,
         source: &trace.source,
@@ -255,66 +367,21 @@ pub(crate) fn payload<W: Write>(trace: &Trace, out: W) -> io::Result<W> {
         part: trace.part,
         layout: Layout {
             encoding: ENCODING,
-            samples: samples.len(),
-            segments: trace.segments.len(),
-            runs: samples.iter().map(|s| s.runs.len()).sum(),
-            letters: letters.clone(),
-            joints,
-            flags,
-            statements,
+            samples: columns.samples,
+            segments: columns.segments,
+            runs: columns.runs,
+            letters: &columns.letters,
+            joints: columns.joints,
+            flags: &columns.flags,
+            statements: &columns.statements,
         },
     };
-    let mut out = out;
     serde_json::to_writer(&mut out, &header).map_err(io::Error::other)?;
     out.write_all(&[0])?;
-    let mut v = Varints::new(out);
-    // The samples: one column per field.
-    v.deltas(samples.iter().map(|s| micros(s.t)))?;
-    for s in samples {
-        v.uint(s.runs.len() as u64)?;
+    for column in columns.all() {
+        out.write_all(&column.bytes)?;
     }
-    v.deltas(samples.iter().map(|s| s.segment.map_or(0, |k| k as i64 + 1)))?;
-    v.deltas(samples.iter().map(|s| s.line.map_or(0, |l| i64::from(l) + 1)))?;
-    v.deltas(samples.iter().map(|s| s.gripper))?;
-    for k in flag_column {
-        v.uint(u64::from(k))?;
-    }
-    for j in 0..joints {
-        v.deltas(samples.iter().map(|s| micros(s.links_deg[j])))?;
-    }
-    for l in &letters {
-        v.deltas(samples.iter().map(|s| s.counts.get(*l).copied().unwrap_or(0)))?;
-    }
-    // The runs, in order, sample by sample: the motor, the step, the start
-    // from its sample's end, the length.
-    let runs = || samples.iter().flat_map(|s| s.runs.iter().map(move |r| (micros(s.t), r)));
-    for (_, r) in runs() {
-        v.uint(motor_code(r.motor))?;
-    }
-    for (_, r) in runs() {
-        v.int(i64::from(r.step))?;
-    }
-    for (t, r) in runs() {
-        v.int(micros(r.start) - t)?;
-    }
-    for (_, r) in runs() {
-        v.int(micros(r.end) - micros(r.start))?;
-    }
-    // The segments: the statement, then the number and the first sample,
-    // each from what the one before gives.
-    for k in statement_column {
-        v.uint(u64::from(k))?;
-    }
-    let first = trace.part.map_or(0, |p| p.first_segment);
-    for (k, g) in trace.segments.iter().enumerate() {
-        v.int(g.index as i64 - (first + k) as i64)?;
-    }
-    let mut next = trace.part.map_or(0, |p| p.first_sample) as i64;
-    for g in &trace.segments {
-        v.int(g.first_sample as i64 - next)?;
-        next = (g.first_sample + g.samples) as i64;
-    }
-    v.into_inner()
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -353,11 +420,11 @@ mod tests {
     #[test]
     fn varints_round_trip() {
         let values = [0i64, 1, -1, 63, -64, 64, 1 << 40, -(1 << 40), i64::from(i32::MAX), (1 << 52) - 1];
-        let mut v = super::Varints::new(Vec::new());
+        let mut v = super::Column::default();
         for x in values {
-            v.int(x).unwrap();
+            v.int(x);
         }
-        let bytes = v.into_inner().unwrap();
+        let bytes = v.bytes;
         let (mut at, mut back) = (0, Vec::new());
         while at < bytes.len() {
             let (mut u, mut shift) = (0u64, 0);

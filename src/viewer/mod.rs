@@ -3,13 +3,53 @@
 //! modules in `page/`; `decode.js`, which reads the trace and starts the
 //! page) and the trace inlined, compressed (`encode`), one file that opens
 //! from the file system with no network (see `README.md` here for the
-//! page's contract). Written as it goes, never whole in memory.
+//! page's contract). Made as the trace is ([`Page`]: the trace's samples
+//! go straight into the page's columns) and written as it goes: what a
+//! long program's page holds in memory is a few bytes a sample.
 
 mod encode;
 
 use std::io::{self, BufWriter, Write};
 
-use crate::trace::Trace;
+use crate::trace::{ProgramRun, Trace, Window};
+use rhino_drive::DriveFile;
+
+pub use encode::Columns;
+
+/// A page's data: a trace's other fields, and its samples and segments
+/// as the page's columns.
+pub struct Page {
+    /// The trace, without its samples and segments: they are in `columns`.
+    trace: Trace,
+    columns: Columns,
+}
+
+impl Page {
+    /// The page of `trace`.
+    pub fn of(trace: &Trace) -> Page {
+        Page { trace: trace.without_samples(), columns: Columns::of(trace) }
+    }
+
+    /// The page of the samples of a program's run that `window` holds,
+    /// made with no sample kept.
+    pub(crate) fn of_motion(run: &ProgramRun, window: Window) -> Page {
+        let first = window.from;
+        let (trace, columns) = Trace::from_motion_into(run, window, Columns::new(first));
+        Page { trace, columns }
+    }
+
+    /// The page of the samples of a drive file that `window` holds; `None`
+    /// as [`Trace::from_drive_part`].
+    pub fn of_drive(name: &str, file: &DriveFile, window: Window) -> Option<Page> {
+        let (trace, columns) = Trace::from_drive_into(name, file, window, Columns::new(window.from))?;
+        Some(Page { trace, columns })
+    }
+
+    /// How many bytes its columns hold, before they are compressed.
+    pub fn columns_len(&self) -> usize {
+        self.columns.len()
+    }
+}
 
 const HTML: &str = include_str!("page.html");
 const CSS: &str = include_str!("page.css");
@@ -53,10 +93,15 @@ const PLACEHOLDERS: [(&str, Piece); 5] = [
     ("/*RHINO_TRACE*/", Piece::Trace),
 ];
 
-/// Writes the page of `trace` into `out`, in one pass over the template
-/// (nothing substituted into it is searched again), the trace encoded,
-/// compressed and put in base64 as it is written.
+/// Writes the page of `trace` into `out` (see [`write_page`]).
 pub fn write(trace: &Trace, out: &mut dyn Write) -> io::Result<()> {
+    write_page(&Page::of(trace), out)
+}
+
+/// Writes `page` into `out`, in one pass over the template (nothing
+/// substituted into it is searched again), the trace compressed and put
+/// in base64 as it is written.
+pub fn write_page(page: &Page, out: &mut dyn Write) -> io::Result<()> {
     let mut rest = HTML;
     while let Some((at, key, piece)) =
         PLACEHOLDERS.iter().filter_map(|(k, p)| rest.find(k).map(|i| (i, *k, p))).min_by_key(|(i, _, _)| *i)
@@ -69,7 +114,7 @@ pub fn write(trace: &Trace, out: &mut dyn Write) -> io::Result<()> {
                     out.write_all(module.as_bytes())?;
                 }
             }
-            Piece::Trace => trace_data(trace, out)?,
+            Piece::Trace => trace_data(page, out)?,
         }
         rest = &rest[at + key.len()..];
     }
@@ -78,9 +123,9 @@ pub fn write(trace: &Trace, out: &mut dyn Write) -> io::Result<()> {
 
 /// The trace as the page carries it: base64 of zlib's deflate of the
 /// payload (`encode::payload`), which `decode.js` reads.
-fn trace_data(trace: &Trace, out: &mut dyn Write) -> io::Result<()> {
+fn trace_data(page: &Page, out: &mut dyn Write) -> io::Result<()> {
     let z = flate2::write::ZlibEncoder::new(encode::Base64::new(out), flate2::Compression::best());
-    let buffered = encode::payload(trace, BufWriter::with_capacity(1 << 16, z))?;
+    let buffered = encode::payload(&page.trace, &page.columns, BufWriter::with_capacity(1 << 16, z))?;
     let z = buffered.into_inner().map_err(io::IntoInnerError::into_error)?;
     z.finish()?.finish()?;
     Ok(())
