@@ -18,6 +18,8 @@
 //! the host's own latency is nil. None of this is trusted for safety: the
 //! checks that must hold whatever the timing hold over the box of counts.
 
+use std::collections::HashMap;
+
 use crate::{Controller, MOTORS, Motor};
 
 /// How long after a motor is due to be done the host's query of it
@@ -156,23 +158,39 @@ pub fn total_seconds<'a>(
     samples: impl Iterator<Item = &'a [i8; MOTORS]> + Clone,
     ahead: impl Fn(u64) -> bool,
 ) -> f64 {
-    let mut e = protocol.executor(timing);
     let mut next = samples.clone().skip(1);
     // A sample no motor goes ahead into or out of takes the time it takes
     // alone, whatever came before (nothing is under way when it starts):
-    // timed once per distinct step, a loop's samples cost a lookup.
-    let mut alone_seconds: std::collections::HashMap<[i8; MOTORS], f64> = Default::default();
-    let (mut before, mut into) = (0.0, false);
+    // timed once per distinct step, a loop's samples cost a lookup. So
+    // does a chain of samples each going ahead into the next, from the
+    // first (nothing under way before it) to the last (none ahead out of
+    // it): timed once per distinct chain, a loop's pass costs a lookup.
+    let mut alone_seconds: HashMap<[i8; MOTORS], f64> = HashMap::new();
+    let mut chain_seconds: HashMap<Vec<[i8; MOTORS]>, f64> = HashMap::new();
+    let mut chain: Vec<[i8; MOTORS]> = Vec::new();
+    let mut total = 0.0;
     for (k, s) in samples.enumerate() {
         let go = next.next().filter(|_| ahead(k as u64));
-        if go.is_none() && !into {
-            before += *alone_seconds.entry(*s).or_insert_with(|| alone(protocol, s, timing).done);
-        } else {
-            e.sample(s, go);
+        if go.is_none() && chain.is_empty() {
+            total += *alone_seconds.entry(*s).or_insert_with(|| alone(protocol, s, timing).done);
+            continue;
         }
-        into = go.is_some();
+        chain.push(*s);
+        if go.is_none() {
+            total += match chain_seconds.get(&chain) {
+                Some(seconds) => *seconds,
+                None => {
+                    let mut e = protocol.executor(timing);
+                    for (i, c) in chain.iter().enumerate() {
+                        e.sample(c, chain.get(i + 1));
+                    }
+                    *chain_seconds.entry(chain.clone()).or_insert(e.now())
+                }
+            };
+            chain.clear();
+        }
     }
-    before + e.now()
+    total
 }
 
 #[cfg(test)]
