@@ -235,7 +235,7 @@ fn main() -> ExitCode {
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
         Command::Ros(args) => cli::ros::run(&args),
         Command::Trace { inputs, format, executed, output } => cli::trace::run(&inputs, format, executed, output),
-        Command::Sim { inputs, html, from, to } => cli::trace::sim(&inputs, html, from, to),
+        Command::Sim { inputs, html, from, to } => cli::sim::run(&inputs, html, from, to),
         Command::Plot { inputs, output, counts, view, width, height } => {
             cli::plot::run(&inputs, &cli::plot::PlotArgs { output, counts, view, width, height })
         }

@@ -1,12 +1,8 @@
 //! The files of one run: read once, checked for UTF-8, addressed by [`FileId`].
 
 use crate::diag::{Diagnostic, codes};
+pub use crate::span::FileId;
 use crate::span::Span;
-
-/// A file of a run: made only by [`SourceMap::add`], so that every one
-/// names a file of its map.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct FileId(u32);
 
 pub struct SourceFile {
     /// The path as the user gave it: shown in diagnostics.
@@ -37,7 +33,7 @@ impl SourceMap {
     /// (lossily) so the error can point into it.
     /// A leading UTF-8 byte-order mark (as Notepad writes) is dropped.
     pub fn add(&mut self, name: impl Into<String>, mut bytes: Vec<u8>) -> (FileId, Option<Diagnostic>) {
-        let id = FileId(self.files.len() as u32);
+        let id = FileId::new(self.files.len());
         let name = name.into();
         if bytes.starts_with(&[0xEF, 0xBB, 0xBF]) {
             bytes.drain(..3);
@@ -65,11 +61,11 @@ impl SourceMap {
     }
 
     pub fn get(&self, id: FileId) -> &SourceFile {
-        &self.files[id.0 as usize]
+        &self.files[id.index()]
     }
 
     pub fn files(&self) -> impl Iterator<Item = (FileId, &SourceFile)> {
-        self.files.iter().enumerate().map(|(i, f)| (FileId(i as u32), f))
+        self.files.iter().enumerate().map(|(i, f)| (FileId::new(i), f))
     }
 
     /// The text a span covers (empty if it falls outside the file).

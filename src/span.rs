@@ -2,7 +2,21 @@
 
 use std::ops::Range;
 
-pub use crate::source::FileId;
+/// A file of a run: made only by `SourceMap::add` (the one caller of
+/// [`FileId::new`]), so that every one names a file of its map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FileId(u32);
+
+impl FileId {
+    pub(crate) fn new(index: usize) -> FileId {
+        FileId(index as u32)
+    }
+
+    /// Its place in its map.
+    pub(crate) fn index(self) -> usize {
+        self.0 as usize
+    }
+}
 
 /// A byte range `start..end` in file `file`. Byte offsets, never char offsets:
 /// the renderer is configured for bytes too, so the two always agree.

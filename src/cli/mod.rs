@@ -14,6 +14,7 @@ pub mod robot;
 pub mod ros;
 pub mod ros_complete;
 pub mod ros_signals;
+pub mod sim;
 pub mod sim_terminal;
 pub mod trace;
 pub mod virtual_mark3;

@@ -1,7 +1,7 @@
-//! `rhino trace` and `rhino sim --html`: the trace of a program (through
-//! the pipeline, errors and all) or of a drive file, written out.
+//! `rhino trace`, and how every view gets its trace (or the page its
+//! data): of a program (through the pipeline, errors and all) or of a
+//! drive file.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -32,7 +32,7 @@ pub fn load(inputs: &Inputs) -> Result<(Trace, u8), ExitCode> {
 
 /// What a program or drive file is loaded as: its trace, or the
 /// simulator's page of it (made with no sample kept).
-trait Loaded: Sized {
+pub(super) trait Loaded: Sized {
     const PAGE: bool;
     fn of_drive(name: &str, file: &rhino_drive::DriveFile, window: Window) -> Option<Self>;
     fn of_outcome(outcome: &mut rhino::pipeline::Outcome) -> Option<Self>;
@@ -61,7 +61,7 @@ impl Loaded for Page {
 /// [`load`], of the samples `window` holds, refused (exit 2) when they
 /// are more than `max`, or when the window starts past the end: each
 /// counted before the trace is made.
-fn load_part<L: Loaded>(inputs: &Inputs, window: Window, max: Option<usize>) -> Result<(L, u8), ExitCode> {
+pub(super) fn load_part<L: Loaded>(inputs: &Inputs, window: Window, max: Option<usize>) -> Result<(L, u8), ExitCode> {
     if is_drive_file(&inputs.program) {
         let bytes = super::read(&inputs.program, "drive file")?;
         let file = rhino_drive::read(&bytes).map_err(|e| {
@@ -240,51 +240,5 @@ pub fn run(
         }
     };
     write(output.as_deref(), &text)?;
-    Ok(ExitCode::from(code))
-}
-
-/// `rhino sim FILE --html OUT.html [--from K] [--to L]`: the page (of
-/// samples K to L), written even when the program has errors (they are
-/// the simulator's business), never when an input cannot be read or the
-/// page would hold more than [`rhino::viewer::MAX_SAMPLES`]. Written as it
-/// is made, atomically.
-pub fn sim(
-    inputs: &Inputs,
-    html: Option<PathBuf>,
-    from: Option<usize>,
-    to: Option<usize>,
-) -> Result<ExitCode, ExitCode> {
-    let Some(html) = html else {
-        use std::io::IsTerminal;
-        if !std::io::stdout().is_terminal() {
-            eprintln!(
-                "error: the terminal simulator needs a terminal; for a page to open in a browser use --html OUT.html, for the samples `rhino trace`"
-            );
-            return Err(super::io_failure());
-        }
-        return super::sim_terminal::run(inputs);
-    };
-    let window = Window { from: from.unwrap_or(0), to: to.unwrap_or(usize::MAX) };
-    if window.from > window.to {
-        use rhino::diag::{Diagnostic, codes};
-        let d = Diagnostic::error(
-            codes::PAGE_WINDOW,
-            format!("--from {} --to {} asks for a page whose first sample is after its last", window.from, window.to),
-        )
-        .with_help("give --to a sample at or after --from's");
-        let map = rhino::source::SourceMap::default();
-        let _ = rhino::render::render(&mut std::io::stderr().lock(), &map, [&d], super::format(inputs.message_format));
-        return Err(ExitCode::from(2));
-    }
-    let (page, code) = load_part::<Page>(inputs, window, Some(rhino::viewer::MAX_SAMPLES))?;
-    super::files::write_with(&html, |file| {
-        let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
-        rhino::viewer::write_page(&page, &mut out)?;
-        out.flush()
-    })
-    .map_err(|e| {
-        eprintln!("error: cannot write `{}`: {e}", html.display());
-        super::io_failure()
-    })?;
     Ok(ExitCode::from(code))
 }

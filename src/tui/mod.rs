@@ -90,7 +90,7 @@ pub fn render(frame: &mut Frame<'_>, trace: &Trace, state: &State) {
     .areas(panel);
 
     header(frame, head, trace);
-    let shown = state.scene.executed.shown(trace, state);
+    let shown = state.shown(trace);
     let skeleton = state.scene.skeleton(&shown.links_deg, shown.gripper);
     views::side(frame, side, trace, state, &shown, &skeleton);
     views::top(frame, top, trace, state, &skeleton);

@@ -5,7 +5,6 @@
 
 use std::collections::BTreeMap;
 
-use super::state::State;
 use crate::kin::{Arm, CountsToLinks};
 use crate::robot::Profile;
 use crate::trace::{Pose, Sample, Trace, pose};
@@ -59,14 +58,5 @@ impl Executed {
             gripper: counts[self.gripper],
             tip: pose(&self.arm.fk(&q)),
         })
-    }
-
-    /// What the screen shows for `state`.
-    pub(super) fn shown(&self, trace: &Trace, state: &State) -> Shown {
-        let sample = &trace.samples[state.sample()];
-        if !state.between_samples() {
-            return Shown::of_sample(sample);
-        }
-        self.at(trace, state.time()).unwrap_or_else(|| Shown::of_sample(sample))
     }
 }

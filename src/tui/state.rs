@@ -7,6 +7,7 @@ use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use super::panel::Listing;
 use super::scene::Scene;
+use super::shown::Shown;
 use crate::trace::Trace;
 
 /// The playback speeds, slowest first (as the page offers them).
@@ -55,6 +56,16 @@ fn segment_range(first: usize, samples: usize, last_sample: usize) -> (usize, us
 }
 
 impl State {
+    /// What the screen shows: the sample, or between samples the executed
+    /// pose at the clock's time.
+    pub(super) fn shown(&self, trace: &Trace) -> Shown {
+        let sample = &trace.samples[self.sample()];
+        if !self.between_samples() {
+            return Shown::of_sample(sample);
+        }
+        self.scene.executed.at(trace, self.time()).unwrap_or_else(|| Shown::of_sample(sample))
+    }
+
     /// At the trace's first sample, paused, at 1×.
     pub fn new(trace: &Trace) -> State {
         let last = trace.samples.len().saturating_sub(1);

@@ -5,9 +5,8 @@
 //! journal and resume use these numbers. Every lookup is O(1) or O(one
 //! segment), however many cycles.
 
+pub use crate::state::Counts;
 use rhino_drive::{DriveFile, MOTORS};
-
-pub type Counts = [i64; MOTORS];
 
 /// The most passes through a cycle a run may make (`--cycles`).
 pub const MAX_CYCLES: u64 = 1_000_000_000;

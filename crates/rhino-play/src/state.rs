@@ -29,8 +29,10 @@
 
 use std::path::{Path, PathBuf};
 
-use super::plan::Counts;
 use rhino_drive::{self as drive, MOTORS, Motor, Profile};
+
+/// Every motor's count, A..F.
+pub type Counts = [i64; MOTORS];
 
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ArmState {

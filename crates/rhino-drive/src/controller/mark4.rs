@@ -17,21 +17,7 @@ pub struct Mark4;
 
 pub static MARK4: Mark4 = Mark4;
 
-/// The gripper's port: in XR-3 mode the controller drives motor A as the
-/// gripper, by `GO` and `GC` alone.
-pub const GRIPPER: Motor = Motor::ALL[0];
-
-/// The farthest a position may be from 0, counts (`PD`'s range).
-pub const POSITION_LIMIT: i32 = 32767;
-
-/// `PD,F,-32767` CR: the longest destination command, characters.
-pub const PD_CHARS: usize = 12;
-/// `PW,F` CR, then its reply of at most `-32767` CR.
-pub const READBACK_CHARS: usize = 5 + 7;
-/// `MC` CR, `GC` CR, `GO` CR.
-pub const START_CHARS: usize = 3;
-/// `SA` CR, then its reply of at most `63` CR.
-pub const STATUS_CHARS: usize = 3 + 3;
+pub use super::mark4_line::{GRIPPER, PD_CHARS, POSITION_LIMIT, READBACK_CHARS, START_CHARS, STATUS_CHARS};
 
 /// Motor `m`'s destination `at`, absolute: `PD,F,-120`.
 pub fn destination(m: Motor, at: i32) -> String {

@@ -13,7 +13,7 @@
 //! no host latency.
 
 use super::execution::{Executed, Executor, POLL_MARGIN_SECONDS, Run, Timing};
-use super::mark4::{GRIPPER, PD_CHARS, READBACK_CHARS, START_CHARS, STATUS_CHARS};
+use super::mark4_line::{GRIPPER, PD_CHARS, READBACK_CHARS, START_CHARS, STATUS_CHARS};
 use crate::{MOTORS, Motor};
 
 pub struct Mark4Executor {

@@ -11,6 +11,7 @@ mod mark3;
 mod mark3_execution;
 pub mod mark4;
 mod mark4_execution;
+mod mark4_line;
 
 use crate::Motor;
 pub use crate::profile::ControllerKind;
