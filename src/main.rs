@@ -185,6 +185,13 @@ enum Command {
         #[arg(short, long, value_name = "DIR")]
         output: Option<PathBuf>,
     },
+    /// Print a diagnostic code's documentation: what it means, a failing
+    /// example and the fix; without a code, every code with its meaning.
+    #[command(after_long_help = codes_help())]
+    Explain {
+        /// The code, as a diagnostic shows it (`E0605`).
+        code: Option<String>,
+    },
     /// A language server for .rpl programs and world files, on standard
     /// input and output (for editors).
     Lsp,
@@ -216,6 +223,11 @@ fn stage() -> impl TypedValueParser<Value = Stage> {
         .map(|name| Stage::from_name(&name).expect("one of the stages' names"))
 }
 
+/// The codes, for `rhino explain --help` and its man page.
+fn codes_help() -> String {
+    format!("Codes:\n{}", rhino::diag::codes::listing())
+}
+
 /// `--width` and `--height`: what a plot may be.
 fn side() -> clap::builder::RangedI64ValueParser<u32> {
     clap::value_parser!(u32).range(i64::from(*rhino::plot::SIDE.start())..=i64::from(*rhino::plot::SIDE.end()))
@@ -231,6 +243,7 @@ fn main() -> ExitCode {
         Command::Robot { command: RobotCommand::Urdf { robot, output } } => cli::robot::urdf(robot, output),
         Command::Completions { shell } => cli::completions::run(shell, &mut Cli::command()),
         Command::Man { output } => cli::man::run(Cli::command(), output),
+        Command::Explain { code } => cli::explain::run(code.as_deref()),
         Command::Lsp => cli::lsp::run(),
         Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
         Command::Ros(args) => cli::ros::run(&args),

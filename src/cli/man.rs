@@ -12,9 +12,14 @@ fn pages(command: clap::Command) -> std::io::Result<Vec<(String, Vec<u8>)>> {
         for sub in command.get_subcommands().filter(|s| !s.is_hide_set()).cloned() {
             walk(sub, out)?;
         }
+        let explain = command.get_name() == "explain";
         let man = clap_mangen::Man::new(command);
         let mut roff = Vec::new();
-        man.render(&mut roff)?;
+        if explain {
+            explain_page(&man, &mut roff)?
+        } else {
+            man.render(&mut roff)?
+        }
         out.push((man.get_filename(), roff));
         Ok(())
     }
@@ -25,6 +30,24 @@ fn pages(command: clap::Command) -> std::io::Result<Vec<(String, Vec<u8>)>> {
     let mut out = Vec::new();
     walk(command, &mut out)?;
     Ok(out)
+}
+
+/// `rhino-explain.1`: its help's list of codes as a section of its own,
+/// a code to a paragraph (roff would fill the lines of the help's list
+/// into one).
+fn explain_page(man: &clap_mangen::Man, out: &mut Vec<u8>) -> std::io::Result<()> {
+    use std::io::Write;
+    man.render_title(out)?;
+    man.render_name_section(out)?;
+    man.render_synopsis_section(out)?;
+    man.render_description_section(out)?;
+    man.render_options_section(out)?;
+    writeln!(out, ".SH CODES")?;
+    for code in rhino::diag::codes::ALL {
+        let meaning = code.meaning.replace('\\', "\\e").replace('-', "\\-");
+        writeln!(out, ".TP\n\\fB{}\\fR\n{meaning}", code.code)?;
+    }
+    man.render_version_section(out)
 }
 
 pub fn run(rhino: clap::Command, output: Option<PathBuf>) -> Result<ExitCode, ExitCode> {

@@ -6,6 +6,7 @@ pub mod completions;
 pub mod diff;
 pub mod dump;
 pub mod dump_json;
+pub mod explain;
 pub mod files;
 pub mod lsp;
 pub mod man;
