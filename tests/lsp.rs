@@ -12,6 +12,8 @@ use std::time::Duration;
 
 use serde_json::{Value, json};
 
+mod common;
+
 struct Client {
     child: Child,
     /// `None` once closed.
@@ -179,6 +181,13 @@ fn a_scripted_editor_session() {
     assert_eq!(related["uri"], world_uri, "{d}");
     assert_eq!(related["range"]["start"], json!({"line": 14, "character": 8}));
 
+    // Hover on it: the code's documentation, as `rhino explain E0401` prints it.
+    let on = json!({"textDocument": {"uri": program_uri}, "position": {"line": 0, "character": 9}});
+    let hover = c.request("textDocument/hover", on);
+    let explain = String::from_utf8(common::rhino(&["explain", "E0401"]).stdout).unwrap();
+    assert_eq!(hover["contents"]["value"].as_str().unwrap(), explain.trim_end(), "{hover}");
+    assert_eq!(hover["range"], d["range"]);
+
     // Fixed: the diagnostics are cleared.
     let text = "1 MOVE PIN1 APPROACH\n2 END\n";
     c.notify(
@@ -194,6 +203,7 @@ fn a_scripted_editor_session() {
     assert!(value.contains("**pin1**"), "{value}");
     assert!(value.contains("position = [300, -80, 40] mm"), "{value}");
     assert!(value.contains("rpy = [180, 0, 0]"), "{value}");
+    assert!(!value.contains("E0401"), "fixed, its code is no longer explained: {value}");
     assert_eq!(hover["range"]["start"], json!({"line": 0, "character": 7}));
 
     // Definition: `[frames.pin1]` in the world file.

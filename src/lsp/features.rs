@@ -1,6 +1,7 @@
 //! What the server says about a program: the compiler's diagnostics in
-//! the protocol's form, and hover, definition and completion of frame
-//! names from the program's world file.
+//! the protocol's form, and on hover their codes' documentation (the
+//! protocol's `code_description` is a link, of no use off-line); hover,
+//! definition and completion of frame names from the program's world file.
 
 use std::path::Path;
 
@@ -148,6 +149,42 @@ pub(crate) fn hover(program: &str, at: Position, w: &WorldText) -> Option<Hover>
     })
 }
 
+/// The documentation of each code among the diagnostics whose range holds
+/// `at` (as `rhino explain` prints it), once each; the range of the first.
+pub(crate) fn explain(shown: &[Diagnostic], at: Position) -> Option<Hover> {
+    let under: Vec<&Diagnostic> = shown.iter().filter(|d| d.range.start <= at && at <= d.range.end).collect();
+    let mut codes: Vec<&'static diag::codes::Code> = Vec::new();
+    for d in &under {
+        let Some(NumberOrString::String(name)) = &d.code else { continue };
+        if let Some(code) = diag::codes::find(name).filter(|c| !codes.contains(c)) {
+            codes.push(code);
+        }
+    }
+    let value = codes.iter().map(|c| c.explanation()).collect::<Vec<_>>().join("\n\n---\n\n");
+    (!codes.is_empty()).then(|| Hover {
+        contents: HoverContents::Markup(MarkupContent { kind: MarkupKind::Markdown, value }),
+        range: under.first().map(|d| d.range),
+    })
+}
+
+/// One hover of a diagnostic's explanation and a frame's: both, the
+/// explanation first; the frame's (narrower) range.
+pub(crate) fn joined(explained: Option<Hover>, frame: Option<Hover>) -> Option<Hover> {
+    let text = |h: Hover| match h.contents {
+        HoverContents::Markup(m) => m.value,
+        // Only markup is made here.
+        _ => String::new(),
+    };
+    match (explained, frame) {
+        (Some(e), Some(f)) => {
+            let range = f.range.or(e.range);
+            let value = format!("{}\n\n---\n\n{}", text(e), text(f));
+            Some(Hover { contents: HoverContents::Markup(MarkupContent { kind: MarkupKind::Markdown, value }), range })
+        }
+        (e, f) => e.or(f),
+    }
+}
+
 /// Where the frame under the cursor is defined: its `[frames.NAME]`.
 pub(crate) fn definition(program: &str, at: Position, w: &WorldText) -> Option<Location> {
     let (map, world) = load(w)?;
@@ -179,4 +216,62 @@ pub(crate) fn completion(w: Option<&WorldText>) -> Vec<CompletionItem> {
         }));
     }
     items
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(line: u32, character: u32) -> Position {
+        Position { line, character }
+    }
+
+    fn shown(code: &str, from: Position, to: Position) -> Diagnostic {
+        Diagnostic {
+            range: Range { start: from, end: to },
+            code: Some(NumberOrString::String(code.into())),
+            ..Diagnostic::default()
+        }
+    }
+
+    fn value(h: &Hover) -> &str {
+        match &h.contents {
+            HoverContents::Markup(m) => &m.value,
+            _ => "",
+        }
+    }
+
+    /// Each code under the cursor once, in the order shown; a code that is
+    /// none (a server's own message) and a place outside any range: nothing.
+    #[test]
+    fn the_codes_under_the_cursor_are_explained_once_each() {
+        let d = [
+            shown("E0605", at(1, 0), at(1, 10)),
+            shown("E0605", at(1, 0), at(1, 10)),
+            shown("W0602", at(1, 5), at(2, 3)),
+            shown("X9999", at(1, 0), at(1, 10)),
+        ];
+        let h = explain(&d, at(1, 6)).unwrap();
+        let e0605 = diag::codes::find("E0605").unwrap().explanation();
+        let w0602 = diag::codes::find("W0602").unwrap().explanation();
+        assert_eq!(value(&h), format!("{e0605}\n\n---\n\n{w0602}"));
+        assert_eq!(h.range, Some(d[0].range));
+        assert_eq!(value(&explain(&d, at(2, 0)).unwrap()), w0602);
+        assert!(explain(&d, at(0, 4)).is_none());
+        assert!(explain(&d[3..], at(1, 1)).is_none());
+    }
+
+    #[test]
+    fn an_explanation_and_a_frame_are_one_hover_with_the_frames_range() {
+        let d = [shown("E0601", at(0, 0), at(0, 10))];
+        let frame = Hover {
+            contents: HoverContents::Markup(MarkupContent { kind: MarkupKind::Markdown, value: "**far**".into() }),
+            range: Some(Range { start: at(0, 5), end: at(0, 8) }),
+        };
+        let h = joined(explain(&d, at(0, 6)), Some(frame.clone())).unwrap();
+        assert!(value(&h).starts_with("# E0601: ") && value(&h).ends_with("\n\n---\n\n**far**"), "{}", value(&h));
+        assert_eq!(h.range, frame.range);
+        assert_eq!(joined(None, Some(frame.clone())), Some(frame));
+        assert_eq!(joined(None, None), None);
+    }
 }

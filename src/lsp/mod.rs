@@ -4,8 +4,9 @@
 //!
 //! - `server`: the open documents and what each message does to them;
 //!   diagnostics are `pipeline::run`'s, as `rhino check` gives them.
-//! - `features`: diagnostics in the protocol's form; hover, definition
-//!   and completion of frame names.
+//! - `features`: diagnostics in the protocol's form; hover on a diagnostic
+//!   (its code's documentation, as `rhino explain` prints it); hover,
+//!   definition and completion of frame names.
 //! - `text`: UTF-16 positions and `file:` URIs.
 //! - `transport`: the wire (`rhino lsp` on standard input and output): a
 //!   bounded reader of framed messages that answers what it cannot read

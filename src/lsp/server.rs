@@ -42,6 +42,8 @@ struct Doc {
     uri: Uri,
     text: String,
     version: i32,
+    /// The diagnostics last published for it: hover explains their codes.
+    diagnostics: Vec<Diagnostic>,
 }
 
 #[derive(Default)]
@@ -113,7 +115,17 @@ impl Server {
         out
     }
 
-    fn publish(&self, path: &Path) -> Option<Notification> {
+    /// Publishes `path`'s diagnostics, and keeps them for hover.
+    fn publish(&mut self, path: &Path) -> Option<Notification> {
+        let diagnostics = self.diagnostics_of(path)?;
+        let doc = self.docs.get_mut(path)?;
+        doc.diagnostics = diagnostics.clone();
+        let params = PublishDiagnosticsParams { uri: doc.uri.clone(), diagnostics, version: Some(doc.version) };
+        Some(Notification::new(PublishDiagnostics::METHOD.into(), params))
+    }
+
+    /// An open document's diagnostics; `None` for a file neither a program nor a world.
+    fn diagnostics_of(&self, path: &Path) -> Option<Vec<Diagnostic>> {
         let doc = self.docs.get(path)?;
         let diagnostics = if (is_program(path) || is_world(path)) && doc.text.len() > MAX_CHECKED_BYTES {
             vec![Diagnostic {
@@ -133,16 +145,16 @@ impl Server {
         } else {
             return None;
         };
-        let params = PublishDiagnosticsParams { uri: doc.uri.clone(), diagnostics, version: Some(doc.version) };
-        Some(Notification::new(PublishDiagnostics::METHOD.into(), params))
+        Some(diagnostics)
     }
 
     /// The diagnostics to publish after `path` changed: its own, and for a
     /// world file, those of every open program (which may read it).
-    fn republish(&self, path: &Path) -> Vec<Notification> {
+    fn republish(&mut self, path: &Path) -> Vec<Notification> {
         let mut out: Vec<Notification> = self.publish(path).into_iter().collect();
         if is_world(path) {
-            out.extend(self.docs.keys().filter(|p| is_program(p)).filter_map(|p| self.publish(p)));
+            let programs: Vec<PathBuf> = self.docs.keys().filter(|p| is_program(p)).cloned().collect();
+            out.extend(programs.iter().filter_map(|p| self.publish(p)));
         }
         out
     }
@@ -152,8 +164,12 @@ impl Server {
             DidOpenTextDocument::METHOD => {
                 let Ok(p) = serde_json::from_value::<DidOpenTextDocumentParams>(n.params) else { return vec![] };
                 let path = path_of(&p.text_document.uri);
-                let doc =
-                    Doc { uri: p.text_document.uri, text: p.text_document.text, version: p.text_document.version };
+                let doc = Doc {
+                    uri: p.text_document.uri,
+                    text: p.text_document.text,
+                    version: p.text_document.version,
+                    diagnostics: Vec::new(),
+                };
                 self.docs.insert(path.clone(), doc);
                 self.republish(&path)
             }
@@ -193,10 +209,10 @@ impl Server {
             HoverRequest::METHOD => match serde_json::from_value::<HoverParams>(r.params) {
                 Ok(p) => {
                     let at = p.text_document_position_params;
-                    Response::new_ok(
-                        id,
-                        self.at(&at.text_document.uri, |text, w| features::hover(text, at.position, w)),
-                    )
+                    let shown = self.docs.get(&path_of(&at.text_document.uri)).map_or(&[][..], |d| &d.diagnostics);
+                    let explained = features::explain(shown, at.position);
+                    let frame = self.at(&at.text_document.uri, |text, w| features::hover(text, at.position, w));
+                    Response::new_ok(id, features::joined(explained, frame))
                 }
                 Err(e) => invalid(id, e),
             },
