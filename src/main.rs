@@ -190,6 +190,7 @@ enum Command {
     #[command(after_long_help = codes_help())]
     Explain {
         /// The code, as a diagnostic shows it (`E0605`).
+        #[arg(value_parser = cli::explain::CodeName, hide_possible_values = true)]
         code: Option<String>,
     },
     /// A language server for .rpl programs and world files, on standard

@@ -224,3 +224,15 @@ fn the_man_page_lists_the_codes() {
         assert!(page.contains(code.code), "{} not in rhino-explain.1", code.code);
     }
 }
+
+/// The shells complete `rhino explain` with the codes (zsh with their
+/// meanings); an unknown code still reaches `explain`, which names the nearest.
+#[test]
+fn completions_offer_the_codes() {
+    let bash = String::from_utf8(common::rhino(&["completions", "bash"]).stdout).unwrap();
+    let zsh = String::from_utf8(common::rhino(&["completions", "zsh"]).stdout).unwrap();
+    for code in codes::ALL {
+        assert!(bash.contains(code.code), "{} not in bash's completions", code.code);
+        assert!(zsh.contains(&format!("{}\\:\"", code.code)), "{} not in zsh's completions", code.code);
+    }
+}
