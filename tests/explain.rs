@@ -9,7 +9,8 @@
 //! built-in profile as `rhino robot show` prints it; in the fix, the
 //! example's file), `-` lines replaced by `+` lines; ```` ```console ````
 //! holds the commands, each `$ ...` run by `sh` with `rhino` on the path
-//! (default: `$ rhino check example.rpl`).
+//! (default: `$ rhino check example.rpl`; a fix's own replace the
+//! example's).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -96,13 +97,14 @@ fn files(code: &Code, section: &str, base: &BTreeMap<String, String>) -> BTreeMa
     files
 }
 
-fn commands(code: &Code) -> Vec<String> {
-    let given: Vec<String> = blocks(code.doc, "Example")
+/// The section's `$ ` lines, if it has a `console` block.
+fn given_commands(code: &Code, section: &str) -> Option<Vec<String>> {
+    let lines: Vec<String> = blocks(code.doc, section)
         .into_iter()
         .filter(|(info, _)| *info == "console")
         .flat_map(|(_, text)| text.lines().filter_map(|l| l.strip_prefix("$ ")).map(String::from).collect::<Vec<_>>())
         .collect();
-    if given.is_empty() { vec!["rhino check example.rpl".into()] } else { given }
+    (!lines.is_empty()).then_some(lines)
 }
 
 /// Writes `files` in a new folder and runs the commands there: what they
@@ -138,15 +140,16 @@ fn every_example_produces_its_code_and_every_fix_does_not() {
     let (mut failures, mut fixes) = (Vec::new(), 0);
     for code in codes::ALL.iter().filter(|c| !NOT_RUN.iter().any(|(n, _)| *n == c.code)) {
         let example = files(code, "Example", &BTreeMap::new());
-        let commands = commands(code);
+        let commands = given_commands(code, "Example").unwrap_or_else(|| vec!["rhino check example.rpl".into()]);
         let (printed, _) = run(&example, &commands);
         if !printed.contains(&format!("[{}]", code.code)) {
             failures.push(format!("{}: the example does not report it:\n{printed}", code.code));
         }
         let fixed = files(code, "Fix", &example);
-        if fixed != example {
+        let fix_commands = given_commands(code, "Fix");
+        if fixed != example || fix_commands.is_some() {
             fixes += 1;
-            let (printed, status) = run(&fixed, &commands);
+            let (printed, status) = run(&fixed, fix_commands.as_deref().unwrap_or(&commands));
             if printed.contains(&format!("[{}]", code.code)) || status != Some(0) {
                 failures.push(format!("{}: the fix still fails (exit {status:?}):\n{printed}", code.code));
             }
