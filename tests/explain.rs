@@ -156,7 +156,7 @@ fn every_example_produces_its_code_and_every_fix_does_not() {
         }
     }
     // Most fixes are files; fewer run means their blocks are no longer read.
-    assert!(fixes >= 60, "only {fixes} fixes were run");
+    assert!(fixes >= 70, "only {fixes} fixes were run");
     assert!(failures.is_empty(), "{} code(s) not held to their docs:\n\n{}", failures.len(), failures.join("\n"));
 }
 
