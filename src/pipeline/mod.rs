@@ -11,209 +11,24 @@
 //! not resolve: those that do not depend on it still run
 //! (`motion::check_unresolved`), as a compiler reports independent errors.
 
+mod asked;
+mod given;
 mod inputs;
 
+pub use asked::{Files, Options, Source, Stage};
+pub use given::{ObjectEnd, Outcome, ReadError, Status, Summary};
 pub use inputs::builtin_named;
 
-use std::io;
 use std::path::{Path, PathBuf};
 
 use crate::diag::{Diagnostic, Severity, codes};
 use crate::lower::{self, ir};
 use crate::source::SourceMap;
-use crate::span::{FileId, Span};
+use crate::span::FileId;
 use crate::syntax::{ast, parse, token};
 use crate::trace::{ProgramRun, Trace};
 use crate::{cell, emit, kin, motion, resolve, world};
-use rhino_drive::{self as drive, DriveFile};
-
-/// Where the run's other files come from: the disk for the command line,
-/// memory for the monitor, the simulator and tests. Any
-/// `FnMut(&Path) -> io::Result<Vec<u8>>` is one.
-pub trait Files {
-    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>>;
-}
-
-impl<F: FnMut(&Path) -> io::Result<Vec<u8>>> Files for F {
-    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>> {
-        self(path)
-    }
-}
-
-/// The program to run: its bytes, and the path it goes by, which names it
-/// in diagnostics and beside which its world file is looked for.
-pub struct Source {
-    pub path: PathBuf,
-    pub bytes: Vec<u8>,
-}
-
-/// A stage whose output can be printed, after which the run stops.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Stage {
-    Tokens,
-    Ast,
-    Ir,
-    World,
-    Motion,
-}
-
-impl Stage {
-    pub const ALL: [Stage; 5] = [Stage::Tokens, Stage::Ast, Stage::Ir, Stage::World, Stage::Motion];
-
-    /// As `--emit` names it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Stage::Tokens => "tokens",
-            Stage::Ast => "ast",
-            Stage::Ir => "ir",
-            Stage::World => "world",
-            Stage::Motion => "motion",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Stage> {
-        Stage::ALL.into_iter().find(|s| s.name() == name)
-    }
-}
-
-#[derive(Clone, Debug)]
-pub struct Options {
-    pub max_ops: usize,
-    /// Stop after this stage, with its output in [`Outcome::dump`].
-    pub emit: Option<Stage>,
-    /// The world file; else `PROGRAM.world.toml` beside the program, if
-    /// there is one.
-    pub world: Option<PathBuf>,
-    /// A robot profile file, or a built-in profile's name (`xr2`); else
-    /// the one the world file names; else the built-in XR-2.
-    pub robot: Option<PathBuf>,
-    /// Build the drive file when every check passes.
-    pub drive: bool,
-    /// Encode the drive file when every check passes, for writing (what
-    /// `rhino compile` writes): [`Outcome::encoded`], which holds each
-    /// distinct segment once however long the file.
-    pub encode: bool,
-    /// Build the trace of the motion, errors and all, when the run gets
-    /// as far as planning it.
-    pub trace: bool,
-    /// Which of the trace's samples to keep (a part of a long motion).
-    pub trace_window: crate::trace::Window,
-    /// Build no trace that would keep more samples than this, or none
-    /// when the window starts past the end ([`Outcome::trace_samples`]
-    /// says how many the whole trace has, to say why).
-    pub trace_max_samples: Option<usize>,
-    /// With [`Options::trace`]: make the simulator's page of the trace
-    /// ([`Outcome::page`]) as it is made, keeping no sample, rather than
-    /// the trace.
-    pub trace_page: bool,
-    /// Let the world file's `robot` name a profile outside the world
-    /// file's folder (an absolute path, or one through `..`).
-    pub allow_robot_path: bool,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options {
-            max_ops: lower::DEFAULT_MAX_OPS,
-            emit: None,
-            world: None,
-            robot: None,
-            drive: false,
-            encode: false,
-            trace: false,
-            trace_window: crate::trace::Window::ALL,
-            trace_max_samples: None,
-            trace_page: false,
-            allow_robot_path: false,
-        }
-    }
-}
-
-/// A file the run was told to use, or found, that could not be read:
-/// nothing was checked.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot read the {what} `{}`: {error}", path.display())]
-pub struct ReadError {
-    /// `world file` or `robot profile`.
-    pub what: &'static str,
-    pub path: PathBuf,
-    #[source]
-    pub error: io::Error,
-}
-
-/// What the diagnostics add up to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    /// No errors (there may be warnings).
-    Clean,
-    /// Errors in the program, the world file or the profile.
-    Errors,
-    /// The program moves the arm but has no world file (E0002): the input
-    /// is missing rather than wrong.
-    NoWorld,
-}
-
-/// What a run that passed every stage checked.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Summary {
-    pub statements: usize,
-    /// MOVEs executed.
-    pub motions: usize,
-    pub samples: usize,
-    /// The robot profile's name.
-    pub robot: String,
-    pub warnings: usize,
-    /// For a program that cycles forever: the statement the cycle repeats
-    /// from, as its line and text.
-    pub cycle_from: Option<(u32, String)>,
-    /// The work cell's objects the program moved, where they end.
-    pub moved: Vec<ObjectEnd>,
-}
-
-/// Where a moved object ends: its pose, and the nearest place frame of the
-/// world file with the object's offset from it in that frame's axes.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ObjectEnd {
-    pub name: String,
-    pub pose: nalgebra::Isometry3<f64>,
-    pub nearest: Option<(String, [f64; 3])>,
-}
-
-pub struct Outcome {
-    /// Every file the run read, for rendering the diagnostics.
-    pub map: SourceMap,
-    /// In position order, program before world: the order a reader fixes them.
-    pub diags: Vec<Diagnostic>,
-    pub status: Status,
-    /// With [`Options::emit`]: the stage's output, if the run got there.
-    pub dump: Option<String>,
-    /// Without [`Options::emit`], when every stage ran without errors.
-    pub summary: Option<Summary>,
-    /// With [`Options::drive`], when every stage ran without errors.
-    pub drive: Option<DriveFile>,
-    /// With [`Options::encode`], when every stage ran without errors.
-    pub encoded: Option<emit::Encoded>,
-    /// With [`Options::trace`], when the run got as far as the motion
-    /// (and the window is within the limit).
-    pub trace: Option<Trace>,
-    /// With [`Options::trace_page`], where [`Outcome::trace`] would be.
-    pub page: Option<crate::viewer::Page>,
-    /// With [`Options::trace`], when the run got as far as the motion: how
-    /// many samples the whole trace has (counted before it is made).
-    pub trace_samples: Option<usize>,
-    /// The statements whose findings depend on one after them: a motion
-    /// whose fingers touch the part the CLOSE after it takes (its last
-    /// approach, allowed for that CLOSE alone). Elsewhere what is found at
-    /// a statement of a program that runs straight through (no loop, no
-    /// jump) is what the program ending with it would give.
-    pub depends_on_later: Vec<Span>,
-}
-
-impl Outcome {
-    pub fn errors(&self) -> usize {
-        self.diags.iter().filter(|d| d.is_error()).count()
-    }
-}
+use rhino_drive::{self as drive};
 
 /// `dir/pins.rpl` → `dir/pins.EXT`: where a program's files sit.
 pub fn beside(program: &Path, ext: &str) -> PathBuf {
