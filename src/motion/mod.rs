@@ -22,7 +22,7 @@ use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::hash::FastMap;
 use crate::kin::{Arm, Links};
-use crate::lower::ir::{End, Ir, Op, OpKind};
+use crate::lower::ir::{End, Ir, Op, OpKind, PoseId};
 use crate::resolve::Target;
 use crate::robot::Profile;
 pub use interp::Counts;
@@ -171,6 +171,11 @@ struct Planner<'a> {
     /// of the op and the state alone, so a loop whose passes start alike
     /// is planned once and copied: exact, not an approximation.
     planned: FastMap<(OpKind, StateKey), (std::ops::Range<usize>, State)>,
+    /// Per pose, the first pose with the same transform: a plan depends on
+    /// the target's transform alone (its frames only name it in
+    /// diagnostics), so MOVEs of different statements to one place from
+    /// one state are planned once, as a loop's passes are.
+    alike: Vec<PoseId>,
     reuse: bool,
     /// Poses the world could not resolve, by index: checked around, not
     /// planned (see [`check_unresolved`]); empty when every one resolved.
@@ -225,6 +230,7 @@ fn plan_with(
         segments: Vec::with_capacity(ir.ops.len()),
         shown: Default::default(),
         planned: FastMap::default(),
+        alike: alike(targets),
         reuse,
         unresolved,
         lost: false,
@@ -286,6 +292,20 @@ fn plan_with(
     (Motion { start, segments: p.segments, cycle_from, failures: p.failures }, diags)
 }
 
+/// Per pose, the first pose whose target has the same transform, bit for bit.
+fn alike(targets: &[Target]) -> Vec<PoseId> {
+    let mut first: FastMap<[u64; 7], PoseId> = FastMap::default();
+    targets
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let (p, r) = (t.transform.translation.vector, t.transform.rotation.coords);
+            let bits = [p.x, p.y, p.z, r.x, r.y, r.z, r.w].map(f64::to_bits);
+            *first.entry(bits).or_insert(PoseId(i as u32))
+        })
+        .collect()
+}
+
 fn same(a: &State, b: &State) -> bool {
     a.counts == b.counts && a.links == b.links
 }
@@ -301,7 +321,12 @@ impl Planner<'_> {
         if self.around(op) {
             return self.plan_op(index, op, state);
         }
-        let key = (op.kind.clone(), state.key());
+        let kind = match op.kind {
+            OpKind::Move(p) => OpKind::Move(self.alike[p.0 as usize]),
+            OpKind::Moves(p) => OpKind::Moves(self.alike[p.0 as usize]),
+            ref other => other.clone(),
+        };
+        let key = (kind, state.key());
         if let Some((range, after)) = self.planned.get(&key).cloned() {
             for k in range {
                 let seg = Segment { op: index, ..self.segments[k].clone() };

@@ -28,8 +28,11 @@ fn both(program: &str, world_text: &str) -> [(crate::motion::Motion, usize); 2] 
 fn reusing_plans_changes_nothing_planned_or_reported() {
     let world = "[frames.a]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n\
                  [frames.b]\nposition = [200, 150, 60]\nrpy = [180, 0, 0]\n\
-                 [frames.far]\nposition = [700, 0, 50]\nrpy = [180, 0, 0]\n";
+                 [frames.far]\nposition = [700, 0, 50]\nrpy = [180, 0, 0]\n\
+                 [frames.c]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n";
     for program in [
+        "MOVE a\nMOVE b\nMOVE a\nMOVE b\nMOVES a\nMOVES b\nMOVES a\nMOVE far\nMOVE a\nMOVE far\nEND\n",
+        "MOVE a\nMOVE b\nMOVE c\nMOVE b\nMOVES c\nMOVES b\nMOVES a\nEND\n",
         "REPEAT 4\nMOVE a\nCLOSE 20\nMOVE b\nOPEN\nAGAIN\nEND\n",
         "REPEAT 3\nMOVE a\nMOVE far\nMOVE b\nRESET\nAGAIN\nEND\n",
         "L: MOVE a\nMOVE b\nJUMP L\n",
@@ -45,6 +48,21 @@ fn reusing_plans_changes_nothing_planned_or_reported() {
         };
         assert_eq!(key(&cached), key(&fresh), "{program}");
     }
+}
+
+/// Statements of their own that go to one place from one state share one
+/// plan, as a loop's passes do: also a frame given apart that is the same
+/// place to the bit.
+#[test]
+fn moves_to_one_place_from_one_state_share_one_plan() {
+    let world = "[frames.a]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n\
+                 [frames.b]\nposition = [200, 150, 60]\nrpy = [180, 0, 0]\n\
+                 [frames.c]\nposition = [300, 0, 100]\nrpy = [180, 0, 0]\n";
+    let [(cached, _), (fresh, _)] = both("MOVE a\nMOVES b\nMOVE c\nMOVES b\nMOVE a\nEND\n", world);
+    assert_eq!(cached.segments.len(), 5);
+    assert!(cached.segments[3].shares_samples(&cached.segments[1]), "MOVES b from a, twice");
+    assert!(cached.segments[4].shares_samples(&cached.segments[2]), "MOVE a and MOVE c from b");
+    assert!(!fresh.segments[3].shares_samples(&fresh.segments[1]));
 }
 
 #[test]
