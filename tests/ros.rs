@@ -353,26 +353,24 @@ fn at_a_terminal_ctrl_c_drops_the_line_and_new_asks_for_the_vectors() {
     assert_eq!(t.finish(), Some(0));
 }
 
-/// ROBOT compiles to NAME.rhd and hands it to the `rhino-play` beside
-/// `rhino`, whose own checks refuse a port that is not there.
+/// ROBOT compiles to NAME.rhd and plays it with the player's library, in
+/// the monitor's own process (no `rhino-play` binary needed): the player's
+/// own checks refuse a port that is not there.
 #[test]
-fn robot_plays_through_rhino_play_and_fails_with_it() {
-    let player = Path::new(env!("CARGO_BIN_EXE_rhino")).with_file_name("rhino-play");
-    if !player.exists() {
-        // `cargo test` builds the workspace's binaries: CI must run this.
-        assert!(std::env::var("CI").ok().as_deref() != Some("true"), "{} is not built under CI=true", player.display());
-        eprintln!("skipped: {} is not built (cargo build -p rhino-play)", player.display());
-        return;
-    }
+fn robot_plays_in_process_and_fails_with_the_players_checks() {
     let dir = workdir();
     let (out, code) = ros(dir.path(), &["pins"], "RUN\nROBOT --port /nonexistent/tty --yes\n");
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("compiled pins.rpl -> pins.rhd"), "{out}");
-    // The player's own refusal, passed through: the cause, not a status.
+    // The player's own refusal: the cause, not a status.
     assert!(out.contains("error: where the arm on /nonexistent/tty is, is not known"), "{out}");
     assert!(out.contains("--port /nonexistent/tty --home"), "{out}");
-    assert!(out.contains("error: rhino-play ended with status 1"), "{out}");
+    assert!(out.contains("error: the player ended with status 1"), "{out}");
     assert!(dir.path().join("pins.rhd").exists());
+    // The player's own usage check, as rhino-play's.
+    let (out, code) = ros(dir.path(), &["pins"], "RUN\nROBOT --port /nonexistent/tty --no-such-flag\n");
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("--no-such-flag"), "{out}");
 }
 
 /// `long.rpl`: the pins task 50,000 times over, whose check takes minutes

@@ -6,7 +6,7 @@
 
 use std::io::{self, BufRead, IsTerminal};
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode, Stdio};
+use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -20,7 +20,7 @@ use rustyline::{
 };
 
 use super::ros_complete::Helper;
-use super::ros_signals::{self as signals, CHILD, PLAYING, SIMULATING, WRITING};
+use super::ros_signals::{self as signals, PLAYING, SIMULATING, WRITING};
 use super::{files, out};
 
 #[derive(clap::Args)]
@@ -304,43 +304,28 @@ fn carry_out(effect: Effect, interactive: bool) -> bool {
     }
 }
 
-/// `rhino-play DRIVE ARGS`, the binary beside this one: its checks, its
-/// typed confirmation, its journal and its Ctrl-C handling are the
-/// player's own, unchanged.
+/// `rhino-play DRIVE ARGS`, run in this process by the player's library:
+/// its checks, its typed confirmation (asked only at a terminal), its
+/// journal and its stop on Ctrl-C are the player's own, unchanged.
 fn play(drive: &Path, args: &[String], interactive: bool) -> bool {
-    let player = match std::env::current_exe() {
-        Ok(exe) => exe.with_file_name("rhino-play"),
+    let argv = ["rhino-play".into(), drive.as_os_str().to_owned()].into_iter().chain(args.iter().map(Into::into));
+    let args = match <rhino_play::Args as clap::Parser>::try_parse_from(argv) {
+        Ok(a) => a,
         Err(e) => {
-            out(&format!("error: cannot find rhino-play: {e}\n"));
-            return false;
+            let _ = e.print();
+            return !e.use_stderr();
         }
     };
-    let mut command = Command::new(&player);
-    command.arg(drive).args(args);
-    if !interactive {
-        // Never the script: rhino-play asks for `yes` only on a terminal.
-        command.stdin(Stdio::null());
-    }
+    let console = rhino_play::shell::Console { can_ask: interactive, stop: Some(signals::play_stop()) };
     PLAYING.store(true, Ordering::SeqCst);
     signals::restore_terminal();
-    let status = command.spawn().and_then(|mut child| {
-        CHILD.store(child.id() as i32, Ordering::SeqCst);
-        child.wait()
-    });
-    CHILD.store(0, Ordering::SeqCst);
+    let code = rhino_play::shell::run(&args, console);
     PLAYING.store(false, Ordering::SeqCst);
     signals::leave_if_asked();
-    match status {
-        Ok(s) if s.success() => true,
-        Ok(s) => {
-            out(&format!(
-                "error: rhino-play ended with {}\n",
-                s.code().map_or("a signal".into(), |c| format!("status {c}"))
-            ));
-            false
-        }
-        Err(e) => {
-            out(&format!("error: cannot run {}: {e} (it is installed beside rhino)\n", player.display()));
+    match code {
+        0 => true,
+        c => {
+            out(&format!("error: the player ended with status {c}, as rhino-play would\n"));
             false
         }
     }

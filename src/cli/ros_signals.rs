@@ -9,7 +9,7 @@
 
 use std::io::{IsTerminal, Write};
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
-use std::sync::{Mutex, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use nix::sys::termios::{self, InputFlags, LocalFlags, SetArg, SpecialCharacterIndices, Termios};
 
@@ -18,13 +18,14 @@ use rhino::monitor::{Job, Runner};
 use rhino::pipeline::Outcome;
 use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 
-/// A `rhino-play` is running: Ctrl-C is its to handle (it ends the
-/// sample in flight), not the monitor's.
+/// The player is running (ROBOT): Ctrl-C asks it to stop where the
+/// sample in flight is done ([`play_stop`]), and does not stop the
+/// monitor's command.
 pub static PLAYING: AtomicBool = AtomicBool::new(false);
+/// The player's stop flag, while it runs.
+static PLAY_STOP: OnceLock<Arc<AtomicBool>> = OnceLock::new();
 /// The simulator is on the screen: a signal stops it first.
 pub static SIMULATING: AtomicBool = AtomicBool::new(false);
-/// The `rhino-play` running, to pass SIGTERM on to.
-pub static CHILD: AtomicI32 = AtomicI32::new(0);
 /// SIGTERM or SIGHUP came while the simulator or the player had the
 /// terminal: leave once it is back.
 static LEAVE_AFTER: AtomicI32 = AtomicI32::new(0);
@@ -132,6 +133,20 @@ pub fn install(interactive: bool) -> Receiver<()> {
     cancelled
 }
 
+/// The flag the player stops by, cleared for a new run: set on Ctrl-C
+/// (and on SIGTERM or SIGHUP, which then leave once it has stopped).
+pub fn play_stop() -> Arc<AtomicBool> {
+    let stop = PLAY_STOP.get_or_init(|| Arc::new(AtomicBool::new(false)));
+    stop.store(false, Ordering::SeqCst);
+    Arc::clone(stop)
+}
+
+fn stop_playing() {
+    if let Some(stop) = PLAY_STOP.get() {
+        stop.store(true, Ordering::SeqCst);
+    }
+}
+
 fn on_signal(signal: i32, interactive: bool, cancel: &Sender<()>) {
     let simulating = SIMULATING.load(Ordering::SeqCst);
     let playing = PLAYING.load(Ordering::SeqCst);
@@ -139,8 +154,10 @@ fn on_signal(signal: i32, interactive: bool, cancel: &Sender<()>) {
         super::sim_terminal::request_stop();
     }
     if signal == SIGINT {
-        if simulating || playing {
-            // The simulator stops; the player handles its own Ctrl-C.
+        if playing {
+            stop_playing();
+        } else if simulating {
+            // The simulator stops (asked above).
         } else if interactive {
             let _ = cancel.try_send(());
         } else {
@@ -149,9 +166,8 @@ fn on_signal(signal: i32, interactive: bool, cancel: &Sender<()>) {
         return;
     }
     if simulating || playing {
-        let child = CHILD.load(Ordering::SeqCst);
-        if signal == SIGTERM && child > 0 {
-            let _ = nix::sys::signal::kill(nix::unistd::Pid::from_raw(child), nix::sys::signal::Signal::SIGTERM);
+        if playing {
+            stop_playing();
         }
         LEAVE_AFTER.store(signal, Ordering::SeqCst);
         return;

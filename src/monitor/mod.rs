@@ -159,7 +159,7 @@ pub enum Effect {
     },
     /// Show the terminal simulator on this trace.
     Sim(Box<Trace>),
-    /// Play this drive file with `rhino-play`, with these arguments.
+    /// Play this drive file as `rhino-play` would, with these arguments.
     Robot {
         drive: PathBuf,
         args: Vec<String>,

@@ -22,7 +22,9 @@
 //! - [`schedule`], the order of a sample's commands and the timing of its
 //!   polls, and the least time a sample can take;
 //! - [`sim`], a virtual Mark III: the controller's side of the line;
-//! - [`Args`] and [`command`]: the `rhino-play` command line.
+//! - [`Args`] and [`command`]: the `rhino-play` command line; [`shell`],
+//!   the command's whole run (port, probe, typed confirmation, Ctrl-C),
+//!   which the binary and the monitor's ROBOT both call;
 
 #![forbid(unsafe_code)]
 
@@ -39,6 +41,7 @@ mod plan;
 mod report;
 pub mod schedule;
 mod session;
+pub mod shell;
 pub mod sim;
 pub mod state;
 mod verdict;
