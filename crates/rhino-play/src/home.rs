@@ -48,6 +48,28 @@ pub fn unswitched(profile: &Profile) -> Vec<Motor> {
     v
 }
 
+/// Why the switches `bits` say the arm of `profile` is not at `counts`,
+/// if they do.
+pub(crate) fn switches_agree(profile: &Profile, counts: &Counts, bits: u8, moving: &[Motor]) -> Result<(), String> {
+    for (m, s) in switched(profile) {
+        if moving.contains(&m) {
+            continue;
+        }
+        let c = counts[m.index()];
+        let should_close = if s < 0 { c <= i64::from(s) } else { c >= i64::from(s) };
+        let bit = profile.controller.kind.protocol().switch_bit(m);
+        let closed = bits & bit.expect("switched motors have a bit") == 0;
+        if closed != should_close {
+            return Err(format!(
+                "motor {m}'s limit switch reads {}, but the recorded position puts it at {c} counts, {} its switch at {s}: the arm is not where it was left (moved by hand, or another arm on this port)",
+                if closed { "closed" } else { "open" },
+                if should_close { "past" } else { "short of" }
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn closed(host: &mut Host, m: Motor) -> Result<bool, HostError> {
     let bit = host.protocol.switch_bit(m).expect("only motors with a switch bit are homed");
     Ok(host.switches()? & bit == 0)

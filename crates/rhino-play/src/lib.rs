@@ -21,6 +21,8 @@
 //!   was homed with;
 //! - [`schedule`], the order of a sample's commands and the timing of its
 //!   polls, and the least time a sample can take;
+//! - [`pendant`], the arm moved a step at a time (the monitor's teach
+//!   commands), under the player's rules;
 //! - [`sim`], a virtual Mark III: the controller's side of the line;
 //! - [`Args`] and [`command`]: the `rhino-play` command line; [`shell`],
 //!   the command's whole run (port, probe, typed confirmation, Ctrl-C),
@@ -37,6 +39,7 @@ pub mod journal;
 mod line;
 mod link;
 mod log;
+pub mod pendant;
 mod plan;
 mod report;
 pub mod schedule;

@@ -61,6 +61,12 @@ impl<'a> Line<'a> {
         }
     }
 
+    /// The line is known to owe nothing: this process settled it last (a
+    /// teach pendant's next operation on a port it keeps open).
+    pub fn nothing_owed(&mut self) {
+        self.inherited = false;
+    }
+
     /// Sends `bytes` (ending in one query) and waits up to `wait` for a
     /// reply. With `again`, this asks the question of the previous call
     /// once more, and a late reply to that one answers this one too;

@@ -50,21 +50,6 @@ pub(super) fn check_speed(path: &Path, file: &DriveFile, baud: u32) -> Result<()
 /// with a switch (and not moving) must read closed exactly when its
 /// counts are at or past the switch.
 pub(super) fn check_switches(file: &DriveFile, counts: &Counts, bits: u8, moving: &[Motor]) -> Result<(), Refused> {
-    for (m, s) in home::switched(&file.header.profile) {
-        if moving.contains(&m) {
-            continue;
-        }
-        let c = counts[m.index()];
-        let should_close = if s < 0 { c <= i64::from(s) } else { c >= i64::from(s) };
-        let bit = file.header.profile.controller.kind.protocol().switch_bit(m);
-        let closed = bits & bit.expect("switched motors have a bit") == 0;
-        if closed != should_close {
-            return Err(Refused::Position(format!(
-                "motor {m}'s limit switch reads {}, but the recorded position puts it at {c} counts, {} its switch at {s}: the arm is not where it was left (moved by hand, or another arm on this port). Home it with --home",
-                if closed { "closed" } else { "open" },
-                if should_close { "past" } else { "short of" }
-            )));
-        }
-    }
-    Ok(())
+    home::switches_agree(&file.header.profile, counts, bits, moving)
+        .map_err(|why| Refused::Position(format!("{why}. Home it with --home")))
 }
