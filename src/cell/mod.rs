@@ -35,6 +35,7 @@ mod ahead;
 mod ahead_tests;
 mod bodies;
 mod grip;
+pub mod jog;
 mod measure;
 mod report;
 mod state;

@@ -36,6 +36,11 @@ pub(crate) enum Cmd {
     Dry,
     Recover,
     Discard,
+    Connect,
+    Home,
+    Jog,
+    Where,
+    Disconnect,
 }
 
 impl Cmd {
@@ -142,7 +147,13 @@ pub(crate) const COMMANDS: &[Spec] = &[
     spec(Cmd::Frames, "FRAMES", In(Mode::World), "FRAMES", "every frame, with the lines and frames that use it"),
     spec(Cmd::Read, "READ", In(Mode::World), "READ file", "load a world file (the one in memory is kept if it fails)"),
     spec(Cmd::Store, "STORE", In(Mode::World), "STORE [file]", "write the world file, its comments and layout kept"),
-    spec(Cmd::Here, "HERE", In(Mode::World), "HERE name", "a frame at the arm's tip where the program leaves it"),
+    spec(
+        Cmd::Here,
+        "HERE",
+        In(Mode::World),
+        "HERE name [RELATIVE frame]",
+        "a frame at the connected arm's tip (relative to a frame if asked); not connected: where the program leaves the tip",
+    ),
     spec(
         Cmd::Modify,
         "MODIFY",
@@ -170,6 +181,31 @@ pub(crate) const COMMANDS: &[Spec] = &[
         "compile to name.rhd and play it on the arm with rhino-play's checks",
     ),
     spec(Cmd::Dry, "DRY", In(Mode::Run), "DRY", "the command stream the arm would get, and the time it takes"),
+    whole(
+        Cmd::Connect,
+        "CONNECT",
+        "CONNECT PORT  (typed in full)",
+        "teach from the arm: open the controller's port, with the player's checks (where the arm is must be known)",
+    ),
+    whole(
+        Cmd::Home,
+        "HOME",
+        "HOME  (typed in full)",
+        "home the connected arm as rhino-play --home does: motors C..F to their limit switches",
+    ),
+    whole(
+        Cmd::Jog,
+        "JOG",
+        "JOG E +20 | JOG JOINT 3 +5 | JOG TOOL Z -5  (typed in full)",
+        "move the connected arm by counts, by a joint's degrees or the tip's mm; checked against the limits and the work cell first",
+    ),
+    whole(Cmd::Where, "WHERE", "WHERE  (typed in full)", "the connected arm's counts, link angles and tip pose"),
+    whole(
+        Cmd::Disconnect,
+        "DISCONNECT",
+        "DISCONNECT  (typed in full)",
+        "record where the arm is in the player's state for its port (rhino-play starts from it), and close the port",
+    ),
 ];
 
 /// The statements of the task language, typed as they are in edit mode:
@@ -249,7 +285,7 @@ pub(crate) fn help(mode: Mode, word: Option<&str>) -> Result<String, String> {
     let Some(word) = word else {
         let mut text = format!("{} mode commands (any unique prefix will do):\n", mode.name());
         for s in available(mode) {
-            text.push_str(&format!("  {:<9} {}\n", s.name, s.what));
+            text.push_str(&format!("  {:<10} {}\n", s.name, s.what));
         }
         if mode == Mode::Edit {
             text.push_str("  n STATEMENT   insert or replace line n; a statement without a number is appended\n");

@@ -13,9 +13,11 @@ mod check;
 mod commands;
 mod doc;
 mod edit;
+mod jog;
 mod program;
 mod recovery;
 mod session;
+mod teach;
 mod world;
 
 use std::io;
@@ -209,6 +211,8 @@ pub struct Monitor {
     pending: Option<recovery::Pending>,
     /// [`Monitor::lines_checked`].
     lines_checked: u64,
+    /// The arm, once CONNECTed.
+    arm: Option<teach::Connected>,
 }
 
 impl Monitor {
@@ -225,6 +229,7 @@ impl Monitor {
             runner: Box::new(Inline),
             pending: None,
             lines_checked: 0,
+            arm: None,
         }
     }
 
@@ -370,6 +375,11 @@ impl Monitor {
             Cmd::Compile => self.compile(arg),
             Cmd::Robot => self.robot(rest),
             Cmd::Dry => self.dry(),
+            Cmd::Connect => self.connect(rest),
+            Cmd::Home => self.home_arm(confirmed),
+            Cmd::Jog => self.jog(rest),
+            Cmd::Where => self.where_command(),
+            Cmd::Disconnect => self.disconnect(),
         }
     }
 

@@ -66,7 +66,7 @@ fn check_name(name: &str) -> Result<(), String> {
 
 impl Monitor {
     /// A frame's transform, if the world resolves it.
-    fn transform(&self, name: &str) -> Option<Isometry3<f64>> {
+    pub(crate) fn transform(&self, name: &str) -> Option<Isometry3<f64>> {
         let (_, world, _) = self.world.load();
         world?.get(name).map(|f| f.transform)
     }
@@ -372,6 +372,9 @@ impl Monitor {
     }
 
     pub(crate) fn here(&mut self, rest: &str) -> Reply {
+        if self.connected() {
+            return self.here_at_arm(rest);
+        }
         let name = rest.trim();
         if let Err(e) = check_name(name) {
             return Reply::fail(format!("{e}: HERE name"));

@@ -1,0 +1,161 @@
+//! Teaching from the arm in `rhino ros`, on `rhino virtual-mark3` with
+//! its default switches and speed: a script piped to the monitor homes
+//! the arm, jogs it to a pose, stores it with HERE, jogs away, moves to
+//! the taught frame in a program and compiles it; `rhino-play` then plays
+//! the file from where DISCONNECT left the arm, and the controller ends at
+//! the taught counts exactly. A jog past a limit or into an object is
+//! refused with its diagnostic, and the controller executes nothing.
+
+#[path = "rig/mod.rs"]
+mod rig;
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::path::Path;
+use std::process::{Child, ChildStdout, Command, Stdio};
+
+/// The virtual Mark III as it starts by default, logging the moves it
+/// executes.
+struct Controller {
+    child: Child,
+    out: BufReader<ChildStdout>,
+    port: String,
+}
+
+impl Controller {
+    fn start(log: &Path) -> Controller {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
+            .args(["virtual-mark3", "--log", log.to_str().unwrap()])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut out = BufReader::new(child.stdout.take().unwrap());
+        let mut port = String::new();
+        out.read_line(&mut port).unwrap();
+        Controller { child, out, port: port.trim().to_string() }
+    }
+
+    /// The counts A..F its motors rest at, once stopped.
+    fn finish(mut self) -> String {
+        Command::new("kill").args(["-TERM", &self.child.id().to_string()]).status().unwrap();
+        let mut rest = String::new();
+        self.out.read_to_string(&mut rest).unwrap();
+        self.child.wait().unwrap();
+        let line = rest.lines().find(|l| l.starts_with("final ")).unwrap_or_else(|| panic!("no final line: {rest}"));
+        line["final ".len()..].split(' ').take(6).collect::<Vec<_>>().join(" ")
+    }
+}
+
+impl Drop for Controller {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// `rhino ros ARGS` in `dir` with `script` piped in: what it printed, and
+/// its status.
+fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(dir)
+        .arg("ros")
+        .args(args)
+        .env("NO_COLOR", "1")
+        .env("XDG_STATE_HOME", dir.join("state"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(script.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    (text, out.status.code().unwrap_or(-1))
+}
+
+fn moves(log: &Path) -> Vec<String> {
+    rig::moves(log)
+}
+
+fn workdir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let world = Path::new(rig::ROOT).join("examples/pins.world.toml");
+    std::fs::copy(world, dir.path().join("pins.world.toml")).unwrap();
+    dir
+}
+
+/// The counts after `the arm at ` in a HERE's reply.
+fn taught_counts(out: &str) -> String {
+    let line = out.lines().find_map(|l| l.strip_prefix("the arm at ")).unwrap_or_else(|| panic!("no HERE: {out}"));
+    line.split(',').next().unwrap().to_string()
+}
+
+#[test]
+fn a_frame_taught_at_the_arm_is_played_back_to_its_counts_exactly() {
+    let dir = workdir();
+    let log = dir.path().join("vc.log");
+    let vc = Controller::start(&log);
+    let script = format!(
+        "CONNECT {port}\nHOME\nJOG E +60\nJOG JOINT 3 -20\nJOG TOOL Z -10\nWHERE\nWORLD\nHERE taught\n\
+         JOG F +100\nJOG JOINT shoulder -4\nEDIT\nMOVE taught\nEND\nRUN\nCOMPILE\nDISCONNECT\n",
+        port = vc.port
+    );
+    let (out, code) = ros(dir.path(), &["teach", "--world", "pins.world.toml"], &script);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("is not known") && out.contains("HOME drives motors C..F"), "{out}");
+    assert!(out.contains("homed\ncounts A0 B0 C-49 D-49 E-49 F-49"), "{out}");
+    let taught = taught_counts(&out);
+    assert!(out.contains("new frame taught: position"), "{out}");
+    assert!(out.contains("compiled teach.rpl -> teach.rhd"), "{out}");
+    assert!(out.contains("rhino-play starts from there"), "{out}");
+    // The world in memory got the frame, its layout kept around it.
+    let state = std::fs::read_to_string(dir.path().join(format!("state/rhino/arms/{}", vc.port.replace('/', "_"))));
+    let away = state.unwrap().lines().find_map(|l| l.strip_prefix("counts ").map(str::to_string)).unwrap();
+    assert_ne!(away, taught, "the arm was jogged away from the taught pose");
+
+    let played = Command::new(rig::rhino_play())
+        .arg(dir.path().join("teach.rhd"))
+        .args(["--port", &vc.port, "--yes", "--quiet", "--go-to-start"])
+        .env("XDG_STATE_HOME", dir.path().join("state"))
+        .output()
+        .unwrap();
+    assert!(played.status.success(), "{}", rig::text(&played));
+    assert_eq!(vc.finish(), taught, "{out}");
+}
+
+#[test]
+fn a_jog_past_a_limit_or_into_an_object_is_refused_and_nothing_is_sent() {
+    let dir = workdir();
+    let log = dir.path().join("vc.log");
+    let vc = Controller::start(&log);
+    let script = format!("CONNECT {}\nHOME\nWHERE\n", vc.port);
+    let (out, code) = ros(dir.path(), &["pins", "--world", "pins.world.toml"], &script);
+    assert_eq!(code, 0, "{out}");
+    let homed = moves(&log);
+    assert!(!homed.is_empty());
+    // Above the block: down 330 mm goes into its top face.
+    let script = format!("CONNECT {}\nJOG F +2000\nJOG TOOL Z -330\nJOG JOINT 3 +140\nWHERE\n", vc.port);
+    let (out, code) = ros(dir.path(), &["pins", "--world", "pins.world.toml", "--keep-going"], &script);
+    assert_eq!(code, 1, "{out}");
+    for says in [
+        "[E0604] Error: this JOG needs motor F at 1951 counts, outside its range -964 to 964",
+        "Help: motor F can go +1013 counts from here",
+        "[E0613] Error: the left finger runs into `block` during this motion, 10.0 mm deep",
+        "`block` is here in the world file",
+        "[E0603] Error: this JOG takes the elbow link to 140.0°, outside its range -135 to 135°",
+        "Help: the elbow link can turn +135.0° from here (0.0°)",
+        "error: not moved: the jog was refused before anything was sent",
+        "counts A0 B0 C-49 D-49 E-49 F-49",
+    ] {
+        assert!(out.contains(says), "{says}:\n{out}");
+    }
+    assert_eq!(out.matches("error: not moved").count(), 3, "{out}");
+    assert_eq!(moves(&log), homed, "a refused jog sent the controller nothing it executed");
+    // Nothing known, nothing moved: a jog before homing is refused too.
+    std::fs::remove_dir_all(dir.path().join("state")).unwrap();
+    let (out, code) = ros(dir.path(), &["pins"], &format!("CONNECT {}\nJOG E +5\n", vc.port));
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("is not known") && out.contains("HOME"), "{out}");
+    assert_eq!(moves(&log), homed);
+    vc.finish();
+}
