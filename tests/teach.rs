@@ -97,15 +97,22 @@ fn a_frame_taught_at_the_arm_is_played_back_to_its_counts_exactly() {
     let vc = Controller::start(&log);
     let script = format!(
         "CONNECT {port}\nHOME\nJOG E +60\nJOG JOINT 3 -20\nJOG TOOL Z -10\nWHERE\nWORLD\nHERE taught\n\
-         JOG F +100\nJOG JOINT shoulder -4\nEDIT\nMOVE taught\nEND\nRUN\nCOMPILE\nDISCONNECT\n",
+         HERE above_block RELATIVE block\nJOG F +100\nJOG JOINT shoulder -4\nEDIT\nMOVE taught\nMOVE pin1 approach\n\
+         MOVE block above_block\nEND\nRUN\nROBOT --port {port}\nCOMPILE\nDISCONNECT\nROBOT --port {port}\n",
         port = vc.port
     );
-    let (out, code) = ros(dir.path(), &["teach", "--world", "pins.world.toml"], &script);
-    assert_eq!(code, 0, "{out}");
+    let (out, code) = ros(dir.path(), &["teach", "--world", "pins.world.toml", "--keep-going"], &script);
+    // ROBOT is refused while the monitor holds the port, and after
+    // DISCONNECT the player (in process) refuses to start off the file's
+    // start without --go-to-start.
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("(CONNECT): DISCONNECT first, then ROBOT"), "{out}");
+    assert!(out.contains("not at the file's start"), "{out}");
     assert!(out.contains("is not known") && out.contains("HOME drives motors C..F"), "{out}");
     assert!(out.contains("homed\ncounts A0 B0 C-49 D-49 E-49 F-49"), "{out}");
     let taught = taught_counts(&out);
     assert!(out.contains("new frame taught: position"), "{out}");
+    assert!(out.contains("relative to block (MOVE block above_block goes there)"), "{out}");
     assert!(out.contains("compiled teach.rpl -> teach.rhd"), "{out}");
     assert!(out.contains("rhino-play starts from there"), "{out}");
     // The world in memory got the frame, its layout kept around it.
@@ -120,7 +127,40 @@ fn a_frame_taught_at_the_arm_is_played_back_to_its_counts_exactly() {
         .output()
         .unwrap();
     assert!(played.status.success(), "{}", rig::text(&played));
+    // Ended at `block above_block`, the same pose as `taught`.
     assert_eq!(vc.finish(), taught, "{out}");
+}
+
+/// The arm's state says "not known" while a jog moves it: a monitor
+/// killed mid-jog leaves no counts for the player to trust.
+#[test]
+fn a_monitor_killed_while_jogging_leaves_the_position_unknown() {
+    let dir = workdir();
+    let vc = Controller::start(&dir.path().join("vc.log"));
+    let (out, code) = ros(dir.path(), &["pins"], &format!("CONNECT {}\nHOME\nDISCONNECT\n", vc.port));
+    assert_eq!(code, 0, "{out}");
+    let state = dir.path().join(format!("state/rhino/arms/{}", vc.port.replace('/', "_")));
+    assert!(std::fs::read_to_string(&state).unwrap().contains("\ncounts A0 B0 C-49"));
+    // Some 6 s of waist at 150 counts a second.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(dir.path())
+        .args(["ros", "pins"])
+        .env("XDG_STATE_HOME", dir.path().join("state"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    stdin.write_all(format!("CONNECT {}\nJOG F +900\n", vc.port).as_bytes()).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let text = std::fs::read_to_string(&state).unwrap();
+    assert!(text.contains("profile ") && !text.contains("counts"), "{text}");
+    let (out, code) = ros(dir.path(), &["pins"], &format!("CONNECT {}\nJOG F +1\n", vc.port));
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("is not known") && out.contains("HOME"), "{out}");
+    vc.finish();
 }
 
 #[test]

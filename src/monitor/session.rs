@@ -300,6 +300,11 @@ impl Monitor {
         if !args.iter().any(|a| a == "--port" || a.starts_with("--port=")) {
             return Reply::fail("ROBOT needs the controller's port: ROBOT --port /dev/ttyUSB0");
         }
+        if let Some(port) = self.connected_port() {
+            // The monitor's own idea of where the arm is would be stale
+            // after a run, and two hosts on one line answer each other.
+            return Reply::fail(format!("the monitor holds the arm on {port} (CONNECT): DISCONNECT first, then ROBOT"));
+        }
         let path = match self.drive_path(None, "ROBOT") {
             Ok(p) => p,
             Err(r) => return r,

@@ -45,6 +45,10 @@ impl Monitor {
         self.arm.is_some()
     }
 
+    pub(crate) fn connected_port(&self) -> Option<String> {
+        self.arm.as_ref().map(|c| c.pendant.port().to_string())
+    }
+
     /// The arm's profile: the built-in the world names (else the XR-2).
     /// A profile file is not taken: the arm's state records built-ins'
     /// values, and the player refuses a file's profile under a built-in's
