@@ -4,10 +4,15 @@
 //! the taught frame in a program and compiles it; `rhino-play` then plays
 //! the file from where DISCONNECT left the arm, and the controller ends at
 //! the taught counts exactly. A jog past a limit or into an object is
-//! refused with its diagnostic, and the controller executes nothing.
+//! refused with its diagnostic, and the controller executes nothing;
+//! Ctrl-C stops a jog where a sample ends, and a kill leaves the arm's
+//! state saying its position is not known.
 
 #[path = "rig/mod.rs"]
 mod rig;
+#[allow(dead_code)]
+#[path = "ros/terminal.rs"]
+mod terminal;
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
@@ -198,4 +203,38 @@ fn a_jog_past_a_limit_or_into_an_object_is_refused_and_nothing_is_sent() {
     assert!(out.contains("is not known") && out.contains("HOME"), "{out}");
     assert_eq!(moves(&log), homed);
     vc.finish();
+}
+
+/// Ctrl-C at a terminal during a JOG stops the arm where the sample under
+/// way is done: the prompt comes back, and WHERE, the arm's state and the
+/// controller agree on where it rests.
+#[test]
+fn ctrl_c_stops_a_jog_where_a_sample_ends() {
+    let dir = workdir();
+    let vc = Controller::start(&dir.path().join("vc.log"));
+    // As a run that ended at the reference would leave it.
+    let store = rhino_play::state::Store::under(&dir.path().join("state"), &vc.port);
+    let at_rest =
+        rhino_play::state::ArmState { counts: Some([0; 6]), journal: None, profile: Some(rhino_drive::xr2()) };
+    store.save(&at_rest).unwrap();
+    let mut t = terminal::Session::start(dir.path(), &["pins", "--world", "pins.world.toml"]);
+    t.expect("ROS> ");
+    t.send(&format!("CONNECT {}\r", vc.port));
+    t.expect("counts A0 B0 C0 D0 E0 F0");
+    t.expect("ROS> ");
+    // Some 4 s of waist at 150 counts a second.
+    t.send("JOG F +600\r");
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    t.send("\x03");
+    t.expect("stopped (Ctrl-C) where a sample ended, short of the jog's end");
+    let shown = t.expect("ROS> ");
+    let counts = shown.lines().find_map(|l| l.strip_prefix("counts ")).unwrap().trim().to_string();
+    assert!(!counts.ends_with(" F0") && !counts.ends_with(" F600"), "{shown}");
+    t.send("DISCONNECT\r");
+    t.expect("rhino-play starts from there");
+    t.expect("ROS> ");
+    t.send("QUIT\r");
+    assert_eq!(t.finish(), Some(0));
+    assert_eq!(store.load().unwrap().counts.map(|c| rhino_play::state::counts_text(&c)), Some(counts.clone()));
+    assert_eq!(vc.finish(), counts);
 }

@@ -97,8 +97,10 @@ fn recovery_dir() -> Option<PathBuf> {
 pub fn run(args: &RosArgs) -> Result<ExitCode, ExitCode> {
     let interactive = args.script.is_none() && io::stdin().is_terminal();
     let tty = io::stdout().is_terminal();
+    let arm_stop = Arc::new(AtomicBool::new(false));
     let config = Config {
         interactive,
+        arm_stop: Some(Arc::clone(&arm_stop)),
         robot: args.robot.clone(),
         format: Format::Human { color: tty && std::env::var_os("NO_COLOR").is_none(), ascii: !tty },
         recovery_dir: recovery_dir(),
@@ -108,7 +110,7 @@ pub fn run(args: &RosArgs) -> Result<ExitCode, ExitCode> {
     if interactive {
         signals::save_terminal();
     }
-    let cancelled = signals::install(interactive);
+    let cancelled = signals::install(interactive, arm_stop);
     if interactive {
         monitor.set_runner(Box::new(signals::Threaded { cancelled: cancelled.clone() }));
     }

@@ -112,7 +112,7 @@ pub fn leave_if_asked() {
 /// Takes SIGINT, SIGTERM and SIGHUP from now on; the receiver gets a
 /// message for each Ctrl-C meant for the command running (at a terminal;
 /// a script is interrupted, status 130).
-pub fn install(interactive: bool) -> Receiver<()> {
+pub fn install(interactive: bool, arm_stop: Arc<AtomicBool>) -> Receiver<()> {
     // The simulator's own handler is not set after this one (one ctrlc
     // handler a process), so it cannot take the signals from the one below.
     let _ = ctrlc::set_handler(|| {});
@@ -121,7 +121,7 @@ pub fn install(interactive: bool) -> Receiver<()> {
         Ok(mut signals) => {
             let spawned = std::thread::Builder::new().name("signals".into()).spawn(move || {
                 for signal in signals.forever() {
-                    on_signal(signal, interactive, &cancel);
+                    on_signal(signal, interactive, &cancel, &arm_stop);
                 }
             });
             if let Err(e) = spawned {
@@ -147,13 +147,15 @@ fn stop_playing() {
     }
 }
 
-fn on_signal(signal: i32, interactive: bool, cancel: &Sender<()>) {
+fn on_signal(signal: i32, interactive: bool, cancel: &Sender<()>, arm_stop: &AtomicBool) {
     let simulating = SIMULATING.load(Ordering::SeqCst);
     let playing = PLAYING.load(Ordering::SeqCst);
     if simulating {
         super::sim_terminal::request_stop();
     }
     if signal == SIGINT {
+        // A jog or homing under way stops where its sample is done.
+        arm_stop.store(true, Ordering::SeqCst);
         if playing {
             stop_playing();
         } else if simulating {

@@ -23,6 +23,7 @@ mod world;
 
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::pipeline::{self, Options, Outcome, Source};
@@ -125,6 +126,9 @@ pub struct Config {
     /// Where the recovery files are written (`$XDG_STATE_HOME/rhino/recovery`
     /// for `rhino ros`); `None`: none is written.
     pub recovery_dir: Option<PathBuf>,
+    /// Set (by Ctrl-C) to stop the arm where the sample under way is
+    /// done: a JOG's.
+    pub arm_stop: Option<Arc<AtomicBool>>,
 }
 
 impl Default for Config {
@@ -136,6 +140,7 @@ impl Default for Config {
             max_ops: crate::lower::DEFAULT_MAX_OPS,
             allow_robot_path: false,
             recovery_dir: None,
+            arm_stop: None,
         }
     }
 }

@@ -7,6 +7,8 @@
 //! is, against the arm's limits and the world's work cell
 //! (`cell::jog`), before a byte is sent; a refused jog sends nothing.
 
+use std::sync::atomic::Ordering;
+
 use nalgebra::Isometry3;
 use rhino_play::pendant::Pendant;
 
@@ -151,9 +153,15 @@ impl Monitor {
             text.push_str("error: not moved: the jog was refused before anything was sent\n");
             return Reply { text, ok: false, effect: Effect::None };
         }
+        let stop = self.config.arm_stop.clone().unwrap_or_default();
+        stop.store(false, Ordering::SeqCst);
         let Some(c) = self.arm.as_mut() else { return Reply::fail("JOG needs the arm") };
-        match c.pendant.go(&samples) {
-            Ok(_) => Reply::ok(text + &self.where_text()),
+        match c.pendant.go(&samples, &stop) {
+            Ok(at) if Some(&at) == samples.last() => Reply::ok(text + &self.where_text()),
+            Ok(_) => Reply::ok(format!(
+                "{text}stopped (Ctrl-C) where a sample ended, short of the jog's end\n{}",
+                self.where_text()
+            )),
             Err(e) => Reply::fail(format!("{text}{e}")),
         }
     }

@@ -11,6 +11,7 @@
 //! refuses only what the controller cannot be sent (a step over the
 //! profile's largest, counts outside the limits).
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use super::home;
@@ -151,8 +152,9 @@ impl Pendant {
     /// Moves the arm through `samples` (absolute counts), each sample's
     /// commands largest step first, each confirmed, every motor waited
     /// for; the state says "not known" while it moves and the counts once
-    /// it is at rest.
-    pub fn go(&mut self, samples: &[Counts]) -> Result<Counts, PendantError> {
+    /// it is at rest. `stop` set ends it where a sample is done: the
+    /// counts it returns are where the arm rests.
+    pub fn go(&mut self, samples: &[Counts], stop: &AtomicBool) -> Result<Counts, PendantError> {
         let Some(mut at) = self.counts else { return Err(PendantError::Refused(self.unknown_text())) };
         let (limits, most) = (self.profile.limits(), i64::from(self.profile.controller.max_counts_per_command));
         let mut prev = at;
@@ -173,6 +175,9 @@ impl Pendant {
         self.save(None)?;
         self.counts = None;
         for s in samples {
+            if stop.load(Ordering::SeqCst) {
+                break;
+            }
             let steps: [i8; MOTORS] = std::array::from_fn(|m| (s[m] - at[m]) as i8);
             self.sample(&steps).map_err(|what| PendantError::Lost { what })?;
             at = *s;
