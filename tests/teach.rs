@@ -202,6 +202,15 @@ fn a_jog_past_a_limit_or_into_an_object_is_refused_and_nothing_is_sent() {
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("is not known") && out.contains("HOME"), "{out}");
     assert_eq!(moves(&log), homed);
+    // A state that cannot be believed is no position either: HOME is
+    // still there to find the arm.
+    let state = dir.path().join(format!("state/rhino/arms/{}", vc.port.replace('/', "_")));
+    std::fs::create_dir_all(state.parent().unwrap()).unwrap();
+    std::fs::write(&state, "rhino-play arm 2\ncounts nonsense\n").unwrap();
+    let (out, code) = ros(dir.path(), &["pins"], &format!("CONNECT {}\nJOG E +5\n", vc.port));
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("connected to") && out.contains("is damaged") && out.contains("HOME drives"), "{out}");
+    assert_eq!(moves(&log), homed);
     vc.finish();
 }
 

@@ -50,6 +50,8 @@ pub struct Pendant {
     profile: Profile,
     /// Known counts: from the state, or from homing.
     counts: Option<Counts>,
+    /// Why the state gave no counts.
+    why_unknown: String,
     timing: Timing,
     /// Nothing is owed on the line: the next operation need not wait out
     /// replies an earlier process may still be owed.
@@ -62,18 +64,26 @@ impl Pendant {
     /// would be another's); counts recorded must agree with the switches.
     pub fn connect(port: &str, profile: &Profile) -> Result<Pendant, PendantError> {
         let store = Store::for_port(port)?;
-        let state = store.load()?;
+        // A state that cannot be believed is no position, not a reason
+        // to refuse the port: HOME finds the arm.
+        let (state, doubt) = match store.load() {
+            Ok(s) => (s, None),
+            Err(e @ (StateError::Outside { .. } | StateError::Damaged { .. })) => (ArmState::default(), Some(e)),
+            Err(e) => return Err(e.into()),
+        };
         if let Some(p) = &state.profile
             && p != profile
         {
             return Err(PendantError::Refused(format!(
-                "the arm on {port} was homed with the robot profile {}, not {} (`{}`); the values differ: {}. The limits are the arm's: teach with its profile, or HOME it to make this one the arm's",
+                "the arm on {port} was homed with the robot profile {}, not {} (`{}`); the values differ: {}. The limits are the arm's: name its profile in the world file's `robot`, or, if the arm is now this one, home it stating so: rhino-play FILE --port {port} --home --arm-profile {}",
                 super::arm::describe(p),
                 super::arm::describe(profile),
                 store.path().display(),
-                super::arm::differences_text(profile, p)
+                super::arm::differences_text(profile, p),
+                super::arm::short_hash(profile)
             )));
         }
+        let store_path = store.path().display().to_string();
         let c = &profile.controller;
         let port_handle = super::shell::open_port(port, c, c.baud).map_err(PendantError::Open)?;
         let timing = Timing::new(c, c.baud, None);
@@ -82,7 +92,16 @@ impl Pendant {
             name: port.to_string(),
             store,
             profile: profile.clone(),
-            counts: state.counts.filter(|_| state.journal.is_none()),
+            // As a run: counts only at rest, and only of a known profile.
+            counts: state.counts.filter(|_| state.journal.is_none() && state.profile.is_some()),
+            why_unknown: match (&doubt, &state.journal) {
+                (Some(e), _) => e.to_string(),
+                (None, Some(j)) => format!(
+                    "a run did not finish, and only its journal `{}` says where the arm is (rhino-play --resume continues it)",
+                    j.display()
+                ),
+                (None, None) => format!("its state `{}` records no resting counts", store_path),
+            },
             timing,
             settled: false,
         };
@@ -109,9 +128,8 @@ impl Pendant {
     /// Why the position is not known and how to know it, if it is not.
     pub fn unknown_text(&self) -> String {
         format!(
-            "where the arm on {} is, is not known (its state `{}` records no resting counts): HOME drives motors C..F to their limit switches (set the gripper open and the wrist roll at its mark first)",
-            self.name,
-            self.store.path().display()
+            "where the arm on {} is, is not known ({}): HOME drives motors C..F to their limit switches (set the gripper open and the wrist roll at its mark first)",
+            self.name, self.why_unknown
         )
     }
 
