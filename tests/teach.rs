@@ -247,3 +247,37 @@ fn ctrl_c_stops_a_jog_where_a_sample_ends() {
     assert_eq!(store.load().unwrap().counts.map(|c| rhino_play::state::counts_text(&c)), Some(counts.clone()));
     assert_eq!(vc.finish(), counts);
 }
+
+/// JOG alone at a terminal: the arrow keys jog, each key a JOG line
+/// checked and sent as a typed one; `+` a coarser step; `q` back.
+#[test]
+fn the_arrow_keys_jog_the_arm() {
+    let dir = workdir();
+    let vc = Controller::start(&dir.path().join("vc.log"));
+    let store = rhino_play::state::Store::under(&dir.path().join("state"), &vc.port);
+    let at_rest =
+        rhino_play::state::ArmState { counts: Some([0; 6]), journal: None, profile: Some(rhino_drive::xr2()) };
+    store.save(&at_rest).unwrap();
+    let mut t = terminal::Session::start(dir.path(), &["pins", "--world", "pins.world.toml"]);
+    t.expect("ROS> ");
+    t.send(&format!("CONNECT {}\r", vc.port));
+    t.expect("ROS> ");
+    t.send("JOG\r");
+    t.expect("jog step 10 counts> ");
+    t.send("\x1b[C");
+    t.expect("counts A0 B0 C0 D0 E0 F10");
+    t.expect("jog step 10 counts> ");
+    t.send("+");
+    t.expect("jog step 20 counts> ");
+    t.send("\x1b[A");
+    t.expect("counts A0 B0 C0 D0 E20 F10");
+    t.expect("jog step 20 counts> ");
+    t.send("q");
+    t.expect("ROS> ");
+    t.send("DISCONNECT\r");
+    t.expect("rhino-play starts from there");
+    t.expect("ROS> ");
+    t.send("QUIT\r");
+    assert_eq!(t.finish(), Some(0));
+    assert_eq!(vc.finish(), "A0 B0 C0 D0 E20 F10");
+}

@@ -13,6 +13,7 @@ pub mod plot;
 pub mod robot;
 pub mod ros;
 pub mod ros_complete;
+pub mod ros_jog;
 pub mod ros_signals;
 pub mod sim_terminal;
 pub mod trace;

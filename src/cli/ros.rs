@@ -448,6 +448,13 @@ fn handle(
                 return false;
             }
         },
+        Effect::JogKeys => {
+            super::ros_jog::run(monitor, &mut |m, line| {
+                let reply = command(m, cancelled, |m| m.execute(line));
+                out(&reply.text);
+            });
+            return false;
+        }
         effect => {
             carry_out(effect, true);
             return false;

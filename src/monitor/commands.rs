@@ -196,7 +196,7 @@ pub(crate) const COMMANDS: &[Spec] = &[
     whole(
         Cmd::Jog,
         "JOG",
-        "JOG E +20 | JOG JOINT 3 +5 | JOG TOOL Z -5  (typed in full)",
+        "JOG E +20 | JOG JOINT 3 +5 | JOG TOOL Z -5 | JOG alone at a terminal: arrow keys  (typed in full)",
         "move the connected arm by counts, by a joint's degrees or the tip's mm; checked against the limits and the work cell first",
     ),
     whole(Cmd::Where, "WHERE", "WHERE  (typed in full)", "the connected arm's counts, link angles and tip pose"),

@@ -27,6 +27,9 @@ pub enum Effect {
     },
     /// Show the terminal simulator on this trace.
     Sim(Box<Trace>),
+    /// Jog the connected arm by keys (JOG's key sub-mode), each key a
+    /// `JOG` line.
+    JogKeys,
     /// Play this drive file as `rhino-play` would, with these arguments.
     Robot {
         drive: PathBuf,

@@ -122,11 +122,15 @@ impl Monitor {
     }
 
     pub(crate) fn jog(&mut self, rest: &str) -> Reply {
+        let keys = self.config.interactive;
         let c = match self.arm("JOG") {
             Ok(c) => c,
             Err(r) => return r,
         };
         let Some(from) = c.pendant.counts() else { return Reply::fail(c.pendant.unknown_text()) };
+        if rest.is_empty() && keys {
+            return Reply::ok("").with(Effect::JogKeys);
+        }
         let to = match jog::parse(rest, &c.profile).and_then(|j| jog::target(&j, &c.profile, &c.arm, &from)) {
             Ok(t) => t,
             Err(e) => return Reply::fail(e),
