@@ -26,8 +26,9 @@ pub(crate) struct Connected {
     arm: Arm,
 }
 
-/// A number for a taught frame: to a micrometre and a millidegree's
-/// hundredth, so that the frame's counts round back to the arm's.
+/// A number for a taught frame, to six decimals (mm, degrees): far finer
+/// than a count, so that a MOVE to the frame rounds back to the arm's
+/// counts (the world's other numbers are written to three).
 fn exact(x: f64) -> String {
     let r = (x * 1e6).round() / 1e6;
     if r == 0.0 { "0".into() } else { format!("{r}") }
@@ -52,9 +53,8 @@ impl Monitor {
     }
 
     /// The arm's profile: the built-in the world names (else the XR-2).
-    /// A profile file is not taken: the arm's state records built-ins'
-    /// values, and the player refuses a file's profile under a built-in's
-    /// name.
+    /// Only a built-in, for now: a profile file would have to be read
+    /// through the [`super::Disk`] and checked as the pipeline checks it.
     fn teach_profile(&self) -> Result<Profile, String> {
         if let Some(r) = &self.config.robot {
             return Err(format!(
