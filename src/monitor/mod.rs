@@ -13,23 +13,27 @@ mod check;
 mod commands;
 mod doc;
 mod edit;
+mod jog;
 mod program;
 mod recovery;
+mod reply;
 mod session;
+mod teach;
 mod world;
 
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::pipeline::{self, Options, Outcome, Source};
 use crate::render::Format;
-use crate::trace::Trace;
 
 pub use check::{Checked, Finding};
 pub use commands::{STATEMENTS, completions};
 pub use doc::WorldDoc;
 pub use program::Program;
+pub use reply::{Effect, Reply};
 
 use commands::{Cmd, Lookup};
 
@@ -122,6 +126,9 @@ pub struct Config {
     /// Where the recovery files are written (`$XDG_STATE_HOME/rhino/recovery`
     /// for `rhino ros`); `None`: none is written.
     pub recovery_dir: Option<PathBuf>,
+    /// Set (by Ctrl-C) to stop the arm where the sample under way is
+    /// done: a JOG's.
+    pub arm_stop: Option<Arc<AtomicBool>>,
 }
 
 impl Default for Config {
@@ -133,58 +140,8 @@ impl Default for Config {
             max_ops: crate::lower::DEFAULT_MAX_OPS,
             allow_robot_path: false,
             recovery_dir: None,
+            arm_stop: None,
         }
-    }
-}
-
-/// What the caller must do after printing a reply.
-pub enum Effect {
-    None,
-    Quit,
-    /// Ask `question` (yes or no); on yes, [`Monitor::execute_confirmed`]
-    /// with `then`.
-    Confirm {
-        question: String,
-        then: String,
-    },
-    /// Ask for the frame's n, o, a and p, then execute the `NEW` they make.
-    AskFrame {
-        name: String,
-    },
-    /// Put line `n` into the line editor with `text`, then execute
-    /// `MODIFY n EDITED`.
-    EditLine {
-        n: u32,
-        text: String,
-    },
-    /// Show the terminal simulator on this trace.
-    Sim(Box<Trace>),
-    /// Play this drive file with `rhino-play`, with these arguments.
-    Robot {
-        drive: PathBuf,
-        args: Vec<String>,
-    },
-}
-
-pub struct Reply {
-    pub text: String,
-    /// `false`: the command failed (a script stops, its exit status is 1).
-    pub ok: bool,
-    pub effect: Effect,
-}
-
-impl Reply {
-    pub(crate) fn ok(text: impl Into<String>) -> Reply {
-        Reply { text: text.into(), ok: true, effect: Effect::None }
-    }
-
-    pub(crate) fn fail(text: impl AsRef<str>) -> Reply {
-        Reply { text: format!("error: {}\n", text.as_ref()), ok: false, effect: Effect::None }
-    }
-
-    pub(crate) fn with(mut self, effect: Effect) -> Reply {
-        self.effect = effect;
-        self
     }
 }
 
@@ -209,6 +166,8 @@ pub struct Monitor {
     pending: Option<recovery::Pending>,
     /// [`Monitor::lines_checked`].
     lines_checked: u64,
+    /// The arm, once CONNECTed.
+    arm: Option<teach::Connected>,
 }
 
 impl Monitor {
@@ -225,6 +184,7 @@ impl Monitor {
             runner: Box::new(Inline),
             pending: None,
             lines_checked: 0,
+            arm: None,
         }
     }
 
@@ -370,6 +330,11 @@ impl Monitor {
             Cmd::Compile => self.compile(arg),
             Cmd::Robot => self.robot(rest),
             Cmd::Dry => self.dry(),
+            Cmd::Connect => self.connect(rest),
+            Cmd::Home => self.home_arm(confirmed),
+            Cmd::Jog => self.jog(rest),
+            Cmd::Where => self.where_command(),
+            Cmd::Disconnect => self.disconnect(),
         }
     }
 
