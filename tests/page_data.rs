@@ -81,17 +81,7 @@ fn a_drive_files_page_is_the_page_of_its_trace() {
 #[test]
 fn a_long_programs_page_holds_a_few_bytes_a_sample() {
     let dir = tempfile::tempdir().unwrap();
-    let root = env!("CARGO_MANIFEST_DIR");
-    let pins = std::fs::read_to_string(format!("{root}/examples/pins.rpl")).unwrap();
-    let body: Vec<&str> = pins
-        .lines()
-        .map(|l| l.trim_start_matches(|c: char| c.is_ascii_digit()).trim())
-        .filter(|l| *l != "END")
-        .collect();
-    let program = dir.path().join("long.rpl");
-    std::fs::write(&program, format!("REPEAT 200\n{}\nAGAIN\nEND\n", body.join("\n"))).unwrap();
-    let world = std::fs::read(format!("{root}/examples/pins.world.toml")).unwrap();
-    std::fs::write(dir.path().join("long.world.toml"), common::frames_only(&world)).unwrap();
+    let program = common::long_pins(dir.path(), 200);
     let bytes = std::fs::read(&program).unwrap();
     let mut files = |p: &Path| std::fs::read(p);
     let opts = Options { trace: true, trace_page: true, ..Options::default() };

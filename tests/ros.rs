@@ -17,6 +17,7 @@ use std::process::Command;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
+use common::ros;
 use rhino::monitor::{Config, Disk, Effect, Monitor};
 
 /// A folder with some of the examples in it, as a user's working folder:
@@ -31,39 +32,6 @@ fn workdir() -> tempfile::TempDir {
         }
     }
     dir
-}
-
-/// `rhino ros ARGS < script` in `dir`, its recovery files under
-/// `dir/state`: everything it printed, and its status.
-fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
-    use std::io::Write;
-    use std::process::Stdio;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
-        .current_dir(dir)
-        .arg("ros")
-        .args(args)
-        .env("NO_COLOR", "1")
-        .env("XDG_STATE_HOME", dir.join("state"))
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Written from a thread: a long script fills the pipe while the
-    // monitor's answers fill the other.
-    let mut stdin = child.stdin.take().unwrap();
-    let script = script.to_string();
-    let writer = std::thread::spawn(move || {
-        let _ = stdin.write_all(script.as_bytes());
-    });
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    let mut text = String::from_utf8_lossy(&out.stdout).into_owned();
-    if !out.stderr.is_empty() {
-        text.push_str("--- stderr\n");
-        text.push_str(&String::from_utf8_lossy(&out.stderr));
-    }
-    (text, out.status.code().unwrap_or(-1))
 }
 
 /// A transcript without the places that differ from run to run: the

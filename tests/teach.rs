@@ -8,6 +8,7 @@
 //! Ctrl-C stops a jog where a sample ends, and a kill leaves the arm's
 //! state saying its position is not known.
 
+mod common;
 #[path = "rig/mod.rs"]
 mod rig;
 #[allow(dead_code)]
@@ -17,6 +18,8 @@ mod terminal;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
 use std::process::{Child, ChildStdout, Command, Stdio};
+
+use common::ros;
 
 /// The virtual Mark III as it starts by default, logging the moves it
 /// executes.
@@ -56,26 +59,6 @@ impl Drop for Controller {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
-}
-
-/// `rhino ros ARGS` in `dir` with `script` piped in: what it printed, and
-/// its status.
-fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
-        .current_dir(dir)
-        .arg("ros")
-        .args(args)
-        .env("NO_COLOR", "1")
-        .env("XDG_STATE_HOME", dir.join("state"))
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(script.as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
-    (text, out.status.code().unwrap_or(-1))
 }
 
 fn moves(log: &Path) -> Vec<String> {
@@ -214,6 +197,21 @@ fn a_jog_past_a_limit_or_into_an_object_is_refused_and_nothing_is_sent() {
     vc.finish();
 }
 
+/// The monitor on pins at a terminal in `dir`, connected to `vc`, the
+/// arm's state at the reference as a run that ended there leaves it: the
+/// session, the state's store, and what CONNECT printed.
+fn connected_at_a_terminal(dir: &Path, vc: &Controller) -> (terminal::Session, rhino_play::state::Store, String) {
+    let store = rhino_play::state::Store::under(&dir.join("state"), &vc.port);
+    let at_rest =
+        rhino_play::state::ArmState { counts: Some([0; 6]), journal: None, profile: Some(rhino_drive::xr2()) };
+    store.save(&at_rest).unwrap();
+    let mut t = terminal::Session::start(dir, &["pins", "--world", "pins.world.toml"]);
+    t.expect("ROS> ");
+    t.send(&format!("CONNECT {}\r", vc.port));
+    let connected = t.expect("ROS> ");
+    (t, store, connected)
+}
+
 /// Ctrl-C at a terminal during a JOG stops the arm where the sample under
 /// way is done: the prompt comes back, and WHERE, the arm's state and the
 /// controller agree on where it rests.
@@ -221,16 +219,8 @@ fn a_jog_past_a_limit_or_into_an_object_is_refused_and_nothing_is_sent() {
 fn ctrl_c_stops_a_jog_where_a_sample_ends() {
     let dir = workdir();
     let vc = Controller::start(&dir.path().join("vc.log"));
-    // As a run that ended at the reference would leave it.
-    let store = rhino_play::state::Store::under(&dir.path().join("state"), &vc.port);
-    let at_rest =
-        rhino_play::state::ArmState { counts: Some([0; 6]), journal: None, profile: Some(rhino_drive::xr2()) };
-    store.save(&at_rest).unwrap();
-    let mut t = terminal::Session::start(dir.path(), &["pins", "--world", "pins.world.toml"]);
-    t.expect("ROS> ");
-    t.send(&format!("CONNECT {}\r", vc.port));
-    t.expect("counts A0 B0 C0 D0 E0 F0");
-    t.expect("ROS> ");
+    let (mut t, store, connected) = connected_at_a_terminal(dir.path(), &vc);
+    assert!(connected.contains("counts A0 B0 C0 D0 E0 F0"), "{connected}");
     // Some 4 s of waist at 150 counts a second.
     t.send("JOG F +600\r");
     std::thread::sleep(std::time::Duration::from_millis(1500));
@@ -254,14 +244,7 @@ fn ctrl_c_stops_a_jog_where_a_sample_ends() {
 fn the_arrow_keys_jog_the_arm() {
     let dir = workdir();
     let vc = Controller::start(&dir.path().join("vc.log"));
-    let store = rhino_play::state::Store::under(&dir.path().join("state"), &vc.port);
-    let at_rest =
-        rhino_play::state::ArmState { counts: Some([0; 6]), journal: None, profile: Some(rhino_drive::xr2()) };
-    store.save(&at_rest).unwrap();
-    let mut t = terminal::Session::start(dir.path(), &["pins", "--world", "pins.world.toml"]);
-    t.expect("ROS> ");
-    t.send(&format!("CONNECT {}\r", vc.port));
-    t.expect("ROS> ");
+    let (mut t, _, _) = connected_at_a_terminal(dir.path(), &vc);
     t.send("JOG\r");
     t.expect("jog step 10 counts> ");
     t.send("\x1b[C");

@@ -316,17 +316,7 @@ fn a_screenshot_of_the_page_shows_the_arm() {
 /// alone (after the first pass the pins would be in their holes), which
 /// compiles: `rhino check` says so.
 fn long_program(dir: &Path, passes: usize) -> PathBuf {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let pins = std::fs::read_to_string(format!("{root}/examples/pins.rpl")).unwrap();
-    let body: Vec<&str> = pins
-        .lines()
-        .map(|l| l.trim_start_matches(|c: char| c.is_ascii_digit()).trim())
-        .filter(|l| *l != "END")
-        .collect();
-    let program = dir.join("long.rpl");
-    std::fs::write(&program, format!("REPEAT {passes}\n{}\nAGAIN\nEND\n", body.join("\n"))).unwrap();
-    let world = std::fs::read(format!("{root}/examples/pins.world.toml")).unwrap();
-    std::fs::write(dir.join("long.world.toml"), common::frames_only(&world)).unwrap();
+    let program = common::long_pins(dir, passes);
     let o = common::rhino(&["check", program.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "pins × {passes} must compile: {}", String::from_utf8_lossy(&o.stderr));
     program

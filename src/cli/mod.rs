@@ -15,6 +15,7 @@ pub mod robot;
 pub mod ros;
 pub mod ros_complete;
 pub mod ros_jog;
+mod ros_script;
 pub mod ros_signals;
 pub mod sim;
 pub mod sim_terminal;

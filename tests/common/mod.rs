@@ -120,3 +120,56 @@ pub fn frames_only(world: &[u8]) -> Vec<u8> {
     doc.remove("objects");
     doc.to_string().into_bytes()
 }
+
+/// `rhino ros ARGS < script` in `dir`, its recovery files and the arm's
+/// state under `dir/state`: everything it printed, and its status.
+#[allow(dead_code)]
+pub fn ros(dir: &Path, args: &[&str], script: &str) -> (String, i32) {
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_rhino"))
+        .current_dir(dir)
+        .arg("ros")
+        .args(args)
+        .env("NO_COLOR", "1")
+        .env("XDG_STATE_HOME", dir.join("state"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Written from a thread: a long script fills the pipe while the
+    // monitor's answers fill the other.
+    let mut stdin = child.stdin.take().unwrap();
+    let script = script.to_string();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(script.as_bytes());
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    let mut text = String::from_utf8_lossy(&out.stdout).into_owned();
+    if !out.stderr.is_empty() {
+        text.push_str("--- stderr\n");
+        text.push_str(&String::from_utf8_lossy(&out.stderr));
+    }
+    (text, out.status.code().unwrap_or(-1))
+}
+
+/// `dir/long.rpl`, the pins task's statements in `REPEAT passes`, beside
+/// `dir/long.world.toml`, the pins world's frames alone (after its first
+/// pass the loop's pins would be in their holes): the program's path.
+#[allow(dead_code)]
+pub fn long_pins(dir: &Path, passes: usize) -> std::path::PathBuf {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let pins = std::fs::read_to_string(format!("{root}/examples/pins.rpl")).unwrap();
+    let body: Vec<&str> = pins
+        .lines()
+        .map(|l| l.trim_start_matches(|c: char| c.is_ascii_digit()).trim())
+        .filter(|l| *l != "END")
+        .collect();
+    let program = dir.join("long.rpl");
+    std::fs::write(&program, format!("REPEAT {passes}\n{}\nAGAIN\nEND\n", body.join("\n"))).unwrap();
+    let world = std::fs::read(format!("{root}/examples/pins.world.toml")).unwrap();
+    std::fs::write(dir.join("long.world.toml"), frames_only(&world)).unwrap();
+    program
+}
