@@ -7,7 +7,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-use rhino::kin::{Arm, Links};
+use rhino::kin::{Arm, Config, Links};
 use rhino::motion::interp;
 use rhino::motion::line::{self, Line};
 use rhino::robot;
@@ -21,7 +21,7 @@ fn down(r: f64, th: f64, z: f64, yaw: f64) -> Isometry3<f64> {
 
 struct Case {
     start: Links,
-    config: (bool, bool),
+    config: Config,
     counts: [i64; MOTORS],
     from: Isometry3<f64>,
     to: Isometry3<f64>,
@@ -42,7 +42,7 @@ fn cases(arm: &Arm, motors: &[Motor; 5]) -> Vec<Case> {
         for i in 0..5 {
             counts[motors[i].index()] = c[i].round() as i64;
         }
-        let case = Case { start: s.links, config: (s.elbow_up, s.flipped), counts, from: arm.fk(&s.links), to };
+        let case = Case { start: s.links, config: s.config(), counts, from: arm.fk(&s.links), to };
         if moves(arm, motors, &case).is_some() && arm.ik(&to, &s.links).is_ok() {
             out.push(case);
         }

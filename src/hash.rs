@@ -108,9 +108,10 @@ mod tests {
 
     #[test]
     fn keys_that_differ_anywhere_hash_apart() {
-        let hash =
-            |k: &([u64; 5], [i64; 6], Option<(bool, bool)>)| BuildHasherDefault::<FastHasher>::default().hash_one(k);
-        let base = ([1, 2, 3, 4, 5], [6, 7, 8, 9, 10, 11], Some((true, false)));
+        let hash = |k: &([u64; 5], [i64; 6], Option<crate::kin::Config>)| {
+            BuildHasherDefault::<FastHasher>::default().hash_one(k)
+        };
+        let base = ([1, 2, 3, 4, 5], [6, 7, 8, 9, 10, 11], Some(crate::kin::Config { elbow_up: true, flipped: false }));
         let mut seen = std::collections::HashSet::new();
         seen.insert(hash(&base));
         for i in 0..5 {
@@ -126,7 +127,7 @@ mod tests {
             assert!(seen.insert(hash(&k)));
         }
         assert!(seen.insert(hash(&(base.0, base.1, None))));
-        assert!(seen.insert(hash(&(base.0, base.1, Some((false, false))))));
+        assert!(seen.insert(hash(&(base.0, base.1, Some(crate::kin::Config { elbow_up: false, flipped: false })))));
     }
 
     #[test]
@@ -136,7 +137,7 @@ mod tests {
             .map(|i| {
                 let links = [f64::from(i % 256) * 0.01, f64::from(i / 256) * -0.02, 0.5, 1.0, 0.0].map(f64::to_bits);
                 let counts = [i64::from(i % 7), i64::from(i % 256), i64::from(i / 256), 0, -40, 12];
-                BuildHasherDefault::<FastHasher>::default().hash_one((links, counts, None::<(bool, bool)>))
+                BuildHasherDefault::<FastHasher>::default().hash_one((links, counts, None::<crate::kin::Config>))
             })
             .collect();
         // 2^16 keys into 2^16 buckets: a random hash fills 63% of them.

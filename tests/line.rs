@@ -88,7 +88,7 @@ fn every_sample_and_the_whole_executed_path_stay_within_the_tolerance_of_the_lin
         }
         let setup = line::Setup { arm: &arm, motors: &motors, max_step, tolerance_mm: tol, path: &path, start: counts };
         let line = Line::new(&arm.fk(&start_links), &to).expect("no half turns here");
-        let p = match line::plan(&setup, &line, &start_links, (start.elbow_up, start.flipped)) {
+        let p = match line::plan(&setup, &line, &start_links, start.config()) {
             Ok(p) => p,
             Err(line::Fault::Tolerance { achievable_mm, .. }) => {
                 assert!(achievable_mm > tol, "line {tried}: refused at {achievable_mm} mm, within {tol}");
@@ -153,7 +153,7 @@ fn a_line_near_the_waist_axis_is_a_spin_and_one_across_it_too() {
         let setup =
             line::Setup { arm: &arm, motors: &motors, max_step: 50, tolerance_mm: 1.0, path: &path, start: counts };
         let line = Line::new(&from, &to).unwrap();
-        let got = line::plan(&setup, &line, &start.links, (start.elbow_up, start.flipped));
+        let got = line::plan(&setup, &line, &start.links, start.config());
         match got {
             Err(line::Fault::Spin { at_mm, from_axis_mm, turn_deg }) if spin => {
                 assert!((at_mm - 120.0).abs() < 1.0, "{at_mm}");

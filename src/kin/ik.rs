@@ -12,6 +12,15 @@ use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 use super::{Arm, Links, POSITION_TOL_MM, Violation, atan2, wrap};
 use crate::robot::JOINTS;
 
+/// Which of a pose's solutions an arm is in: the elbow up or down, the
+/// waist facing the wrist or turned half a turn from it. A straight line
+/// keeps one; a MOVE that changes it is warned of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Config {
+    pub elbow_up: bool,
+    pub flipped: bool,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Solution {
     pub links: Links,
@@ -20,6 +29,12 @@ pub struct Solution {
     /// The waist turned half a turn from facing the wrist: the arm reaches
     /// back over itself.
     pub flipped: bool,
+}
+
+impl Solution {
+    pub fn config(&self) -> Config {
+        Config { elbow_up: self.elbow_up, flipped: self.flipped }
+    }
 }
 
 /// Why no solution of a pose is within the limits: the one nearest the

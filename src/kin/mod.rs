@@ -8,7 +8,7 @@ mod limits;
 mod verify;
 
 pub(crate) use ik::distance2 as ik_distance2;
-pub use ik::{FAR_MM, IkError, ORIENTATION_TOL_DEG, Refused, Solution, Solutions};
+pub use ik::{Config, FAR_MM, IkError, ORIENTATION_TOL_DEG, Refused, Solution, Solutions};
 pub use limits::Violation;
 pub use verify::{Miss, POSITION_TOL_MM};
 

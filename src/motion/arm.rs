@@ -98,15 +98,14 @@ impl Planner<'_> {
                 return state;
             }
         };
-        if let Some(prev) = state.config.filter(|c| *c != (best.elbow_up, best.flipped)) {
-            let what = match (prev.1 != best.flipped, best.flipped) {
+        if let Some(prev) = state.config.filter(|c| *c != best.config()) {
+            let what = match (prev.flipped != best.flipped, best.flipped) {
                 (true, true) => "the arm swings over its shoulder to reach back over itself",
                 (true, false) => "the arm swings back over its shoulder to face the wrist",
                 _ if best.elbow_up => "the elbow flips up",
                 _ => "the elbow flips down",
             };
-            let stays =
-                sols.as_slice().iter().any(|s| (s.elbow_up, s.flipped) == prev && self.arm.within_limits(&s.links));
+            let stays = sols.as_slice().iter().any(|s| s.config() == prev && self.arm.within_limits(&s.links));
             let why = if stays {
                 "the nearest solution is in another configuration"
             } else {
@@ -126,6 +125,6 @@ impl Planner<'_> {
             let seg = Segment::new(index, SegmentKind::Move, state.links, best.links, samples, fractions, Vec::new());
             self.segments.push(seg);
         }
-        State { links: best.links, counts, config: Some((best.elbow_up, best.flipped)) }
+        State { links: best.links, counts, config: Some(best.config()) }
     }
 }

@@ -21,7 +21,7 @@ use rhino_drive::{JOINTS, Motor};
 
 use super::executed::StepPath;
 use super::interp::Counts;
-use crate::kin::{Arm, IkError, Links, Violation, wrap};
+use crate::kin::{Arm, Config, IkError, Links, Violation, wrap};
 
 /// The least distance (mm) from the waist axis at which a line may pass
 /// the arm's waist point while its waist turns more than [`SPIN_DEG`].
@@ -158,8 +158,8 @@ enum Miss {
 }
 
 /// The samples of `line` from link angles `start` (whose counts are
-/// `setup.start`) in configuration `config` (elbow up, flipped).
-pub fn plan(setup: &Setup<'_>, line: &Line, start: &Links, config: (bool, bool)) -> Result<Planned, Fault> {
+/// `setup.start`) in configuration `config`.
+pub fn plan(setup: &Setup<'_>, line: &Line, start: &Links, config: Config) -> Result<Planned, Fault> {
     let grid = scan(setup.arm, line, start, config, setup.tolerance_mm)?;
     spin(setup.arm, line, &grid)?;
     let mut out = Planned::default();
@@ -258,7 +258,7 @@ impl Setup<'_> {
         line: &Line,
         a: Point,
         b: Point,
-        config: (bool, bool),
+        config: Config,
         depth: u32,
         out: &mut Planned,
     ) -> Result<(), Fault> {
@@ -308,14 +308,14 @@ fn from_axis(arm: &Arm, line: &Line, s: f64) -> f64 {
 
 /// The link angles at fraction `s` in configuration `config`, continuing
 /// `prev` (each angle the turn nearest it).
-fn solve(arm: &Arm, line: &Line, s: f64, prev: &Links, config: (bool, bool)) -> Result<Links, Miss> {
+fn solve(arm: &Arm, line: &Line, s: f64, prev: &Links, config: Config) -> Result<Links, Miss> {
     let sols = match arm.ik(&line.at(s), prev) {
         Ok(sols) => sols,
         Err(IkError::OutOfReach { .. }) => return Err(Miss::Reach),
         Err(IkError::Orientation { .. }) => return Err(Miss::Orientation),
         Err(IkError::InvalidPose) => return Err(Miss::Reach),
     };
-    let Some(sol) = sols.as_slice().iter().find(|x| (x.elbow_up, x.flipped) == config) else {
+    let Some(sol) = sols.as_slice().iter().find(|x| x.config() == config) else {
         return Err(Miss::Branch);
     };
     let q: Links = std::array::from_fn(|i| prev[i] + wrap(sol.links[i] - prev[i]));
@@ -326,7 +326,7 @@ fn solve(arm: &Arm, line: &Line, s: f64, prev: &Links, config: (bool, bool)) -> 
 }
 
 /// The line solved at evenly spaced fractions, from `start`.
-fn scan(arm: &Arm, line: &Line, start: &Links, config: (bool, bool), tol: f64) -> Result<Vec<Point>, Fault> {
+fn scan(arm: &Arm, line: &Line, start: &Links, config: Config, tol: f64) -> Result<Vec<Point>, Fault> {
     let span = line.length.max(line.angle * LEVER_MM);
     let n = ((span / tol).ceil() as usize).clamp(4, MAX_GRID);
     let mut grid = Vec::with_capacity(n + 1);
@@ -352,7 +352,7 @@ fn scan(arm: &Arm, line: &Line, start: &Links, config: (bool, bool), tol: f64) -
 
 /// The fault of a line that first misses at fraction `s` (with `miss`),
 /// having been solved up to `good`: where exactly, and how far at worst.
-fn fault(arm: &Arm, line: &Line, config: (bool, bool), good: Point, s: f64, miss: Miss, n: usize) -> Fault {
+fn fault(arm: &Arm, line: &Line, config: Config, good: Point, s: f64, miss: Miss, n: usize) -> Fault {
     // Where it first fails, to a millionth of the step.
     let (mut lo, mut hi) = (good, s);
     for _ in 0..24 {

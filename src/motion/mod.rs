@@ -21,7 +21,7 @@ use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 
 use crate::diag::{Diagnostic, Diagnostics, codes};
 use crate::hash::FastMap;
-use crate::kin::{Arm, Links};
+use crate::kin::{Arm, Config, Links};
 use crate::lower::ir::{End, Ir, Op, OpKind, PoseId};
 use crate::resolve::Target;
 use crate::robot::Profile;
@@ -141,11 +141,11 @@ impl Motion {
 struct State {
     links: Links,
     counts: Counts,
-    config: Option<(bool, bool)>,
+    config: Option<Config>,
 }
 
 /// A [`State`] as a hash key: the link angles by their bits.
-type StateKey = ([u64; JOINTS], Counts, Option<(bool, bool)>);
+type StateKey = ([u64; JOINTS], Counts, Option<Config>);
 
 impl State {
     fn key(&self) -> StateKey {

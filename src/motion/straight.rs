@@ -8,7 +8,7 @@ use rhino_drive::SegmentKind;
 use super::line::{self, Fault, Line, SPIN_DEG, SPIN_MM};
 use super::{Planner, Segment, State, frame_labels, table, unsolved};
 use crate::diag::{Diagnostic, codes};
-use crate::kin::{Links, ORIENTATION_TOL_DEG, Violation};
+use crate::kin::{Config, Links, ORIENTATION_TOL_DEG, Violation};
 use crate::lower::ir::Op;
 use crate::resolve::Target;
 use crate::span::Span;
@@ -95,13 +95,13 @@ impl Planner<'_> {
     }
 
     /// The configuration (elbow up, flipped) link angles `q` are in.
-    fn config_of(&self, q: &Links) -> Option<(bool, bool)> {
+    fn config_of(&self, q: &Links) -> Option<Config> {
         let sols = self.arm.ik(&self.arm.fk(q), q).ok()?;
         let near = |s: &&crate::kin::Solution| crate::kin::ik_distance2(&s.links, q);
-        sols.as_slice().iter().min_by(|a, b| near(a).total_cmp(&near(b))).map(|s| (s.elbow_up, s.flipped))
+        sols.as_slice().iter().min_by(|a, b| near(a).total_cmp(&near(b))).map(|s| s.config())
     }
 
-    fn fault_diagnostic(&self, fault: &Fault, line: &Line, span: Span, config: (bool, bool)) -> Diagnostic {
+    fn fault_diagnostic(&self, fault: &Fault, line: &Line, span: Span, config: Config) -> Diagnostic {
         let of = format!("of {:.1} mm", line.length);
         let joints = &self.profile.drive.joints;
         let split = "split the line with a MOVES to a pose between that avoids it, or reach the target with MOVE";
@@ -201,7 +201,7 @@ impl Planner<'_> {
     }
 }
 
-fn config_name((elbow_up, flipped): (bool, bool)) -> String {
+fn config_name(Config { elbow_up, flipped }: Config) -> String {
     let elbow = if elbow_up { "elbow up" } else { "elbow down" };
     let facing = if flipped { "reaching back over the shoulder" } else { "facing the wrist" };
     format!("in its configuration ({elbow}, {facing})")

@@ -12,7 +12,7 @@
 
 use super::{Counts, Planner, State, plan_with};
 use crate::diag::Diagnostics;
-use crate::kin::{Arm, Links};
+use crate::kin::{Arm, Config, Links};
 use crate::lower::ir::{Ir, Op, OpKind};
 use crate::resolve::Target;
 use crate::robot::Profile;
@@ -80,7 +80,7 @@ impl Planner<'_> {
         match self.arm.nearest(&sols, &state.links) {
             Ok(best) => {
                 self.lost = false;
-                self.at_links(&state, &best.links, Some((best.elbow_up, best.flipped)))
+                self.at_links(&state, &best.links, Some(best.config()))
             }
             Err(refused) => {
                 let d = super::unsolved::limit_error(self.profile, op.span, &refused, sols.as_slice().len() - 1);
@@ -91,7 +91,7 @@ impl Planner<'_> {
     }
 
     /// The arm at `links`, the gripper as in `state`.
-    fn at_links(&self, state: &State, links: &Links, config: Option<(bool, bool)>) -> State {
+    fn at_links(&self, state: &State, links: &Links, config: Option<Config>) -> State {
         let real = self.arm.motor_counts(links);
         let mut counts = state.counts;
         for (j, m) in self.motors.iter().enumerate() {

@@ -32,7 +32,7 @@ pub use csv::{csv, executed_csv};
 pub use drive_file::drive_samples;
 pub use executed::{ExecutedPoint, Run, executed};
 pub use joint_trajectory::{JointTrajectory, joint_trajectory};
-pub use objects::{Object, Part, Placement};
+pub use objects::{Object, Part, PartShape, Placement};
 pub(crate) use program::ProgramRun;
 
 /// The format's name and version, first in every trace.

@@ -26,11 +26,21 @@ pub struct Object {
     pub path: Vec<Placement>,
 }
 
+/// What a part is drawn as (written `box`, `cylinder`, `sphere`): each
+/// view matches on it, so a shape added here is one each must draw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PartShape {
+    Box,
+    /// Along its z.
+    Cylinder,
+    Sphere,
+}
+
 /// One solid of an object, in the object's frame, centred at `pose`.
 #[derive(Clone, Debug, Serialize)]
 pub struct Part {
-    /// `box`, `cylinder` (along its z) or `sphere`.
-    pub shape: &'static str,
+    pub shape: PartShape,
     /// A box's sides; a cylinder's diameter, diameter and height; a
     /// sphere's diameter three times. mm.
     pub size: [f64; 3],
@@ -68,9 +78,12 @@ pub(crate) fn objects(world: &World, run: Option<&CellRun>) -> Vec<Object> {
 
 fn part(s: &Solid) -> Part {
     let (shape, size) = match s.shape {
-        Shape::Box { half } => ("box", half.map(|h| 2.0 * h)),
-        Shape::Cylinder { radius, half_height } => ("cylinder", [2.0 * radius, 2.0 * radius, 2.0 * half_height]),
-        Shape::Sphere { radius } | Shape::Capsule { radius, .. } => ("sphere", [2.0 * radius; 3]),
+        Shape::Box { half } => (PartShape::Box, half.map(|h| 2.0 * h)),
+        Shape::Cylinder { radius, half_height } => {
+            (PartShape::Cylinder, [2.0 * radius, 2.0 * radius, 2.0 * half_height])
+        }
+        // A capsule is only the arm's, never an object's: drawn as its sphere.
+        Shape::Sphere { radius } | Shape::Capsule { radius, .. } => (PartShape::Sphere, [2.0 * radius; 3]),
     };
     Part { shape, size, pose: pose(&s.pose.to_isometry()) }
 }

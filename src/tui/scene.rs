@@ -8,7 +8,7 @@ use nalgebra::{Point3, Vector3};
 use super::shown::Executed;
 use crate::kin::{Arm, Links};
 use crate::robot::Profile;
-use crate::trace::{Pose, Trace};
+use crate::trace::{PartShape, Pose, Trace};
 use rhino_drive::JOINTS;
 
 /// Every path point is kept up to this many; beyond, every n-th.
@@ -232,20 +232,14 @@ pub(super) fn object_edges(trace: &Trace, k: usize) -> Vec<(Point3<f64>, Point3<
                 Point3::new(v.x, v.y, v.z)
             };
             let mut edge = |a: Point3<f64>, b: Point3<f64>| out.push((a, b, carried));
-            if part.shape == "box" {
-                let c: Vec<Point3<f64>> = (0..8)
-                    .map(|k| {
-                        let s = |bit: usize, v: f64| if k & bit != 0 { v } else { -v };
-                        pt(s(1, h[0]), s(2, h[1]), s(4, h[2]))
-                    })
-                    .collect();
-                for (a, b) in
-                    [(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)]
-                {
-                    edge(c[a], c[b]);
+            let cylinder = match part.shape {
+                PartShape::Cylinder => true,
+                PartShape::Sphere => false,
+                PartShape::Box => {
+                    box_edges(&pt, &h, &mut edge);
+                    continue;
                 }
-                continue;
-            }
+            };
             let n = 24;
             let ring = |a: f64, axis: usize, at: f64| {
                 let (u, v) = (h[0] * a.cos(), h[0] * a.sin());
@@ -256,7 +250,7 @@ pub(super) fn object_edges(trace: &Trace, k: usize) -> Vec<(Point3<f64>, Point3<
                 }
             };
             let rings: &[(usize, f64)] =
-                if part.shape == "cylinder" { &[(2, -h[2]), (2, h[2])] } else { &[(2, 0.0), (0, 0.0), (1, 0.0)] };
+                if cylinder { &[(2, -h[2]), (2, h[2])] } else { &[(2, 0.0), (0, 0.0), (1, 0.0)] };
             for &(axis, at) in rings {
                 for s in 0..n {
                     let (a0, a1) = (
@@ -266,7 +260,7 @@ pub(super) fn object_edges(trace: &Trace, k: usize) -> Vec<(Point3<f64>, Point3<
                     edge(ring(a0, axis, at), ring(a1, axis, at));
                 }
             }
-            if part.shape == "cylinder" {
+            if cylinder {
                 for q in 0..4 {
                     let a = q as f64 * std::f64::consts::FRAC_PI_2;
                     edge(ring(a, 2, -h[2]), ring(a, 2, h[2]));
@@ -275,4 +269,17 @@ pub(super) fn object_edges(trace: &Trace, k: usize) -> Vec<(Point3<f64>, Point3<
         }
     }
     out
+}
+
+/// A box's twelve edges, its corners placed by `pt` from its half sides `h`.
+fn box_edges(pt: &dyn Fn(f64, f64, f64) -> Point3<f64>, h: &[f64; 3], edge: &mut dyn FnMut(Point3<f64>, Point3<f64>)) {
+    let c: Vec<Point3<f64>> = (0..8)
+        .map(|k| {
+            let s = |bit: usize, v: f64| if k & bit != 0 { v } else { -v };
+            pt(s(1, h[0]), s(2, h[1]), s(4, h[2]))
+        })
+        .collect();
+    for (a, b) in [(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)] {
+        edge(c[a], c[b]);
+    }
 }
