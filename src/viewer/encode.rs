@@ -193,14 +193,9 @@ impl Columns {
         c
     }
 
-    /// How many bytes the columns hold.
-    pub fn len(&self) -> usize {
+    /// How many bytes the columns hold, before they are compressed.
+    pub fn bytes(&self) -> usize {
         self.all().map(|c| c.bytes.len()).sum()
-    }
-
-    /// Whether they hold no sample.
-    pub fn is_empty(&self) -> bool {
-        self.samples == 0
     }
 
     /// Every column, in the payload's order.

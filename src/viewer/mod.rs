@@ -47,7 +47,7 @@ impl Page {
 
     /// How many bytes its columns hold, before they are compressed.
     pub fn columns_len(&self) -> usize {
-        self.columns.len()
+        self.columns.bytes()
     }
 }
 
