@@ -13,16 +13,11 @@ use crate::span::Span;
 use crate::world::World;
 use rhino_drive::{MOTORS, SegmentKind};
 
-/// The samples of a jog from `from` to `to`: a straight line in counts,
-/// no motor more than the profile's largest step in one sample, each
-/// sample's counts rounded (so the last is `to` exactly).
+/// The samples of a jog from `from` to `to`: the player's joint move in
+/// counts (`rhino_drive::joint_move`), no motor more than the profile's
+/// largest step in one sample, the last `to` exactly.
 pub fn samples(profile: &Profile, from: &[i64; MOTORS], to: &[i64; MOTORS]) -> Vec<[i64; MOTORS]> {
-    let most = i64::from(profile.drive.controller.max_counts_per_command.max(1));
-    let longest = (0..MOTORS).map(|m| (to[m] - from[m]).abs()).max().unwrap_or(0);
-    let n = (longest + most - 1) / most;
-    (1..=n)
-        .map(|k| std::array::from_fn(|m| from[m] + ((to[m] - from[m]) as f64 * k as f64 / n as f64).round() as i64))
-        .collect()
+    rhino_drive::joint_move::samples(from, to, profile.drive.controller.max_counts_per_command)
 }
 
 /// Every error and warning of the jog through `samples` from `from`, the

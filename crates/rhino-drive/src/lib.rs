@@ -33,6 +33,7 @@ mod builtin;
 pub mod controller;
 pub mod dump;
 mod format;
+pub mod joint_move;
 mod legacy;
 pub mod lines;
 mod motor;

@@ -44,10 +44,15 @@ pub enum PlanError {
 /// and all arrive together; no step exceeds `max_step`; the rounded
 /// positions make the steps add up exactly.
 pub fn joint_move(from: &Counts, to: &Counts, max_step: u8) -> Vec<[i8; MOTORS]> {
-    let span = (0..MOTORS).map(|m| (to[m] - from[m]).unsigned_abs()).max().unwrap_or(0);
-    let n = span.div_ceil(u64::from(max_step.max(1)));
-    let at = |k: u64, m: usize| from[m] + ((to[m] - from[m]) as f64 * k as f64 / n as f64).round() as i64;
-    (1..=n).map(|k| std::array::from_fn(|m| (at(k, m) - at(k - 1, m)) as i8)).collect()
+    let mut before = *from;
+    rhino_drive::joint_move::samples(from, to, max_step)
+        .into_iter()
+        .map(|at| {
+            let step = std::array::from_fn(|m| (at[m] - before[m]) as i8);
+            before = at;
+            step
+        })
+        .collect()
 }
 
 impl<'f> Plan<'f> {
