@@ -164,6 +164,9 @@ enum Command {
     /// Run a virtual Mark III controller on a pseudo-terminal (prints its path).
     #[command(name = "virtual-mark3")]
     VirtualMark3(cli::virtual_mark3::Mark3Args),
+    /// Run a virtual Mark IV controller on a pseudo-terminal (prints its path).
+    #[command(name = "virtual-mark4")]
+    VirtualMark4(cli::virtual_mark3::Mark3Args),
     /// The monitor (the paper's ROS): world, edit and run modes at a prompt,
     /// on the program and world held in memory; or a script of its commands.
     Ros(cli::ros::RosArgs),
@@ -246,7 +249,8 @@ fn main() -> ExitCode {
         Command::Man { output } => cli::man::run(Cli::command(), output),
         Command::Explain { code } => cli::explain::run(code.as_deref()),
         Command::Lsp => cli::lsp::run(),
-        Command::VirtualMark3(args) => cli::virtual_mark3::run(&args),
+        Command::VirtualMark3(args) => cli::virtual_mark3::run(&args, rhino_drive::ControllerKind::Mark3),
+        Command::VirtualMark4(args) => cli::virtual_mark3::run(&args, rhino_drive::ControllerKind::Mark4),
         Command::Ros(args) => cli::ros::run(&args),
         Command::Trace { inputs, format, executed, output } => cli::trace::run(&inputs, format, executed, output),
         Command::Sim { inputs, html, from, to } => cli::sim::run(&inputs, html, from, to),

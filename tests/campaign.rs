@@ -28,21 +28,7 @@ mod rig;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use rig::{Rig, Vc, in_samples, moves, serial, text, travel};
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n.max(1)
-    }
-}
+use rig::{Rig, Rng, Vc, advice_args, counts_of, in_samples, moves, serial, text, travel};
 
 /// One trial's faults, printed when it fails so that it can be re-run.
 #[derive(Debug)]
@@ -101,25 +87,6 @@ fn resting(start: &[i64; 6], log_moves: &[String]) -> [i64; 6] {
         }
     }
     at
-}
-
-fn counts_of(text: &str) -> Option<[i64; 6]> {
-    let words: Vec<&str> = text.split_whitespace().take(6).collect();
-    let mut c = [0i64; 6];
-    for (i, w) in words.iter().enumerate() {
-        c[i] = w.strip_prefix((b'A' + i as u8) as char)?.trim_end_matches([',', ':', ';']).parse().ok()?;
-    }
-    (words.len() == 6).then_some(c)
-}
-
-/// The arguments of `rhino-play FILE --port PORT …` in an advice line.
-fn advice_args(line: &str) -> Option<Vec<String>> {
-    let at = line.find("rhino-play ")?;
-    let rest = &line[at + "rhino-play ".len()..];
-    let end = rest.find(". ").unwrap_or(rest.len());
-    let words: Vec<String> = rest[..end].trim_end_matches('.').split_whitespace().map(String::from).collect();
-    // FILE --port PORT are the rig's own; keep what follows.
-    Some(words.into_iter().skip(3).collect())
 }
 
 enum Next {

@@ -158,10 +158,10 @@ fn a_flood_of_errors_is_cut_at_a_hundred_and_the_rest_counted() {
 }
 
 /// `--robot xr4` compiles for the XR-4 on its Mark IV: the dump is the
-/// Mark IV's own commands, and the player, which does not play a Mark IV
-/// yet, refuses the file before it opens the port.
+/// Mark IV's own commands, and the player, as for a Mark III, refuses to
+/// play it before it opens the port while where the arm is is not known.
 #[test]
-fn a_program_compiled_for_the_xr4_dumps_mark_iv_commands_and_is_not_played() {
+fn a_program_compiled_for_the_xr4_dumps_mark_iv_commands_and_is_played_only_from_a_known_place() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("pins.rhd");
     let o = rhino(&["compile", "examples/pins.rpl", "--robot", "xr4", "-o", out.to_str().unwrap()]);
@@ -179,7 +179,7 @@ fn a_program_compiled_for_the_xr4_dumps_mark_iv_commands_and_is_not_played() {
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("it is for a Mark IV, which rhino-play does not play yet"), "{err}");
+    assert!(err.contains("is not known") && err.contains("--home"), "{err}");
     // What it would send is shown all the same.
     let o = std::process::Command::new(&player).args([out.to_str().unwrap(), "--dry-run"]).output().unwrap();
     let shown = String::from_utf8(o.stdout).unwrap();

@@ -15,6 +15,9 @@
 //! Without them the test says so and passes, unless `CI` is set.
 
 mod common;
+#[path = "common/pty.rs"]
+mod pty;
+mod rig;
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::PathBuf;
@@ -200,4 +203,74 @@ fn check_log(log: &str, end: &[i32; MOTORS]) {
         assert!(last.contains(&format!(" {}{n}/{n} ", m.letter())), "motor {m} ends at {n}: {last}");
     }
     assert!(last.ends_with("gripper open"), "{last}");
+}
+
+/// `rhino-play` itself on the peer: the player opens a pseudo-terminal
+/// whose other side is the peer's interpreter (its standard input and
+/// output), homes the arm, and plays pins for the XR-4 (compiled for a
+/// fast test profile: the peer's motors take a poll per 100 counts, not
+/// time) to the end. The peer takes every command the player sends, and
+/// its motors end at the file's counts.
+#[test]
+fn rhino_play_plays_pins_for_the_xr4_on_the_peer_mark4_to_the_files_counts() {
+    use std::os::fd::AsRawFd;
+    let Some(peer) = peer_sources() else {
+        assert!(std::env::var_os("CI").is_none(), "CI: the peer firmware's sources are missing (RHINO_PEER_FIRMWARE)");
+        eprintln!("skipped: no peer firmware sources");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let exe = build(&peer, dir.path());
+    let robot = rig::builtin_profile(dir.path(), "xr4", 6000.0, &|t| t);
+    let file = rig::compile(dir.path(), "pins_xr4", Some(&robot));
+    let (master, slave) = pty::open_pty(80, 24);
+    // Raw both ways before the peer's first byte: no CR becomes a newline.
+    // SAFETY: termios calls on a descriptor owned here.
+    unsafe {
+        let mut t: libc::termios = std::mem::zeroed();
+        pty::check(libc::tcgetattr(slave.as_raw_fd(), &mut t), "tcgetattr");
+        libc::cfmakeraw(&mut t);
+        pty::check(libc::tcsetattr(slave.as_raw_fd(), libc::TCSANOW, &t), "tcsetattr");
+    }
+    let port = std::fs::read_link(format!("/proc/self/fd/{}", slave.as_raw_fd())).unwrap();
+    let mut child = Command::new(&exe)
+        .stdin(Stdio::from(master.try_clone().unwrap()))
+        .stdout(Stdio::from(master))
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let o = Command::new(rig::rhino_play())
+        .arg(&file)
+        .args(["--port", port.to_str().unwrap(), "--yes", "--quiet", "--home", "--reply-limit", "300"])
+        .env("XDG_STATE_HOME", dir.path().join("state"))
+        .output()
+        .unwrap();
+    let said = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert_eq!(o.status.code(), Some(0), "{said}");
+    // The line closed on the host's side: the peer reads its end and
+    // writes its final counts.
+    drop(slave);
+    let mut log = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut log).unwrap();
+    assert!(child.wait().unwrap().success(), "{log}");
+    let f = drive::read(&std::fs::read(&file).unwrap()).unwrap();
+    let end = f.segments.last().unwrap().end_counts;
+    let taken: Vec<&str> = log.lines().filter_map(|l| l.strip_prefix("> ")).collect();
+    // Every command the player sent, the peer took as one it knows.
+    for cmd in &taken {
+        let name = cmd.split(',').next().unwrap_or("");
+        assert!(
+            ["TH", "RL", "HH", "SA", "GO", "GC", "GS", "PA", "PD", "PW", "MC"].contains(&name),
+            "the peer took a command the player should not send: {cmd:?}"
+        );
+    }
+    let moves = taken.iter().filter(|c| **c == "MC").count();
+    let samples: usize =
+        f.segments.iter().map(|s| s.steps.iter().filter(|st| st[1..].iter().any(|&x| x != 0)).count()).sum();
+    assert_eq!(moves, samples, "one `MC` a sample that moves a joint");
+    let last = log.lines().find_map(|l| l.strip_prefix("final ")).expect("the shim's final line");
+    for m in Motor::driven().filter(|&m| m != drive::controller::mark4::GRIPPER) {
+        let n = end[m.index()];
+        assert!(last.contains(&format!(" {}{n}/{n} ", m.letter())), "motor {m} ends at {n}: {last}");
+    }
 }

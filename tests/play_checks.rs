@@ -46,16 +46,17 @@ fn damaged_or_unsafe_files_are_refused_before_the_port_is_opened() {
 fn a_file_for_another_controller_is_refused() {
     let rig = Rig::new("kind", "pins", 1000.0);
     // The controller kind is an enum in the file: give it a variant that
-    // this reader does not know, as a file for a later controller would.
+    // this reader does not know (0 is the Mark III, 1 the Mark IV), as a
+    // file for a later controller would.
     let f = rhino_drive::read(&std::fs::read(&rig.file).unwrap()).unwrap();
     let mut bytes = std::fs::read(&rig.file).unwrap();
     let controller = postcard::to_allocvec(&f.header.profile.controller).unwrap();
     let at = bytes.windows(controller.len()).position(|w| w == controller.as_slice()).unwrap();
-    bytes[at] = 1;
+    bytes[at] = 2;
     let n = bytes.len();
     let crc = crc32fast::hash(&bytes[..n - 4]);
     bytes[n - 4..].copy_from_slice(&crc.to_le_bytes());
-    let other = rig.dir.join("mark4.rhd");
+    let other = rig.dir.join("later.rhd");
     std::fs::write(&other, &bytes).unwrap();
     refused_before_the_port(&rig, &other, &[], "is refused");
 }

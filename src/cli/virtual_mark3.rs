@@ -1,4 +1,5 @@
-//! `rhino virtual-mark3`: a stand-in Mark III on a pseudo-terminal.
+//! `rhino virtual-mark3` and `rhino virtual-mark4`: a stand-in Mark III
+//! or Mark IV on a pseudo-terminal, with the same faults.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -170,11 +171,18 @@ fn config(args: &Mark3Args) -> Result<Config, String> {
     })
 }
 
-pub fn run(args: &Mark3Args) -> Result<ExitCode, ExitCode> {
+pub fn run(args: &Mark3Args, kind: rhino_drive::ControllerKind) -> Result<ExitCode, ExitCode> {
     let bad = |e: String| {
         eprintln!("error: {e}");
         ExitCode::from(2)
     };
+    if kind == rhino_drive::ControllerKind::Mark4
+        && (!args.switches.is_empty() || args.no_switches || args.hold_partial)
+    {
+        return Err(bad(
+            "--switch, --no-switches and --hold-partial are the Mark III's: a Mark IV's switches are at each motor's 0, and it drops a malformed command at its carriage return".into(),
+        ));
+    }
     let config = config(args).map_err(bad)?;
     let mut log: Box<dyn Write> = match &args.log {
         Some(p) => Box::new(std::fs::File::create(p).map_err(|e| bad(format!("cannot write `{}`: {e}", p.display())))?),
@@ -192,7 +200,10 @@ pub fn run(args: &Mark3Args) -> Result<ExitCode, ExitCode> {
             stop.store(true, Ordering::SeqCst);
         });
     }
-    let report = mark3::run(&config, Box::new(port), stop, &mut log);
+    let report = match kind {
+        rhino_drive::ControllerKind::Mark3 => mark3::run(&config, Box::new(port), stop, &mut log),
+        rhino_drive::ControllerKind::Mark4 => mark3::mark4::run(&config, Box::new(port), stop, &mut log),
+    };
     let _ = log.flush();
     // The reader may be gone; the counts were still the last word.
     let _ = writeln!(std::io::stdout(), "{}", mark3::counts_line(&report.final_counts));

@@ -23,13 +23,19 @@ pub fn serial() -> std::sync::MutexGuard<'static, ()> {
 /// player refuses a profile that calls itself `xr2` and is not the
 /// built-in.
 pub fn profile(dir: &Path, speed: f64, edit: &dyn Fn(String) -> String) -> PathBuf {
-    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).args(["robot", "show"]).output().unwrap();
+    builtin_profile(dir, "xr2", speed, edit)
+}
+
+/// [`profile`] of the built-in `robot` (`xr2`, `xr4`), named `ROBOT-bench`.
+pub fn builtin_profile(dir: &Path, robot: &str, speed: f64, edit: &dyn Fn(String) -> String) -> PathBuf {
+    let o = Command::new(env!("CARGO_BIN_EXE_rhino")).args(["robot", "show", "--robot", robot]).output().unwrap();
     let text = String::from_utf8(o.stdout).unwrap();
+    let name = format!("name = \"{robot}\"");
     let text = text
         .lines()
         .map(|l| {
-            if l == "name = \"xr2\"" {
-                "name = \"xr2-bench\"".to_string()
+            if l == name {
+                format!("name = \"{robot}-bench\"")
             } else if l.starts_with("baud = ") {
                 "baud = 115200".to_string()
             } else if l.starts_with("counts_per_second = ") {
@@ -102,6 +108,8 @@ pub struct Rig {
     /// The line rate the controller enforces.
     pub line_rate: u32,
     vcs: usize,
+    /// `virtual-mark3` or `virtual-mark4`.
+    controller: &'static str,
 }
 
 /// `examples/EXAMPLE.rpl` compiled into `dir` (for `robot`, or the XR-2).
@@ -135,7 +143,17 @@ impl Rig {
         let robot = profile(&dir, speed, edit);
         let file = compile(&dir, example, Some(&robot));
         let port = dir.join("port").display().to_string();
-        Rig { dir, file, port, speed, line_rate: 115_200, vcs: 0 }
+        Rig { dir, file, port, speed, line_rate: 115_200, vcs: 0, controller: "virtual-mark3" }
+    }
+
+    /// `examples/EXAMPLE.rpl` compiled for the XR-4 test profile (a Mark
+    /// IV) at `speed`, played on the virtual Mark IV.
+    pub fn mark4(name: &str, example: &str, speed: f64) -> Rig {
+        let dir = scratch(name);
+        let robot = builtin_profile(&dir, "xr4", speed, &|t| t);
+        let file = compile(&dir, example, Some(&robot));
+        let port = dir.join("port").display().to_string();
+        Rig { dir, file, port, speed, line_rate: 115_200, vcs: 0, controller: "virtual-mark4" }
     }
 
     /// Starts a virtual controller (at the rig's speed and line rate)
@@ -145,7 +163,7 @@ impl Rig {
         let log = self.dir.join(format!("vc{}.log", self.vcs));
         let (speed, rate) = (self.speed.to_string(), self.line_rate.to_string());
         let mut child = Command::new(env!("CARGO_BIN_EXE_rhino"))
-            .arg("virtual-mark3")
+            .arg(self.controller)
             .args(["--log", log.to_str().unwrap(), "--speed", &speed, "--line-rate", &rate])
             .args(args)
             .stdin(Stdio::null())
@@ -317,4 +335,39 @@ pub fn travel(moves: &[String]) -> [i64; 6] {
         }
     }
     t
+}
+
+/// A seeded xorshift: a campaign's trials, drawn again from its seed.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    pub fn below(&mut self, n: u64) -> u64 {
+        self.next() % n.max(1)
+    }
+}
+
+/// `A0 B-105 …`: six motors' counts, as the player writes them.
+pub fn counts_of(text: &str) -> Option<[i64; 6]> {
+    let words: Vec<&str> = text.split_whitespace().take(6).collect();
+    let mut c = [0i64; 6];
+    for (i, w) in words.iter().enumerate() {
+        c[i] = w.strip_prefix((b'A' + i as u8) as char)?.trim_end_matches([',', ':', ';']).parse().ok()?;
+    }
+    (words.len() == 6).then_some(c)
+}
+
+/// The arguments of `rhino-play FILE --port PORT …` in an advice line.
+pub fn advice_args(line: &str) -> Option<Vec<String>> {
+    let at = line.find("rhino-play ")?;
+    let rest = &line[at + "rhino-play ".len()..];
+    let end = rest.find(". ").unwrap_or(rest.len());
+    let words: Vec<String> = rest[..end].trim_end_matches('.').split_whitespace().map(String::from).collect();
+    // FILE --port PORT are the rig's own; keep what follows.
+    Some(words.into_iter().skip(3).collect())
 }

@@ -8,7 +8,11 @@ use std::path::PathBuf;
 use clap::{CommandFactory, Parser};
 
 #[derive(Parser)]
-#[command(name = "rhino-play", version, about = "Play a compiled drive file (.rhd) on a RHINO Mark III controller")]
+#[command(
+    name = "rhino-play",
+    version,
+    about = "Play a compiled drive file (.rhd) on a RHINO Mark III or Mark IV controller"
+)]
 pub struct Args {
     /// The drive file, from `rhino compile`.
     pub file: Option<PathBuf>,

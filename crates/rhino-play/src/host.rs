@@ -108,6 +108,20 @@ impl Host<'_> {
     /// first ask is a new question (owed replies are waited out first)
     /// unless `again`.
     fn ask_until_answered(&mut self, query: &[u8], again: bool, decode: Decode) -> Result<Answer, HostError> {
+        let p = self.protocol;
+        let (value, asked) = self.ask_value(query, again, |r| decode(p, r))?;
+        Ok(Answer { value, asked })
+    }
+
+    /// Asks `query` until `decode` reads a value out of a reply (see
+    /// [`Host::until_answered`]): the value, and the earliest time it
+    /// can tell of.
+    pub(crate) fn ask_value<T>(
+        &mut self,
+        query: &[u8],
+        again: bool,
+        decode: impl Fn(&[u8]) -> Option<T>,
+    ) -> Result<(T, Instant), HostError> {
         let first = self.line.ask(query, again, self.timing.reply_timeout, &mut self.log)?;
         self.until_answered(query, first, decode)
     }
@@ -115,13 +129,18 @@ impl Host<'_> {
     /// Given the first reply to `query`, asks it again until a valid one
     /// comes: while garbled replies come at most [`GARBLED_RETRIES`] times
     /// in a row, and missing ones until the reply limit has passed.
-    fn until_answered(&mut self, query: &[u8], mut reply: Reply, decode: Decode) -> Result<Answer, HostError> {
+    fn until_answered<T>(
+        &mut self,
+        query: &[u8],
+        mut reply: Reply,
+        decode: impl Fn(&[u8]) -> Option<T>,
+    ) -> Result<(T, Instant), HostError> {
         let since = Instant::now();
         let (mut asked, mut garbled) = (1, 0);
         loop {
             match &reply {
-                Reply::Got { bytes, asked: at } => match decode(self.protocol, bytes) {
-                    Some(value) => return Ok(Answer { value, asked: *at }),
+                Reply::Got { bytes, asked: at } => match decode(bytes) {
+                    Some(value) => return Ok((value, *at)),
                     None => garbled += 1,
                 },
                 Reply::Silent => garbled = 0,
@@ -192,7 +211,8 @@ impl Host<'_> {
         // Owed replies were waited out before the command was announced.
         let first =
             self.line.ask(&self.protocol.step_and_query(m, step), true, self.timing.reply_timeout, &mut self.log)?;
-        let remaining = self.until_answered(&self.protocol.query(m), first, |p, r| p.remaining(r))?.value;
+        let p = self.protocol;
+        let remaining = self.until_answered(&p.query(m), first, |r| p.remaining(r))?.0;
         let at = Instant::now();
         // The motor moved, at most, from the write to the reply, at the
         // fastest speed assumed: no wire time is subtracted, so this holds

@@ -39,6 +39,7 @@ pub mod journal;
 mod line;
 mod link;
 mod log;
+mod mark4;
 pub mod pendant;
 mod plan;
 mod report;
@@ -101,7 +102,11 @@ impl Player<'_, '_> {
     /// `sent` (and to those in `ahead`, of the sample after it) were
     /// executed before a restart: those are waited for, not sent again.
     pub fn play(&mut self, from: u64, sent: &[Motor], ahead: &[Motor]) -> Result<Outcome, Failure> {
-        let outcome = self.play_samples(from, sent, ahead);
+        let outcome = match self.plan.file.header.profile.controller.kind {
+            rhino_drive::ControllerKind::Mark3 => self.play_samples(from, sent, ahead),
+            // Absolute positions, read back: what a restart sent is sent again.
+            rhino_drive::ControllerKind::Mark4 => mark4::play(self, from),
+        };
         // A sample's `done` waits for the next record; whatever ended the
         // run, it goes to disk now (a failure here only leaves the journal
         // short of it: see `Journal::defer`).
@@ -208,7 +213,7 @@ impl Player<'_, '_> {
 
     /// Every sample is done: the run is complete whatever the journal's
     /// last line says.
-    fn completed(&mut self) -> Result<Outcome, Failure> {
+    pub(crate) fn completed(&mut self) -> Result<Outcome, Failure> {
         if let Err(e) = self.journal.record(Record::End) {
             self.host.log.info(format_args!("could not record the run's end in the journal: {e}"));
         }
@@ -376,7 +381,7 @@ impl Window {
 }
 
 /// The first motor `steps` take outside its limits from `pos`, and where.
-fn beyond(plan: &Plan, pos: &Counts, steps: &[i8; MOTORS]) -> Option<(Motor, i64)> {
+pub(crate) fn beyond(plan: &Plan, pos: &Counts, steps: &[i8; MOTORS]) -> Option<(Motor, i64)> {
     let limits = plan.file.limits();
     Motor::driven().find_map(|m| {
         let next = pos[m.index()] + i64::from(steps[m.index()]);

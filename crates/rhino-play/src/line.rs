@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 
 use super::link::{Link, SendError};
 use super::log::Log;
+use rhino_drive::controller::Frame;
 
 pub struct Line<'a> {
     link: &'a mut dyn Link,
@@ -33,6 +34,8 @@ pub struct Line<'a> {
     /// Queries sent in all.
     queries: u64,
     last_query: Instant,
+    /// How a reply is delimited: a byte, or a line ending in CR.
+    frame: Frame,
 }
 
 /// What one query brought back: a reply, framed as the controller frames
@@ -58,7 +61,14 @@ impl<'a> Line<'a> {
             strays: Vec::new(),
             queries: 0,
             last_query: Instant::now(),
+            frame: Frame::Byte,
         }
+    }
+
+    /// Replies framed as `frame` says (one byte a reply unless told).
+    pub fn framed(mut self, frame: Frame) -> Self {
+        self.frame = frame;
+        self
     }
 
     /// The line is known to owe nothing: this process settled it last (a
@@ -84,13 +94,31 @@ impl<'a> Line<'a> {
 
     /// Waits up to `wait` for one more reply to what has been asked.
     pub fn take(&mut self, wait: Duration) -> Result<Reply, LineError> {
-        match self.link.recv(wait).map_err(LineError::Recv)? {
+        match self.reply(wait)? {
             None => Ok(Reply::Silent),
-            Some(b) => {
+            Some(bytes) => {
                 let asked = self.owed.pop_front().unwrap_or(self.last_query);
-                Ok(Reply::Got { bytes: vec![b], asked })
+                Ok(Reply::Got { bytes, asked })
             }
         }
+    }
+
+    /// One reply as the controller frames it, its first byte within
+    /// `wait`: a byte; or a line, up to its CR, each byte within `wait` of
+    /// the one before (a reply cut short comes without its CR, and
+    /// decodes as garbled).
+    fn reply(&mut self, wait: Duration) -> Result<Option<Vec<u8>>, LineError> {
+        let Some(first) = self.link.recv(wait).map_err(LineError::Recv)? else { return Ok(None) };
+        let mut bytes = vec![first];
+        if self.frame == Frame::Line {
+            while bytes.last() != Some(&b'\r') && bytes.len() < MAX_LINE {
+                match self.link.recv(wait).map_err(LineError::Recv)? {
+                    Some(b) => bytes.push(b),
+                    None => break,
+                }
+            }
+        }
+        Ok(Some(bytes))
     }
 
     /// Waits until no reply is owed: each owed one has come (and is
@@ -101,14 +129,14 @@ impl<'a> Line<'a> {
             if left.is_zero() {
                 break;
             }
-            match self.link.recv(left).map_err(LineError::Recv)? {
-                Some(b) if self.owed.is_empty() => {
-                    self.strays.push(b);
-                    log.info(format_args!("  0x{b:02x} came before any question of this run: kept as evidence"));
+            match self.reply(left)? {
+                Some(bytes) if self.owed.is_empty() => {
+                    log.info(format_args!("  {} came before any question of this run: kept as evidence", hex(&bytes)));
+                    self.strays.extend(bytes);
                 }
-                Some(b) => {
+                Some(bytes) => {
                     self.owed.pop_front();
-                    log.detail(format_args!("  late reply 0x{b:02x} dropped"));
+                    log.detail(format_args!("  late reply {} dropped", hex(&bytes)));
                 }
                 None => break,
             }
@@ -147,6 +175,13 @@ impl<'a> Line<'a> {
     pub fn send(&mut self, bytes: &[u8]) -> Result<(), LineError> {
         self.link.send(bytes).map_err(LineError::Send)
     }
+}
+
+/// The longest line a reply may be: longer, it is cut there (garbled).
+const MAX_LINE: usize = 16;
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("0x{b:02x}")).collect::<Vec<_>>().join(" ")
 }
 
 #[derive(Debug)]
@@ -257,6 +292,7 @@ mod tests {
             strays: Vec::new(),
             queries: 0,
             last_query: Instant::now(),
+            frame: Frame::Byte,
         };
         let bytes = |r: Reply| match r {
             Reply::Got { bytes, .. } => bytes,

@@ -63,6 +63,13 @@ impl Pendant {
     /// The state must record no other profile for the arm (its limits
     /// would be another's); counts recorded must agree with the switches.
     pub fn connect(port: &str, profile: &Profile) -> Result<Pendant, PendantError> {
+        if profile.controller.kind != rhino_drive::ControllerKind::Mark3 {
+            return Err(PendantError::Refused(format!(
+                "the teach commands drive a Mark III, and `{}` is for a {}: compile and play its programs with rhino-play instead",
+                profile.name,
+                profile.controller.kind.protocol().name()
+            )));
+        }
         let store = Store::for_port(port)?;
         // A state that cannot be believed is no position, not a reason
         // to refuse the port: HOME finds the arm.
@@ -137,7 +144,7 @@ impl Pendant {
     /// settled.
     fn with_host<T, E: From<HostError>>(&mut self, f: impl FnOnce(&mut Host) -> Result<T, E>) -> Result<T, E> {
         let c = &self.profile.controller;
-        let mut line = Line::new(&mut self.port, REPLY_LIMIT);
+        let mut line = Line::new(&mut self.port, REPLY_LIMIT).framed(c.kind.protocol().frame());
         if self.settled {
             line.nothing_owed();
         }

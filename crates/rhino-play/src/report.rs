@@ -92,6 +92,17 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
     if let InFlight::Pending { motor, step } = f.in_flight() {
         st.pending = Some(Pending { sample: g, motor, step });
     }
+    if st.coordinated {
+        // A Mark IV's move under way when it stopped: its positions tell.
+        let before = Standing::at(g).counts(plan);
+        lines.push(format!(
+            "the arm is at {}, on the straight line from there to {}, or at its end: the controller reads where (`PA`), and a resume reads it and finishes the sample",
+            counts_text(&before),
+            counts_text(&st.counts(plan))
+        ));
+        lines.push(format!("{}to continue: {resume}", stall_note(f)));
+        return (None, lines);
+    }
     if let Failure::Stall { motor, remaining, .. } = f {
         let at = st.counts(plan);
         let mut now = at;
@@ -135,6 +146,13 @@ fn failed(plan: &Plan, f: &Failure, journal: &Path, command_line: &str, resume: 
             lines.push(format!("to continue: {resume}"));
             (st.moving().is_empty().then_some(at), lines)
         }
+    }
+}
+
+fn stall_note(f: &Failure) -> String {
+    match f {
+        Failure::Stall { motor, .. } => format!("clear what blocks motor {motor}, then "),
+        _ => String::new(),
     }
 }
 

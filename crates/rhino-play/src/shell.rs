@@ -126,7 +126,8 @@ fn run_args(args: &Args, console: Console) -> Result<u8, u8> {
     let timing = Timing::new(&prepared.file.header.profile.controller, prepared.baud, opts.reply_timeout);
     let log = Log::new(Box::new(std::io::stderr()), args.verbose);
     let protocol = prepared.file.header.profile.controller.kind.protocol();
-    let mut host = Host { line: Line::new(&mut port, opts.reply_limit), protocol, timing, log };
+    let line = Line::new(&mut port, opts.reply_limit).framed(protocol.frame());
+    let mut host = Host { line, protocol, timing, log };
     let (homing, resuming) = (prepared.is_homing(), prepared.resuming_at());
     let ready = prepared.probe(&mut host).map_err(|e| fail(1, e))?;
 

@@ -30,8 +30,9 @@ pub fn gripper_command(step: i8) -> &'static str {
     if step > 0 { "GC" } else { "GO" }
 }
 
-/// A decimal number, then a carriage return: the controller's every reply.
-fn number(reply: &[u8]) -> Option<i64> {
+/// A decimal number, then a carriage return: the controller's every reply
+/// (`None` for anything else: a reply garbled or cut short on the line).
+pub fn number(reply: &[u8]) -> Option<i64> {
     let text = std::str::from_utf8(reply.strip_suffix(b"\r")?).ok()?;
     let digits = text.strip_prefix('-').unwrap_or(text);
     if digits.is_empty() || digits.len() > 10 || !digits.bytes().all(|b| b.is_ascii_digit()) {
@@ -128,10 +129,6 @@ impl Protocol for Mark4 {
 
     fn goes_ahead(&self) -> bool {
         // A destination is refused while a motor moves.
-        false
-    }
-
-    fn played(&self) -> bool {
         false
     }
 

@@ -96,11 +96,6 @@ pub trait Protocol: Sync {
         true
     }
 
-    /// Whether `rhino-play` plays this controller's files.
-    fn played(&self) -> bool {
-        true
-    }
-
     /// The commands of one sample whose motors stand at `at` (absolute
     /// counts, A..F), as the dumps write them, in sending order. The
     /// default: each motor's relative step, [`crate::dump::SEND_ORDER`].

@@ -18,6 +18,10 @@
 //! stray 17 F-12 2c #…              a later run, resuming, got this byte
 //!                                  while it waited out replies to this
 //!                                  run's queries: evidence (a note)
+//! move 17 #…                       a coordinated move of every motor of
+//!                                  sample 17 (a Mark IV's `MC`), its
+//!                                  destinations read back, is about
+//!                                  to start
 //! done 17 #…                       sample 17 finished
 //! end #…                           the run completed
 //! ```
@@ -89,6 +93,13 @@ pub enum Record {
         step: i8,
         byte: u8,
     },
+    /// A coordinated move of every motor of `sample` (a Mark IV's `MC`)
+    /// is about to start, its destinations read back as the plan's: the
+    /// arm is at the sample's start, on the straight line to its end, or
+    /// at its end, which only the controller's positions tell.
+    Move {
+        sample: u64,
+    },
     Done {
         sample: u64,
     },
@@ -104,6 +115,7 @@ impl Record {
             Record::Unsent { sample, motor, step } => format!("unsent {sample} {}", cmd(motor, step)),
             Record::Uncertain { sample, motor, step } => format!("uncertain {sample} {}", cmd(motor, step)),
             Record::Stray { sample, motor, step, byte } => format!("stray {sample} {} {byte:02x}", cmd(motor, step)),
+            Record::Move { sample } => format!("move {sample}"),
             Record::Done { sample } => format!("done {sample}"),
             Record::End => "end".into(),
         }
@@ -340,6 +352,7 @@ fn parse_record(t: &str) -> Option<Record> {
             let (sample, (motor, step)) = (sample(k)?, cmd(c)?);
             Record::Stray { sample, motor, step, byte: u8::from_str_radix(b, 16).ok()? }
         }
+        ["move", k] => Record::Move { sample: sample(k)? },
         ["done", k] => Record::Done { sample: sample(k)? },
         ["end"] => Record::End,
         _ => return None,

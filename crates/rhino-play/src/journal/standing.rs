@@ -23,6 +23,9 @@ pub struct Standing {
     pub pending: Option<Pending>,
     /// The run completed.
     pub ended: bool,
+    /// A coordinated move of sample `next` was started ([`Record::Move`]):
+    /// its motors, in `sent`, may be anywhere on its straight line.
+    pub coordinated: bool,
     /// Bytes that came, answering no question of the run that got them,
     /// while `pending` was unsettled ([`Record::Stray`]).
     pub strays: Vec<u8>,
@@ -39,7 +42,15 @@ pub struct Pending {
 impl Standing {
     /// Before the run's first sample.
     pub fn at(next: u64) -> Standing {
-        Standing { next, sent: Vec::new(), ahead: Vec::new(), pending: None, ended: false, strays: Vec::new() }
+        Standing {
+            next,
+            sent: Vec::new(),
+            ahead: Vec::new(),
+            pending: None,
+            ended: false,
+            strays: Vec::new(),
+            coordinated: false,
+        }
     }
 
     /// The arm's counts once the motors sent come to rest, a pending
@@ -156,6 +167,18 @@ pub fn standing(path: &Path, loaded: &Loaded, plan: &Plan) -> Result<Standing, J
                     return Err(bad(format!("a stray reply while `{}` was not pending", command(motor, step))));
                 }
                 st.strays.push(byte);
+            }
+            Record::Move { sample } => {
+                if sample != st.next {
+                    return Err(bad(format!("a move of sample {sample} where sample {} is the next", st.next)));
+                }
+                if st.pending.is_some() || !(st.coordinated || st.sent.is_empty()) || !st.ahead.is_empty() {
+                    return Err(bad(format!("a move of sample {sample} beside commands of its motors")));
+                }
+                // Started again (a resume finishing it) or for the first time.
+                let planned = plan.steps(sample);
+                st.sent = (0..MOTORS).filter(|&i| planned[i] != 0).map(|i| Motor::ALL[i]).collect();
+                st.coordinated = true;
             }
             Record::Done { sample } => {
                 if sample != st.next {

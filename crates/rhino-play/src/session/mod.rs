@@ -9,6 +9,7 @@ use std::time::Duration;
 mod absent;
 mod checks;
 mod probe;
+mod probe_mark4;
 mod ready;
 
 pub use ready::Ready;
@@ -218,16 +219,11 @@ pub fn prepare(opts: &Options) -> Result<Prepared, Refused> {
     if let Some(why) = arm::not_builtin(&file.header.profile) {
         return Err(Refused::Profile(format!("{} is refused: {why}", opts.drive_path.display())));
     }
-    let protocol = file.header.profile.controller.kind.protocol();
-    if !protocol.played() {
-        return Err(Refused::Profile(format!(
-            "{} is refused: it is for a {}, which rhino-play does not play yet (`--dry-run` shows its commands)",
-            opts.drive_path.display(),
-            protocol.name()
-        )));
-    }
     let baud = opts.baud.unwrap_or(file.header.profile.controller.baud);
-    check_speed(&opts.drive_path, &file, baud)?;
+    if file.header.profile.controller.kind == drive::ControllerKind::Mark3 {
+        // The verdicts of a step's reply; a Mark IV's positions are read back.
+        check_speed(&opts.drive_path, &file, baud)?;
+    }
     let sha = drive::hex(&drive::sha256(&bytes));
     let store = Store::for_port(&opts.port)?;
     let (state, replaces) = if opts.home {

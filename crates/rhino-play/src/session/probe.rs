@@ -15,6 +15,9 @@ impl Prepared {
     /// answers, that its switches agree with where the arm is said to be,
     /// and what became of a command a killed run left pending.
     pub fn probe(mut self, host: &mut Host) -> Result<Ready, Refused> {
+        if self.file.header.profile.controller.kind == drive::ControllerKind::Mark4 {
+            return self.probe_mark4(host);
+        }
         // A resume follows a stop that may have cut a command short on
         // the line: a controller holding half of it answers nothing until
         // it is ended. Only the journal's unsettled command can be held

@@ -11,8 +11,8 @@ use crate::plan::Plan;
 use crate::report::{self, Report};
 use crate::schedule::floor_seconds;
 use crate::state::ArmState;
-use crate::{Outcome, Player, home};
-use rhino_drive::{DriveFile, Motor};
+use crate::{Outcome, Player, home, mark4};
+use rhino_drive::{ControllerKind, DriveFile, Motor};
 
 pub struct Ready {
     pub(super) prepared: Prepared,
@@ -67,7 +67,11 @@ impl Ready {
                     _ => {
                         // Nothing is known while homing: recorded first.
                         p.store.save(&ArmState { profile: Some(profile.clone()), ..ArmState::default() })?;
-                        let counts = home::home(host, &p.file.header.profile, &p.file.limits())?;
+                        let (profile, limits) = (&p.file.header.profile, p.file.limits());
+                        let counts = match profile.controller.kind {
+                            ControllerKind::Mark3 => home::home(host, profile, &limits)?,
+                            ControllerKind::Mark4 => mark4::home(host, profile, &limits)?,
+                        };
                         p.store.save(&ArmState {
                             counts: Some(counts),
                             journal: None,

@@ -54,6 +54,7 @@
 //! for a motor that stalls on the way.
 
 mod line;
+pub mod mark4;
 mod motor;
 mod protocol;
 
