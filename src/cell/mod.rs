@@ -238,13 +238,17 @@ struct Checker<'a> {
 /// the bits) the step before it.
 type CleanKey = (usize, [i64; MOTORS], Option<(usize, [u64; 12])>, Option<usize>, u64, Option<[i8; MOTORS]>, bool);
 
-/// What a segment checked clean left: how long it took, the bodies'
-/// budgets at its end, and the bits its walk set (for
-/// [`ahead::Bits::skip`] to copy).
+/// What a segment walked in a cell it leaves as it found it left: how
+/// long it took, the bodies' budgets at its end, the bits its walk set
+/// (for [`ahead::Bits::skip`] to copy), and what it met: its contacts and
+/// its nearest pass, their times from its start (a loop's passes that
+/// meet the same contact are walked once, and each counted).
 struct Clean {
     dt: f64,
     budgets: Vec<Budget>,
     ahead: ahead::SegmentBits,
+    contacts: Vec<Hit>,
+    near: Option<Hit>,
     /// The part the segment let go, where, and at which of its samples:
     /// the same segment from the same cell lets it go there again.
     released: Option<Released>,

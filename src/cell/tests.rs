@@ -190,6 +190,15 @@ pub(super) const BACK_AND_FORTH: &str = "REPEAT 3\nMOVE PIN1 APPROACH\nMOVE PIN1
 pub(super) const PASSING: &str =
     "REPEAT 4\nMOVE HOLE1 APPROACH\nMOVE HOLE2 APPROACH\nCLOSE 30\nMOVE BLOCK APPROACH\nOPEN\nAGAIN\nEND\n";
 
+/// Closed fingers down onto a pin and up again, every pass: a contact
+/// each way, each pass (a segment that meets something is walked once and
+/// replayed, as a clean one is).
+const CONTACT_EVERY_PASS: &str = "CLOSE 40\nREPEAT 30\nMOVE PIN1 GRASP\nMOVE PIN1 APPROACH\nAGAIN\nEND\n";
+
+/// A contact in passes that alternate with clean moves near the block.
+const CONTACT_SOME_PASSES: &str =
+    "CLOSE 40\nREPEAT 6\nMOVE PIN1 GRASP\nMOVE BLOCK APPROACH\nMOVE PIN1 APPROACH\nMOVE HOLE2 APPROACH\nAGAIN\nEND\n";
+
 /// Skipping a segment checked clean before changes nothing: the same
 /// diagnostics, the same places for every object, on loops that take the
 /// pin to its hole and back and pass near the block (a 15 mm clearance).
@@ -200,13 +209,24 @@ fn skipping_clean_segments_is_exact() {
     let dir = tempfile::tempdir().unwrap();
     let near = dir.path().join("near.world.toml");
     std::fs::write(&near, format!("{world}\n[cell]\nclearance_mm = 15\n")).unwrap();
-    for (program, world) in [(BACK_AND_FORTH, near.to_str().unwrap()), (PASSING, near.to_str().unwrap())] {
+    let pins = root.join("examples/pins.world.toml");
+    let pins = pins.to_str().unwrap();
+    for (program, world) in [
+        (BACK_AND_FORTH, near.to_str().unwrap()),
+        (PASSING, near.to_str().unwrap()),
+        (CONTACT_EVERY_PASS, pins),
+        (CONTACT_SOME_PASSES, near.to_str().unwrap()),
+    ] {
         let (ir, m, w, p, arm) = planned_at(program, world, None);
         let (a, da) = super::check_walk(&ir, &m, &w, &p, &arm, super::Walk::CHECK);
         let (b, db) = super::check_walk(&ir, &m, &w, &p, &arm, super::Walk { reuse: false, ..super::Walk::CHECK });
         assert_eq!(format!("{:?}", da.0), format!("{:?}", db.0), "{program}");
         assert_eq!(a.paths, b.paths, "{program}");
         assert!(!da.0.is_empty() || program == BACK_AND_FORTH, "the near passes are warned about: {program}");
+        if program.starts_with("CLOSE 40") {
+            let contacts = da.0.iter().filter(|d| d.code == crate::diag::codes::COLLISION).count();
+            assert!(contacts >= 1, "the fingers run into the pin: {:?}", da.0);
+        }
     }
     // The pin went and came back each time.
     let (ir, m, w, p, arm) = planned_at(BACK_AND_FORTH, near.to_str().unwrap(), None);

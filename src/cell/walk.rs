@@ -159,6 +159,14 @@ impl Checker<'_> {
                     b.skip(self.sample, counts, seg.samples(), &done.ahead, seg.kind == SegmentKind::Moves);
                 }
                 let (dt, released) = (done.dt, done.released);
+                // What it met, met again: at the same samples, later.
+                let shifted = |h: &Hit| Hit { t: h.t + self.t, ..h.clone() };
+                current.contacts.extend(done.contacts.iter().map(shifted));
+                if let Some(n) = done.near.as_ref().map(shifted)
+                    && current.near.as_ref().is_none_or(|x| n.distance < x.distance)
+                {
+                    current.near = Some(n);
+                }
                 self.budgets.clone_from(&done.budgets);
                 if let Some(r) = released {
                     let budgets = std::mem::take(&mut self.budgets);
@@ -173,19 +181,27 @@ impl Checker<'_> {
                 self.stale = true;
                 self.forget();
             } else {
-                let (t0, found, near) = (self.t, current.contacts.len(), current.near.is_some());
+                let (t0, found) = (self.t, current.contacts.len());
+                let near_before = current.near.as_ref().map(|n| (n.distance, n.t));
                 let (cell, said, first) = (self.cell, self.report.said(), self.sample);
                 self.released = None;
                 self.walk(seg, counts, &mut current);
-                let clean = current.contacts.len() == found && current.near.is_some() == near && !near;
+                // Its nearest pass is known only if the op had none before
+                // it, or it found a nearer one (a pass farther than the
+                // op's own is not kept).
+                let near_now = current.near.as_ref().map(|n| (n.distance, n.t));
+                let known = near_before.is_none() || near_now != near_before;
                 // A segment that let a part go is reused only if it said
                 // nothing of it (a part left floating is warned about).
                 let released = self.released.take().map(|r| Released { sample: r.sample - first, ..r });
                 let same_cell = self.cell == cell || released.is_some() && self.report.said() == said;
-                if clean && same_cell {
+                if known && same_cell {
                     let ahead = self.ahead.as_ref().map(ahead::Bits::walked).unwrap_or_default();
                     let budgets = self.budgets.clone();
-                    self.clean.insert(key, Clean { dt: self.t - t0, budgets, ahead, released });
+                    let from_start = |h: &Hit| Hit { t: h.t - t0, ..h.clone() };
+                    let contacts = current.contacts[found..].iter().map(from_start).collect();
+                    let near = current.near.as_ref().filter(|_| near_now != near_before).map(from_start);
+                    self.clean.insert(key, Clean { dt: self.t - t0, budgets, ahead, released, contacts, near });
                 }
             }
             let last_of_op = motion.segments.get(si + 1).is_none_or(|n| n.op != seg.op);
