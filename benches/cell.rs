@@ -1,6 +1,8 @@
 //! The work cell's share of `rhino check`, in memory: the pins program (12
 //! MOVEs) checked in full, in its world with its objects (two pins, the
-//! block, and the table) and in the same world with its frames alone. The
+//! block, and the table) and in the same world with its frames alone; and
+//! a loop of 100 passes down to a pin and up, clean (the fingers open) and
+//! with a contact every pass (closed, they run into it each way). The
 //! command a user runs (the process, start to exit), against the target of
 //! under 20%, is timed by `tests/cell_share.rs`, its runs interleaved.
 
@@ -42,5 +44,18 @@ fn cell(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, cell);
+fn contact_every_pass(c: &mut Criterion) {
+    let world = examples("pins.world.toml");
+    let pass = "REPEAT 100\nMOVE PIN1 GRASP\nMOVE PIN1 APPROACH\nAGAIN\nEND\n";
+    for (name, program, status) in [
+        ("check 100 passes: clean", pass.to_string(), Status::Clean),
+        ("check 100 passes: a contact every pass", format!("CLOSE 40\n{pass}"), Status::Errors),
+    ] {
+        let program = program.into_bytes();
+        assert_eq!(check(&program, &world).status, status, "{name}");
+        c.bench_function(name, |b| b.iter(|| check(black_box(&program), black_box(&world))));
+    }
+}
+
+criterion_group!(benches, cell, contact_every_pass);
 criterion_main!(benches);

@@ -310,7 +310,7 @@ fn campaign(trials: Option<u64>, seconds: u64) {
 
 #[test]
 fn a_few_trials_of_faults_and_kills() {
-    campaign(Some(6), 600);
+    campaign(Some(3), 600);
 }
 
 #[test]

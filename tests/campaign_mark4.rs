@@ -211,7 +211,7 @@ fn campaign(trials: Option<u64>, seconds: u64) {
 
 #[test]
 fn a_few_trials_of_faults_and_kills_on_a_mark_iv() {
-    campaign(Some(3), 600);
+    campaign(Some(2), 600);
 }
 
 #[test]

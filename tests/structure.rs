@@ -137,3 +137,69 @@ fn a_circle_is_found() {
     assert_eq!(circles(&edges), Vec::<String>::new());
     assert_eq!(circles(&with_circle), vec!["a ⇄ b ⇄ c".to_string()]);
 }
+
+/// The files outside a controller's own that name one (`Mark3`, `Mark4`:
+/// a match on the kind, a choice of its module), as ARCHITECTURE.md's
+/// "A new controller backend" lists them. A new controller adds an arm at
+/// each; a file that starts to name a controller must be added there, so
+/// that the recipe stays true.
+const NAMING_A_CONTROLLER: &[&str] = &[
+    "crates/rhino-drive/src/builtin.rs",
+    "crates/rhino-drive/src/controller/mod.rs",
+    "crates/rhino-drive/src/profile.rs",
+    "crates/rhino-play/src/lib.rs",
+    "crates/rhino-play/src/pendant.rs",
+    "crates/rhino-play/src/session/mod.rs",
+    "crates/rhino-play/src/session/probe.rs",
+    "crates/rhino-play/src/session/ready.rs",
+    "src/cli/virtual_mark3.rs",
+    "src/main.rs",
+    "src/robot/check.rs",
+];
+
+/// A controller's own files: its protocol and execution in rhino-drive,
+/// its ways in the player, its virtual controller.
+fn own(path: &str) -> bool {
+    let name = path.rsplit('/').next().unwrap_or("");
+    name.starts_with("mark3") || name.starts_with("mark4") || path.contains("/mark3/") || path.contains("/mark4/")
+}
+
+/// Every `.rs` file under `dir`, by its path from `root`.
+fn files(root: &Path, dir: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![root.join(dir)];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path.strip_prefix(root).unwrap().to_string_lossy().into_owned());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_files_that_name_a_controller_are_those_the_recipe_lists() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut naming = BTreeSet::new();
+    for dir in ["src", "crates/rhino-drive/src", "crates/rhino-play/src"] {
+        for file in files(root, dir) {
+            let text = code(&std::fs::read_to_string(root.join(&file)).unwrap());
+            let mut words = text.split(|c: char| !c.is_alphanumeric() && c != '_');
+            if words.any(|w| w == "Mark3" || w == "Mark4") && !own(&file) {
+                naming.insert(file);
+            }
+        }
+    }
+    let listed: BTreeSet<String> = NAMING_A_CONTROLLER.iter().map(|s| s.to_string()).collect();
+    assert_eq!(naming, listed, "the files outside a controller's own that name one");
+    let recipe = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let recipe = &recipe[recipe.find("### A new controller backend").expect("the recipe")..];
+    for f in NAMING_A_CONTROLLER {
+        let short = f.trim_start_matches("crates/rhino-drive/").trim_start_matches("crates/rhino-play/");
+        assert!(recipe.contains(f) || recipe.contains(short), "ARCHITECTURE.md's recipe does not name {f}");
+    }
+}

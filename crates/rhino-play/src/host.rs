@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use super::line::{Line, LineError, Reply};
 use super::log::Log;
-use super::verdict::{Verdict, judge};
+use super::mark3::verdict::{Verdict, judge};
 use rhino_drive::controller::Protocol;
 use rhino_drive::{Controller, Motor, command};
 

@@ -18,9 +18,9 @@ use super::home;
 use super::host::{Host, HostError, Timing};
 use super::line::Line;
 use super::log::Log;
+use super::mark3::verdict::Verdict;
 use super::plan::Counts;
 use super::state::{ArmState, StateError, Store, counts_text, outside};
-use super::verdict::Verdict;
 use rhino_drive::{MOTORS, Motor, Profile};
 
 /// How long a reply may take on a line the pendant opened: the player's

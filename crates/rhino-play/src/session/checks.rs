@@ -6,8 +6,8 @@ use std::path::Path;
 use super::Refused;
 use crate::home;
 use crate::host::SPEED_MARGIN;
+use crate::mark3::verdict::{confirmable, lost_digit_max};
 use crate::plan::Counts;
-use crate::verdict::{confirmable, lost_digit_max};
 use rhino_drive::{self as drive, DriveFile, Motor};
 
 /// Reads and verifies a drive file: a regular file, not absurdly large,

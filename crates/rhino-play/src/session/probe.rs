@@ -5,9 +5,9 @@ use super::checks::check_switches;
 use super::{Prepared, Ready, Refused, Start};
 use crate::host::Host;
 use crate::journal::{Journal, Pending, Record, Standing};
+use crate::mark3::verdict::lost_digit_max;
 use crate::plan::Plan;
 use crate::report;
-use crate::verdict::lost_digit_max;
 use rhino_drive::{self as drive, command};
 
 impl Prepared {
