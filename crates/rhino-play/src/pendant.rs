@@ -18,6 +18,7 @@ use super::home;
 use super::host::{Host, HostError, Timing};
 use super::line::Line;
 use super::log::Log;
+use super::mark3::home as mark3_home;
 use super::mark3::verdict::Verdict;
 use super::plan::Counts;
 use super::state::{ArmState, StateError, Store, counts_text, outside};
@@ -118,7 +119,7 @@ impl Pendant {
             ))
         })?;
         if let Some(counts) = pendant.counts {
-            home::switches_agree(profile, &counts, bits, &[]).map_err(PendantError::Refused)?;
+            mark3_home::switches_agree(profile, &counts, bits, &[]).map_err(PendantError::Refused)?;
         }
         Ok(pendant)
     }
@@ -168,7 +169,7 @@ impl Pendant {
         self.counts = None;
         self.save(None)?;
         let (profile, limits) = (self.profile.clone(), self.profile.limits());
-        let counts = self.with_host(|h| home::home(h, &profile, &limits).map_err(Homing::Home))?;
+        let counts = self.with_host(|h| mark3_home::home(h, &profile, &limits).map_err(Homing::Home))?;
         self.save(Some(counts))?;
         self.counts = Some(counts);
         Ok(counts)

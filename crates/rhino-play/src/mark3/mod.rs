@@ -5,6 +5,7 @@
 //! read back but the counts to go, so a command whose reply does not
 //! settle it is left to the operator.
 
+pub(crate) mod home;
 mod play;
 pub(crate) mod verdict;
 

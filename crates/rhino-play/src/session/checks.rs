@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use super::Refused;
-use crate::home;
 use crate::host::SPEED_MARGIN;
+use crate::mark3::home;
 use crate::mark3::verdict::{confirmable, lost_digit_max};
 use crate::plan::Counts;
 use rhino_drive::{self as drive, DriveFile, Motor};

@@ -11,7 +11,7 @@ use crate::plan::Plan;
 use crate::report::{self, Report};
 use crate::schedule::floor_seconds;
 use crate::state::ArmState;
-use crate::{Outcome, Player, home, mark4};
+use crate::{Outcome, Player, mark3, mark4};
 use rhino_drive::{ControllerKind, DriveFile, Motor};
 
 pub struct Ready {
@@ -69,7 +69,7 @@ impl Ready {
                         p.store.save(&ArmState { profile: Some(profile.clone()), ..ArmState::default() })?;
                         let (profile, limits) = (&p.file.header.profile, p.file.limits());
                         let counts = match profile.controller.kind {
-                            ControllerKind::Mark3 => home::home(host, profile, &limits)?,
+                            ControllerKind::Mark3 => mark3::home::home(host, profile, &limits)?,
                             ControllerKind::Mark4 => mark4::home(host, profile, &limits)?,
                         };
                         p.store.save(&ArmState {
