@@ -214,7 +214,7 @@ fn human(
     });
     let mut report = Report::build(kind, (name(primary), primary.range()))
         .with_config(config)
-        .with_code(d.code)
+        .with_code(d.code.code)
         .with_message(printable(&d.message));
     // ariadne starts a new snippet whenever a label's line goes backwards,
     // so labels are ordered by place: the primary's file first, then by line.
@@ -265,7 +265,7 @@ fn location(map: &SourceMap, span: Span) -> serde_json::Value {
 
 pub(crate) fn to_json(map: &SourceMap, d: &Diagnostic) -> serde_json::Value {
     let mut v = json!({
-        "code": d.code,
+        "code": d.code.code,
         "severity": match d.severity { Severity::Error => "error", Severity::Warning => "warning" },
         "message": d.message,
         "file": null, "line": null, "column": null, "span": null,
@@ -300,8 +300,9 @@ mod tests {
     #[test]
     fn warnings_early_in_a_file_never_hide_an_error() {
         use crate::diag::Diagnostic;
-        let mut diags: Vec<Diagnostic> = (0..150).map(|_| Diagnostic::warning("W0202", "w")).collect();
-        diags.push(Diagnostic::error("E0401", "e"));
+        let mut diags: Vec<Diagnostic> =
+            (0..150).map(|_| Diagnostic::warning(crate::diag::codes::UNREACHABLE, "w")).collect();
+        diags.push(Diagnostic::error(crate::diag::codes::UNKNOWN_FRAME, "e"));
         let (shown, more) = super::cap(&diags);
         assert_eq!(shown.len(), super::SHOWN);
         assert!(shown.iter().any(|d| d.is_error()), "the error is shown");

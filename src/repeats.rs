@@ -5,13 +5,13 @@
 
 use std::collections::HashMap;
 
-use crate::diag::{Diagnostic, Diagnostics};
+use crate::diag::{Code, Diagnostic, Diagnostics};
 use crate::lower::ir::{Op, StmtId};
 
 #[derive(Default)]
 pub(crate) struct PerStatement {
     /// Per (statement, code): the diagnostic's index and how many times.
-    seen: HashMap<(StmtId, &'static str), (usize, usize)>,
+    seen: HashMap<(StmtId, &'static Code), (usize, usize)>,
     diags: Vec<Diagnostic>,
     /// Every diagnostic pushed, shown or counted.
     pushed: usize,
@@ -19,7 +19,7 @@ pub(crate) struct PerStatement {
 
 impl PerStatement {
     /// Whether a diagnostic of `code` is already shown at `op`'s statement.
-    pub(crate) fn shown(&self, op: &Op, code: &'static str) -> bool {
+    pub(crate) fn shown(&self, op: &Op, code: &'static Code) -> bool {
         self.seen.contains_key(&(op.stmt, code))
     }
 

@@ -5,7 +5,7 @@
 
 use std::ops::Range;
 
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::span::{FileId, Span};
 
 /// The innermost `[` or `{` still open at `end`, skipping strings and
@@ -47,7 +47,7 @@ pub(crate) fn diagnostic(
     file: FileId,
     text: &str,
     at: Option<Range<usize>>,
-    code: &'static str,
+    code: &'static Code,
     message: String,
 ) -> Diagnostic {
     let at = at.unwrap_or(0..0);

@@ -65,7 +65,7 @@ fn compile(world: &str, program: &str) -> (Option<DriveFile>, Vec<&'static str>)
     let opts = Options { world: Some("cell.world.toml".into()), drive: true, ..Options::default() };
     let src = Source { path: "case.rpl".into(), bytes: program.as_bytes().to_vec() };
     let out = pipeline::run(src, &mut files, &opts).expect("in memory");
-    let errors = out.diags.iter().filter(|d| d.is_error()).map(|d| d.code).collect();
+    let errors = out.diags.iter().filter(|d| d.is_error()).map(|d| d.code.code).collect();
     (out.drive, errors)
 }
 

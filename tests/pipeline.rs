@@ -48,7 +48,7 @@ fn a_program_that_moves_without_a_world_is_missing_its_input_not_wrong() {
     let (outcome, _) = run("MOVE pin1 approach\nEND\n", &[], &Options::default());
     let outcome = outcome.unwrap();
     assert_eq!(outcome.status, Status::NoWorld);
-    assert_eq!(outcome.diags.iter().map(|d| d.code).collect::<Vec<_>>(), ["E0002"]);
+    assert_eq!(outcome.diags.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0002"]);
     assert!(outcome.summary.is_none());
     // One that does not move needs none.
     let (outcome, _) = run("CLOSE 10\nOPEN\nEND\n", &[], &Options::default());

@@ -20,7 +20,7 @@ fn run(program: Vec<u8>, world: Option<Vec<u8>>) {
     }
     // Every diagnostic the user sees has a code and a message.
     for d in &outcome.diags {
-        assert!(!d.message.is_empty() && d.code.len() == 5, "{d:?}");
+        assert!(!d.message.is_empty() && d.code.code.len() == 5, "{d:?}");
     }
 }
 

@@ -104,8 +104,9 @@ fn an_error_is_shown_in_red_with_its_message() {
     let buffer = draw(&trace, &state);
     let screen = text(&buffer);
     let error = trace.samples.last().unwrap().flags.error.as_ref().unwrap();
-    let row = screen.lines().position(|l| l.contains(error.code) && l.contains(&error.message[..20])).expect(&screen);
-    let x = screen.lines().nth(row).unwrap().find(error.code).unwrap();
+    let row =
+        screen.lines().position(|l| l.contains(error.code.code) && l.contains(&error.message[..20])).expect(&screen);
+    let x = screen.lines().nth(row).unwrap().find(error.code.code).unwrap();
     // The column of a byte offset: the row is ASCII up to the code.
     assert_eq!(buffer[(x as u16, row as u16)].fg, Color::Red, "{screen}");
     assert!(screen.contains("1 error"), "{screen}");

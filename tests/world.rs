@@ -64,7 +64,7 @@ fn codes_of(text: &str) -> Vec<&'static str> {
     let (file, _) = map.add("w.toml", text.as_bytes().to_vec());
     let (w, diags) = load(&map, file);
     assert_eq!(w.is_none(), diags.has_errors());
-    diags.0.iter().map(|d| d.code).collect()
+    diags.0.iter().map(|d| d.code.code).collect()
 }
 
 #[test]
@@ -126,7 +126,7 @@ fn a_define_with_mid_is_the_midpoint_of_its_two_frames() {
     let (file, _) = map.add("w.toml", text.as_bytes().to_vec());
     let (w, diags) = load(&map, file);
     assert!(w.is_none());
-    assert_eq!(diags.0.iter().map(|d| d.code).collect::<Vec<_>>(), ["E0402"]);
+    assert_eq!(diags.0.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0402"]);
 }
 
 /// A frame defined from itself is a cycle of one (E0309), underlined at
@@ -145,7 +145,7 @@ fn a_frame_defined_from_itself_is_a_cycle_of_one() {
         let (file, _) = map.add("w.toml", text.as_bytes().to_vec());
         let (w, diags) = load(&map, file);
         assert!(w.is_none(), "{text}");
-        let got: Vec<&str> = diags.0.iter().map(|d| d.code).collect();
+        let got: Vec<&str> = diags.0.iter().map(|d| d.code.code).collect();
         assert_eq!(got, codes, "{text}");
         let cycle = &diags.0[0];
         assert_eq!(cycle.message, "frame `a` is defined from itself, a cycle of one: a -> a", "{text}");

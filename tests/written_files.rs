@@ -111,7 +111,7 @@ fn compile_both(program: &str) -> Result<(rhino_drive::DriveFile, rhino::emit::E
     match (outcome.drive, outcome.encoded) {
         (Some(d), Some(e)) => Ok((d, e)),
         _ => {
-            let codes: Vec<&str> = outcome.diags.iter().filter(|d| d.is_error()).map(|d| d.code).collect();
+            let codes: Vec<&str> = outcome.diags.iter().filter(|d| d.is_error()).map(|d| d.code.code).collect();
             Err(codes.join(" "))
         }
     }

@@ -8,8 +8,9 @@
 //! E04xx resolving poses, E05xx robot profile, E06xx motion and cell,
 //! W... warnings.
 
-/// One code of the table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// One code of the table. Two are equal when their codes are: the code
+/// is the identity, the rest is what it says.
+#[derive(Clone, Copy, Debug)]
 pub struct Code {
     /// `E0605`: what a diagnostic carries and `rhino explain` takes.
     pub code: &'static str,
@@ -20,7 +21,39 @@ pub struct Code {
     pub doc: &'static str,
 }
 
+impl PartialEq for Code {
+    fn eq(&self, other: &Code) -> bool {
+        self.code == other.code
+    }
+}
+
+impl Eq for Code {}
+
+impl std::hash::Hash for Code {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.code.hash(state);
+    }
+}
+
+/// Written as its code, `E0605`, in text as in JSON.
+impl std::fmt::Display for Code {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.code)
+    }
+}
+
+impl serde::Serialize for Code {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.code)
+    }
+}
+
 impl Code {
+    /// Whether it is one of the codes of a range, `E01` for the syntax's.
+    pub fn is_in(&self, range: &str) -> bool {
+        self.code.starts_with(range)
+    }
+
     /// The whole explanation, as `rhino explain` prints it and the
     /// language server shows it: a heading line, then the documentation.
     pub fn explanation(&self) -> String {
@@ -30,13 +63,13 @@ impl Code {
 
 macro_rules! codes {
     ($($name:ident = $code:literal : $what:literal;)*) => {
-        $(pub const $name: &str = $code;)*
-        /// Every code, in order.
-        pub const ALL: &[Code] = &[$(Code {
+        $(pub const $name: &Code = &Code {
             code: $code,
             meaning: $what,
             doc: include_str!(concat!("codes/", $code, ".md")),
-        }),*];
+        };)*
+        /// Every code, in order.
+        pub const ALL: &[Code] = &[$(*$name),*];
     };
 }
 

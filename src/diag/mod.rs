@@ -2,6 +2,7 @@
 //! [`crate::render`] turns them into text or JSON.
 
 use crate::span::Span;
+pub use codes::Code;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Severity {
@@ -19,7 +20,7 @@ pub struct Label {
 pub struct Diagnostic {
     pub severity: Severity,
     /// Stable code, listed in [`codes`]; never reused for another meaning.
-    pub code: &'static str,
+    pub code: &'static Code,
     /// Stands alone: readable without the labels.
     pub message: String,
     /// The first label is the primary one; a diagnostic without labels
@@ -30,15 +31,15 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
-    pub fn error(code: &'static str, message: impl Into<String>) -> Self {
+    pub fn error(code: &'static Code, message: impl Into<String>) -> Self {
         Self::new(Severity::Error, code, message)
     }
 
-    pub fn warning(code: &'static str, message: impl Into<String>) -> Self {
+    pub fn warning(code: &'static Code, message: impl Into<String>) -> Self {
         Self::new(Severity::Warning, code, message)
     }
 
-    fn new(severity: Severity, code: &'static str, message: impl Into<String>) -> Self {
+    fn new(severity: Severity, code: &'static Code, message: impl Into<String>) -> Self {
         Diagnostic { severity, code, message: message.into(), labels: Vec::new(), notes: Vec::new(), help: None }
     }
 

@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::pipeline::{Options, Outcome, Source};
 use crate::render;
 use crate::span::Span;
@@ -37,7 +37,7 @@ pub struct Finding {
     /// The program line it points at; `None` for the world file's.
     pub line: Option<u32>,
     pub error: bool,
-    pub code: &'static str,
+    pub code: &'static Code,
     pub message: String,
     /// As `rhino check` prints it; empty for one not shown (the check of
     /// an entered line renders that line's alone).
@@ -66,7 +66,7 @@ impl Checked {
 /// Diagnostics that stop the stages after the syntax: a line with one is
 /// left out when the rest is checked for reach and limits.
 fn blocks_planning(d: &Diagnostic) -> bool {
-    d.is_error() && (d.code.starts_with("E01") || d.code.starts_with("E02"))
+    d.is_error() && (d.code.is_in("E01") || d.code.is_in("E02"))
 }
 
 impl Monitor {

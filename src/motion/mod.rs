@@ -127,8 +127,8 @@ pub struct Failure {
     pub segment: usize,
     /// For an error found along a move: its sample.
     pub sample: Option<usize>,
-    pub code: &'static str,
-    pub message: String,
+    /// The error itself, as the diagnostics hold it.
+    pub diagnostic: Diagnostic,
 }
 
 impl Motion {

@@ -3,7 +3,7 @@
 //! playback time at which a problem occurs.
 
 use super::{Counts, Failure, Planner};
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::lower::ir::Op;
 use crate::resolve::Target;
 
@@ -12,7 +12,7 @@ impl Planner<'_> {
     /// planned, for a diagnostic `code` at `op`: 0 when one is already
     /// shown for the statement (a repeat is only counted), so that a loop
     /// full of the same error costs no walk over the segments each time.
-    pub(super) fn time_if_shown(&self, op: &Op, code: &'static str, from: &Counts, samples: &[Counts]) -> f64 {
+    pub(super) fn time_if_shown(&self, op: &Op, code: &'static Code, from: &Counts, samples: &[Counts]) -> f64 {
         if self.shown.shown(op, code) { 0.0 } else { self.time_before() + self.time_of(from, samples) }
     }
 
@@ -52,13 +52,7 @@ impl Planner<'_> {
     pub(super) fn report(&mut self, index: usize, op: &Op, d: Diagnostic, sample: Option<usize>) {
         self.reports += 1;
         if d.is_error() {
-            self.failures.push(Failure {
-                op: index,
-                segment: self.segments.len(),
-                sample,
-                code: d.code,
-                message: d.message.clone(),
-            });
+            self.failures.push(Failure { op: index, segment: self.segments.len(), sample, diagnostic: d.clone() });
         }
         self.shown.push(op, d);
     }

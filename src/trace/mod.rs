@@ -26,6 +26,8 @@ use serde::Serialize;
 
 use rhino_drive::{self as drive, JOINTS, Limit, MOTORS, Motor, SegmentKind};
 
+use crate::diag::Code;
+
 pub(crate) use builder::Builder;
 pub use builder::{Kept, Sink};
 pub use csv::{csv, executed_csv};
@@ -141,7 +143,7 @@ pub struct Segment {
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Error {
-    pub code: &'static str,
+    pub code: &'static Code,
     pub message: String,
 }
 
@@ -173,7 +175,7 @@ pub struct Flags {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Note {
-    pub code: &'static str,
+    pub code: &'static Code,
     pub severity: &'static str,
     pub message: String,
     pub line: Option<u32>,
@@ -184,7 +186,7 @@ pub struct Note {
 pub struct FailedTarget {
     pub segment: usize,
     pub pose: Pose,
-    pub code: &'static str,
+    pub code: &'static Code,
     pub message: String,
 }
 

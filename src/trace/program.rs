@@ -86,11 +86,15 @@ impl Trace {
         let unplanned = |parts: &mut Parts, b: &mut Builder<S>, f: &crate::motion::Failure| {
             let index = parts.total_segments;
             parts.total_segments += 1;
-            let error = Error { code: f.code, message: f.message.clone() };
+            let error = Error { code: f.diagnostic.code, message: f.diagnostic.message.clone() };
             b.flag_last(error.clone());
             if let Some(pose) = target_of(f.op) {
-                parts.failed_target =
-                    Some(FailedTarget { segment: index, pose, code: f.code, message: f.message.clone() });
+                parts.failed_target = Some(FailedTarget {
+                    segment: index,
+                    pose,
+                    code: f.diagnostic.code,
+                    message: f.diagnostic.message.clone(),
+                });
             }
             if !b.keeps_segment(b.next_index(), 0) {
                 return;
@@ -118,7 +122,7 @@ impl Trace {
                 }
             }
             let failing = first.filter(|f| f.segment == si && f.sample.is_some());
-            let error = failing.map(|f| Error { code: f.code, message: f.message.clone() });
+            let error = failing.map(|f| Error { code: f.diagnostic.code, message: f.diagnostic.message.clone() });
             let (line, first_sample) = (line_of(seg.op), b.next_index());
             parts.total_segments += 1;
             for (k, counts) in seg.samples().iter().enumerate() {
@@ -158,7 +162,7 @@ impl Trace {
             .iter()
             .map(|d| {
                 let span = d.primary_span().filter(|s| s.file == program_file);
-                let is_first = first.is_some_and(|f| f.code == d.code && f.message == d.message);
+                let is_first = first.is_some_and(|f| f.diagnostic.code == d.code && f.diagnostic.message == d.message);
                 Note {
                     code: d.code,
                     severity: if d.severity == Severity::Error { "error" } else { "warning" },

@@ -109,7 +109,7 @@ fn failure<'a>(
     trace: &'a Trace,
     project: &'a dyn Fn(&Point3<f64>) -> (f64, f64),
 ) -> impl Iterator<Item = ((f64, f64), &'a str, Style)> + 'a {
-    trace.failed_target.iter().map(move |f| (project(&origin(&f.pose)), f.code, Style::new().fg(ERROR).bold()))
+    trace.failed_target.iter().map(move |f| (project(&origin(&f.pose)), f.code.code, Style::new().fg(ERROR).bold()))
 }
 
 /// The side view: the plane of the arm, which turns with the waist; r is
