@@ -1,12 +1,13 @@
 //! AST to linear IR: check the program's structure, then run its control
 //! flow. Entry: [`lower`].
 
+mod diagnostics;
 pub mod ir;
 mod run;
 mod stack;
 mod structure;
 
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::Diagnostics;
 use crate::syntax::ast::{Program, StmtKind};
 use ir::{End, Ir};
 
@@ -35,14 +36,7 @@ pub fn lower(program: &Program, max_ops: usize) -> (Option<Ir>, Diagnostics) {
         return (None, diags);
     };
     if run.ir.end == End::FellOff {
-        let mut d =
-            Diagnostic::warning(codes::MISSING_END, "the program runs past its last statement without reaching END");
-        if let Some(last) = program.stmts.last() {
-            d = d
-                .with_label(last.span, "the program stops after this statement")
-                .with_help("add `END` as the last statement");
-        }
-        diags.push(d);
+        diags.push(diagnostics::missing_end(program.stmts.last().map(|s| s.span)));
     }
     unreachable(program, &run.visited, &mut diags);
     (Some(run.ir), diags)
@@ -66,19 +60,6 @@ fn unreachable(program: &Program, visited: &[bool], diags: &mut Diagnostics) {
         }
         let (first, last) = (&program.stmts[start], &program.stmts[i - 1]);
         let count = i - start;
-        let msg = if count == 1 {
-            format!("this {} statement never runs", first.kind.keyword())
-        } else {
-            format!("these {count} statements never run")
-        };
-        diags.push(
-            Diagnostic::warning(codes::UNREACHABLE, msg)
-                .with_label(first.span.to(last.span), "never reached by any path through the program")
-                .with_help(if count == 1 {
-                    "remove it, or label it and JUMP to it"
-                } else {
-                    "remove them, or label the first one and JUMP to it"
-                }),
-        );
+        diags.push(diagnostics::unreachable(count, first.kind.keyword(), first.span.to(last.span)));
     }
 }

@@ -7,10 +7,11 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use super::diagnostics::{self, LoopShare};
 use super::ir::{End, Ir, LoopIter, Loops, Op, OpKind, Pose, PoseId, StmtId};
 use super::stack::{Frame, LoopStack};
 use super::structure::Structure;
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::syntax::ast::{PoseExpr, Program, StmtKind};
 
 /// Control statements may run this many times the op limit before the run
@@ -83,15 +84,7 @@ pub(super) fn run(program: &Program, s: &Structure, max_ops: usize, diags: &mut 
             let state = (pc, stack.id());
             match seen.get(&state) {
                 Some(&k) if k == ops.len() => {
-                    let mut d = Diagnostic::error(
-                        codes::EMPTY_CYCLE,
-                        "this JUMP makes an endless cycle in which the arm never moves",
-                    )
-                    .with_label(jump, "jumps back forever");
-                    if stmt.span != jump {
-                        d = d.with_label(stmt.span, "and from here to the JUMP nothing moves the arm or gripper");
-                    }
-                    diags.push(d.with_help("put a MOVE, OPEN, CLOSE or RESET in the cycle, or end it with END"));
+                    diags.push(diagnostics::empty_cycle(jump, Some(stmt.span).filter(|s| *s != jump)));
                     return None;
                 }
                 Some(&k) => break End::Cycle { to: k, jump },
@@ -204,24 +197,21 @@ fn too_long(
             ops_in[outer] += ops_in[r];
         }
     }
-    let mut d = Diagnostic::error(codes::TOO_LONG, format!("the program unrolls to more than {limit} {what}"))
-        .with_label(at, "the limit was reached here");
     // The loops responsible: those open now, then those that produced most.
     let mut blame: Vec<usize> = stack.iter().rev().map(|f| f.repeat).collect();
     let mut others: Vec<usize> = (0..ops_in.len()).filter(|r| ops_in[*r] > 0 && !blame.contains(r)).collect();
     others.sort_by_key(|r| std::cmp::Reverse(ops_in[*r]));
     blame.extend(others);
-    for r in blame.into_iter().take(4) {
+    let loops = blame.into_iter().take(4).map(|r| {
         let count = match program.stmts[r].kind {
             StmtKind::Repeat(c) => c.value,
             _ => 0,
         };
-        let open = stack.iter().find(|f| f.repeat == r);
-        let msg = match open {
-            Some(f) => format!("repeats {count} times; at iteration {} when the limit was reached", f.iteration),
-            None => format!("repeats {count} times; produced {} operations", ops_in[r]),
+        let share = match stack.iter().find(|f| f.repeat == r) {
+            Some(f) => LoopShare::Open { iteration: f.iteration },
+            None => LoopShare::Produced { ops: ops_in[r] },
         };
-        d = d.with_label(program.stmts[r].span, msg);
-    }
-    d.with_help(format!("lower the repeat counts, or raise the limit with `--max-ops` (now {max_ops})"))
+        (program.stmts[r].span, count, share)
+    });
+    diagnostics::too_long(limit, what, at, loops, max_ops)
 }

@@ -4,7 +4,8 @@
 
 use std::collections::HashMap;
 
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use super::diagnostics;
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::suggest::did_you_mean;
 use crate::syntax::ast::{Program, StmtKind, Target};
 
@@ -56,16 +57,8 @@ pub(super) fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
                 None
             }),
             Target::Label(name) => labels.get(name.key.as_str()).copied().or_else(|| {
-                let help = did_you_mean(&name.text, labels.keys().copied())
-                    .unwrap_or_else(|| "put `NAME:` before the statement to jump to".to_string());
-                diags.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_LABEL,
-                        format!("JUMP to `{}`, but no statement has that label", name.text),
-                    )
-                    .with_label(name.span, "no such label")
-                    .with_help(help),
-                );
+                let nearest = did_you_mean(&name.text, labels.keys().copied());
+                diags.push(diagnostics::unknown_label(&name.text, name.span, nearest));
                 None
             }),
         };
@@ -73,13 +66,7 @@ pub(super) fn analyse(program: &Program, diags: &mut Diagnostics) -> Structure {
         // Entering a body other than through its REPEAT would leave the
         // loop's count undefined, so it is refused.
         if let Some(repeat) = s.entered(i, t) {
-            diags.push(
-                Diagnostic::error(codes::JUMP_INTO_LOOP, "JUMP into the body of a REPEAT from outside it")
-                    .with_label(target.span(), "this jumps into the loop")
-                    .with_label(program.stmts[repeat].span, "the loop starts here")
-                    .with_label(program.stmts[t].span, "the target is inside its body")
-                    .with_help("jump to the REPEAT statement itself to run the loop from its start"),
-            );
+            diags.push(diagnostics::jump_into_loop(target.span(), program.stmts[repeat].span, program.stmts[t].span));
         }
         s.target[i] = Some(t);
     }
@@ -93,35 +80,14 @@ fn numbering(program: &Program, diags: &mut Diagnostics) -> Vec<u32> {
     let numbered = first.number.is_some();
     let odd: Vec<_> = stmts.iter().filter(|s| s.number.is_some() != numbered).collect();
     if let Some(o) = odd.first() {
-        let (msg, here, there) = if numbered {
-            ("this statement has no number, but the first one does", "no number", "numbered")
-        } else {
-            ("this statement is numbered, but the first one is not", "numbered", "not numbered")
-        };
-        let mut d = Diagnostic::error(codes::MIXED_NUMBERING, msg)
-            .with_label(o.number.map_or(o.span, |n| n.span), here)
-            .with_label(first.number.map_or(first.span, |n| n.span), format!("the first statement is {there}"))
-            .with_help("number every statement or none");
-        if odd.len() > 1 {
-            d = d.with_note(format!("{} statements in all are {here}", odd.len()));
-        }
-        diags.push(d);
+        let (at, first_at) = (o.number.map_or(o.span, |n| n.span), first.number.map_or(first.span, |n| n.span));
+        diags.push(diagnostics::mixed_numbering(numbered, at, first_at, odd.len()));
     }
     let mut prev = None;
     for s in stmts {
         let Some(no) = s.number else { continue };
         if let Some(p) = prev.filter(|p: &crate::syntax::ast::Count| no.value <= p.value) {
-            let msg = if no.value == p.value {
-                format!("statement number {} is used twice", no.value)
-            } else {
-                format!("statement number {} comes after {}: numbers must increase", no.value, p.value)
-            };
-            diags.push(
-                Diagnostic::error(codes::NUMBER_ORDER, msg)
-                    .with_label(no.span, "not greater than the number before it")
-                    .with_label(p.span, "the previous number")
-                    .with_help(format!("use a number greater than {}", p.value)),
-            );
+            diags.push(diagnostics::number_order(no.value, no.span, p.value, p.span));
         }
         prev = Some(no);
     }
@@ -138,12 +104,7 @@ fn labels<'p>(program: &'p Program, diags: &mut Diagnostics) -> HashMap<&'p str,
     for (i, s) in program.stmts.iter().enumerate() {
         for l in &s.labels {
             if let Some(prev) = first_span.get(l.key.as_str()) {
-                diags.push(
-                    Diagnostic::error(codes::DUPLICATE_LABEL, format!("label `{}` is defined twice", l.text))
-                        .with_label(l.span, "defined again here")
-                        .with_label(*prev, "first defined here")
-                        .with_help("labels ignore case: give each a different name"),
-                );
+                diags.push(diagnostics::duplicate_label(&l.text, l.span, *prev));
             } else {
                 first_span.insert(l.key.as_str(), l.span);
                 map.insert(l.key.as_str(), i);
@@ -167,27 +128,19 @@ fn loops(program: &Program, diags: &mut Diagnostics) -> Vec<Option<usize>> {
                     partner[i] = Some(r);
                 }
                 None => {
-                    let mut d = Diagnostic::error(codes::AGAIN_WITHOUT_REPEAT, "AGAIN without a REPEAT to close")
-                        .with_label(s.span, "no open REPEAT before this");
                     // The REPEAT the writer probably meant, closed earlier.
-                    if let Some(prev) = (0..i).rev().find(|&j| matches!(program.stmts[j].kind, StmtKind::Again)) {
-                        d = d.with_label(program.stmts[prev].span, "the last REPEAT was already closed here");
-                    }
-                    diags.push(d.with_help("remove this AGAIN, or put `REPEAT n` before the statements to repeat"));
+                    let closed = (0..i).rev().find(|&j| matches!(program.stmts[j].kind, StmtKind::Again));
+                    diags.push(diagnostics::again_without_repeat(s.span, closed.map(|j| program.stmts[j].span)));
                 }
             },
             _ => {}
         }
     }
     for r in open {
-        let mut d = Diagnostic::error(codes::REPEAT_WITHOUT_AGAIN, "REPEAT without a matching AGAIN")
-            .with_label(program.stmts[r].span, "this loop is never closed");
         // An AGAIN after it belongs to a loop nested inside: say so, since
         // that AGAIN is usually the one the writer meant for this loop.
-        if let Some(a) = (r + 1..n).rev().find(|&a| partner[a].is_some_and(|p| p > r)) {
-            d = d.with_label(program.stmts[a].span, "this AGAIN closes the REPEAT nested inside, not this one");
-        }
-        diags.push(d.with_help("put AGAIN after the last statement to repeat"));
+        let nested = (r + 1..n).rev().find(|&a| partner[a].is_some_and(|p| p > r));
+        diags.push(diagnostics::repeat_without_again(program.stmts[r].span, nested.map(|a| program.stmts[a].span)));
     }
     partner
 }
@@ -213,17 +166,6 @@ fn innermost(program: &Program, partner: &[Option<usize>]) -> Vec<Option<usize>>
 fn unknown_line(program: &Program, numbers: &[u32], wanted: u32, target: &Target) -> Diagnostic {
     let below = numbers.iter().filter(|&&n| n < wanted).max();
     let above = numbers.iter().filter(|&&n| n > wanted).min();
-    let help = match (below, above) {
-        (Some(b), Some(a)) => format!("the nearest statements are numbered {b} and {a}"),
-        (Some(b), None) => format!("the last statement is numbered {b}"),
-        (None, Some(a)) => format!("the first statement is numbered {a}"),
-        (None, None) => "the program has no statements".to_string(),
-    };
     let numbered = program.stmts.first().is_some_and(|s| s.number.is_some());
-    let message = if numbered {
-        format!("JUMP to statement {wanted}, but no statement is numbered {wanted}")
-    } else {
-        format!("JUMP to statement {wanted}, but the program's statements are numbered 1 to {}", numbers.len())
-    };
-    Diagnostic::error(codes::UNKNOWN_LINE, message).with_label(target.span(), "no such statement").with_help(help)
+    diagnostics::unknown_line(wanted, target.span(), numbered, numbers.len(), below.copied(), above.copied())
 }

@@ -7,8 +7,9 @@ use chumsky::input::{Input, ValueInput};
 use chumsky::prelude::*;
 
 use super::ast::{Count, Name, PoseExpr, Program, Stmt, StmtKind, Target};
+use super::diagnostics;
 use super::token::{STATEMENT_KEYWORDS, Token};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
 
@@ -115,25 +116,14 @@ pub fn parse(file: FileId, tokens: &[(Token<'_>, Span)]) -> (Program, Diagnostic
         }
     }
     if let Some(first) = pending_labels.first() {
-        diags.push(
-            Diagnostic::error(codes::LABEL_ALONE, format!("label `{}` labels no statement", first.text))
-                .with_label(first.span, "no statement follows this label")
-                .with_help("put the label before the statement it names, or remove it"),
-        );
+        diags.push(diagnostics::label_alone(&first.text, first.span));
     }
     (program, diags)
 }
 
 fn lex_errors(line: &[(Token<'_>, Span)]) -> Option<Vec<Diagnostic>> {
-    let errors: Vec<Diagnostic> = line
-        .iter()
-        .filter(|(t, _)| *t == Token::Error)
-        .map(|(_, span)| {
-            Diagnostic::error(codes::UNEXPECTED_CHAR, "this character is not part of the task language")
-                .with_label(*span, "not a name, number, keyword, `:` or `;` comment")
-                .with_help("names are letters, digits and `_`; comments start with `;`")
-        })
-        .collect();
+    let errors: Vec<Diagnostic> =
+        line.iter().filter(|(t, _)| *t == Token::Error).map(|(_, span)| diagnostics::unexpected_char(*span)).collect();
     (!errors.is_empty()).then_some(errors)
 }
 
@@ -150,13 +140,8 @@ fn unknown_statement(line: &[(Token<'_>, Span)]) -> Option<Diagnostic> {
     if matches!(next.first(), Some((Token::Colon, _))) {
         return None;
     }
-    let help = did_you_mean(word, STATEMENT_KEYWORDS.iter().copied())
-        .unwrap_or_else(|| format!("a statement starts with one of {}", STATEMENT_KEYWORDS.join(", ")));
-    Some(
-        Diagnostic::error(codes::UNEXPECTED_TOKEN, format!("`{word}` is not a statement"))
-            .with_label(*span, "expected a statement keyword here")
-            .with_help(help),
-    )
+    let help = did_you_mean(word, STATEMENT_KEYWORDS.iter().copied());
+    Some(diagnostics::not_a_statement(word, *span, STATEMENT_KEYWORDS, help))
 }
 
 fn pattern(p: &RichPattern<'_, Token<'_>>) -> String {
@@ -191,35 +176,20 @@ fn syntax_error(file: FileId, e: Rich<'_, Token<'_>, SimpleSpan>) -> Diagnostic 
         ),
         RichReason::Custom(msg) => (msg.to_string(), String::new()),
     };
-    let message = if found.is_empty() { expected.clone() } else { format!("expected {expected}, found {found}") };
-    let d = Diagnostic::error(codes::UNEXPECTED_TOKEN, message).with_label(span, format!("expected {expected} here"));
-    // A frame the world file names after a keyword (`[frames.close]`):
-    // the program's side says why it cannot be used, as the world's does.
-    if expected.contains("a frame name") && super::token::is_keyword(&found) {
-        let name = found.to_lowercase();
-        return d
-            .with_note(format!("`{name}` is a keyword of the task language, so it cannot name a frame"))
-            .with_help(format!("rename the frame in the world file and here, e.g. `{name}_pose`"));
-    }
-    d
+    let keyword = expected.contains("a frame name") && super::token::is_keyword(&found);
+    diagnostics::unexpected_token(span, &expected, &found, keyword)
 }
 
 fn count(file: FileId, (text, span): (&str, SimpleSpan), what: &str, diags: &mut Diagnostics) -> Count {
     let span = Span::new(file, span.into_range());
     let value = match text.parse::<i64>() {
         Ok(v) if v < 0 => {
-            diags.push(
-                Diagnostic::error(codes::NEGATIVE, format!("{what} must not be negative, found {text}"))
-                    .with_label(span, "negative"),
-            );
+            diags.push(diagnostics::negative(what, text, span));
             0
         }
         Ok(v) if v <= u32::MAX as i64 => v as u32,
         _ => {
-            diags.push(
-                Diagnostic::error(codes::NUMBER_RANGE, format!("{what} {text} is too large"))
-                    .with_label(span, format!("at most {}", u32::MAX)),
-            );
+            diags.push(diagnostics::number_range(what, text, span));
             u32::MAX
         }
     };
@@ -239,10 +209,7 @@ fn build(
     pending.extend(raw.labels.into_iter().map(name));
     let Some((kind, span)) = raw.stmt else {
         if let Some(n) = number {
-            diags.push(
-                Diagnostic::error(codes::UNEXPECTED_TOKEN, format!("statement number {} has no statement", n.value))
-                    .with_label(n.span, "a number must be followed by a statement on its line"),
-            );
+            diags.push(diagnostics::number_alone(n.value, n.span));
         }
         return;
     };
