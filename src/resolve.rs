@@ -106,9 +106,13 @@ fn ambiguous(pose: &Pose) -> Diagnostic {
 fn beyond(pose: &Pose, t: &Isometry3<f64>, frames: &[&Frame]) -> Diagnostic {
     let mut d = Diagnostic::error(
         codes::POSE_BOUND,
-        format!("the pose `{}` lies beyond the workspace bound of {}", pose.text(), bound::bound_text()),
+        format!(
+            "the pose `{}` lies beyond the workspace bound of {}",
+            pose.text(),
+            crate::world::diagnostics::bound_text()
+        ),
     )
-    .with_label(whole(pose), format!("composes to {}", bound::position_text(t)));
+    .with_label(whole(pose), format!("composes to {}", crate::world::diagnostics::position_text(t)));
     let mut seen: Vec<&str> = Vec::new();
     for f in frames {
         if !seen.contains(&f.key.as_str()) {

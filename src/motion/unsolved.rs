@@ -64,7 +64,7 @@ pub(super) fn diagnostic(e: IkError, span: Span, target: &Isometry3<f64>, arm: &
 }
 
 fn fmt_p(t: &Isometry3<f64>) -> String {
-    crate::world::bound::position_text(t)
+    crate::world::diagnostics::position_text(t)
 }
 
 /// Millimetres to a tenth; past 1e9 (which the world's bound keeps from

@@ -5,8 +5,9 @@
 use nalgebra::Isometry3;
 
 use super::ORTHONORMAL_TOL;
+use super::diagnostics;
 use super::value::Num;
-use crate::diag::{Diagnostic, codes};
+use crate::diag::Diagnostic;
 use crate::span::Span;
 
 /// How far from the base frame a position may be, along each axis (mm).
@@ -15,23 +16,10 @@ use crate::span::Span;
 /// far below a millimetre and cannot overflow.
 pub const WORKSPACE_MM: f64 = 100_000.0;
 
-/// The bound as messages say it.
-pub(crate) fn bound_text() -> String {
-    format!("±{WORKSPACE_MM} mm (±{} m)", WORKSPACE_MM / 1000.0)
-}
-
 /// Whether every coordinate of `t`'s position is within the bound (false
 /// for NaN).
 pub(crate) fn within(t: &Isometry3<f64>) -> bool {
     t.translation.vector.iter().all(|x| x.abs() <= WORKSPACE_MM)
-}
-
-/// A position for a message, to a tenth of a millimetre; never hundreds of
-/// digits long (past 1e9 in exponent form).
-pub(crate) fn position_text(t: &Isometry3<f64>) -> String {
-    let fmt = |x: f64| if x.abs() < 1e9 { format!("{x:.1}") } else { format!("{x:.3e}") };
-    let v = t.translation.vector;
-    format!("[{}, {}, {}] mm", fmt(v.x), fmt(v.y), fmt(v.z))
 }
 
 const XYZ: [&str; 3] = ["x", "y", "z"];
@@ -44,21 +32,15 @@ fn literal(n: &Num) -> String {
 
 fn not_finite(frame: &str, key: &str, part: &str, n: &Num, help: String) -> Diagnostic {
     let lit = n.text.to_ascii_lowercase();
-    let what = if lit.contains("nan") || lit.contains("inf") {
-        "not a finite number"
-    } else {
-        "too large for a number (it overflows to infinity)"
-    };
-    Diagnostic::error(codes::WORLD_BOUND, format!("frame `{frame}`: `{key}` {part} is `{}`, {what}", literal(n)))
-        .with_label(n.span, "not a finite number")
-        .with_help(help)
+    let overflow = !(lit.contains("nan") || lit.contains("inf"));
+    diagnostics::not_finite(frame, key, part, &literal(n), overflow, n.span, help)
 }
 
 /// A `position`, `translate` or `p`: every component finite and within
 /// the bound; every component that is not, a diagnostic.
 pub(crate) fn position(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 3], Vec<Diagnostic>> {
     let noun = if key == "translate" { "translation" } else { "position" };
-    let help = || format!("give the {noun} in millimetres, within {}", bound_text());
+    let help = || format!("give the {noun} in millimetres, within {}", diagnostics::bound_text());
     let mut errors = Vec::new();
     for (n, part) in nums.iter().zip(XYZ) {
         if n.value.abs() <= WORKSPACE_MM {
@@ -68,16 +50,7 @@ pub(crate) fn position(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64; 
         let lit = n.text.to_ascii_lowercase();
         let written_as_number = !lit.contains("nan") && !lit.contains("inf");
         errors.push(if written_as_number {
-            Diagnostic::error(
-                codes::WORLD_BOUND,
-                format!(
-                    "frame `{frame}`: `{key}` {part} = {} mm is beyond the workspace bound of {}",
-                    literal(n),
-                    bound_text()
-                ),
-            )
-            .with_label(n.span, format!("beyond ±{WORKSPACE_MM} mm"))
-            .with_help("positions are in millimetres; no arm reaches 100 m: check the units and the exponent")
+            diagnostics::position_beyond(frame, key, part, &literal(n), n.span)
         } else {
             not_finite(frame, key, part, n, help())
         });
@@ -104,14 +77,7 @@ pub(crate) fn direction(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64;
         if !n.value.is_finite() {
             errors.push(not_finite(frame, key, part, n, format!("give `{key}` as a unit vector, such as [0, 0, -1]")));
         } else if n.value.abs() > 1.0 + ORTHONORMAL_TOL {
-            errors.push(
-                Diagnostic::error(
-                    codes::NOT_ORTHONORMAL,
-                    format!("frame `{frame}`: `{key}` {part} = {}, which no unit vector has", literal(n)),
-                )
-                .with_label(n.span, "a unit vector's components are within ±1")
-                .with_help(format!("give `{key}` as a unit vector, such as [0, 0, -1]")),
-            );
+            errors.push(diagnostics::not_unit(frame, key, part, &literal(n), n.span));
         }
     }
     if errors.is_empty() { Ok(nums.clone().map(|n| n.value)) } else { Err(errors) }
@@ -120,15 +86,5 @@ pub(crate) fn direction(frame: &str, key: &str, nums: &[Num; 3]) -> Result<[f64;
 /// A frame composed of others (`define`) whose position is out of bounds.
 pub(crate) fn define_beyond(frame: &str, names: &[(String, Span)], whole: Span, t: &Isometry3<f64>) -> Diagnostic {
     let text: Vec<&str> = names.iter().map(|(n, _)| n.as_str()).collect();
-    Diagnostic::error(
-        codes::WORLD_BOUND,
-        format!(
-            "frame `{frame}` = `{}` lies beyond the workspace bound of {}: its position is {}",
-            text.join(" "),
-            bound_text(),
-            position_text(t)
-        ),
-    )
-    .with_label(whole, format!("composes to a position beyond ±{WORKSPACE_MM} mm"))
-    .with_help("each frame it composes is within the bound, but their composition is not: check their translations")
+    diagnostics::define_beyond(frame, &text, whole, t)
 }

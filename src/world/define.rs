@@ -7,22 +7,17 @@ use nalgebra::Isometry3;
 use toml::Spanned;
 use toml::de::DeValue;
 
+use super::diagnostics;
 use super::value::{self, span};
 use super::{Form, Frame, Pending, bound};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::name::key;
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
 
 pub(super) fn parse(file: FileId, v: &Spanned<DeValue<'_>>) -> Result<Form, Diagnostic> {
     let whole = span(file, v.span());
-    let text = v.get_ref().as_str().ok_or_else(|| {
-        Diagnostic::error(
-            codes::BAD_VALUE,
-            format!("`define` must be a string of frame names, found {}", value::kind(v.get_ref())),
-        )
-        .with_label(whole, "expected a string such as \"pin1 grasp\"")
-    })?;
+    let text = v.get_ref().as_str().ok_or_else(|| diagnostics::define_not_string(value::kind(v.get_ref()), whole))?;
     // Names get their own spans when the string is written plainly in
     // quotes, so an unknown name is underlined by itself.
     let inner_start = whole.start as usize + 1;
@@ -40,16 +35,12 @@ pub(super) fn parse(file: FileId, v: &Spanned<DeValue<'_>>) -> Result<Form, Diag
     let mid = mids > 0;
     if mid {
         if mids > 1 || names.len() != 3 || !names[1].0.eq_ignore_ascii_case("mid") {
-            return Err(Diagnostic::error(codes::BAD_VALUE, "`mid` in a define goes between two frames")
-                .with_label(whole, "expected \"a mid b\"")
-                .with_help("halfway between two frames: define = \"pin1 mid hole1\""));
+            return Err(diagnostics::define_mid_misplaced(whole));
         }
         names.remove(1);
     }
     if names.is_empty() {
-        return Err(Diagnostic::error(codes::BAD_VALUE, "`define` names no frame")
-            .with_label(whole, "empty")
-            .with_help("write the frames to compose, left to right: define = \"table pin1\""));
+        return Err(diagnostics::define_empty(whole));
     }
     Ok(Form::Define(names, whole, mid))
 }
@@ -68,7 +59,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
                 // A frame composed of itself: a cycle of one, said as such.
                 let own: Vec<Span> = names.iter().filter(|(n, _)| key(n) == p.key).map(|(_, s)| *s).collect();
                 if !own.is_empty() {
-                    diags.push(self_cycle(&p.name, &own));
+                    diags.push(diagnostics::self_cycle(&p.name, &own));
                     broken[i] = true;
                 }
                 for (n, s) in names {
@@ -76,15 +67,7 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
                         // Not the frame itself: it cannot be what was meant.
                         let others = pending.iter().filter(|o| o.key != p.key).map(|o| o.name.as_str());
                         let help = did_you_mean(n, others);
-                        diags.push(
-                            Diagnostic::error(
-                                codes::DEFINE_UNKNOWN,
-                                format!("frame `{}` is defined from `{n}`, which is not a frame", p.name),
-                            )
-                            .with_label(*s, "no frame of this name")
-                            .with_label(p.span, "in this define")
-                            .with_help_opt(help),
-                        );
+                        diags.push(diagnostics::define_unknown(&p.name, n, *s, p.span, help));
                         broken[i] = true;
                     }
                 }
@@ -185,14 +168,14 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
             broken[c] = true;
         }
         let names: Vec<&str> = cycle.iter().chain(cycle.first()).map(|&c| pending[c].name.as_str()).collect();
-        let mut d =
-            Diagnostic::error(codes::DEFINE_CYCLE, format!("frames are defined in a cycle: {}", names.join(" -> ")));
-        for &c in &cycle {
-            if let Some(Form::Define(_, s, _)) = &pending[c].form {
-                d = d.with_label(*s, format!("`{}` is defined from this", pending[c].name));
-            }
-        }
-        diags.push(d.with_help("define one of these frames directly (position + rpy, n o a p, or translate)"));
+        let defines: Vec<(&str, Span)> = cycle
+            .iter()
+            .filter_map(|&c| match &pending[c].form {
+                Some(Form::Define(_, s, _)) => Some((pending[c].name.as_str(), *s)),
+                _ => None,
+            })
+            .collect();
+        diags.push(diagnostics::define_cycle(&names, &defines));
     }
     pending
         .into_iter()
@@ -203,28 +186,6 @@ pub(super) fn resolve(pending: Vec<Pending>, diags: &mut Diagnostics) -> Vec<Fra
         .collect()
 }
 
-/// E0309 for a frame whose define names itself (at each place it does).
-fn self_cycle(name: &str, own: &[Span]) -> Diagnostic {
-    let mut d = Diagnostic::error(
-        codes::DEFINE_CYCLE,
-        format!("frame `{name}` is defined from itself, a cycle of one: {name} -> {name}"),
-    );
-    for s in own {
-        d = d.with_label(*s, format!("`{name}` refers to itself here"));
-    }
-    d.with_help(format!(
-        "compose `{name}` of other frames only, or define it directly (position + rpy, n o a p, or translate)"
-    ))
-}
-
 fn mid_ambiguous(name: &str, names: &[(String, Span)], whole: Span) -> Diagnostic {
-    Diagnostic::error(
-        codes::MID_AMBIGUOUS,
-        format!(
-            "frame `{name}` is halfway between `{}` and `{}`, whose rotations are 180° apart",
-            names[0].0, names[1].0
-        ),
-    )
-    .with_label(whole, "no unique halfway rotation")
-    .with_help("turn one of the two frames a little, or give the frame directly")
+    diagnostics::mid_ambiguous(name, &names[0].0, &names[1].0, whole)
 }

@@ -4,6 +4,7 @@
 
 pub(crate) mod bound;
 mod define;
+pub(crate) mod diagnostics;
 pub mod object;
 mod value;
 
@@ -183,13 +184,8 @@ fn unknown_key(
     allowed: &[&str],
     place: &str,
 ) -> Diagnostic {
-    let help = did_you_mean(name, allowed.iter().copied()).unwrap_or_else(|| {
-        let keys: Vec<String> = allowed.iter().map(|a| format!("`{a}`")).collect();
-        format!("the keys allowed here are {}", keys.join(", "))
-    });
-    Diagnostic::error(codes::UNKNOWN_KEY, format!("unknown key `{name}` {place}"))
-        .with_label(span(file, k.span()), "not a key of the world file here")
-        .with_help(help)
+    let nearest = did_you_mean(name, allowed.iter().copied());
+    diagnostics::unknown_key(name, span(file, k.span()), allowed, place, nearest)
 }
 
 fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pending> {
@@ -200,28 +196,11 @@ fn frames(file: FileId, table: &DeTable<'_>, diags: &mut Diagnostics) -> Vec<Pen
         let name_span = span(file, k.span());
         let key = crate::name::key(&name);
         if !is_name(&name) {
-            let why = if is_keyword(&name) {
-                "it is a keyword of the task language"
-            } else {
-                "a name is letters, digits and `_`, starting with a letter or `_`"
-            };
-            diags.push(
-                Diagnostic::error(codes::BAD_FRAME_NAME, format!("frame name `{name}` cannot be used in a program"))
-                    .with_label(name_span, why)
-                    .with_help("rename the frame"),
-            );
+            diags.push(diagnostics::bad_frame_name(&name, name_span, is_keyword(&name)));
             continue;
         }
         if let Some(first) = seen.get(&key) {
-            diags.push(
-                Diagnostic::error(
-                    codes::DUPLICATE_FRAME,
-                    format!("frame `{name}` is defined twice (names ignore case)"),
-                )
-                .with_label(name_span, "defined again here")
-                .with_label(*first, "first defined here")
-                .with_help("remove one of them or rename it"),
-            );
+            diags.push(diagnostics::duplicate_frame(&name, name_span, *first));
             continue;
         }
         seen.insert(key.clone(), name_span);
@@ -255,50 +234,23 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
         FormKind::ALL.into_iter().filter(|f| f.keys().iter().any(|k| get(k).is_some())).collect();
     let kind = match present[..] {
         [] => {
-            diags.push(
-                Diagnostic::error(codes::NO_FORM, format!("frame `{name}` has no transform"))
-                    .with_label(name_span, "this frame gives no form")
-                    .with_help(
-                        "give one of: `position` + `rpy`, `n` `o` `a` `p`, `translate`, `identity = true`, `define`",
-                    ),
-            );
+            diags.push(diagnostics::no_form(name, name_span));
             return None;
         }
         [kind] => kind,
         _ => {
-            let mut d = Diagnostic::error(
-                codes::TWO_FORMS,
-                format!(
-                    "frame `{name}` is given in {} forms: {}",
-                    present.len(),
-                    present.iter().map(|f| f.name()).collect::<Vec<_>>().join(" and ")
-                ),
-            )
-            .with_label(name_span, "a frame takes exactly one form");
-            for form in &present {
-                if let Some((k, _)) = form.keys().iter().find_map(|k| get(k)) {
-                    d = d.with_label(span(file, k.span()), format!("{} here", form.name()));
-                }
-            }
-            diags.push(d.with_help("keep one form and remove the others"));
+            let forms: Vec<(&str, Option<Span>)> = present
+                .iter()
+                .map(|form| (form.name(), form.keys().iter().find_map(|k| get(k)).map(|(k, _)| span(file, k.span()))))
+                .collect();
+            diags.push(diagnostics::two_forms(name, name_span, &forms));
             return None;
         }
     };
     let missing: Vec<&str> = kind.keys().iter().copied().filter(|k| get(k).is_none()).collect();
     if !missing.is_empty() {
-        let help = if kind == FormKind::PositionRpy && missing == ["rpy"] {
-            "add `rpy = [0, 0, 0]`, or write `translate` for a pure translation".to_string()
-        } else {
-            format!("add {}", missing.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "))
-        };
-        diags.push(
-            Diagnostic::error(
-                codes::INCOMPLETE_FORM,
-                format!("frame `{name}` uses the {} form but lacks {}", kind.name(), missing.join(", ")),
-            )
-            .with_label(name_span, format!("missing {}", missing.join(", ")))
-            .with_help(help),
-        );
+        let translate = kind == FormKind::PositionRpy && missing == ["rpy"];
+        diags.push(diagnostics::incomplete_form(name, name_span, kind.name(), &missing, translate));
         return None;
     }
     // Every key of `kind` is present: each arm below reads only its own.
@@ -323,11 +275,7 @@ fn form(file: FileId, name: &str, name_span: Span, t: &DeTable<'_>, diags: &mut 
         FormKind::Translate => position("translate").map(|p| Form::Direct(Isometry3::translation(p[0], p[1], p[2]))),
         FormKind::Identity => match value::boolean(file, v("identity"), "identity") {
             Ok(true) => Ok(Form::Direct(Isometry3::identity())),
-            Ok(false) => Err(vec![
-                Diagnostic::error(codes::BAD_VALUE, "`identity = false` gives no transform")
-                    .with_label(span(file, v("identity").span()), "only `identity = true` is meaningful")
-                    .with_help("write `identity = true`, or give the frame another form"),
-            ]),
+            Ok(false) => Err(vec![diagnostics::identity_false(span(file, v("identity").span()))]),
             Err(d) => Err(vec![d]),
         },
         FormKind::Define => define::parse(file, v("define")).map_err(|d| vec![d]),
@@ -366,26 +314,12 @@ fn noa(name: &str, name_span: Span, v: &[[f64; 3]], spans: &[Span]) -> Result<Un
         }
     }
     if worst.0 > ORTHONORMAL_TOL {
-        let mut d = Diagnostic::error(
-            codes::NOT_ORTHONORMAL,
-            format!("frame `{name}`: n, o, a are not orthonormal: {}", worst.1),
-        )
-        .with_label(name_span, "in this frame")
-        .with_note(format!("each must be a unit vector at right angles to the others (tolerance {ORTHONORMAL_TOL})"));
-        for i in worst.2 {
-            d = d.with_label(spans[i], format!("`{}` is here", labels[i]));
-        }
-        return Err(d);
+        let at: Vec<(&str, Span)> = worst.2.iter().map(|&i| (labels[i], spans[i])).collect();
+        return Err(diagnostics::not_orthonormal(name, name_span, &worst.1, &at));
     }
     let handed = n.cross(&o).dot(&a);
     if handed < 0.0 {
-        return Err(Diagnostic::error(
-            codes::LEFT_HANDED,
-            format!("frame `{name}`: n, o, a are left-handed: n × o = -a"),
-        )
-        .with_label(spans[2], "`a` points the wrong way")
-        .with_label(name_span, "in this frame")
-        .with_help("negate `a`, or swap `n` and `o`"));
+        return Err(diagnostics::left_handed(name, name_span, spans[2]));
     }
     let m = Matrix3::from_columns(&[n, o, a]);
     Ok(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_eps(&m, 1e-12, 100, Rotation3::identity())))

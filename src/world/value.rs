@@ -5,7 +5,8 @@ use serde::Deserialize;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue, ValueDeserializer};
 
-use crate::diag::{Diagnostic, codes};
+use super::diagnostics;
+use crate::diag::Diagnostic;
 use crate::span::{FileId, Span};
 
 pub(super) fn span(file: FileId, range: std::ops::Range<usize>) -> Span {
@@ -25,8 +26,7 @@ pub(super) fn kind(v: &DeValue<'_>) -> &'static str {
 }
 
 fn bad(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, wanted: &str) -> Diagnostic {
-    Diagnostic::error(codes::BAD_VALUE, format!("`{key}` must be {wanted}, found {}", kind(v.get_ref())))
-        .with_label(span(file, v.span()), format!("expected {wanted}"))
+    diagnostics::bad_value(key, wanted, kind(v.get_ref()), span(file, v.span()))
 }
 
 /// A number as written: its value, which may be infinite or NaN (TOML has
@@ -59,11 +59,7 @@ pub(super) fn vec3(file: FileId, v: &Spanned<DeValue<'_>>, key: &str, what: &str
         return Err(bad(file, v, key, &wanted));
     };
     if items.len() != 3 {
-        return Err(Diagnostic::error(
-            codes::BAD_VALUE,
-            format!("`{key}` must be {wanted}, found {} numbers", items.len()),
-        )
-        .with_label(span(file, v.span()), format!("expected {wanted}")));
+        return Err(diagnostics::bad_count(key, &wanted, items.len(), span(file, v.span())));
     }
     let [x, y, z] = [0, 1, 2].map(|i| number(file, &items[i], key));
     Ok([x?, y?, z?])

@@ -7,8 +7,8 @@ use nalgebra::Isometry3;
 use toml::Spanned;
 use toml::de::DeValue;
 
-use super::{HOLE_KEYS, OVERLAP_MM, frame_expr, get, length};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use super::{HOLE_KEYS, OVERLAP_MM, diagnostics, frame_expr, get, length};
+use crate::diag::Diagnostics;
 use crate::geom::{Pose, Shape, Solid};
 use crate::span::FileId;
 use crate::world::Frame;
@@ -29,10 +29,7 @@ pub(super) fn holes(
     diags: &mut Diagnostics,
 ) -> Option<(Vec<Solid>, Vec<Solid>)> {
     let DeValue::Array(items) = v.get_ref() else {
-        diags.push(
-            Diagnostic::error(codes::BAD_VALUE, "`holes` must be an array of tables")
-                .with_label(span(file, v.span()), "expected [{ at = \"FRAME\", diameter = 18 }]"),
-        );
+        diags.push(diagnostics::holes_not_tables(span(file, v.span())));
         return None;
     };
     // Each opening: x and y ranges, z range, in the object's frame.
@@ -57,11 +54,7 @@ pub(super) fn holes(
             }
         }
         let (Some(at), Some(dia)) = (get(h, "at"), get(h, "diameter")) else {
-            diags.push(
-                Diagnostic::error(codes::OBJECT_HOLE, format!("a hole of `{name}` needs `at` and `diameter`"))
-                    .with_label(here, "in this hole")
-                    .with_help("{ at = \"hole1\", diameter = 18, depth = 20 }"),
-            );
+            diags.push(diagnostics::hole_lacks(name, here));
             ok = false;
             continue;
         };
@@ -90,11 +83,7 @@ pub(super) fn holes(
             } else {
                 format!("it is {depth} mm deep in a box {} mm high", size[2])
             };
-            diags.push(
-                Diagnostic::error(codes::OBJECT_HOLE, format!("a hole of `{name}` does not fit the box: {why}"))
-                    .with_label(here, "this hole")
-                    .with_help("a hole's frame lies on the box's top or bottom face, its opening within that face"),
-            );
+            diags.push(diagnostics::hole_misfit(name, &why, here));
             ok = false;
             continue;
         }

@@ -16,10 +16,11 @@ use toml::de::{DeTable, DeValue};
 
 use super::value::{self, span};
 use super::{Frame, bound};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::geom::{Pose, Shape, Solid};
 use crate::span::{FileId, Span};
 
+mod diagnostics;
 mod holes;
 mod overlap;
 mod place;
@@ -132,10 +133,7 @@ pub(super) fn settings(file: FileId, t: &DeTable<'_>, diags: &mut Diagnostics) -
         };
         match value::number(file, v, key) {
             Ok(n) if n.value.is_finite() && n.value >= 0.0 && n.value <= 1000.0 => *slot = n.value,
-            Ok(n) => diags.push(
-                Diagnostic::error(codes::OBJECT_SIZE, format!("`{key}` must be between 0 and 1000, not {}", n.text))
-                    .with_label(n.span, "out of range"),
-            ),
+            Ok(n) => diags.push(diagnostics::setting_range(key, &n.text, n.span)),
             Err(d) => diags.push(d),
         }
     }
@@ -207,23 +205,13 @@ fn object(
         None => None,
     };
     if grasp.is_some() && !movable {
-        diags.push(
-            Diagnostic::error(codes::OBJECT_SHAPE, format!("object `{name}` has a grasp frame but is not movable"))
-                .with_label(p.span, "a fixed object never moves, so nothing grasps it")
-                .with_help("add `movable = true`, or remove `grasp`"),
-        );
+        diags.push(diagnostics::grasp_fixed(name, p.span));
         ok = false;
     }
     let (parts, openings) = match (shape, get(t, "holes")) {
         (ObjectShape::Box { size }, Some(h)) => holes(file, name, size, &pose, h, index, frames, diags)?,
         (_, Some(h)) => {
-            diags.push(
-                Diagnostic::error(
-                    codes::OBJECT_HOLE,
-                    format!("object `{name}` is a {}: only a box has holes", shape.name()),
-                )
-                .with_label(span(file, h.span()), "holes here"),
-            );
+            diags.push(diagnostics::holes_not_box(name, shape.name(), span(file, h.span())));
             return None;
         }
         (shape, None) => (vec![solid(shape)], Vec::new()),
@@ -249,11 +237,6 @@ fn length(file: FileId, object: &str, v: &Spanned<DeValue<'_>>, key: &str) -> Re
     if n.value.is_finite() && n.value > 0.0 && n.value <= bound::WORKSPACE_MM {
         Ok(n.value)
     } else {
-        Err(Diagnostic::error(
-            codes::OBJECT_SIZE,
-            format!("object `{object}`: `{key}` must be a positive length in mm, not {}", n.text),
-        )
-        .with_label(n.span, "not a positive length")
-        .with_help("sizes are in mm, greater than 0"))
+        Err(diagnostics::not_a_length(object, key, false, &n.text, n.span))
     }
 }

@@ -1,8 +1,8 @@
 //! Objects that overlap one another more than [`OVERLAP_MM`]: an error
 //! of the world file, since no part can be where another is.
 
-use super::{OVERLAP_MM, Object, solid};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use super::{OVERLAP_MM, Object, diagnostics, solid};
+use crate::diag::Diagnostics;
 use crate::geom::{self, Pose, Solid};
 
 /// The object as the world file gives it, in its own frame: what is drawn.
@@ -17,15 +17,7 @@ pub(super) fn overlaps(objects: &[Object], diags: &mut Diagnostics) {
     for (i, a) in objects.iter().enumerate() {
         let low = placed[i].iter().map(Solid::height).fold(f64::INFINITY, f64::min);
         if low < -OVERLAP_MM {
-            diags.push(
-                Diagnostic::error(
-                    codes::OBJECT_OVERLAP,
-                    format!("object `{}` is {:.1} mm into the table", a.name, -low),
-                )
-                .with_label(a.span, "placed here")
-                .with_note("the table is the plane z = 0 of the base frame")
-                .with_help(format!("raise it by {:.1} mm", -low)),
-            );
+            diags.push(diagnostics::into_table(&a.name, -low, a.span));
         }
         for (j, b) in objects.iter().enumerate().skip(i + 1) {
             let depth = placed[i]
@@ -34,16 +26,7 @@ pub(super) fn overlaps(objects: &[Object], diags: &mut Diagnostics) {
                 .map(|(s, t)| overlap(s, t))
                 .fold(f64::INFINITY, f64::min);
             if depth < -OVERLAP_MM {
-                diags.push(
-                    Diagnostic::error(
-                        codes::OBJECT_OVERLAP,
-                        format!("objects `{}` and `{}` overlap by {:.1} mm where they start", a.name, b.name, -depth),
-                    )
-                    .with_label(a.span, "this object")
-                    .with_label(b.span, "overlaps this one")
-                    .with_note(format!("objects may touch, or overlap by up to {OVERLAP_MM} mm"))
-                    .with_help("move one of them, or make it smaller"),
-                );
+                diags.push(diagnostics::overlap((&a.name, a.span), (&b.name, b.span), -depth, OVERLAP_MM));
             }
         }
     }

@@ -7,8 +7,8 @@ use nalgebra::{Isometry3, Rotation3, Translation3};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use super::get;
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use super::{diagnostics, get};
+use crate::diag::Diagnostics;
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
 use crate::world::value::{self, span};
@@ -46,21 +46,12 @@ pub(super) fn placement(
         }
         (at, p, r) => {
             let d = if at.is_some() {
-                Diagnostic::error(
-                    codes::OBJECT_SHAPE,
-                    format!("object `{name}` is placed twice: by `at` and by `position`/`rpy`"),
-                )
-                .with_label(at_span, "an object takes one placement")
-                .with_help("keep `at`, or `position` and `rpy`")
+                diagnostics::placed_twice(name, at_span)
             } else if p.is_some() || r.is_some() {
                 let missing = if p.is_some() { "rpy" } else { "position" };
-                Diagnostic::error(codes::OBJECT_SHAPE, format!("object `{name}` lacks `{missing}`"))
-                    .with_label(at_span, format!("missing `{missing}`"))
-                    .with_help("an inline placement takes both `position` and `rpy`")
+                diagnostics::placement_lacks(name, missing, at_span)
             } else {
-                Diagnostic::error(codes::OBJECT_SHAPE, format!("object `{name}` is not placed"))
-                    .with_label(at_span, "no `at`, and no `position` and `rpy`")
-                    .with_help("add `at = \"FRAME\"`, or `position = [x, y, z]` and `rpy = [roll, pitch, yaw]`")
+                diagnostics::not_placed(name, at_span)
             };
             diags.push(d);
             None
@@ -81,11 +72,7 @@ pub(super) fn frame_expr(
     let whole = span(file, v.span());
     let words: Vec<&str> = text.split_whitespace().collect();
     if words.is_empty() {
-        diags.push(
-            Diagnostic::error(codes::OBJECT_FRAME, format!("`{key}` names no frame"))
-                .with_label(whole, "empty")
-                .with_help(format!("name a frame of the world file, or frames to compose: {key} = \"pin1 grasp\"")),
-        );
+        diags.push(diagnostics::names_no_frame(key, whole));
         return None;
     }
     let mut t = Isometry3::identity();
@@ -95,11 +82,7 @@ pub(super) fn frame_expr(
             Some(f) => t *= f.transform,
             None => {
                 let help = did_you_mean(w, frames.iter().map(|f| f.name.as_str()));
-                diags.push(
-                    Diagnostic::error(codes::OBJECT_FRAME, format!("`{key}` names `{w}`, which is not a frame"))
-                        .with_label(whole, "no frame of this name")
-                        .with_help_opt(help),
-                );
+                diags.push(diagnostics::unknown_frame(key, w, whole, help));
                 ok = false;
             }
         }

@@ -2,8 +2,8 @@
 
 use toml::de::DeTable;
 
-use super::{ObjectShape, SHAPES, get, length};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use super::{ObjectShape, SHAPES, diagnostics, get, length};
+use crate::diag::Diagnostics;
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
 use crate::world::bound;
@@ -17,13 +17,7 @@ pub(super) fn shape(
     diags: &mut Diagnostics,
 ) -> Option<ObjectShape> {
     let Some(v) = get(t, "shape") else {
-        diags.push(
-            Diagnostic::error(codes::OBJECT_SHAPE, format!("object `{name}` has no shape"))
-                .with_label(at, "no `shape` here")
-                .with_help(
-                    "add `shape = \"box\"` (with `size`), \"cylinder\" (`radius`, `height`) or \"sphere\" (`radius`)",
-                ),
-        );
+        diags.push(diagnostics::no_shape(name, at));
         return None;
     };
     let kind = value::string(file, v, "shape").map_err(|d| diags.push(d)).ok()?;
@@ -32,13 +26,8 @@ pub(super) fn shape(
         "cylinder" => &["radius", "height"],
         "sphere" => &["radius"],
         other => {
-            let help = did_you_mean(other, SHAPES.iter().copied())
-                .unwrap_or_else(|| "the shapes are \"box\", \"cylinder\" and \"sphere\"".into());
-            diags.push(
-                Diagnostic::error(codes::OBJECT_SHAPE, format!("object `{name}`: unknown shape \"{other}\""))
-                    .with_label(span(file, v.span()), "not a shape")
-                    .with_help(help),
-            );
+            let nearest = did_you_mean(other, SHAPES.iter().copied());
+            diags.push(diagnostics::unknown_shape(name, other, span(file, v.span()), nearest));
             return None;
         }
     };
@@ -46,25 +35,11 @@ pub(super) fn shape(
     for key in ["size", "radius", "height"] {
         match (get(t, key), needs.contains(&key)) {
             (None, true) => {
-                diags.push(
-                    Diagnostic::error(codes::OBJECT_SHAPE, format!("object `{name}`: a {kind} needs `{key}`"))
-                        .with_label(at, format!("missing `{key}`"))
-                        .with_help(format!(
-                            "a {kind} takes {}",
-                            needs.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(" and ")
-                        )),
-                );
+                diags.push(diagnostics::shape_lacks(name, kind, key, needs, at));
                 ok = false;
             }
             (Some(v), false) => {
-                diags.push(
-                    Diagnostic::error(codes::OBJECT_SHAPE, format!("object `{name}`: a {kind} has no `{key}`"))
-                        .with_label(span(file, v.span()), format!("not a key of a {kind}"))
-                        .with_help(format!(
-                            "a {kind} takes {}",
-                            needs.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(" and ")
-                        )),
-                );
+                diags.push(diagnostics::shape_extra(name, kind, key, needs, span(file, v.span())));
                 ok = false;
             }
             _ => {}
@@ -85,17 +60,7 @@ pub(super) fn shape(
                 if n.value.is_finite() && n.value > 0.0 && n.value <= bound::WORKSPACE_MM {
                     *slot = n.value;
                 } else {
-                    diags.push(
-                        Diagnostic::error(
-                            codes::OBJECT_SIZE,
-                            format!(
-                                "object `{name}`: every side of `size` must be a positive length in mm, not {}",
-                                n.text
-                            ),
-                        )
-                        .with_label(n.span, "not a positive length")
-                        .with_help("sizes are in mm, greater than 0"),
-                    );
+                    diags.push(diagnostics::not_a_length(name, "size", true, &n.text, n.span));
                     ok = false;
                 }
             }
