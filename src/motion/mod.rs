@@ -213,7 +213,7 @@ fn plan_with(
     start[d.gripper.motor.index()] = open;
     let Some(path) = executed::StepPath::new(profile) else {
         // The profile's check refuses a coupling that cannot be inverted.
-        let d = Diagnostic::error(codes::PROFILE_COUPLING, "the robot profile's coupling cannot be inverted");
+        let d = crate::robot::diagnostics::coupling_singular();
         return (Motion { start, segments: Vec::new(), cycle_from: None, failures: Vec::new() }, Diagnostics(vec![d]));
     };
     let mut p = Planner {

@@ -8,8 +8,9 @@ use std::sync::OnceLock;
 
 use toml::Spanned;
 
+use super::diagnostics;
 use super::schema::{FingerSpec, LinkSpec, ProfileFile};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::Diagnostics;
 use crate::span::{FileId, Span};
 use rhino_drive::JOINTS;
 
@@ -96,10 +97,7 @@ fn positive(file: FileId, what: &str, v: &Spanned<f64>, diags: &mut Diagnostics)
     let x = *v.get_ref();
     let ok = x.is_finite() && x > 0.0;
     if !ok {
-        diags.push(
-            Diagnostic::error(codes::PROFILE_POSITIVE, format!("{what} must be a positive number of mm, not {x}"))
-                .with_label(span(file, v), "not positive"),
-        );
+        diags.push(diagnostics::not_positive_mm(what, x, span(file, v)));
     }
     ok
 }
@@ -141,22 +139,12 @@ fn link(
     if frame.is_none() {
         let names: Vec<String> =
             ["base"].into_iter().map(String::from).chain(joints.iter().cloned()).chain(["tool".into()]).collect();
-        diags.push(
-            Diagnostic::error(
-                codes::PROFILE_LINK_FRAME,
-                format!("link `{}` moves with `{}`, which is not a frame of the arm", spec.name, spec.frame.get_ref()),
-            )
-            .with_label(span(file, &spec.frame), "no frame of this name")
-            .with_help(format!("the frames are {}", names.join(", "))),
-        );
+        diags.push(diagnostics::link_frame(&spec.name, spec.frame.get_ref(), &names, span(file, &spec.frame)));
         *ok = false;
     }
     let finite = spec.from.iter().chain(&spec.to).all(|x| x.is_finite());
     if !finite {
-        diags.push(
-            Diagnostic::error(codes::PROFILE_POSITIVE, format!("link `{}`'s ends must be finite", spec.name))
-                .with_label(span(file, l), "in this link"),
-        );
+        diags.push(diagnostics::link_not_finite(&spec.name, span(file, l)));
         *ok = false;
     }
     *ok &= positive(file, &format!("link `{}`'s radius_mm", spec.name), &spec.radius_mm, diags);

@@ -3,8 +3,9 @@
 
 use toml::Spanned;
 
+use super::diagnostics::{self, Setting};
 use super::schema::{self, ProfileFile};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::Diagnostics;
 use crate::span::{FileId, Span};
 use rhino_drive::{self as drive, ControllerKind, JOINTS, MOTORS, Motor, Parity};
 
@@ -22,59 +23,30 @@ fn letter(file: FileId, s: &Spanned<String>, diags: &mut Diagnostics) -> Option<
     match (chars.next().and_then(Motor::from_letter), chars.next()) {
         (Some(m), None) if m.index() < MOTORS => Some(m),
         _ => {
-            diags.push(
-                Diagnostic::error(codes::PROFILE_MOTOR, format!("`{}` is not a Mark III motor letter", s.get_ref()))
-                    .with_label(span(file, s), "expected one letter, A to F"),
-            );
+            diags.push(diagnostics::not_a_letter(s.get_ref(), span(file, s)));
             None
         }
     }
 }
 
 fn range(what: &str, min: (f64, Span), max: (f64, Span), diags: &mut Diagnostics) {
-    let (code, message) = if min.0 > max.0 {
-        (codes::PROFILE_RANGE, format!("{what}: the minimum {} is greater than the maximum {}", min.0, max.0))
+    if min.0 > max.0 {
+        diags.push(diagnostics::min_above_max(what, min, max));
     } else if min.0 > 0.0 || max.0 < 0.0 {
-        (
-            codes::PROFILE_REFERENCE,
-            format!("{what}: the range {} to {} excludes 0, the reference position", min.0, max.0),
-        )
-    } else {
-        return;
-    };
-    let d = Diagnostic::error(code, message).with_label(min.1, "minimum").with_label(max.1, "maximum");
-    diags.push(if code == codes::PROFILE_RANGE {
-        d.with_help("swap them")
-    } else {
-        d.with_note("every link angle and motor count is 0 at the reference position (RESET goes there)")
-    });
+        diags.push(diagnostics::reference(what, min, max));
+    }
 }
 
 fn positive(file: FileId, what: &str, v: &Spanned<f64>, diags: &mut Diagnostics) {
     if !(v.get_ref().is_finite() && *v.get_ref() > 0.0) {
-        diags.push(
-            Diagnostic::error(
-                codes::PROFILE_POSITIVE,
-                format!("{what} must be a positive number, found {}", v.get_ref()),
-            )
-            .with_label(span(file, v), "not positive"),
-        );
+        diags.push(diagnostics::not_positive(what, v.get_ref(), span(file, v)));
     }
 }
 
 pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -> Option<drive::Profile> {
     let joints_spec = spec.joints.get_ref();
     if joints_spec.len() != JOINTS {
-        diags.push(
-            Diagnostic::error(
-                codes::PROFILE_JOINTS,
-                format!("the profile has {} joints; the XR-2 has {JOINTS}", joints_spec.len()),
-            )
-            .with_label(
-                span(file, &spec.joints),
-                "expected waist, shoulder, elbow, wrist pitch and wrist roll, in that order",
-            ),
-        );
+        diags.push(diagnostics::joint_count(joints_spec.len(), span(file, &spec.joints)));
         return None;
     }
     // An unsupported kind is reported with the controller; the motors are
@@ -90,16 +62,7 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
         let shape_ok =
             (alpha - ALPHA[i]).abs() < 1e-9 && flat(j.a_mm, i == 0 || i == 4) && flat(j.d_mm, (1..=3).contains(&i));
         if !shape_ok {
-            diags.push(
-                Diagnostic::error(
-                    codes::PROFILE_SHAPE,
-                    format!("joint {} (`{}`) is not of the XR-2's shape", i + 1, j.name),
-                )
-                .with_label(span(file, &j.alpha_deg), format!("alpha_deg here must be {}", ALPHA[i]))
-                .with_note(
-                    "the closed-form IK solves arms with alpha = [-90, 0, 0, -90, 0], a1 = a5 = 0 and d2 = d3 = d4 = 0",
-                ),
-            );
+            diags.push(diagnostics::shape(i + 1, &j.name, ALPHA[i], span(file, &j.alpha_deg)));
         }
         range(
             &format!("joint `{}`", j.name),
@@ -109,11 +72,7 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
         );
         let Some(m) = letter(file, &j.motor, diags) else { continue };
         if let Some((_, first)) = used.iter().find(|(c, _)| *c == m) {
-            diags.push(
-                Diagnostic::error(codes::PROFILE_MOTOR, format!("motor {m} drives two joints"))
-                    .with_label(span(file, &j.motor), "used again here")
-                    .with_label(*first, "first used here"),
-            );
+            diags.push(diagnostics::motor_twice(m, span(file, &j.motor), *first));
         }
         used.push((m, span(file, &j.motor)));
         joints.push(drive::Joint {
@@ -126,14 +85,7 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
             max_deg: *j.max_deg.get_ref(),
         });
         let Some((_, ms)) = spec.motors.get_ref().iter().find(|(k, _)| k.eq_ignore_ascii_case(&m.to_string())) else {
-            diags.push(
-                Diagnostic::error(
-                    codes::PROFILE_MOTOR,
-                    format!("joint `{}` is driven by motor {m}, which has no `[motors.{m}]`", j.name),
-                )
-                .with_label(span(file, &j.motor), "this motor")
-                .with_help(format!("add `[motors.{m}]` with counts_per_deg and coupling")),
-            );
+            diags.push(diagnostics::motor_missing(&j.name, m, span(file, &j.motor)));
             continue;
         };
         if let Some(motor) = motor(file, m, ms.get_ref(), kind, diags) {
@@ -142,40 +94,21 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
     }
     for (k, ms) in spec.motors.get_ref() {
         if !used.iter().any(|(c, _)| c.to_string().eq_ignore_ascii_case(k)) {
-            diags.push(
-                Diagnostic::error(codes::PROFILE_MOTOR, format!("`[motors.{k}]` drives no joint"))
-                    .with_label(span(file, ms), "no joint names this motor")
-                    .with_help("remove it, or name it as a joint's `motor`"),
-            );
+            diags.push(diagnostics::motor_unused(k, span(file, ms)));
         }
     }
     let g = spec.gripper.get_ref();
     let gripper_motor = letter(file, &g.motor, diags);
     if let Some((_, first)) = gripper_motor.and_then(|gm| used.iter().find(|(c, _)| *c == gm)) {
-        diags.push(
-            Diagnostic::error(codes::PROFILE_MOTOR, "the gripper's motor also drives a joint")
-                .with_label(span(file, &g.motor), "the gripper's motor")
-                .with_label(*first, "the joint's motor"),
-        );
+        diags.push(diagnostics::gripper_motor_shared(span(file, &g.motor), *first));
     }
     if *g.max_close_counts.get_ref() <= 0 {
-        diags.push(
-            Diagnostic::error(codes::PROFILE_POSITIVE, "the gripper's max_close_counts must be positive")
-                .with_label(span(file, &g.max_close_counts), "not positive"),
-        );
+        diags.push(diagnostics::max_close_not_positive(span(file, &g.max_close_counts)));
     }
     let controller = controller(file, spec.controller.get_ref(), diags);
     let tol = &spec.motion.line_tolerance_mm;
     if !super::LINE_TOLERANCE_RANGE.contains(tol.get_ref()) {
-        let (lo, hi) = (super::LINE_TOLERANCE_RANGE.start(), super::LINE_TOLERANCE_RANGE.end());
-        diags.push(
-            Diagnostic::error(
-                codes::PROFILE_POSITIVE,
-                format!("the motion's line_tolerance_mm is {}; it must be within {lo}..={hi} mm", tol.get_ref()),
-            )
-            .with_label(span(file, tol), "out of range")
-            .with_note("how far a MOVES may let the tip stray from its straight line between two samples"),
-        );
+        diags.push(diagnostics::line_tolerance(*tol.get_ref(), &super::LINE_TOLERANCE_RANGE, span(file, tol)));
     }
     if diags.has_errors() {
         return None;
@@ -194,10 +127,7 @@ pub(super) fn check(file: FileId, spec: &ProfileFile, diags: &mut Diagnostics) -
     };
     // What a drive file's reader will refuse, the compiler refuses first.
     if let Err(what) = profile.check() {
-        diags.push(
-            Diagnostic::error(codes::PROFILE_RANGE, format!("the robot profile is not sound: {what}"))
-                .with_label(span(file, &spec.name), "in this profile"),
-        );
+        diags.push(diagnostics::unsound(&what.to_string(), span(file, &spec.name)));
         return None;
     }
     Some(profile)
@@ -244,39 +174,18 @@ fn motor(
         let in_range = m.min_counts.as_ref().is_none_or(|lo| counts >= *lo.get_ref())
             && m.max_counts.as_ref().is_none_or(|hi| counts <= *hi.get_ref());
         let protocol = kind.protocol();
-        let problem = if protocol.switch_bit(letter).is_none() {
-            Some(format!(
-                "the {} reports no limit switch for motor {letter}: only {} have one",
-                protocol.name(),
-                switch_ports(protocol)
-            ))
+        if protocol.switch_bit(letter).is_none() {
+            let ports = switch_ports(protocol);
+            diags.push(diagnostics::switch_missing(protocol.name(), letter, &ports, span(file, sw)));
         } else if counts == 0 || !in_range {
-            Some(format!(
-                "motor {letter}'s switch at {counts} counts must be off the reference position and within its count limits"
-            ))
-        } else {
-            None
-        };
-        if let Some(msg) = problem {
-            diags.push(
-                Diagnostic::error(codes::PROFILE_RANGE, msg)
-                    .with_label(span(file, sw), "this switch position")
-                    .with_help("remove `switch_counts`, or give the count at which the switch closes"),
-            );
+            diags.push(diagnostics::switch_off_range(letter, counts, span(file, sw)));
         }
     }
     let row = m.coupling.get_ref();
     let coupling: Option<[f64; JOINTS]> =
         row.as_slice().try_into().ok().filter(|r: &[f64; JOINTS]| r.iter().all(|x| x.is_finite()));
     if coupling.is_none() {
-        diags.push(
-            Diagnostic::error(
-                codes::PROFILE_COUPLING,
-                format!("motor {letter}'s coupling has {} entries; it needs one per joint ({JOINTS})", row.len()),
-            )
-            .with_label(span(file, &m.coupling), "the row of the map from link angles to this motor's angle")
-            .with_help("for a motor driven by its own joint only, write 1 in that joint's place and 0 elsewhere"),
-        );
+        diags.push(diagnostics::coupling_row(letter, row.len(), span(file, &m.coupling)));
     }
     if diags.0.len() > before {
         return None;
@@ -293,99 +202,58 @@ fn motor(
 
 fn controller(file: FileId, c: &schema::ControllerSpec, diags: &mut Diagnostics) -> Option<drive::Controller> {
     let before = diags.0.len();
-    let mut bad = |s: Span, msg: String, label: &str| {
-        diags.push(Diagnostic::error(codes::PROFILE_CONTROLLER, msg).with_label(s, label.to_string()));
-    };
+    let mut bad = |s: Span, setting: Setting<'_>| diags.push(diagnostics::controller(setting, s));
     let kind = kind_of(c);
     if kind.is_none() {
         let other = c.kind.get_ref();
-        bad(span(file, &c.kind), format!("controller kind `{other}` is not supported"), "\"mark3\" or \"mark4\"");
+        bad(span(file, &c.kind), Setting::Kind(other));
     }
     let protocol = kind.unwrap_or(ControllerKind::Mark3).protocol();
     let baud = *c.baud.get_ref();
     if !drive::BAUD.contains(&baud) {
-        bad(
-            span(file, &c.baud),
-            format!("the baud rate {baud} is outside {}..={}", drive::BAUD.start(), drive::BAUD.end()),
-            "not a serial line's rate",
-        );
+        bad(span(file, &c.baud), Setting::Baud(baud));
     }
     if !matches!(c.data_bits.get_ref(), 7 | 8) {
-        bad(
-            span(file, &c.data_bits),
-            format!("{} data bits: the {} uses 7 (8 is allowed)", c.data_bits.get_ref(), protocol.name()),
-            "7 or 8",
-        );
+        bad(span(file, &c.data_bits), Setting::DataBits(*c.data_bits.get_ref(), protocol.name()));
     }
     let parity = match c.parity.get_ref().as_str() {
         "none" => Some(Parity::None),
         "even" => Some(Parity::Even),
         "odd" => Some(Parity::Odd),
         other => {
-            bad(span(file, &c.parity), format!("parity `{other}` is not none, even or odd"), "none, even or odd");
+            bad(span(file, &c.parity), Setting::Parity(other));
             None
         }
     };
     if !matches!(c.stop_bits.get_ref(), 1 | 2) {
-        bad(span(file, &c.stop_bits), format!("{} stop bits: there are 1 or 2", c.stop_bits.get_ref()), "1 or 2");
+        bad(span(file, &c.stop_bits), Setting::StopBits(*c.stop_bits.get_ref()));
     }
     let chunk = *c.max_counts_per_command.get_ref();
     let largest = protocol.largest_step();
     if !(1..=i64::from(largest)).contains(&chunk) {
-        diags.push(
-            Diagnostic::error(
-                codes::PROFILE_CHUNK,
-                format!("max_counts_per_command is {chunk}; it must be within 1..={largest}"),
-            )
-            .with_label(span(file, &c.max_counts_per_command), "out of range")
-            .with_note(protocol.largest_step_why())
-            .with_help(protocol.step_advice()),
-        );
+        diags.push(diagnostics::chunk(
+            chunk,
+            largest,
+            protocol.largest_step_why(),
+            protocol.step_advice(),
+            span(file, &c.max_counts_per_command),
+        ));
     }
     let speed = *c.counts_per_second.get_ref();
     if !drive::COUNTS_PER_SECOND.contains(&speed) {
-        diags.push(
-            Diagnostic::error(
-                codes::PROFILE_POSITIVE,
-                format!(
-                    "the controller's counts_per_second is {speed}; it must be within {}..={}",
-                    drive::COUNTS_PER_SECOND.start(),
-                    drive::COUNTS_PER_SECOND.end()
-                ),
-            )
-            .with_label(span(file, &c.counts_per_second), "out of range")
-            .with_note("the player times every move and detects stalls from this speed"),
-        );
+        diags.push(diagnostics::speed(None, speed, &drive::COUNTS_PER_SECOND, span(file, &c.counts_per_second)));
     }
     let mut motor_speeds = [speed; drive::MOTORS];
     for (letter, v) in &c.motor_counts_per_second {
         let m = drive::Motor::from_letter(letter.get_ref().chars().next().unwrap_or('?'))
             .filter(|m| m.index() < drive::MOTORS && letter.get_ref().len() == 1);
         let Some(m) = m else {
-            diags.push(
-                Diagnostic::error(
-                    codes::PROFILE_MOTOR,
-                    format!("motor_counts_per_second names `{}`, which is not a motor A..F", letter.get_ref()),
-                )
-                .with_label(span(file, letter), "not a motor letter")
-                .with_help("name the motors by their controller letters: A (gripper) to F (waist)"),
-            );
+            diags.push(diagnostics::speed_not_a_motor(letter.get_ref(), span(file, letter)));
             continue;
         };
         let v_ = *v.get_ref();
         if !drive::COUNTS_PER_SECOND.contains(&v_) {
-            diags.push(
-                Diagnostic::error(
-                    codes::PROFILE_POSITIVE,
-                    format!(
-                        "motor {m}'s counts_per_second is {v_}; it must be within {}..={}",
-                        drive::COUNTS_PER_SECOND.start(),
-                        drive::COUNTS_PER_SECOND.end()
-                    ),
-                )
-                .with_label(span(file, v), "out of range")
-                .with_note("the player times every move and detects stalls from this speed"),
-            );
+            diags.push(diagnostics::speed(Some(m), v_, &drive::COUNTS_PER_SECOND, span(file, v)));
         }
         motor_speeds[m.index()] = v_;
     }

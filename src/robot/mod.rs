@@ -6,6 +6,7 @@
 pub mod body;
 mod canonical;
 mod check;
+pub(crate) mod diagnostics;
 mod schema;
 
 use nalgebra::Isometry3;
