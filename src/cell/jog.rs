@@ -4,9 +4,10 @@
 //! cell (the world's objects and the table) along the path as the
 //! controller executes it. The diagnostics point at the typed line.
 
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::kin::{Arm, CountsToLinks};
 use crate::lower::ir::{End, Ir, Op, OpKind, Pose, PoseId, StmtId};
+use crate::motion::diagnostics as motion_diagnostics;
 use crate::motion::{Motion, Segment};
 use crate::robot::Profile;
 use crate::span::Span;
@@ -75,36 +76,13 @@ fn limits(
     if let Some(s) = samples.last()
         && let Some(m) = (0..MOTORS).find(|&m| !limits[m].contains(s[m]))
     {
-        let (motor, l) = (rhino_drive::Motor::ALL[m], limits[m]);
-        let room = if s[m] > i64::from(l.max) { i64::from(l.max) - from[m] } else { i64::from(l.min) - from[m] };
-        return Some(
-            Diagnostic::error(
-                codes::MOTOR_LIMIT,
-                format!("this JOG needs motor {motor} at {} counts, outside its range {} to {}", s[m], l.min, l.max),
-            )
-            .with_label(span, format!("motor {motor} at {} counts", s[m]))
-            .with_note("the limits are the arm's robot profile's; nothing was sent")
-            .with_help(format!("motor {motor} can go {room:+} counts from here")),
-        );
+        let motor = rhino_drive::Motor::ALL[m];
+        return Some(motion_diagnostics::jog_motor_limit(motor, s[m], limits[m], from[m], span));
     }
     let to_links = CountsToLinks::new(profile)?;
     let link_error = |joint: usize, angle: f64| {
-        let j = &profile.drive.joints[joint];
         let now = to_links.links(from)[joint].to_degrees();
-        let room = if angle.to_degrees() > j.max_deg { j.max_deg - now } else { j.min_deg - now };
-        Diagnostic::error(
-            codes::LINK_LIMIT,
-            format!(
-                "this JOG takes the {} link to {:.1}°, outside its range {} to {}°",
-                j.name,
-                angle.to_degrees(),
-                j.min_deg,
-                j.max_deg
-            ),
-        )
-        .with_label(span, format!("{} at {:.1}°", j.name, angle.to_degrees()))
-        .with_note("the limits are the arm's robot profile's; nothing was sent")
-        .with_help(format!("the {} link can turn {room:+.1}° from here ({:.1}°)", j.name, now + 0.0))
+        motion_diagnostics::jog_link_limit(&profile.drive.joints[joint], angle, now, span)
     };
     // The target first: what the jog asks for, not where on the way it
     // first leaves the range.

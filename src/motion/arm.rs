@@ -4,9 +4,10 @@
 
 use rhino_drive::SegmentKind;
 
+use super::diagnostics::{self, Flip};
 use super::report::frame_labels;
-use super::{Counts, Planner, Segment, State, executed, interp, table, unsolved};
-use crate::diag::{Diagnostic, codes};
+use super::{Counts, Planner, Segment, State, interp, table, unsolved};
+use crate::diag::codes;
 use crate::kin::Links;
 use crate::lower::ir::Op;
 use crate::resolve::Target;
@@ -42,7 +43,7 @@ impl Planner<'_> {
     ) {
         if let Some(dip) = table::lowest(self.arm, &self.path, start, samples) {
             let t = self.time_if_shown(op, codes::BELOW_TABLE, start, &samples[..=dip.sample]);
-            let d = frame_labels(target, table::diagnostic(&dip, samples.len(), t, op.span));
+            let d = frame_labels(target, table::diagnostic(&dip, samples.len(), t, op.span, None));
             self.report(index, op, d, Some(dip.sample));
         }
         self.check_ranges_between(index, op, target, start, samples);
@@ -62,8 +63,17 @@ impl Planner<'_> {
         for (k, s) in samples.iter().enumerate() {
             if let Some(e) = self.path.excess(&prev, s) {
                 let t = self.time_if_shown(op, codes::EXECUTED_LIMIT, start, &samples[..=k]);
-                let d =
-                    frame_labels(target, executed::limit_diagnostic(self.profile, &e, k, samples.len(), t, op.span));
+                let d = frame_labels(
+                    target,
+                    diagnostics::executed_limit(
+                        &self.profile.drive.joints[e.joint],
+                        e.angle,
+                        k,
+                        samples.len(),
+                        t,
+                        op.span,
+                    ),
+                );
                 self.report(index, op, d, Some(k));
                 break;
             }
@@ -82,11 +92,7 @@ impl Planner<'_> {
             }
         };
         if sols.singular {
-            let d = Diagnostic::warning(
-                codes::SINGULAR,
-                "the wrist is on the base axis here: the waist angle is kept from the previous move",
-            )
-            .with_label(op.span, "any waist angle reaches this pose");
+            let d = diagnostics::singular(op.span);
             self.report(index, op, d, None);
         }
         let best = match self.arm.nearest(&sols, &state.links) {
@@ -99,24 +105,14 @@ impl Planner<'_> {
             }
         };
         if let Some(prev) = state.config.filter(|c| *c != best.config()) {
-            let what = match (prev.flipped != best.flipped, best.flipped) {
-                (true, true) => "the arm swings over its shoulder to reach back over itself",
-                (true, false) => "the arm swings back over its shoulder to face the wrist",
-                _ if best.elbow_up => "the elbow flips up",
-                _ => "the elbow flips down",
+            let flip = match (prev.flipped != best.flipped, best.flipped) {
+                (true, true) => Flip::OverShoulder,
+                (true, false) => Flip::BackOverShoulder,
+                _ if best.elbow_up => Flip::ElbowUp,
+                _ => Flip::ElbowDown,
             };
             let stays = sols.as_slice().iter().any(|s| s.config() == prev && self.arm.within_limits(&s.links));
-            let why = if stays {
-                "the nearest solution is in another configuration"
-            } else {
-                "no solution in the previous configuration is within the limits"
-            };
-            let d = Diagnostic::warning(
-                codes::CONFIG_CHANGE,
-                format!("the arm changes configuration on this move: {what}"),
-            )
-            .with_label(op.span, why)
-            .with_help("check the path in the simulator: a flip sweeps the arm through a wide arc");
+            let d = diagnostics::config_change(flip, stays, op.span);
             self.report(index, op, d, None);
         }
         let (samples, fractions) = self.arm_samples(index, op, Some(target), &state, &best.links);

@@ -118,34 +118,3 @@ impl StepPath {
         true
     }
 }
-
-/// The error for a link past its range on the executed step that ends at
-/// sample `k` of `n`, `t` seconds into the program's playback.
-pub(super) fn limit_diagnostic(
-    profile: &Profile,
-    e: &Excess,
-    k: usize,
-    n: usize,
-    t: f64,
-    span: crate::span::Span,
-) -> crate::diag::Diagnostic {
-    let j = &profile.drive.joints[e.joint];
-    let deg = e.angle.to_degrees();
-    let (lo, hi) = (j.min_deg, j.max_deg);
-    let past = (lo - deg).max(deg - hi);
-    crate::diag::Diagnostic::error(
-        crate::diag::codes::EXECUTED_LIMIT,
-        format!(
-            "the {} link may leave its range {lo} to {hi}° during this move, by {past:.1}°, as the controller runs its motors one after another",
-            j.name
-        ),
-    )
-    .with_label(
-        span,
-        format!("between samples {k} and {} of {n} (t = {t:.2} s): {} at {deg:.1}°", k + 1, j.name),
-    )
-    .with_note(
-        "each motor runs its own count at its own speed from when its command is through the line, so between two samples each motor may be anywhere between its two counts: a coupled link swings while one motor has stopped and another still runs",
-    )
-    .with_help("keep the move farther from the link's limit, or split it with a MOVE to a pose between")
-}

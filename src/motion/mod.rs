@@ -3,6 +3,7 @@
 //! samples of motor counts. Entry: [`plan`].
 
 mod arm;
+pub(crate) mod diagnostics;
 pub(crate) mod dump;
 pub mod executed;
 pub mod interp;
@@ -19,7 +20,7 @@ use std::sync::Arc;
 
 use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::hash::FastMap;
 use crate::kin::{Arm, Config, Links};
 use crate::lower::ir::{End, Ir, Op, OpKind, PoseId};
@@ -263,23 +264,9 @@ fn plan_with(
             // holds still, and so does a file that ends after the first pass.
             if cycle_from == Some(p.segments.len()) {
                 cycle_from = None;
-                p.shown.push_plain(
-                    Diagnostic::warning(
-                        codes::IDLE_CYCLE,
-                        "after its first pass this cycle moves nothing: the arm holds still",
-                    )
-                    .with_label(jump, "the cycle closes here")
-                    .with_note("the drive file ends after the first pass, where the arm stays"),
-                );
+                p.shown.push_plain(diagnostics::idle_cycle(jump));
             } else if cycle_from.is_none() {
-                p.shown.push_plain(
-                    Diagnostic::error(
-                        codes::CYCLE_UNSETTLED,
-                        "the cycle's motion does not repeat: each pass ends in another arm configuration",
-                    )
-                    .with_label(jump, "the cycle closes here")
-                    .with_help("give the moves in the cycle poses with one arm configuration each"),
-                );
+                p.shown.push_plain(diagnostics::cycle_unsettled(jump));
             }
         }
         _ => {
@@ -381,12 +368,7 @@ impl Planner<'_> {
         if i64::from(n) <= max {
             return true;
         }
-        let d = Diagnostic::error(
-            codes::CLOSE_TOO_FAR,
-            format!("CLOSE {n} is beyond the gripper's largest close amount, {max} counts"),
-        )
-        .with_label(op.span, format!("at most CLOSE {max}"))
-        .with_note(format!("the robot profile `{}` sets gripper.max_close_counts = {max}", self.profile.name()));
+        let d = diagnostics::close_too_far(n, max, self.profile.name(), op.span);
         self.report(index, op, d, None);
         false
     }

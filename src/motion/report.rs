@@ -63,5 +63,5 @@ pub(super) fn frame_labels(target: Option<&Target>, d: Diagnostic) -> Diagnostic
     target
         .into_iter()
         .flat_map(|t| &t.frames)
-        .fold(d, |d, f| d.with_label(f.span, format!("`{}` is defined here", f.name)))
+        .fold(d, |d, f| crate::resolve::diagnostics::defined_here(d, &f.name, f.span))
 }

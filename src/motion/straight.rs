@@ -5,10 +5,10 @@
 
 use rhino_drive::SegmentKind;
 
-use super::line::{self, Fault, Line, SPIN_DEG, SPIN_MM};
-use super::{Planner, Segment, State, frame_labels, table, unsolved};
+use super::line::{self, Fault, Line};
+use super::{Planner, Segment, State, diagnostics, frame_labels, table, unsolved};
 use crate::diag::{Diagnostic, codes};
-use crate::kin::{Config, Links, ORIENTATION_TOL_DEG, Violation};
+use crate::kin::{Config, Links, Violation};
 use crate::lower::ir::Op;
 use crate::resolve::Target;
 use crate::span::Span;
@@ -31,24 +31,14 @@ impl Planner<'_> {
         }
         let from = self.arm.fk(&state.links);
         let Some(line) = Line::new(&from, &target.transform) else {
-            let d = Diagnostic::error(
-                codes::LINE_HALF_TURN,
-                "this MOVES turns the gripper half a turn: no unique turn leads from the start's orientation to the target's",
-            )
-            .with_label(op.span, "the orientation turns 180° along this line")
-            .with_help("add a MOVES to an orientation between the two first");
+            let d = diagnostics::line_half_turn(op.span);
             self.report(index, op, frame_labels(Some(target), d), None);
             return state;
         };
         let Some(config) = state.config.or_else(|| self.config_of(&state.links)) else {
             // Never skipped in silence: the arm would not be where the
             // program says.
-            let d = Diagnostic::error(
-                codes::LINE_CONFIG,
-                "this MOVES starts where the arm has no configuration to hold along a line",
-            )
-            .with_label(op.span, "the pose before this line does not solve back to its own link angles")
-            .with_help("reach a pose off the base axis with MOVE first, then go on with MOVES");
+            let d = diagnostics::line_no_config(op.span);
             self.report(index, op, frame_labels(Some(target), d), None);
             return state;
         };
@@ -76,14 +66,8 @@ impl Planner<'_> {
         let n = planned.counts.len();
         if let Some(dip) = table::lowest(self.arm, &self.path, &state.counts, &planned.counts) {
             let t = self.time_if_shown(op, codes::BELOW_TABLE, &state.counts, &planned.counts[..=dip.sample]);
-            let mut d = table::diagnostic(&dip, n, t, op.span);
-            if dip.sample + 1 < n {
-                let along = line.mm(planned.fractions[dip.sample]);
-                d.help = Some(format!(
-                    "the line passes too low {along:.1} mm along: raise both its ends by {:.1} mm or more",
-                    -dip.z
-                ));
-            }
+            let along = line.mm(planned.fractions[dip.sample]);
+            let d = table::diagnostic(&dip, n, t, op.span, Some(along));
             self.report(index, op, frame_labels(Some(target), d), Some(dip.sample));
         }
         self.check_ranges_between(index, op, Some(target), &state.counts, &planned.counts);
@@ -102,113 +86,29 @@ impl Planner<'_> {
     }
 
     fn fault_diagnostic(&self, fault: &Fault, line: &Line, span: Span, config: Config) -> Diagnostic {
-        let of = format!("of {:.1} mm", line.length);
+        let length = line.length;
         let joints = &self.profile.drive.joints;
-        let split = "split the line with a MOVES to a pose between that avoids it, or reach the target with MOVE";
         match *fault {
-            Fault::Reach { at_mm, worst_mm } => Diagnostic::error(
-                codes::LINE_REACH,
-                format!(
-                    "this line leaves the arm's reach {at_mm:.1} mm from its start ({of}): up to {} mm out of reach",
-                    mm(worst_mm)
-                ),
-            )
-            .with_label(span, format!("the wrist cannot follow the line past {at_mm:.1} mm"))
-            .with_note("both ends are within reach; the straight line between them is not")
-            .with_help("go through a pose nearer the shoulder with two MOVES, or use MOVE: its tip curves within reach"),
-            Fault::Orientation { at_mm, worst_deg, worst_at_mm } => Diagnostic::error(
-                codes::LINE_ORIENTATION,
-                format!(
-                    "the five-axis arm cannot take this line's orientations: {at_mm:.1} mm from its start ({of}) the approach vector leaves the arm's vertical plane, by up to {worst_deg:.2}° at {worst_at_mm:.1} mm"
-                ),
-            )
-            .with_label(span, format!("{worst_deg:.2}° off at worst; the limit is {ORIENTATION_TOL_DEG}°"))
-            .with_note("along a MOVES the orientation turns by slerp while the arm's vertical plane turns with the waist")
-            .with_help(
-                "keep the gripper pointing straight down (or up) along the line, or keep the line in one vertical plane through the base axis",
-            ),
+            Fault::Reach { at_mm, worst_mm } => diagnostics::line_reach(at_mm, worst_mm, length, span),
+            Fault::Orientation { at_mm, worst_deg, worst_at_mm } => {
+                diagnostics::line_orientation(at_mm, worst_deg, worst_at_mm, length, span)
+            }
             Fault::Limit { at_mm, violation: Violation::Link { joint, angle }, worst } => {
-                let j = &joints[joint];
-                Diagnostic::error(
-                    codes::LINE_LIMIT,
-                    format!(
-                        "this line needs the {} link outside its range {} to {}° from {at_mm:.1} mm along ({of}), by up to {worst:.1}°",
-                        j.name, j.min_deg, j.max_deg
-                    ),
-                )
-                .with_label(span, format!("{} at {:.1}° there", j.name, angle.to_degrees()))
-                .with_help(split)
+                diagnostics::line_link_limit(&joints[joint], angle, at_mm, worst, length, span)
             }
             Fault::Limit { at_mm, violation: Violation::Motor { motor, counts, limit, .. }, worst } => {
-                Diagnostic::error(
-                    codes::LINE_LIMIT,
-                    format!(
-                        "this line needs motor {motor} outside its range {} to {} from {at_mm:.1} mm along ({of}), by up to {worst:.0} counts",
-                        limit.min, limit.max
-                    ),
-                )
-                .with_label(span, format!("motor {motor} at {counts} counts there"))
-                .with_note("the motor's angle combines several links (the profile's coupling)")
-                .with_help(split)
+                diagnostics::line_motor_limit(motor, counts, limit, at_mm, worst, length, span)
             }
-            Fault::Branch { at_mm } => Diagnostic::error(
-                codes::LINE_CONFIG,
-                format!(
-                    "the arm cannot stay {} along this line: from {at_mm:.1} mm along ({of}) only another configuration reaches it",
-                    config_name(config)
-                ),
-            )
-            .with_label(span, "a MOVES keeps the arm's configuration from start to end")
-            .with_help(split),
-            Fault::Jump { at_mm, joint, turn_deg } => Diagnostic::error(
-                codes::LINE_CONFIG,
-                format!(
-                    "the arm's configuration would jump {at_mm:.1} mm along this line ({of}): the {} link turns {turn_deg:.0}° at once",
-                    joints[joint].name
-                ),
-            )
-            .with_label(span, "a MOVES keeps the arm's configuration from start to end")
-            .with_help(split),
-            Fault::Tolerance { at_mm, achievable_mm } => Diagnostic::error(
-                codes::LINE_TOLERANCE,
-                format!(
-                    "this line cannot be held within {} mm: {at_mm:.1} mm from its start ({of}) the arm's counts come no closer to it than {achievable_mm:.2} mm",
-                    self.profile.line_tolerance_mm
-                ),
-            )
-            .with_label(span, format!("{achievable_mm:.2} mm off the line at best there"))
-            .with_note(
-                "the tolerance holds on the path the controller executes, at whole motor counts: a count of a motor far from its axis moves the tip that far",
-            )
-            .with_help(format!(
-                "raise [motion] line_tolerance_mm in the robot profile to {:.2} or more, or move the line nearer the base",
-                (achievable_mm * 100.0).ceil() / 100.0
-            )),
-            Fault::Spin { at_mm, from_axis_mm, turn_deg } => Diagnostic::error(
-                codes::LINE_CONFIG,
-                format!(
-                    "the line passes {from_axis_mm:.1} mm from the waist axis at {at_mm:.0} mm along; the waist would turn {turn_deg:.0}° there"
-                ),
-            )
-            .with_label(span, "the waist would spin on this line")
-            .with_note(format!(
-                "near the base axis the waist follows the wrist's direction from it: a line within {SPIN_MM} mm of the axis may turn it at most {SPIN_DEG}°"
-            ))
-            .with_help(format!(
-                "move the line at least {SPIN_MM} mm off the base axis, or go around the axis with two MOVES"
-            )),
+            Fault::Branch { at_mm } => diagnostics::line_branch(config, at_mm, length, span),
+            Fault::Jump { at_mm, joint, turn_deg } => {
+                diagnostics::line_jump(&joints[joint], turn_deg, at_mm, length, span)
+            }
+            Fault::Tolerance { at_mm, achievable_mm } => {
+                diagnostics::line_tolerance(self.profile.line_tolerance_mm, at_mm, achievable_mm, length, span)
+            }
+            Fault::Spin { at_mm, from_axis_mm, turn_deg } => {
+                diagnostics::line_spin(from_axis_mm, turn_deg, at_mm, span)
+            }
         }
     }
-}
-
-fn config_name(Config { elbow_up, flipped }: Config) -> String {
-    let elbow = if elbow_up { "elbow up" } else { "elbow down" };
-    let facing = if flipped { "reaching back over the shoulder" } else { "facing the wrist" };
-    format!("in its configuration ({elbow}, {facing})")
-}
-
-/// Millimetres to a tenth; a pose too far to be solved at all as "more
-/// than" the workspace.
-fn mm(x: f64) -> String {
-    if x.is_finite() { format!("{x:.1}") } else { "more than 100000".to_string() }
 }

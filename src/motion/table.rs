@@ -3,7 +3,8 @@
 
 use nalgebra::Point3;
 
-use crate::diag::{Diagnostic, codes};
+use super::diagnostics;
+use crate::diag::Diagnostic;
 use crate::kin::{Arm, Links};
 use crate::span::Span;
 
@@ -54,25 +55,9 @@ pub(super) fn lowest_of(arm: &Arm, at: impl Iterator<Item = (usize, Links)>) -> 
 }
 
 /// The error for `dip` in a move of `n` samples, at `t` seconds into the
-/// program's playback, for the MOVE at `span`.
-pub(super) fn diagnostic(dip: &Dip, n: usize, t: f64, span: Span) -> Diagnostic {
-    let Dip { z, sample: k, what, tip } = *dip;
-    let d =
-        Diagnostic::error(codes::BELOW_TABLE, format!("the {what} goes {:.1} mm below the table during this move", -z))
-            .with_label(
-                span,
-                format!("lowest at sample {} of {n} (t = {t:.2} s): the {what} is at z = {z:.1} mm", k + 1),
-            )
-            .with_note("the table is the plane z = 0 of the base frame");
-    if k + 1 == n {
-        d.with_help(format!("the target itself puts the {what} below the table: raise it by {:.1} mm or more", -z))
-    } else {
-        let lift = -z + 20.0;
-        d.with_help(format!(
-            "add a MOVE before this one to a pose above the dip, e.g. the tip's position there raised by {lift:.0} mm: [{:.1}, {:.1}, {:.1}] mm",
-            tip.x,
-            tip.y,
-            tip.z + lift
-        ))
-    }
+/// program's playback, for the MOVE at `span`; `along_mm`, for a MOVES,
+/// how far along its line the dip is.
+pub(super) fn diagnostic(dip: &Dip, n: usize, t: f64, span: Span, along_mm: Option<f64>) -> Diagnostic {
+    let Dip { z, sample, what, tip } = *dip;
+    diagnostics::below_table(diagnostics::Dip { z, sample, n, t, what, tip, along_mm }, span)
 }

@@ -4,7 +4,8 @@
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 
-use crate::diag::{Diagnostic, codes};
+use super::diagnostics;
+use crate::diag::Diagnostic;
 use crate::kin::{Arm, IkError, Links, Refused, Violation};
 use crate::robot::Profile;
 use crate::span::Span;
@@ -27,50 +28,12 @@ fn nearer(arm: &Arm, target: &Isometry3<f64>, by_mm: f64, prev: &Links) -> Optio
 pub(super) fn diagnostic(e: IkError, span: Span, target: &Isometry3<f64>, arm: &Arm, prev: &Links) -> Diagnostic {
     match e {
         IkError::OutOfReach { by_mm } => {
-            let d = Diagnostic::error(
-                codes::OUT_OF_REACH,
-                format!("this pose is {} mm out of the arm's reach", fmt_mm(by_mm)),
-            )
-            .with_label(span, format!("the wrist cannot get there: {} mm too far from the shoulder", fmt_mm(by_mm)))
-            .with_note(format!("the pose's position is {}", fmt_p(target)));
-            match by_mm.is_finite().then(|| nearer(arm, target, by_mm, prev)).flatten() {
-                Some((shift, t)) => d.with_help(format!(
-                    "move it {} mm toward the shoulder: {} is within reach with this orientation",
-                    fmt_mm(shift),
-                    fmt_p(&t)
-                )),
-                None => d.with_help("bring the pose nearer the arm's shoulder"),
-            }
+            let nearer = by_mm.is_finite().then(|| nearer(arm, target, by_mm, prev)).flatten();
+            diagnostics::out_of_reach(by_mm, span, target, nearer)
         }
-        // The resolver keeps such poses from the planner; this is for
-        // poses given to it some other way.
-        IkError::InvalidPose => Diagnostic::error(
-            codes::POSE_BOUND,
-            "this pose is not a rigid transform of finite numbers: the inverse kinematics cannot solve it",
-        )
-        .with_label(span, "no link angles reach this pose"),
-        IkError::Orientation { deviation_deg, nearest } => {
-            let a = nearest.rotation * nalgebra::Vector3::z();
-            let (r, p, y) = nearest.rotation.euler_angles();
-            Diagnostic::error(codes::ORIENTATION, format!("the five-axis arm cannot take this orientation: the approach vector is {deviation_deg:.2}° out of the arm's vertical plane"))
-                .with_label(span, format!("{deviation_deg:.2}° off; the limit is {}°", crate::kin::ORIENTATION_TOL_DEG))
-                .with_note(format!(
-                    "the nearest reachable orientation has approach vector [{:.4}, {:.4}, {:.4}], rpy [{:.2}, {:.2}, {:.2}]",
-                    a.x, a.y, a.z, r.to_degrees(), p.to_degrees(), y.to_degrees()
-                ))
-                .with_help("the gripper can only tilt within the vertical plane through the base axis and the wrist")
-        }
+        IkError::InvalidPose => diagnostics::pose_not_rigid(span),
+        IkError::Orientation { deviation_deg, nearest } => diagnostics::orientation(deviation_deg, &nearest, span),
     }
-}
-
-fn fmt_p(t: &Isometry3<f64>) -> String {
-    crate::world::diagnostics::position_text(t)
-}
-
-/// Millimetres to a tenth; past 1e9 (which the world's bound keeps from
-/// here) in exponent form, never hundreds of digits.
-fn fmt_mm(x: f64) -> String {
-    if x.abs() < 1e9 { format!("{x:.1}") } else { format!("{x:.3e}") }
 }
 
 /// Why no solution is within the limits: that of the solution nearest
@@ -79,40 +42,10 @@ fn fmt_mm(x: f64) -> String {
 pub(super) fn limit_error(profile: &Profile, span: Span, refused: &Refused, others: usize) -> Diagnostic {
     let links = &refused.nearest.links;
     let d = match refused.violation {
-        Violation::Link { joint, angle } => {
-            let j = &profile.drive.joints[joint];
-            Diagnostic::error(
-                codes::LINK_LIMIT,
-                format!(
-                    "this MOVE needs the {} link at {:.1}°, outside its range {} to {}°",
-                    j.name,
-                    angle.to_degrees(),
-                    j.min_deg,
-                    j.max_deg
-                ),
-            )
-            .with_label(span, format!("{} at {:.1}°", j.name, angle.to_degrees()))
-        }
-        Violation::Motor { motor, counts, limit, .. } => Diagnostic::error(
-            codes::MOTOR_LIMIT,
-            format!(
-                "this MOVE needs motor {motor} at {counts} counts, outside its range {} to {}",
-                limit.min, limit.max
-            ),
-        )
-        .with_label(span, format!("motor {motor} at {counts} counts"))
-        .with_note("the motor's angle combines several links (the profile's coupling)"),
+        Violation::Link { joint, angle } => diagnostics::link_limit(&profile.drive.joints[joint], angle, span),
+        Violation::Motor { motor, counts, limit, .. } => diagnostics::motor_limit(motor, counts, limit, span),
     };
-    let d = d.with_note(format!("link angles of that solution: {}", fmt_links(links, profile)));
-    if others > 0 {
-        let (others, verb) = match others {
-            1 => ("other solution".to_string(), "breaks"),
-            n => (format!("{n} other solutions"), "break"),
-        };
-        d.with_note(format!("the arm's {others} for this pose {verb} a limit too"))
-    } else {
-        d
-    }
+    diagnostics::with_solutions(d, &fmt_links(links, profile), others)
 }
 
 fn fmt_links(q: &Links, profile: &Profile) -> String {

@@ -7,9 +7,11 @@
 //! kinematics only ever see positions within it. Each target keeps the
 //! frames it came from, so the stages after this one need no world.
 
+pub(crate) mod diagnostics;
+
 use nalgebra::Isometry3;
 
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::geom;
 use crate::lower::ir::{Ir, Pose};
 use crate::name::Name;
@@ -96,43 +98,24 @@ fn whole(pose: &Pose) -> Span {
 }
 
 fn ambiguous(pose: &Pose) -> Diagnostic {
-    Diagnostic::error(codes::MID_AMBIGUOUS, format!("`{}` has no single halfway orientation", pose.text()))
-        .with_label(whole(pose), "the two orientations are 180° apart")
-        .with_help("turn one of the frames slightly, or MOVE to an explicit frame in between")
+    diagnostics::mid_ambiguous(&pose.text(), whole(pose))
 }
 
 /// A MOVE whose frames, each within the workspace bound, compose to a
 /// pose beyond it.
 fn beyond(pose: &Pose, t: &Isometry3<f64>, frames: &[&Frame]) -> Diagnostic {
-    let mut d = Diagnostic::error(
-        codes::POSE_BOUND,
-        format!(
-            "the pose `{}` lies beyond the workspace bound of {}",
-            pose.text(),
-            crate::world::diagnostics::bound_text()
-        ),
-    )
-    .with_label(whole(pose), format!("composes to {}", crate::world::diagnostics::position_text(t)));
     let mut seen: Vec<&str> = Vec::new();
+    let mut named: Vec<(&str, Span)> = Vec::new();
     for f in frames {
         if !seen.contains(&f.key.as_str()) {
             seen.push(&f.key);
-            d = d.with_label(f.span, format!("`{}` is defined here", f.name));
+            named.push((&f.name, f.span));
         }
     }
-    d.with_help("each frame is within the bound, but their composition is not: check their translations")
+    diagnostics::pose_beyond(&pose.text(), whole(pose), t, &named)
 }
 
 fn unknown(n: &Name, world: &World) -> Diagnostic {
-    let mut d = Diagnostic::error(codes::UNKNOWN_FRAME, format!("the world file has no frame `{}`", n.text))
-        .with_label(n.span, "no frame of this name");
-    if let Some(c) = closest(&n.text, world.names()) {
-        let f = world.get(c).expect("a world name");
-        d = d
-            .with_label(f.span, format!("`{}` is defined here", f.name))
-            .with_help(format!("did you mean `{}`?", f.name));
-    } else {
-        d = d.with_help(format!("add `[frames.{}]` to the world file", n.key));
-    }
-    d
+    let nearest = closest(&n.text, world.names()).map(|c| world.get(c).expect("a world name"));
+    diagnostics::unknown_frame(&n.text, &n.key, n.span, nearest.map(|f| (f.name.as_str(), f.span)))
 }
