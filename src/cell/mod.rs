@@ -34,6 +34,7 @@ mod ahead;
 #[cfg(test)]
 mod ahead_tests;
 mod bodies;
+mod diagnostics;
 mod grip;
 pub mod jog;
 mod measure;

@@ -3,8 +3,8 @@
 //! nothing; a part left with nothing under it. Once per statement and
 //! code, with a count of repeats, as the planner's.
 
-use super::{CONTACT_MM, Hit, OpHits, REST_MM};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use super::{CONTACT_MM, Hit, OpHits, diagnostics};
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::lower::ir::{Ir, OpKind};
 use crate::world::object::{CellSettings, Object};
 
@@ -76,24 +76,6 @@ impl<'a> Reporter<'a> {
         }
     }
 
-    fn name(&self, object: Option<usize>) -> String {
-        match object {
-            Some(i) => format!("`{}`", self.objects[i].name),
-            None => "the table".to_string(),
-        }
-    }
-
-    fn at(h: &Hit) -> String {
-        let place = if h.fraction >= 1.0 {
-            format!("at sample {} of {}", h.sample + 1, h.samples)
-        } else if h.sample == 0 {
-            format!("before sample 1 of {}", h.samples)
-        } else {
-            format!("between samples {} and {} of {}", h.sample, h.sample + 1, h.samples)
-        };
-        format!("{place} (t = {:.2} s)", h.t)
-    }
-
     /// The hits of one op; finger contacts with `taken` (the part a CLOSE
     /// took next or there) are the grasp, not a collision.
     pub(super) fn op(&mut self, mut hits: OpHits, taken: Option<usize>) {
@@ -134,64 +116,12 @@ impl<'a> Reporter<'a> {
         if let Some(&(first, _)) = contacts.first() {
             let same = |h: &&(&Hit, f64)| h.0.body == first.body && h.0.object == first.object;
             let depth = contacts.iter().filter(same).map(|h| h.1).fold(0.0, f64::max);
-            let (what, into) = (first.body.as_str(), self.name(first.object));
-            let at_start = first.sample == 0 && first.fraction == 0.0 && first.t == 0.0;
-            let message = if at_start {
-                format!("the {what} is in {into} where the arm starts, {depth:.1} mm deep")
-            } else {
-                format!("the {what} runs into {into} during this motion, {depth:.1} mm deep")
-            };
-            let mut d = Diagnostic::error(codes::COLLISION, message);
-            if let Some(op) = op {
-                d = d.with_label(op.span, format!("first touches {}", Self::at(first)));
-            }
-            if let Some(i) = first.object {
-                d = d.with_label(self.objects[i].span, format!("`{}` is here in the world file", self.objects[i].name));
-            } else {
-                d = d.with_note("the table is the plane z = 0 of the base frame");
-            }
-            let mut others: Vec<String> = Vec::new();
-            for (h, _) in &contacts {
-                let pair = format!("the {} and {}", h.body, self.name(h.object));
-                let is_first = h.body == first.body && h.object == first.object;
-                if !is_first && !others.contains(&pair) {
-                    others.push(pair);
-                }
-            }
-            if !others.is_empty() {
-                d = d.with_note(format!("in the same motion also: {}", others.join("; ")));
-            }
-            let help = match first.object {
-                Some(i) if at_start => format!(
-                    "move `{}` in the world file: the arm starts at its reference position",
-                    self.objects[i].name
-                ),
-                Some(i) => format!(
-                    "add a MOVE that takes the arm around or above `{}` first, or move it in the world file",
-                    self.objects[i].name
-                ),
-                None => "add a MOVE before this one to a pose higher above the table".to_string(),
-            };
-            self.push(
-                hits.op,
-                d.with_help(help).with_note(format!("solids may touch, or overlap by up to {CONTACT_MM} mm")),
-            );
+            let all: Vec<&Hit> = contacts.iter().map(|c| c.0).collect();
+            let d = diagnostics::collision(self.objects, first, depth, &all, op.map(|o| o.span));
+            self.push(hits.op, d);
         } else if let Some(n) = &hits.near {
-            let into = self.name(n.object);
-            let mut d = Diagnostic::warning(
-                codes::CLEARANCE,
-                format!(
-                    "the {} passes {:.1} mm from {into}, within the cell's clearance of {} mm",
-                    n.body, n.distance, self.settings.clearance_mm
-                ),
-            );
-            if let Some(op) = op {
-                d = d.with_label(op.span, format!("nearest {}", Self::at(n)));
-            }
-            if let Some(i) = n.object {
-                d = d.with_label(self.objects[i].span, format!("`{}` is here", self.objects[i].name));
-            }
-            self.push(hits.op, d.with_note("`[cell] clearance_mm` in the world file sets the clearance"));
+            let d = diagnostics::clearance(self.objects, n, self.settings.clearance_mm, op.map(|o| o.span));
+            self.push(hits.op, d);
         }
     }
 
@@ -201,74 +131,24 @@ impl<'a> Reporter<'a> {
     fn presses(&mut self, op: usize, h: &Hit, depth: f64) {
         let Some(i) = h.object else { return };
         let o = &self.objects[i];
-        let allow = self.settings.grasp_contact_mm;
-        let mut d = Diagnostic::error(
-            codes::GRASP_PUSH,
-            format!(
-                "the {} presses {depth:.1} mm into `{}` before the CLOSE takes it, where the cell allows {allow} mm",
-                h.body, o.name
-            ),
-        );
-        if let Some(at) = self.ir.ops.get(op) {
-            d = d.with_label(at.span, format!("presses deepest {}", Self::at(h)));
-        }
-        let d = d
-            .with_label(o.span, "this part")
-            .with_note("a finger that presses into a part before it closes pushes the part off its place")
-            .with_note(format!("`[cell] grasp_contact_mm` in the world file sets how deep it may press ({allow} mm)"))
-            .with_help(format!(
-                "approach `{}` with the fingers open around it, or raise `[cell] grasp_contact_mm` in the world file",
-                o.name
-            ));
+        let d =
+            diagnostics::grasp_push(o, h, depth, self.settings.grasp_contact_mm, self.ir.ops.get(op).map(|o| o.span));
         self.push(op, d);
     }
 
     /// A CLOSE at `op` that took nothing; `nearest`: the movable object
     /// with a grasp frame nearest the tip, how far and how turned.
     pub(super) fn grips_nothing(&mut self, op: usize, nearest: Option<(usize, f64, f64)>) {
-        let span = self.ir.ops[op].span;
-        let s = self.settings;
-        let d = Diagnostic::warning(
-            codes::GRIPS_NOTHING,
-            "this CLOSE grips nothing: no part's grasp frame is at the gripper",
-        );
-        let d = match nearest {
-            Some((i, mm, deg)) => d
-                .with_label(
-                    span,
-                    format!(
-                        "the nearest, `{}`'s grasp frame, is {mm:.1} mm from the tip and turned {deg:.1}° from it",
-                        self.objects[i].name
-                    ),
-                )
-                .with_label(self.objects[i].span, "this part")
-                .with_note(format!(
-                    "a CLOSE takes a part within {} mm and {}° of its grasp frame",
-                    s.grasp_mm, s.grasp_deg
-                )),
-            None => d.with_label(span, "the world file has no movable object with a grasp frame"),
-        };
-        self.push(
-            op,
-            d.with_help("MOVE to the part's grasp frame before CLOSE, or give the part `grasp` and `movable = true`"),
-        );
+        let nearest = nearest.map(|(i, mm, deg)| (&self.objects[i], mm, deg));
+        let d = diagnostics::grips_nothing(self.ir.ops[op].span, nearest, &self.settings);
+        self.push(op, d);
     }
 
     /// A part released at `op` with its lowest point `low` mm above the
     /// table and nothing within [`REST_MM`] under it.
     pub(super) fn floating(&mut self, op: usize, object: usize, low: f64) {
         let o = &self.objects[object];
-        let d = Diagnostic::warning(
-            codes::FLOATING,
-            format!(
-                "`{}` is released with nothing under it: it is left where it is, {low:.1} mm above the table",
-                o.name
-            ),
-        )
-        .with_label(self.ir.ops[op].span, "released here")
-        .with_label(o.span, "this part")
-        .with_note(format!("a part rests on the table or an object within {REST_MM} mm below it; there is no physics"))
-        .with_help("lower the part onto what should hold it before OPEN");
+        let d = diagnostics::floating(o, low, self.ir.ops[op].span);
         self.push(op, d);
     }
 
@@ -276,39 +156,19 @@ impl<'a> Reporter<'a> {
     /// mm a side narrower than part `i`; they meet it at `meet` counts.
     pub(super) fn squeeze(&mut self, op: usize, i: usize, past: f64, closed: f64, meet: f64) {
         let o = &self.objects[i];
-        let d = Diagnostic::error(
-            codes::SQUEEZE,
-            format!(
-                "this CLOSE closes the fingers {past:.1} mm into `{}` on each side: they meet it at {meet:.0} counts closed, and it closes {closed:.0}",
-                o.name
-            ),
-        )
-        .with_label(self.ir.ops[op].span, format!("the fingers meet `{}` at {meet:.0} counts", o.name))
-        .with_label(o.span, "this part")
-        .with_note("the Mark III closes the gripper by count, not by force: past the part its motor stalls or crushes it")
-        .with_help(format!("close to where the fingers meet the part: CLOSE {meet:.0}"));
+        let d = diagnostics::squeeze(o, past, closed, meet, self.ir.ops[op].span);
         self.push(op, d);
     }
 
     /// A cycle whose every pass followed leaves the cell otherwise than it
     /// found it: `passes` of them.
     pub(super) fn unsettled(&mut self, op: usize, passes: usize) {
-        let d = Diagnostic::warning(
-            codes::CELL_UNSETTLED,
-            format!("after {passes} passes this cycle still leaves the parts otherwise than it found them"),
-        )
-        .with_label(self.ir.ops[op].span, "each pass from here moves a part the next finds elsewhere")
-        .with_note(format!("the work cell is checked over {passes} passes; the passes after them are not"))
-        .with_help("bring every part the cycle moves back to where the cycle takes it, or end the program");
+        let d = diagnostics::cell_unsettled(passes, self.ir.ops[op].span);
         self.push(op, d);
     }
 
     fn push(&mut self, op: usize, d: Diagnostic) {
-        let d = if self.pass > 1 {
-            d.with_note(format!("in the cycle's pass {}, in the cell pass {} left", self.pass, self.pass - 1))
-        } else {
-            d
-        };
+        let d = if self.pass > 1 { diagnostics::in_pass(d, self.pass) } else { d };
         match self.ir.ops.get(op) {
             Some(op) => self.shown.push(op, d),
             None => self.shown.push_plain(d),
