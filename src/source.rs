@@ -1,6 +1,6 @@
 //! The files of one run: read once, checked for UTF-8, addressed by [`FileId`].
 
-use crate::diag::{Diagnostic, codes};
+use crate::diag::Diagnostic;
 pub use crate::span::FileId;
 use crate::span::Span;
 
@@ -45,12 +45,7 @@ impl SourceMap {
                 let bad = err.as_bytes()[at];
                 let text = String::from_utf8_lossy(err.as_bytes()).into_owned();
                 let span = Span::new(id, at..at + char_len_at(&text, at));
-                let diag = Diagnostic::error(
-                    codes::NOT_UTF8,
-                    format!("`{name}` is not UTF-8: byte 0x{bad:02X} at offset {at} is not valid"),
-                )
-                .with_label(span, "the first invalid byte is here")
-                .with_help("save the file as UTF-8 text (plain ASCII is fine)");
+                let diag = crate::diag::input::not_utf8(&name, bad, at, span);
                 (text, Some(diag))
             }
         };

@@ -34,12 +34,7 @@ pub fn run(
     };
     let window = Window { from: from.unwrap_or(0), to: to.unwrap_or(usize::MAX) };
     if window.from > window.to {
-        use rhino::diag::{Diagnostic, codes};
-        let d = Diagnostic::error(
-            codes::PAGE_WINDOW,
-            format!("--from {} --to {} asks for a page whose first sample is after its last", window.from, window.to),
-        )
-        .with_help("give --to a sample at or after --from's");
+        let d = rhino::diag::input::page_window_reversed(window.from, window.to);
         let map = rhino::source::SourceMap::default();
         let _ = rhino::render::render(&mut std::io::stderr().lock(), &map, [&d], super::format(inputs.message_format));
         return Err(ExitCode::from(2));

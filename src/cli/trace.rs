@@ -106,56 +106,14 @@ pub(super) fn load_part<L: Loaded>(inputs: &Inputs, window: Window, max: Option<
 /// samples, or that holds more than `max` of them, with a diagnostic that
 /// says how to make the page of a part.
 fn fits(inputs: &Inputs, window: Window, max: Option<usize>, total: usize) -> Result<(), ExitCode> {
-    use rhino::diag::{Diagnostic, codes};
-    let name = inputs.program_name();
-    let name = name.display();
+    use rhino::diag::input;
+    let name = inputs.program_name().display().to_string();
     let last = total.saturating_sub(1);
-    let numbering =
-        format!("samples are numbered as `rhino trace` numbers them: 0 is the start, {} the last", thousands(last));
     let refused = if window.from > last {
-        Some(
-            Diagnostic::error(
-                codes::PAGE_WINDOW,
-                format!(
-                    "--from {} is past the end of {name}'s motion, whose last sample is {}",
-                    thousands(window.from),
-                    thousands(last)
-                ),
-            )
-            .with_note(numbering)
-            .with_help(format!("give --from a sample from 0 to {}", thousands(last))),
-        )
+        Some(input::page_window_past(&name, window.from, last))
     } else if let Some(max) = max.filter(|max| window.len_of(total) > *max) {
-        let what = if window == Window::ALL {
-            format!("{name}'s motion has {} samples", thousands(total))
-        } else {
-            format!(
-                "samples {} to {} of {name}'s motion are {}",
-                thousands(window.from),
-                thousands(window.to.min(last)),
-                thousands(window.len_of(total))
-            )
-        };
-        let to = (window.from + max - 1).min(last);
-        Some(
-            Diagnostic::error(
-                codes::PAGE_TOO_LONG,
-                format!("{what}, more than the {} samples one simulator page holds", thousands(max)),
-            )
-            .with_note(format!(
-                "a browser holds every sample of a page and the executed path between them: \
-                 past {} samples it takes many seconds and gigabytes to open one",
-                thousands(max)
-            ))
-            .with_note(numbering)
-            .with_help(format!(
-                "make the page of a part of at most {} samples with --from and --to: \
-                 `rhino sim {name} --html PAGE.html --from {} --to {}`",
-                thousands(max),
-                window.from,
-                to
-            )),
-        )
+        let part = (window != Window::ALL).then(|| (window.from, window.to.min(last), window.len_of(total)));
+        Some(input::page_too_long(&name, part, total, max))
     } else {
         None
     };
@@ -163,19 +121,6 @@ fn fits(inputs: &Inputs, window: Window, max: Option<usize>, total: usize) -> Re
     let map = rhino::source::SourceMap::default();
     let _ = rhino::render::render(&mut std::io::stderr().lock(), &map, [&d], super::format(inputs.message_format));
     Err(ExitCode::from(2))
-}
-
-/// `1234567` as `1,234,567`.
-fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
 }
 
 /// Writes `text` to `output` (atomically) or to standard output.

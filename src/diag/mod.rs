@@ -92,3 +92,4 @@ impl Diagnostics {
 }
 
 pub mod codes;
+pub mod input;

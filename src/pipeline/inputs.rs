@@ -6,7 +6,6 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use super::{Files, Options, ReadError, Run, beside};
-use crate::diag::{Diagnostic, codes};
 use crate::robot::{self, Profile};
 
 pub(super) enum World {
@@ -95,17 +94,7 @@ impl Run {
                     let outside = Path::new(key).is_absolute()
                         || Path::new(key).components().any(|c| c == std::path::Component::ParentDir);
                     if outside && !allow_path {
-                        self.out.diags.push(
-                            Diagnostic::error(
-                                codes::UNKNOWN_ROBOT,
-                                format!("the world file names the robot profile `{key}`, outside the world file's folder"),
-                            )
-                            .with_label(*span, "an absolute path, or one through `..`")
-                            .with_help(
-                                "put the profile in the world file's folder (or below it), pass it with `--robot FILE`, \
-                                 or allow this with `--allow-robot-path`",
-                            ),
-                        );
+                        self.out.diags.push(robot::diagnostics::robot_outside(key, *span));
                         return None;
                     }
                     let dir = world.and_then(|(_, p)| p.parent()).unwrap_or(Path::new(""));
@@ -113,25 +102,14 @@ impl Run {
                     match files.read(&path) {
                         Ok(bytes) => (path.display().to_string(), bytes),
                         Err(e) => {
-                            self.out.diags.push(
-                                Diagnostic::error(
-                                    codes::UNKNOWN_ROBOT,
-                                    format!("cannot read the robot profile `{key}` that the world file names: {e}"),
-                                )
-                                .with_label(*span, format!("looked for `{}`", path.display()))
-                                .with_help("a profile file is named relative to the world file"),
-                            );
+                            self.out.diags.push(robot::diagnostics::robot_unreadable(key, e, &path, *span));
                             return None;
                         }
                     }
                 }
                 None => {
                     let names: Vec<&str> = robot::builtin_names().collect();
-                    self.out.diags.push(
-                        Diagnostic::error(codes::UNKNOWN_ROBOT, format!("the world file asks for robot `{key}`, which is not a built-in profile"))
-                            .with_label(*span, format!("built in: {}", names.join(", ")))
-                            .with_help("for a profile of your own, name its file (`robot = \"my_arm.toml\"`, beside the world file) or pass `--robot FILE`"),
-                    );
+                    self.out.diags.push(robot::diagnostics::robot_unknown(key, &names, *span));
                     return None;
                 }
             },
@@ -144,14 +122,7 @@ impl Run {
         self.out.diags.extend(diags.0);
         let profile = profile?;
         if let Some((key, span)) = wanted.filter(|(key, _)| overridden && !key.eq_ignore_ascii_case(profile.name())) {
-            self.out.diags.push(
-                Diagnostic::warning(
-                    codes::ROBOT_MISMATCH,
-                    format!("the world file is for robot `{key}`, but the profile in use is `{}`", profile.name()),
-                )
-                .with_label(span, "the world file's robot")
-                .with_note("`--robot` takes precedence over the world file"),
-            );
+            self.out.diags.push(robot::diagnostics::robot_mismatch(&key, profile.name(), span));
         }
         Some(profile)
     }

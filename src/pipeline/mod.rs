@@ -21,7 +21,7 @@ pub use inputs::builtin_named;
 
 use std::path::{Path, PathBuf};
 
-use crate::diag::{Diagnostic, Severity, codes};
+use crate::diag::{Diagnostic, Severity};
 use crate::lower::{self, ir};
 use crate::source::SourceMap;
 use crate::span::FileId;
@@ -123,24 +123,7 @@ impl Run {
                 if let Some(first) =
                     ast.stmts.iter().find(|s| matches!(s.kind, ast::StmtKind::Move(_) | ast::StmtKind::Moves(_)))
                 {
-                    let (why, help) = match looked {
-                        Some(path) => (
-                            format!("looked for `{}`", path.display()),
-                            format!("create `{}`, or name a world file with `--world FILE`", path.display()),
-                        ),
-                        None => (
-                            "it is not read from a file, so none is beside it".to_string(),
-                            "name a world file with `--world FILE`".to_string(),
-                        ),
-                    };
-                    self.out.diags.push(
-                        Diagnostic::error(
-                            codes::NO_WORLD,
-                            format!("this program moves the arm, but it has no world file: {why}"),
-                        )
-                        .with_label(first.span, "the first MOVE, whose frames need a world file")
-                        .with_help(help),
-                    );
+                    self.out.diags.push(crate::diag::input::no_world(looked.as_deref(), first.span));
                     self.no_world = true;
                     return None;
                 }

@@ -232,3 +232,47 @@ pub(super) fn link_frame(link: &str, frame: &str, frames: &[String], at: Span) -
     .with_label(at, "no frame of this name")
     .with_help(format!("the frames are {}", frames.join(", ")))
 }
+
+/// E0509: the world file naming profile `key`, at `at`, outside its
+/// folder.
+pub(crate) fn robot_outside(key: &str, at: Span) -> Diagnostic {
+    Diagnostic::error(
+        codes::UNKNOWN_ROBOT,
+        format!("the world file names the robot profile `{key}`, outside the world file's folder"),
+    )
+    .with_label(at, "an absolute path, or one through `..`")
+    .with_help(
+        "put the profile in the world file's folder (or below it), pass it with `--robot FILE`, \
+             or allow this with `--allow-robot-path`",
+    )
+}
+
+/// E0509: the world file naming profile `key`, at `at`, which could not be
+/// read from `path`: `error`.
+pub(crate) fn robot_unreadable(key: &str, error: impl Display, path: &std::path::Path, at: Span) -> Diagnostic {
+    Diagnostic::error(
+        codes::UNKNOWN_ROBOT,
+        format!("cannot read the robot profile `{key}` that the world file names: {error}"),
+    )
+    .with_label(at, format!("looked for `{}`", path.display()))
+    .with_help("a profile file is named relative to the world file")
+}
+
+/// E0509: the world file asking for robot `key`, at `at`, none of the
+/// profiles built in, `builtins`.
+pub(crate) fn robot_unknown(key: &str, builtins: &[&str], at: Span) -> Diagnostic {
+    Diagnostic::error(codes::UNKNOWN_ROBOT, format!("the world file asks for robot `{key}`, which is not a built-in profile"))
+        .with_label(at, format!("built in: {}", builtins.join(", ")))
+        .with_help("for a profile of your own, name its file (`robot = \"my_arm.toml\"`, beside the world file) or pass `--robot FILE`")
+}
+
+/// W0501: the world file for robot `key`, at `at`, run with the profile
+/// `profile` that `--robot` gave.
+pub(crate) fn robot_mismatch(key: &str, profile: &str, at: Span) -> Diagnostic {
+    Diagnostic::warning(
+        codes::ROBOT_MISMATCH,
+        format!("the world file is for robot `{key}`, but the profile in use is `{profile}`"),
+    )
+    .with_label(at, "the world file's robot")
+    .with_note("`--robot` takes precedence over the world file")
+}
