@@ -90,9 +90,24 @@ pub(super) fn define_empty(at: Span) -> Diagnostic {
         .with_help("write the frames to compose, left to right: define = \"table pin1\"")
 }
 
-/// E0306: frame `name`'s n, o, a, off by `how` (`|n| = 1.2, not 1`), at
-/// the vectors `worst` (each its key and place).
-pub(super) fn not_orthonormal(name: &str, at: Span, how: &str, worst: &[(&str, Span)]) -> Diagnostic {
+/// How far n, o, a are from orthonormal, at their worst.
+pub(super) enum Skew {
+    /// One vector of this length.
+    Length(f64),
+    /// Two vectors of this dot product.
+    Dot(f64),
+}
+
+/// E0306: frame `name`'s n, o, a, off by `skew` at the vectors `worst`
+/// (each its key and place: one for a length, two for a dot product).
+pub(super) fn not_orthonormal(name: &str, at: Span, skew: Skew, worst: &[(&str, Span)]) -> Diagnostic {
+    let how = match skew {
+        Skew::Length(norm) => format!("|{}| = {norm:.4}, not 1", worst[0].0),
+        Skew::Dot(d) => {
+            let angle = d.clamp(-1.0, 1.0).acos().to_degrees();
+            format!("{} · {} = {d:.4}, not 0: they are {angle:.2}° apart, not 90°", worst[0].0, worst[1].0)
+        }
+    };
     let d = Diagnostic::error(codes::NOT_ORTHONORMAL, format!("frame `{name}`: n, o, a are not orthonormal: {how}"))
         .with_label(at, "in this frame")
         .with_note(format!("each must be a unit vector at right angles to the others (tolerance {ORTHONORMAL_TOL})"));

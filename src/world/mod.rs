@@ -19,6 +19,7 @@ use crate::source::SourceMap;
 use crate::span::{FileId, Span};
 use crate::suggest::did_you_mean;
 use crate::syntax::token::{is_keyword, is_name};
+use diagnostics::Skew;
 use value::span;
 
 pub use bound::WORKSPACE_MM;
@@ -295,27 +296,22 @@ fn both<A, B>(a: Result<A, Vec<Diagnostic>>, b: Result<B, Vec<Diagnostic>>) -> R
 fn noa(name: &str, name_span: Span, v: &[[f64; 3]], spans: &[Span]) -> Result<UnitQuaternion<f64>, Diagnostic> {
     let [n, o, a] = [0, 1, 2].map(|i| Vector3::from(v[i]));
     let labels = ["n", "o", "a"];
-    let mut worst: (f64, String, Vec<usize>) = (0.0, String::new(), vec![]);
+    let mut worst: (f64, Skew, Vec<usize>) = (0.0, Skew::Length(1.0), vec![]);
     for (i, x) in [n, o, a].iter().enumerate() {
         let dev = (x.norm() - 1.0).abs();
         if dev > worst.0 {
-            worst = (dev, format!("|{}| = {:.4}, not 1", labels[i], x.norm()), vec![i]);
+            worst = (dev, Skew::Length(x.norm()), vec![i]);
         }
     }
     for (i, j) in [(0, 1), (0, 2), (1, 2)] {
         let d = [n, o, a][i].dot(&[n, o, a][j]);
-        let angle = d.clamp(-1.0, 1.0).acos().to_degrees();
         if d.abs() > worst.0 {
-            worst = (
-                d.abs(),
-                format!("{} · {} = {d:.4}, not 0: they are {angle:.2}° apart, not 90°", labels[i], labels[j]),
-                vec![i, j],
-            );
+            worst = (d.abs(), Skew::Dot(d), vec![i, j]);
         }
     }
     if worst.0 > ORTHONORMAL_TOL {
         let at: Vec<(&str, Span)> = worst.2.iter().map(|&i| (labels[i], spans[i])).collect();
-        return Err(diagnostics::not_orthonormal(name, name_span, &worst.1, &at));
+        return Err(diagnostics::not_orthonormal(name, name_span, worst.1, &at));
     }
     let handed = n.cross(&o).dot(&a);
     if handed < 0.0 {

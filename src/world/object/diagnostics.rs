@@ -137,8 +137,27 @@ pub(super) fn hole_lacks(name: &str, at: Span) -> Diagnostic {
         .with_help("{ at = \"hole1\", diameter = 18, depth = 20 }")
 }
 
-/// E0318: a hole of object `name` that does not fit its box, `why`.
-pub(super) fn hole_misfit(name: &str, why: &str, at: Span) -> Diagnostic {
+/// How a hole does not fit its box.
+pub(super) enum Misfit {
+    /// Its frame this far from the box's bottom face, on neither face.
+    OffFace { z: f64 },
+    /// An opening of this diameter, centred there, beyond the face's sides.
+    Outside { diameter: f64, at: [f64; 2], face: [f64; 2] },
+    /// Deeper than the box is high.
+    TooDeep { depth: f64, height: f64 },
+}
+
+/// E0318: a hole of object `name` that does not fit its box.
+pub(super) fn hole_misfit(name: &str, misfit: Misfit, at: Span) -> Diagnostic {
+    let why = match misfit {
+        Misfit::OffFace { z } => {
+            format!("its frame is {z:.1} mm from the box's bottom face along the box's z, not on a face")
+        }
+        Misfit::Outside { diameter, at: [x, y], face: [w, l] } => {
+            format!("a {diameter} mm opening at [{x:.1}, {y:.1}] leaves the box's {w} × {l} mm face")
+        }
+        Misfit::TooDeep { depth, height } => format!("it is {depth} mm deep in a box {height} mm high"),
+    };
     Diagnostic::error(codes::OBJECT_HOLE, format!("a hole of `{name}` does not fit the box: {why}"))
         .with_label(at, "this hole")
         .with_help("a hole's frame lies on the box's top or bottom face, its opening within that face")

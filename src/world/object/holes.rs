@@ -7,7 +7,8 @@ use nalgebra::Isometry3;
 use toml::Spanned;
 use toml::de::DeValue;
 
-use super::{HOLE_KEYS, OVERLAP_MM, diagnostics, frame_expr, get, length};
+use super::diagnostics::{self, Misfit};
+use super::{HOLE_KEYS, OVERLAP_MM, frame_expr, get, length};
 use crate::diag::Diagnostics;
 use crate::geom::{Pose, Shape, Solid};
 use crate::span::FileId;
@@ -73,17 +74,14 @@ pub(super) fn holes(
         let on_top = (c.z - size[2]).abs() <= OVERLAP_MM;
         let within = c.x.abs() + d / 2.0 <= size[0] / 2.0 && c.y.abs() + d / 2.0 <= size[1] / 2.0;
         if !(on_bottom || on_top) || !within || depth > size[2] + OVERLAP_MM {
-            let why = if !(on_bottom || on_top) {
-                format!("its frame is {:.1} mm from the box's bottom face along the box's z, not on a face", c.z)
+            let misfit = if !(on_bottom || on_top) {
+                Misfit::OffFace { z: c.z }
             } else if !within {
-                format!(
-                    "a {d} mm opening at [{:.1}, {:.1}] leaves the box's {} × {} mm face",
-                    c.x, c.y, size[0], size[1]
-                )
+                Misfit::Outside { diameter: d, at: [c.x, c.y], face: [size[0], size[1]] }
             } else {
-                format!("it is {depth} mm deep in a box {} mm high", size[2])
+                Misfit::TooDeep { depth, height: size[2] }
             };
-            diags.push(diagnostics::hole_misfit(name, &why, here));
+            diags.push(diagnostics::hole_misfit(name, misfit, here));
             ok = false;
             continue;
         }
