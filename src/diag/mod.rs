@@ -1,5 +1,6 @@
-//! The one diagnostic type of every stage. Stages build these; only
-//! [`crate::render`] turns them into text or JSON.
+//! The one diagnostic type of every stage. Stages build these, each by its
+//! problem's constructor in the stage's `diagnostics.rs` ([`input`] for
+//! the inputs'); only [`crate::render`] turns them into text or JSON.
 
 use crate::span::Span;
 pub use codes::Code;
@@ -19,7 +20,7 @@ pub struct Label {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
     pub severity: Severity,
-    /// Stable code, listed in [`codes`]; never reused for another meaning.
+    /// Stable code, its entry in [`codes`]; never reused for another meaning.
     pub code: &'static Code,
     /// Stands alone: readable without the labels.
     pub message: String,
