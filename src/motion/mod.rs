@@ -20,10 +20,10 @@ use std::sync::Arc;
 
 use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 
-use crate::diag::{Diagnostic, Diagnostics};
+use crate::diag::{Code, Diagnostic, Diagnostics};
 use crate::hash::FastMap;
 use crate::kin::{Arm, Config, Links};
-use crate::lower::ir::{End, Ir, Op, OpKind, PoseId};
+use crate::lower::ir::{End, Ir, Op, OpKind, PoseId, StmtId};
 use crate::resolve::Target;
 use crate::robot::Profile;
 pub use interp::Counts;
@@ -128,8 +128,9 @@ pub struct Failure {
     pub segment: usize,
     /// For an error found along a move: its sample.
     pub sample: Option<usize>,
-    /// The error itself, as the diagnostics hold it.
-    pub diagnostic: Diagnostic,
+    /// The error itself, as the diagnostics hold it: shared by the
+    /// failures of a loop's passes that repeat it word for word.
+    pub diagnostic: Arc<Diagnostic>,
 }
 
 impl Motion {
@@ -186,6 +187,8 @@ struct Planner<'a> {
     /// Diagnostics reported so far, repeats included.
     reports: usize,
     failures: Vec<Failure>,
+    /// The last error of each statement and code, for its repeats to share.
+    failed: FastMap<(StmtId, &'static Code), Arc<Diagnostic>>,
 }
 
 /// How many extra passes over a cycle may pass before its motion repeats.
@@ -237,6 +240,7 @@ fn plan_with(
         lost: false,
         reports: 0,
         failures: Vec::new(),
+        failed: FastMap::default(),
     };
     let mut state = State { links: [0.0; JOINTS], counts: start, config: None };
     let mut cycle_from = None;

@@ -2,6 +2,8 @@
 //! code, with a count of repeats), the world frames they name, and the
 //! playback time at which a problem occurs.
 
+use std::sync::Arc;
+
 use super::{Counts, Failure, Planner};
 use crate::diag::{Code, Diagnostic};
 use crate::lower::ir::Op;
@@ -52,7 +54,17 @@ impl Planner<'_> {
     pub(super) fn report(&mut self, index: usize, op: &Op, d: Diagnostic, sample: Option<usize>) {
         self.reports += 1;
         if d.is_error() {
-            self.failures.push(Failure { op: index, segment: self.segments.len(), sample, diagnostic: d.clone() });
+            // A loop's passes repeat an error word for word, a failure each:
+            // they hold one diagnostic, not a copy a pass.
+            let diagnostic = match self.failed.get(&(op.stmt, d.code)) {
+                Some(last) if **last == d => Arc::clone(last),
+                _ => {
+                    let new = Arc::new(d.clone());
+                    self.failed.insert((op.stmt, d.code), Arc::clone(&new));
+                    new
+                }
+            };
+            self.failures.push(Failure { op: index, segment: self.segments.len(), sample, diagnostic });
         }
         self.shown.push(op, d);
     }
