@@ -3,6 +3,7 @@
 //! samples of motor counts. Entry: [`plan`].
 
 mod arm;
+pub(crate) mod diagnostics;
 pub(crate) mod dump;
 pub mod executed;
 pub mod interp;
@@ -19,10 +20,10 @@ use std::sync::Arc;
 
 use rhino_drive::{JOINTS, MOTORS, Motor, SegmentKind};
 
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::{Code, Diagnostic, Diagnostics};
 use crate::hash::FastMap;
 use crate::kin::{Arm, Config, Links};
-use crate::lower::ir::{End, Ir, Op, OpKind, PoseId};
+use crate::lower::ir::{End, Ir, Op, OpKind, PoseId, StmtId};
 use crate::resolve::Target;
 use crate::robot::Profile;
 pub use interp::Counts;
@@ -127,8 +128,9 @@ pub struct Failure {
     pub segment: usize,
     /// For an error found along a move: its sample.
     pub sample: Option<usize>,
-    pub code: &'static str,
-    pub message: String,
+    /// The error itself, as the diagnostics hold it: shared by the
+    /// failures of a loop's passes that repeat it word for word.
+    pub diagnostic: Arc<Diagnostic>,
 }
 
 impl Motion {
@@ -185,6 +187,8 @@ struct Planner<'a> {
     /// Diagnostics reported so far, repeats included.
     reports: usize,
     failures: Vec<Failure>,
+    /// The last error of each statement and code, for its repeats to share.
+    failed: FastMap<(StmtId, &'static Code), Arc<Diagnostic>>,
 }
 
 /// How many extra passes over a cycle may pass before its motion repeats.
@@ -213,7 +217,7 @@ fn plan_with(
     start[d.gripper.motor.index()] = open;
     let Some(path) = executed::StepPath::new(profile) else {
         // The profile's check refuses a coupling that cannot be inverted.
-        let d = Diagnostic::error(codes::PROFILE_COUPLING, "the robot profile's coupling cannot be inverted");
+        let d = crate::robot::diagnostics::coupling_singular();
         return (Motion { start, segments: Vec::new(), cycle_from: None, failures: Vec::new() }, Diagnostics(vec![d]));
     };
     let mut p = Planner {
@@ -236,6 +240,7 @@ fn plan_with(
         lost: false,
         reports: 0,
         failures: Vec::new(),
+        failed: FastMap::default(),
     };
     let mut state = State { links: [0.0; JOINTS], counts: start, config: None };
     let mut cycle_from = None;
@@ -263,23 +268,9 @@ fn plan_with(
             // holds still, and so does a file that ends after the first pass.
             if cycle_from == Some(p.segments.len()) {
                 cycle_from = None;
-                p.shown.push_plain(
-                    Diagnostic::warning(
-                        codes::IDLE_CYCLE,
-                        "after its first pass this cycle moves nothing: the arm holds still",
-                    )
-                    .with_label(jump, "the cycle closes here")
-                    .with_note("the drive file ends after the first pass, where the arm stays"),
-                );
+                p.shown.push_plain(diagnostics::idle_cycle(jump));
             } else if cycle_from.is_none() {
-                p.shown.push_plain(
-                    Diagnostic::error(
-                        codes::CYCLE_UNSETTLED,
-                        "the cycle's motion does not repeat: each pass ends in another arm configuration",
-                    )
-                    .with_label(jump, "the cycle closes here")
-                    .with_help("give the moves in the cycle poses with one arm configuration each"),
-                );
+                p.shown.push_plain(diagnostics::cycle_unsettled(jump));
             }
         }
         _ => {
@@ -381,12 +372,7 @@ impl Planner<'_> {
         if i64::from(n) <= max {
             return true;
         }
-        let d = Diagnostic::error(
-            codes::CLOSE_TOO_FAR,
-            format!("CLOSE {n} is beyond the gripper's largest close amount, {max} counts"),
-        )
-        .with_label(op.span, format!("at most CLOSE {max}"))
-        .with_note(format!("the robot profile `{}` sets gripper.max_close_counts = {max}", self.profile.name()));
+        let d = diagnostics::close_too_far(n, max, self.profile.name(), op.span);
         self.report(index, op, d, None);
         false
     }

@@ -2,8 +2,10 @@
 //! code, with a count of repeats), the world frames they name, and the
 //! playback time at which a problem occurs.
 
+use std::sync::Arc;
+
 use super::{Counts, Failure, Planner};
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::lower::ir::Op;
 use crate::resolve::Target;
 
@@ -12,7 +14,7 @@ impl Planner<'_> {
     /// planned, for a diagnostic `code` at `op`: 0 when one is already
     /// shown for the statement (a repeat is only counted), so that a loop
     /// full of the same error costs no walk over the segments each time.
-    pub(super) fn time_if_shown(&self, op: &Op, code: &'static str, from: &Counts, samples: &[Counts]) -> f64 {
+    pub(super) fn time_if_shown(&self, op: &Op, code: &'static Code, from: &Counts, samples: &[Counts]) -> f64 {
         if self.shown.shown(op, code) { 0.0 } else { self.time_before() + self.time_of(from, samples) }
     }
 
@@ -52,13 +54,17 @@ impl Planner<'_> {
     pub(super) fn report(&mut self, index: usize, op: &Op, d: Diagnostic, sample: Option<usize>) {
         self.reports += 1;
         if d.is_error() {
-            self.failures.push(Failure {
-                op: index,
-                segment: self.segments.len(),
-                sample,
-                code: d.code,
-                message: d.message.clone(),
-            });
+            // A loop's passes repeat an error word for word, a failure each:
+            // they hold one diagnostic, not a copy a pass.
+            let diagnostic = match self.failed.get(&(op.stmt, d.code)) {
+                Some(last) if **last == d => Arc::clone(last),
+                _ => {
+                    let new = Arc::new(d.clone());
+                    self.failed.insert((op.stmt, d.code), Arc::clone(&new));
+                    new
+                }
+            };
+            self.failures.push(Failure { op: index, segment: self.segments.len(), sample, diagnostic });
         }
         self.shown.push(op, d);
     }
@@ -69,5 +75,5 @@ pub(super) fn frame_labels(target: Option<&Target>, d: Diagnostic) -> Diagnostic
     target
         .into_iter()
         .flat_map(|t| &t.frames)
-        .fold(d, |d, f| d.with_label(f.span, format!("`{}` is defined here", f.name)))
+        .fold(d, |d, f| crate::resolve::diagnostics::defined_here(d, &f.name, f.span))
 }

@@ -7,8 +7,9 @@ use nalgebra::Isometry3;
 use toml::Spanned;
 use toml::de::DeValue;
 
+use super::diagnostics::{self, Misfit};
 use super::{HOLE_KEYS, OVERLAP_MM, frame_expr, get, length};
-use crate::diag::{Diagnostic, Diagnostics, codes};
+use crate::diag::Diagnostics;
 use crate::geom::{Pose, Shape, Solid};
 use crate::span::FileId;
 use crate::world::Frame;
@@ -29,10 +30,7 @@ pub(super) fn holes(
     diags: &mut Diagnostics,
 ) -> Option<(Vec<Solid>, Vec<Solid>)> {
     let DeValue::Array(items) = v.get_ref() else {
-        diags.push(
-            Diagnostic::error(codes::BAD_VALUE, "`holes` must be an array of tables")
-                .with_label(span(file, v.span()), "expected [{ at = \"FRAME\", diameter = 18 }]"),
-        );
+        diags.push(diagnostics::holes_not_tables(span(file, v.span())));
         return None;
     };
     // Each opening: x and y ranges, z range, in the object's frame.
@@ -57,11 +55,7 @@ pub(super) fn holes(
             }
         }
         let (Some(at), Some(dia)) = (get(h, "at"), get(h, "diameter")) else {
-            diags.push(
-                Diagnostic::error(codes::OBJECT_HOLE, format!("a hole of `{name}` needs `at` and `diameter`"))
-                    .with_label(here, "in this hole")
-                    .with_help("{ at = \"hole1\", diameter = 18, depth = 20 }"),
-            );
+            diags.push(diagnostics::hole_lacks(name, here));
             ok = false;
             continue;
         };
@@ -80,21 +74,14 @@ pub(super) fn holes(
         let on_top = (c.z - size[2]).abs() <= OVERLAP_MM;
         let within = c.x.abs() + d / 2.0 <= size[0] / 2.0 && c.y.abs() + d / 2.0 <= size[1] / 2.0;
         if !(on_bottom || on_top) || !within || depth > size[2] + OVERLAP_MM {
-            let why = if !(on_bottom || on_top) {
-                format!("its frame is {:.1} mm from the box's bottom face along the box's z, not on a face", c.z)
+            let misfit = if !(on_bottom || on_top) {
+                Misfit::OffFace { z: c.z }
             } else if !within {
-                format!(
-                    "a {d} mm opening at [{:.1}, {:.1}] leaves the box's {} × {} mm face",
-                    c.x, c.y, size[0], size[1]
-                )
+                Misfit::Outside { diameter: d, at: [c.x, c.y], face: [size[0], size[1]] }
             } else {
-                format!("it is {depth} mm deep in a box {} mm high", size[2])
+                Misfit::TooDeep { depth, height: size[2] }
             };
-            diags.push(
-                Diagnostic::error(codes::OBJECT_HOLE, format!("a hole of `{name}` does not fit the box: {why}"))
-                    .with_label(here, "this hole")
-                    .with_help("a hole's frame lies on the box's top or bottom face, its opening within that face"),
-            );
+            diags.push(diagnostics::hole_misfit(name, misfit, here));
             ok = false;
             continue;
         }
