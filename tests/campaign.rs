@@ -25,7 +25,7 @@
 
 mod rig;
 
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 use std::time::{Duration, Instant};
 
 use rig::{Rig, Rng, Vc, advice_args, counts_of, in_samples, moves, serial, text, travel};
@@ -200,15 +200,7 @@ fn run_trial(index: u64, trial: &Trial) -> &'static str {
             all.extend(["--reply-limit", &limit]);
         }
         let mut cmd = rig.command(&rig.file, &all);
-        let o = match kill.take() {
-            Some(ms) => {
-                let child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-                std::thread::sleep(Duration::from_millis(ms));
-                Command::new("kill").args(["-KILL", &child.id().to_string()]).status().unwrap();
-                child.wait_with_output().unwrap()
-            }
-            None => cmd.output().unwrap(),
-        };
+        let o = rig::output_or_kill(&mut cmd, kill.take());
         let out = text(&o);
         assert!(o.status.code() != Some(101) && !out.contains("panicked"), "trial {index} {trial:?}: a panic:\n{out}");
         let log: Vec<String> = executed.iter().cloned().chain(moves(&vc.log)).collect();

@@ -23,7 +23,7 @@ mod rig;
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 use rig::{Rig, Rng, advice_args, counts_of, moves, serial, text};
@@ -136,17 +136,11 @@ fn run_trial(index: u64, trial: &Trial) -> &'static str {
     let mut at = origin;
     for _ in 0..16 {
         let mut all: Vec<&str> = args.iter().map(String::as_str).collect();
-        all.extend(["--reply-limit", &limit]);
+        if !args.iter().any(|a| a == "--reply-limit") {
+            all.extend(["--reply-limit", &limit]);
+        }
         let mut cmd = rig.command(&rig.file, &all);
-        let o = match kill.take() {
-            Some(ms) => {
-                let child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-                std::thread::sleep(Duration::from_millis(ms));
-                Command::new("kill").args(["-KILL", &child.id().to_string()]).status().unwrap();
-                child.wait_with_output().unwrap()
-            }
-            None => cmd.output().unwrap(),
-        };
+        let o = rig::output_or_kill(&mut cmd, kill.take());
         let out = text(&o);
         assert!(o.status.code() != Some(101) && !out.contains("panicked"), "trial {index} {trial:?}: a panic:\n{out}");
         let mut so_far = made.clone();

@@ -28,6 +28,22 @@ fn dump(rig: &Rig) -> (Vec<String>, String) {
     (commands.collect(), last)
 }
 
+/// The destinations each `MC` of `commands` moved to (as `PD` set them
+/// before it), as `m` and count, sorted.
+fn moves_of(commands: Vec<String>) -> Vec<Vec<String>> {
+    let mut dest = std::collections::BTreeMap::new();
+    let mut out = Vec::new();
+    for c in commands {
+        if let Some(rest) = c.strip_prefix("PD,") {
+            let (m, n) = rest.split_once(',').unwrap();
+            dest.insert(m.to_string(), n.to_string());
+        } else if c == "MC" {
+            out.push(dest.iter().map(|(m, n)| format!("{m}{n}")).collect());
+        }
+    }
+    out
+}
+
 /// The commands of a controller's log that set or moved something, their
 /// times left out.
 fn executed(log: &std::path::Path) -> Vec<String> {
@@ -70,30 +86,8 @@ fn bytes_lost_garbled_or_late_on_the_line_cost_retries_and_never_a_wrong_move() 
     assert!(log.matches("# dropped").count() == 4 && log.contains("garbled") && log.contains("held back"), "{log}");
     // Whatever was sent again, the motors moved only by the file's `MC`s:
     // each destination the last one set before it is the dumped one.
-    let mut dest = std::collections::HashMap::new();
-    let mut moved = Vec::new();
-    for c in executed(&vc.log) {
-        if let Some(rest) = c.strip_prefix("PD,") {
-            let (m, n) = rest.split_once(',').unwrap();
-            dest.insert(m.to_string(), n.to_string());
-        } else if c == "MC" {
-            let mut d: Vec<String> = dest.iter().map(|(m, n)| format!("{m}{n}")).collect();
-            d.sort();
-            moved.push(d);
-        }
-    }
-    let mut want = Vec::new();
-    let mut dest = std::collections::HashMap::new();
-    for c in &commands {
-        if let Some(rest) = c.strip_prefix("PD,") {
-            let (m, n) = rest.split_once(',').unwrap();
-            dest.insert(m.to_string(), n.to_string());
-        } else if c == "MC" {
-            let mut d: Vec<String> = dest.iter().map(|(m, n)| format!("{m}{n}")).collect();
-            d.sort();
-            want.push(d);
-        }
-    }
+    let mut moved = moves_of(executed(&vc.log));
+    let want = moves_of(commands);
     // An `MC` lost on the line is sent again: the same move, once made.
     moved.dedup();
     assert_eq!(moved, want);

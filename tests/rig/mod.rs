@@ -371,3 +371,17 @@ pub fn advice_args(line: &str) -> Option<Vec<String>> {
     // FILE --port PORT are the rig's own; keep what follows.
     Some(words.into_iter().skip(3).collect())
 }
+
+/// `cmd`'s output; with `kill_after_ms`, killed (SIGKILL) that long after
+/// it starts, as an operator's machine might be.
+pub fn output_or_kill(cmd: &mut Command, kill_after_ms: Option<u64>) -> Output {
+    match kill_after_ms {
+        Some(ms) => {
+            let child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+            std::thread::sleep(std::time::Duration::from_millis(ms));
+            Command::new("kill").args(["-KILL", &child.id().to_string()]).status().unwrap();
+            child.wait_with_output().unwrap()
+        }
+        None => cmd.output().unwrap(),
+    }
+}
