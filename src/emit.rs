@@ -181,7 +181,10 @@ impl Encoded {
         let c = &self.header.profile.controller;
         let timing = rhino_drive::controller::execution::Timing::of(c, c.baud);
         let samples = self.order.iter().flat_map(|&i| self.distinct[i as usize].steps.iter());
-        rhino_drive::controller::execution::total_seconds(c.kind.protocol(), timing, samples, |k| self.ahead.get(k))
+        let start = &self.header.start_counts;
+        rhino_drive::controller::execution::total_seconds(c.kind.protocol(), timing, start, samples, |k| {
+            self.ahead.get(k)
+        })
     }
 
     /// [`rhino_drive::line_cost`] of the file: each distinct segment

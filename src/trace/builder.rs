@@ -103,7 +103,8 @@ impl<'a, S: Sink> Builder<'a, S> {
         sink: S,
     ) -> Self {
         let c = &profile.drive.controller;
-        let executor = c.kind.protocol().executor(drive::controller::execution::Timing::of(c, c.baud));
+        let mut executor = c.kind.protocol().executor(drive::controller::execution::Timing::of(c, c.baud));
+        executor.start_at(&start.map(|n| n as i32));
         let mut b = Builder {
             profile,
             arm,

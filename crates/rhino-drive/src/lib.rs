@@ -151,6 +151,7 @@ pub fn estimate_seconds(file: &DriveFile) -> f64 {
     controller::execution::total_seconds(
         c.kind.protocol(),
         controller::execution::Timing::of(c, c.baud),
+        &file.header.start_counts,
         samples,
         |k| file.ahead.get(k),
     )

@@ -90,6 +90,13 @@ pub trait Executor {
 
     /// When everything executed so far is done, seconds.
     fn now(&self) -> f64;
+
+    /// The motors' counts before the first sample, for a controller
+    /// whose commands' lengths depend on where the motors are (the Mark
+    /// IV's absolute destinations); others need not know.
+    fn start_at(&mut self, counts: &[i32; MOTORS]) {
+        let _ = counts;
+    }
 }
 
 /// The counts at time `t` of a path that starts at `start` and runs
@@ -155,9 +162,20 @@ pub fn next_poll(timing: &Timing, asked: f64, m: Motor, remaining: u8) -> f64 {
 pub fn total_seconds<'a>(
     protocol: &'static dyn super::Protocol,
     timing: Timing,
+    start: &[i32; MOTORS],
     samples: impl Iterator<Item = &'a [i8; MOTORS]> + Clone,
     ahead: impl Fn(u64) -> bool,
 ) -> f64 {
+    if protocol.timed_by_position() {
+        // Each sample's time depends on where it starts: every one in turn.
+        let mut e = protocol.executor(timing);
+        e.start_at(start);
+        let mut next = samples.clone().skip(1);
+        for (k, s) in samples.enumerate() {
+            e.sample(s, next.next().filter(|_| ahead(k as u64)));
+        }
+        return e.now();
+    }
     let mut next = samples.clone().skip(1);
     // A sample no motor goes ahead into or out of takes the time it takes
     // alone, whatever came before (nothing is under way when it starts):
@@ -240,7 +258,7 @@ mod tests {
             for (k, s) in samples.iter().enumerate() {
                 e.sample(s, samples.get(k + 1).filter(|_| bit(k as u64)));
             }
-            let total = total_seconds(protocol, timing, samples.iter(), bit);
+            let total = total_seconds(protocol, timing, &[0; MOTORS], samples.iter(), bit);
             assert!((total - e.now()).abs() < 1e-9 * e.now(), "pattern {pattern:b}: {total} against {}", e.now());
         }
     }

@@ -161,8 +161,8 @@ mod tests {
         // the next sample while F runs.
         let e_next = second.runs.iter().find(|r| r.motor.letter() == 'E').unwrap();
         assert!(e_next.start < first.done, "{first:?} {second:?}");
-        let whole = total_seconds(mark3(), t, [a, b].iter(), |_| false);
-        let ahead = total_seconds(mark3(), t, [a, b].iter(), |k| k == 0);
+        let whole = total_seconds(mark3(), t, &[0; MOTORS], [a, b].iter(), |_| false);
+        let ahead = total_seconds(mark3(), t, &[0; MOTORS], [a, b].iter(), |k| k == 0);
         assert!(ahead < whole - 0.05, "{ahead} {whole}");
         assert!((e.now() - ahead).abs() < 1e-12, "the executor's clock is the total's");
     }

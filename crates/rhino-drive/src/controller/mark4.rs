@@ -17,7 +17,9 @@ pub struct Mark4;
 
 pub static MARK4: Mark4 = Mark4;
 
-pub use super::mark4_line::{GRIPPER, PD_CHARS, POSITION_LIMIT, READBACK_CHARS, START_CHARS, STATUS_CHARS};
+pub use super::mark4_line::{
+    GRIPPER, GRIPPER_READBACK_CHARS, PD_CHARS, POSITION_LIMIT, READBACK_CHARS, START_CHARS, STATUS_CHARS,
+};
 
 /// Motor `m`'s destination `at`, absolute: `PD,F,-120`.
 pub fn destination(m: Motor, at: i32) -> String {
@@ -125,6 +127,10 @@ impl Protocol for Mark4 {
 
     fn position_limit(&self) -> Option<i32> {
         Some(POSITION_LIMIT)
+    }
+
+    fn timed_by_position(&self) -> bool {
+        true
     }
 
     fn goes_ahead(&self) -> bool {

@@ -9,21 +9,37 @@
 //! to be done; the sample is done when that reply is in. No motor goes
 //! ahead: a destination is refused while a motor moves (the peer firmware's
 //! `PD`), so the next sample waits for this one whatever its ahead bit.
+//! Once `SA` reads 0, each motor of the sample is read back (`PA,m`, as
+//! long as a `PW` with its reply), and a gripper's step by `GS`, as the
+//! player settles a sample, before the next one's first destination.
 //! The model assumes what the Mark III's does: constant speed, no ramp,
 //! no host latency.
 
 use super::execution::{Executed, Executor, POLL_MARGIN_SECONDS, Run, Timing};
-use super::mark4_line::{GRIPPER, PD_CHARS, READBACK_CHARS, START_CHARS, STATUS_CHARS};
+use super::mark4_line::{GRIPPER, GRIPPER_READBACK_CHARS, START_CHARS, STILL_CHARS, destination_chars, readback_chars};
 use crate::{MOTORS, Motor};
 
 pub struct Mark4Executor {
     timing: Timing,
     now: f64,
+    /// Each motor's counts: its destinations' (and read-backs') digits.
+    at: [i32; MOTORS],
 }
 
 impl Mark4Executor {
     pub fn new(timing: Timing) -> Mark4Executor {
-        Mark4Executor { timing, now: 0.0 }
+        Mark4Executor { timing, now: 0.0, at: [0; MOTORS] }
+    }
+}
+
+impl Mark4Executor {
+    /// The host learns the move that ends at `end` has: `SA` written so
+    /// that its carriage return arrives the margin after, read 0; then
+    /// what moved read back (`readback` characters: `PA`s, or `GS`).
+    fn settle(&mut self, end: f64, readback: usize) {
+        let c = self.timing.char_seconds;
+        let asked = (end + POLL_MARGIN_SECONDS - 3.0 * c).max(self.now);
+        self.now = asked + (STILL_CHARS + readback) as f64 * c;
     }
 }
 
@@ -36,13 +52,19 @@ impl Executor for Mark4Executor {
             .filter(|&m| m != GRIPPER && steps[m.index()] != 0)
             .collect();
         let mut runs = Vec::new();
+        let to: Vec<i32> = joints.iter().map(|m| self.at[m.index()] + i32::from(steps[m.index()])).collect();
+        // Each motor's destination read back, then (once no motor moves)
+        // its position: as many characters as the counts have.
+        let readback: usize = to.iter().map(|&n| readback_chars(n)).sum();
         if !joints.is_empty() {
-            self.now += joints.len() as f64 * (PD_CHARS + READBACK_CHARS) as f64 * c;
+            let set: usize = to.iter().map(|&n| destination_chars(n) + readback_chars(n)).sum();
+            self.now += set as f64 * c;
             let start = self.now + START_CHARS as f64 * c;
             let span =
                 joints.iter().map(|&m| self.timing.run_seconds(m, steps[m.index()].unsigned_abs())).fold(0.0, f64::max);
             runs.extend(joints.iter().map(|&m| Run { motor: m, step: steps[m.index()], start, end: start + span }));
             self.now = start;
+            self.settle(start + span, readback);
         }
         let grip = steps[GRIPPER.index()];
         if grip != 0 {
@@ -50,18 +72,21 @@ impl Executor for Mark4Executor {
             let end = start + self.timing.run_seconds(GRIPPER, grip.unsigned_abs());
             runs.push(Run { motor: GRIPPER, step: grip, start, end });
             self.now = start;
+            self.settle(end, GRIPPER_READBACK_CHARS);
         }
-        if let Some(last) = runs.iter().map(|r| r.end).reduce(f64::max) {
-            // `SA` written so that its carriage return arrives the margin
-            // after the last motor stops: it reads 0.
-            let asked = (last + POLL_MARGIN_SECONDS - 3.0 * c).max(self.now);
-            self.now = asked + STATUS_CHARS as f64 * c;
+        for (m, n) in joints.iter().zip(to) {
+            self.at[m.index()] = n;
         }
+        self.at[GRIPPER.index()] += i32::from(grip);
         Executed { runs, done: self.now }
     }
 
     fn now(&self) -> f64 {
         self.now
+    }
+
+    fn start_at(&mut self, counts: &[i32; MOTORS]) {
+        self.at = *counts;
     }
 }
 
@@ -78,18 +103,21 @@ mod tests {
     #[test]
     fn every_motor_of_a_sample_starts_and_ends_together() {
         let p = ControllerKind::Mark4.protocol();
-        // F+8 E-24 D+37 B+15 at 100 counts/s: four destinations and their
-        // read-backs (24 characters each), `MC` (3), then 0.37 s for D.
+        // F+8 E-24 D+37 B+15 at 100 counts/s from 0: four destinations
+        // and their read-backs (`PD,F,8` CR, `PW,F` CR, `8` CR: 14
+        // characters; 18, 16 and 16 for the others), `MC` (3), then 0.37 s
+        // for D.
         let e = alone(p, &[0, 15, 0, 37, -24, 8], timing(100.0));
         assert_eq!(e.runs.len(), 4);
         let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
         for r in &e.runs {
-            assert!(close(r.start, 0.099) && close(r.end, 0.469), "{r:?}");
+            assert!(close(r.start, 0.067) && close(r.end, 0.437), "{r:?}");
         }
         // The path is the straight line: no corner between its ends.
         let c = corners(&[0.0; MOTORS], &e.runs);
         assert_eq!(c.len(), 2, "{c:?}");
-        assert!(close(e.done, 0.469 + POLL_MARGIN_SECONDS + 0.003), "{}", e.done);
+        // `SA` and its reply `0` (5), then four `PA`s with theirs (32).
+        assert!(close(e.done, 0.437 + POLL_MARGIN_SECONDS - 0.003 + 0.005 + 0.032), "{}", e.done);
     }
 
     #[test]
@@ -100,8 +128,8 @@ mod tests {
         assert_eq!(g.runs.len(), 1);
         assert!((g.runs[0].start - 0.003).abs() < 1e-12 && (g.runs[0].end - 0.303).abs() < 1e-12, "{g:?}");
         let (a, b) = ([0, 0, 0, 0, 10, 40], [0, 0, 0, 0, 30, 10]);
-        let whole = total_seconds(p, t, [a, b].iter(), |_| false);
-        let ahead = total_seconds(p, t, [a, b].iter(), |k| k == 0);
+        let whole = total_seconds(p, t, &[0; MOTORS], [a, b].iter(), |_| false);
+        let ahead = total_seconds(p, t, &[0; MOTORS], [a, b].iter(), |k| k == 0);
         assert!((whole - ahead).abs() < 1e-12, "{whole} {ahead}");
     }
 }

@@ -90,6 +90,14 @@ pub trait Protocol: Sync {
         None
     }
 
+    /// Whether a sample's time depends on where its motors start (its
+    /// commands carry absolute positions, of as many digits as they
+    /// have): the model is then run over every sample in turn, from the
+    /// start counts, not timed once per distinct step.
+    fn timed_by_position(&self) -> bool {
+        false
+    }
+
     /// Whether a motor done with a sample may start the next while others
     /// finish (a file's ahead bits): the compiler sets none otherwise.
     fn goes_ahead(&self) -> bool {

@@ -49,8 +49,14 @@ pub(crate) fn joints() -> impl Iterator<Item = Motor> {
 
 /// Each joint motor's actual position (`PA`); the gripper's is not read.
 pub(crate) fn positions(host: &mut Host) -> Result<[Option<i64>; MOTORS], (Motor, HostError)> {
+    let all: Vec<Motor> = joints().collect();
+    positions_of(host, &all)
+}
+
+/// The actual positions of `motors` alone (`None` for the others).
+pub(crate) fn positions_of(host: &mut Host, motors: &[Motor]) -> Result<[Option<i64>; MOTORS], (Motor, HostError)> {
     let mut at = [None; MOTORS];
-    for m in joints() {
+    for &m in motors {
         at[m.index()] = Some(ask(host, &format!("PA,{}", m.letter())).map_err(|e| (m, e))?.0);
     }
     Ok(at)
@@ -97,7 +103,16 @@ pub fn home(host: &mut Host, profile: &Profile, limits: &[Limit; MOTORS]) -> Res
             return Err(HomeError::Stall { motor: m });
         }
     }
-    gripper(host, false).map_err(line(GRIPPER))?;
+    // Opening from wherever it is: at most its whole travel.
+    let travel = u8::try_from(profile.gripper.max_close_counts.unsigned_abs()).unwrap_or(u8::MAX);
+    match gripper(host, false, travel).map_err(line(GRIPPER))? {
+        Ok(true) => {}
+        Ok(false) => {
+            let error = "the gripper does not read back open (`GS`) after `GO`".to_string();
+            return Err(HomeError::Line { motor: GRIPPER, error });
+        }
+        Err(_) => return Err(HomeError::Stall { motor: GRIPPER }),
+    }
     let at = positions(host).map_err(|(m, e)| line(m)(e))?;
     let mut counts = [0i64; MOTORS];
     for m in joints() {
@@ -108,16 +123,25 @@ pub fn home(host: &mut Host, profile: &Profile, limits: &[Limit; MOTORS]) -> Res
     Ok(counts)
 }
 
-/// Opens or closes the gripper (`GO`, `GC`), read back by `GS` (1
-/// closed); sent again if the status did not follow. `false`: refused.
-pub(crate) fn gripper(host: &mut Host, close: bool) -> Result<bool, HostError> {
+/// Opens or closes the gripper (`GO`, `GC`), a move of up to `counts`:
+/// waited for (`SA` 0, from when it is due at the gripper's speed), then
+/// read back by `GS` (1 closed); sent again if the status did not follow.
+/// `Ok(Err(moving))`: still moving past its deadline; `Ok(Ok(false))`:
+/// refused.
+pub(crate) fn gripper(host: &mut Host, close: bool, counts: u8) -> Result<Result<bool, i64>, HostError> {
+    let run = Duration::from_secs_f64(host.timing.model.run_seconds(GRIPPER, counts));
     for _ in 0..TRIES {
         send(host, if close { "GC" } else { "GO" })?;
+        let started = Instant::now();
+        let (due, deadline) = (started + run + crate::schedule::POLL_MARGIN, started + host.timing.deadline(counts));
+        if let Err(moving) = wait_still(host, due, deadline)? {
+            return Ok(Err(moving));
+        }
         if ask(host, "GS")?.0 == i64::from(close) {
-            return Ok(true);
+            return Ok(Ok(true));
         }
     }
-    Ok(false)
+    Ok(Ok(false))
 }
 
 /// Where a sample leaves the arm, read back: at its start, at its end, or

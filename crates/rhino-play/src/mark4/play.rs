@@ -5,7 +5,7 @@
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-use super::{TRIES, ask, gripper, joints, positions, send};
+use super::{TRIES, ask, gripper, joints, positions_of, send};
 use crate::failure::{Failure, InFlight};
 use crate::host::{Host, HostError};
 use crate::journal::Record;
@@ -71,10 +71,20 @@ fn sample(p: &mut Player, g: u64, pos: &Counts, steps: &[i8; MOTORS]) -> Result<
     if !moved.is_empty() {
         coordinated(p.host, g, &moved, pos, &to, steps)?;
     }
-    if grip != 0 && !gripper(p.host, grip > 0).map_err(on_line(g, GRIPPER))? {
-        let what =
-            format!("the gripper did not read back {} after {TRIES} tries", if grip > 0 { "closed" } else { "open" });
-        return Err(Failure::Inconsistent { motor: GRIPPER, sample: g, what });
+    if grip != 0 {
+        match gripper(p.host, grip > 0, grip.unsigned_abs()).map_err(on_line(g, GRIPPER))? {
+            Ok(true) => {}
+            Ok(false) => {
+                let state = if grip > 0 { "closed" } else { "open" };
+                let what = format!("the gripper did not read back {state} after {TRIES} tries");
+                return Err(Failure::Inconsistent { motor: GRIPPER, sample: g, what });
+            }
+            Err(_) => {
+                let _ = send(p.host, "MA");
+                let what = "the gripper was still moving past its deadline (blocked?): stopped".to_string();
+                return Err(Failure::Inconsistent { motor: GRIPPER, sample: g, what });
+            }
+        }
     }
     Ok(())
 }
@@ -122,7 +132,9 @@ fn coordinated(
             let m = moved.iter().copied().find(|m| moving & (1 << m.index()) != 0).unwrap_or(first);
             return Err(stalled(host, g, m, to));
         }
-        let at = positions(host).map_err(|(m, e)| on_line(g, m)(e))?;
+        // What moved, read back (the others' destinations are their
+        // positions: nothing else was set).
+        let at = positions_of(host, moved).map_err(|(m, e)| on_line(g, m)(e))?;
         if moved.iter().all(|m| at[m.index()] == Some(to[m.index()])) {
             return Ok(());
         }
