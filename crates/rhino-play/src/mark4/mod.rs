@@ -84,6 +84,15 @@ pub(crate) fn wait_still(host: &mut Host, first: Instant, deadline: Instant) -> 
     }
 }
 
+/// Waits for a move of up to `counts` just started, which runs `run` at
+/// the profile's speed: `SA` is asked from when it is due, until it reads
+/// 0 or the stall deadline has passed (the motors still moving).
+pub(crate) fn wait_move(host: &mut Host, run: Duration, counts: u8) -> Result<Result<(), i64>, HostError> {
+    let started = Instant::now();
+    let deadline = started + host.timing.deadline(counts);
+    wait_still(host, started + run + crate::schedule::POLL_MARGIN, deadline)
+}
+
 /// Hard home (`HH`): each motor to its switch, there 0; the gripper
 /// opened. The arm's counts then, as the controller reads them back.
 pub fn home(host: &mut Host, profile: &Profile, limits: &[Limit; MOTORS]) -> Result<Counts, crate::home::HomeError> {
@@ -132,9 +141,7 @@ pub(crate) fn gripper(host: &mut Host, close: bool, counts: u8) -> Result<Result
     let run = Duration::from_secs_f64(host.timing.model.run_seconds(GRIPPER, counts));
     for _ in 0..TRIES {
         send(host, if close { "GC" } else { "GO" })?;
-        let started = Instant::now();
-        let (due, deadline) = (started + run + crate::schedule::POLL_MARGIN, started + host.timing.deadline(counts));
-        if let Err(moving) = wait_still(host, due, deadline)? {
+        if let Err(moving) = wait_move(host, run, counts)? {
             return Ok(Err(moving));
         }
         if ask(host, "GS")?.0 == i64::from(close) {

@@ -125,12 +125,10 @@ fn coordinated(
     let first = moved[0];
     for attempt in 1..=TRIES {
         send(host, "MC").map_err(on_line(g, first))?;
-        let started = Instant::now();
-        let due = started + Duration::from_secs_f64(span) + crate::schedule::POLL_MARGIN;
-        let deadline = started + host.timing.deadline(n);
-        if let Err(moving) = super::wait_still(host, due, deadline).map_err(on_line(g, first))? {
+        if let Err(moving) = super::wait_move(host, Duration::from_secs_f64(span), n).map_err(on_line(g, first))? {
             let m = moved.iter().copied().find(|m| moving & (1 << m.index()) != 0).unwrap_or(first);
-            return Err(stalled(host, g, m, to));
+            let at = ask(host, &format!("PA,{}", m.letter())).map(|a| a.0).ok();
+            return Err(stalled(host, g, m, at, to));
         }
         // What moved, read back (the others' destinations are their
         // positions: nothing else was set).
@@ -143,15 +141,15 @@ fn coordinated(
             continue;
         }
         let m = moved.iter().copied().find(|m| at[m.index()] != Some(to[m.index()])).unwrap_or(first);
-        return Err(stalled(host, g, m, to));
+        return Err(stalled(host, g, m, at[m.index()], to));
     }
     let what = format!("`MC` sent {TRIES} times and no motor moved: the controller does not start the move");
     Err(Failure::Inconsistent { motor: first, sample: g, what })
 }
 
-/// Motor `m` stopped short of its destination `to`: how far, as read.
-fn stalled(host: &mut Host, g: u64, m: Motor, to: &Counts) -> Failure {
-    let at = ask(host, &format!("PA,{}", m.letter())).map(|a| a.0).ok();
+/// Motor `m` stopped short of its destination `to`, at `at` as read
+/// (`None`: it could not be).
+fn stalled(host: &mut Host, g: u64, m: Motor, at: Option<i64>, to: &Counts) -> Failure {
     let remaining = at.map_or(u8::MAX, |a| (to[m.index()] - a).unsigned_abs().min(u64::from(u8::MAX)) as u8);
     // What it holds is stopped: nothing more moves until the operator says.
     let _ = send(host, "MA");

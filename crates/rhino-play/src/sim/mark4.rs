@@ -36,11 +36,11 @@
 
 use std::io::Write;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use super::line::{self, Rx, Tx};
-use super::{Config, GARBAGE, IDLE, Port, Report};
+use super::line::Tx;
+use super::{Config, GARBAGE, Port, Report};
 use rhino_drive::PORTS;
 
 /// A motor's switch is closed this near its centre, count 0.
@@ -155,17 +155,14 @@ impl Controller<'_> {
         let n = self.replies;
         let faults = &self.config.faults;
         let mut bytes = format!("{value}\r").into_bytes();
-        if faults.garbage_every.is_some_and(|every| n.is_multiple_of(every)) {
+        if faults.garbles(n) {
             self.note(format!("# reply {n} ({value}) garbled"));
             bytes[0] = GARBAGE;
         }
-        let mut hold = match faults.late {
-            Some(late) if n.is_multiple_of(late.every) => {
-                self.note(format!("# reply {n} ({value}) held back {} ms", late.hold.as_millis()));
-                late.hold
-            }
-            _ => Duration::ZERO,
-        };
+        let mut hold = faults.held(n);
+        if !hold.is_zero() {
+            self.note(format!("# reply {n} ({value}) held back {} ms", hold.as_millis()));
+        }
         for b in bytes {
             tx.send(at, hold, b);
             hold = Duration::ZERO;
@@ -271,6 +268,16 @@ impl Controller<'_> {
     }
 }
 
+impl super::Side for Controller<'_> {
+    fn receive(&mut self, at: Instant, byte: u8, tx: &mut Tx) {
+        Controller::receive(self, at, byte, tx)
+    }
+
+    fn closing(&self) -> bool {
+        self.closing
+    }
+}
+
 /// Serves the controller on `port` until `stop` is set.
 pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log: &mut dyn Write) -> Report {
     let start = Instant::now();
@@ -288,35 +295,7 @@ pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log:
         closing: false,
         log,
     };
-    let char_time = config.line_rate.map(line::char_time);
-    let (mut rx, mut tx) = (Rx::new(char_time), Tx::new(char_time));
-    let mut down = false;
-    let mut buf = [0u8; 64];
-    while !stop.load(Ordering::SeqCst) {
-        let now = Instant::now();
-        while !down
-            && !c.closing
-            && let Some((at, byte)) = rx.arrived(now)
-        {
-            c.receive(at, byte, &mut tx);
-        }
-        while let Some(byte) = tx.due(now) {
-            port.write_byte(byte);
-        }
-        if c.closing && !down && tx.is_empty() {
-            rx.clear();
-            port.hang_up();
-            down = true;
-        }
-        let next = [rx.next_arrival(), tx.next_due()].into_iter().flatten().min();
-        let wait = next.map_or(IDLE, |t| t.saturating_duration_since(Instant::now()).min(IDLE));
-        if down {
-            std::thread::sleep(wait);
-        } else {
-            let n = port.read_some(&mut buf, wait);
-            rx.push(Instant::now(), &buf[..n]);
-        }
-    }
+    super::serve(config, port.as_mut(), &stop, &mut c);
     let _ = c.log.flush();
     let end = Instant::now() + Duration::from_secs(3600);
     Report { final_counts: std::array::from_fn(|i| c.motors[i].position(end)) }

@@ -104,6 +104,21 @@ pub struct Faults {
     pub hold_partial: bool,
 }
 
+impl Faults {
+    /// Whether reply `n` (counted from 1) is garbled.
+    fn garbles(&self, n: u64) -> bool {
+        self.garbage_every.is_some_and(|every| n.is_multiple_of(every))
+    }
+
+    /// How long reply `n` is held back (zero: not).
+    fn held(&self, n: u64) -> Duration {
+        match self.late {
+            Some(late) if n.is_multiple_of(late.every) => late.hold,
+            _ => Duration::ZERO,
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Config {
     /// Counts a second, every motor.
@@ -138,14 +153,6 @@ pub struct Report {
     pub final_counts: [i64; PORTS],
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum LineState {
-    Up,
-    /// The controller hangs up once its last replies are out.
-    Closing,
-    Down,
-}
-
 /// The controller's state between bytes.
 struct Controller<'a> {
     config: &'a Config,
@@ -157,7 +164,8 @@ struct Controller<'a> {
     parser: Parser,
     received: u64,
     replies: u64,
-    line: LineState,
+    /// The controller hangs up once its last replies are out.
+    closing: bool,
     log: &'a mut dyn Write,
 }
 
@@ -189,7 +197,7 @@ impl Controller<'_> {
         }
         self.tick(at);
         for event in self.parser.feed(byte) {
-            if self.line == LineState::Up {
+            if !self.closing {
                 self.event(at, event, tx);
             }
         }
@@ -200,19 +208,16 @@ impl Controller<'_> {
         let n = self.replies;
         let config = self.config;
         let faults = &config.faults;
-        let byte = if faults.garbage_every.is_some_and(|every| n.is_multiple_of(every)) {
+        let byte = if faults.garbles(n) {
             self.note(format!("# reply {n} (0x{byte:02x}) replaced by garbage 0x{GARBAGE:02x}"));
             GARBAGE
         } else {
             byte
         };
-        let hold = match faults.late {
-            Some(late) if n.is_multiple_of(late.every) => {
-                self.note(format!("# reply {n} (0x{byte:02x}) held back {} ms", late.hold.as_millis()));
-                late.hold
-            }
-            _ => Duration::ZERO,
-        };
+        let hold = faults.held(n);
+        if !hold.is_zero() {
+            self.note(format!("# reply {n} (0x{byte:02x}) held back {} ms", hold.as_millis()));
+        }
         tx.send(at, hold, byte);
     }
 
@@ -242,7 +247,7 @@ impl Controller<'_> {
                 self.reply(at, 32 + remaining, tx);
                 if self.config.faults.hangup_after.is_some_and(|n| self.received >= n) {
                     self.note(format!("# hung up after {} bytes", self.received));
-                    self.line = LineState::Closing;
+                    self.closing = true;
                 }
             }
             Event::Limits => {
@@ -269,42 +274,70 @@ pub fn run(config: &Config, mut port: Box<dyn Port>, stop: Arc<AtomicBool>, log:
         parser: Parser::new(config.faults.hold_partial),
         received: 0,
         replies: 0,
-        line: LineState::Up,
+        closing: false,
         log,
     };
-    let char_time = config.line_rate.map(line::char_time);
-    let (mut rx, mut tx) = (Rx::new(char_time), Tx::new(char_time));
-    let mut buf = [0u8; 64];
-    while !stop.load(Ordering::SeqCst) {
-        let now = Instant::now();
-        while c.line == LineState::Up
-            && let Some((at, byte)) = rx.arrived(now)
-        {
-            c.receive(at, byte, &mut tx);
-        }
-        while let Some(byte) = tx.due(now) {
-            port.write_byte(byte);
-        }
-        if c.line == LineState::Closing && tx.is_empty() {
-            rx.clear();
-            port.hang_up();
-            c.line = LineState::Down;
-        }
-        let next = [rx.next_arrival(), tx.next_due()].into_iter().flatten().min();
-        let wait = next.map_or(IDLE, |t| t.saturating_duration_since(Instant::now()).min(IDLE));
-        if c.line == LineState::Up {
-            let n = port.read_some(&mut buf, wait);
-            rx.push(Instant::now(), &buf[..n]);
-        } else {
-            std::thread::sleep(wait);
-        }
-    }
+    serve(config, port.as_mut(), &stop, &mut c);
     let _ = c.log.flush();
     // Moves under way finish: the counts are where the motors come to rest.
     for m in c.motors.iter_mut() {
         m.advance(f64::INFINITY);
     }
     Report { final_counts: std::array::from_fn(|i| c.motors[i].encoder()) }
+}
+
+/// What a virtual controller does with the bytes the host sends: its
+/// replies go to `tx`, on the line's timing.
+trait Side {
+    /// A byte that arrived at `at`.
+    fn receive(&mut self, at: Instant, byte: u8, tx: &mut Tx);
+    /// It hangs up once its replies are out (a fault): nothing more is
+    /// read, and the line stays down.
+    fn closing(&self) -> bool;
+}
+
+impl Side for Controller<'_> {
+    fn receive(&mut self, at: Instant, byte: u8, tx: &mut Tx) {
+        Controller::receive(self, at, byte, tx)
+    }
+
+    fn closing(&self) -> bool {
+        self.closing
+    }
+}
+
+/// Carries bytes between `port` and the controller `side` on the line's
+/// timing (when `config` sets a rate) until `stop` is set.
+fn serve(config: &Config, port: &mut dyn Port, stop: &AtomicBool, side: &mut dyn Side) {
+    let char_time = config.line_rate.map(line::char_time);
+    let (mut rx, mut tx) = (Rx::new(char_time), Tx::new(char_time));
+    let mut down = false;
+    let mut buf = [0u8; 64];
+    while !stop.load(Ordering::SeqCst) {
+        let now = Instant::now();
+        while !down
+            && !side.closing()
+            && let Some((at, byte)) = rx.arrived(now)
+        {
+            side.receive(at, byte, &mut tx);
+        }
+        while let Some(byte) = tx.due(now) {
+            port.write_byte(byte);
+        }
+        if side.closing() && !down && tx.is_empty() {
+            rx.clear();
+            port.hang_up();
+            down = true;
+        }
+        let next = [rx.next_arrival(), tx.next_due()].into_iter().flatten().min();
+        let wait = next.map_or(IDLE, |t| t.saturating_duration_since(Instant::now()).min(IDLE));
+        if down || side.closing() {
+            std::thread::sleep(wait);
+        } else {
+            let n = port.read_some(&mut buf, wait);
+            rx.push(Instant::now(), &buf[..n]);
+        }
+    }
 }
 
 /// The controller's side of the line.
